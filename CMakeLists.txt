@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because CMake's FindHDF5 needs it.
+project(h2vtol VERSION 0.1.0 LANGUAGES C CXX)
+
+option(H2VTOL_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(CheckIPOSupported)
+check_ipo_supported(RESULT H2VTOL_IPO OUTPUT H2VTOL_IPO_MSG LANGUAGES CXX)
+if(H2VTOL_IPO AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+endif()
+
+# Every dependency is a Debian package found with find_package: nothing vendored or downloaded.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(Boost 1.74 REQUIRED)          # header-only parts: Boost.Random, Boost.Math
+find_package(NLopt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warnings on, warning-free build (-Werror only in CI, where the toolchain is pinned).
+add_library(h2vtol_warnings INTERFACE)
+target_compile_options(h2vtol_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion)
+if(DEFINED ENV{CI})
+  target_compile_options(h2vtol_warnings INTERFACE -Werror)
+endif()
+
+add_subdirectory(models)
+add_subdirectory(engine)
+
+if(H2VTOL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,220 @@
+#include "h2vtol/engine/report.hpp"
+
+#include <cstdarg>
+#include <cstdio>
+#include <string>
+
+#include "h2vtol/engine/json.hpp"
+#include "h2vtol/models/constants.hpp"
+
+namespace h2vtol {
+namespace {
+
+std::string fmt(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string fmt(const char* format, ...) {
+  char buf[512];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buf, sizeof buf, format, args);
+  va_end(args);
+  return buf;
+}
+
+constexpr double kRadToDeg = 180.0 / kPi;
+
+const char* yes_no(bool ok) { return ok ? "ok" : "FAIL"; }
+
+}  // namespace
+
+DesignChecks check_design(const Study& study, const SizingResult& r) {
+  DesignChecks c{};
+  c.thrust_to_weight_ok = r.metrics.thrust_to_weight >= study.requirements.min_thrust_to_weight;
+  c.cruise_stall_ok = !r.mission.cruise_wing.stalled;
+  c.loiter_stall_ok = study.mission.loiter_mode != LoiterMode::cruise_min_power ||
+                      study.mission.loiter_s == 0.0 || !r.mission.loiter_wing.stalled;
+  c.battery_ok = r.mission.battery_sufficient;
+  c.fuel_cell_curve_ok = r.mission.fuel_cell_curve_sufficient;
+  return c;
+}
+
+SizedDesign size_study(const Study& study) {
+  SizedDesign d{study, size_aircraft(study.aircraft, study.mission, study.sizing, study_air(study)),
+                {}};
+  d.checks = check_design(study, d.result);
+  return d;
+}
+
+std::string sizing_report_text(const SizedDesign& d) {
+  const SizingResult& r = d.result;
+  const MassBreakdown& m = r.masses;
+  const MissionResult& mi = r.mission;
+  const Metrics& x = r.metrics;
+  std::string out;
+  out += "h2vtol size: " + d.study.name + (d.study.source_path.empty() ? "" : " (" + d.study.source_path + ")") + "\n";
+  out += fmt("status: %s after %d iteration%s",
+             std::string(sizing_status_name(r.status)).c_str(), r.iterations,
+             r.iterations == 1 ? "" : "s");
+  if (r.status == SizingStatus::infeasible) {
+    out += " (" + std::string(infeasibility_name(r.infeasibility)) + ")";
+  }
+  out += "\n\nMass breakdown (eq. 1, 66)\n";
+  auto mass_row = [&](const char* name, double kg) {
+    out += fmt("  %-28s %10.4f kg  %5.1f %%\n", name, kg, 100.0 * kg / m.total_kg);
+  };
+  mass_row("airframe", m.airframe_kg);
+  mass_row("fuel cell stack", m.fuel_cell_kg);
+  mass_row("hydrogen (loaded)", m.hydrogen_kg);
+  mass_row("tank vessel (dry)", m.tank_vessel_kg);
+  mass_row("  tank system m_H2/GD (eq.59)", m.tank_system_kg);
+  mass_row("battery", m.battery_kg);
+  mass_row("avionics", m.avionics_kg);
+  mass_row("payload", m.payload_kg);
+  out += fmt("  %-28s %10.4f kg\n", "takeoff mass", m.total_kg);
+
+  if (mi.status == MissionStatus::ok) {
+    out += "\nMission segments (eq. 60, 55)\n";
+    out += fmt("  %-20s %9s %9s %9s %9s %9s %9s %6s %9s\n", "segment", "time min", "V air", "V gnd",
+               "power W", "energy Wh", "FC W", "eta", "H2 g");
+    for (int i = 0; i < kSegmentCount; ++i) {
+      const SegmentResult& s = mi.segments[i];
+      out += fmt("  %-20s %9.2f %9.2f %9.2f %9.1f %9.2f %9.1f %6.3f %9.3f\n",
+                 std::string(segment_name(static_cast<Segment>(i))).c_str(), s.duration_s / 60.0,
+                 s.airspeed_m_s, s.ground_speed_m_s, s.power_W, s.energy_J / kJoulePerWh,
+                 s.fuel_cell_power_W, s.fuel_cell_efficiency, s.hydrogen_kg * 1000.0);
+    }
+    out += fmt("  %-20s %9.2f %49.2f %26.3f\n", "total", mi.duration_s / 60.0,
+               mi.energy_J / kJoulePerWh, mi.hydrogen_kg * 1000.0);
+    out += "\nPowers\n";
+    out += fmt("  hover (eq. 38)            %10.1f W\n", mi.hover_power_W);
+    out += fmt("  climb/transition          %10.1f W\n", mi.transition_power_W);
+    out += fmt("  cruise (eq. 43)           %10.1f W\n", mi.cruise_power_W);
+    out += fmt("  loiter                    %10.1f W%s\n", mi.loiter_power_W,
+               d.study.mission.loiter_mode == LoiterMode::hover ? " (hover)" : "");
+    const WingFlight& w = mi.cruise_wing;
+    out += "\nCruise wing (eq. 14-17, 40-42)\n";
+    out += fmt("  C_L used %.4f, C_L required %.4f, alpha %.2f deg, L/W %.3f, C_D %.5f, D %.3f N%s\n",
+               w.lift_coefficient, w.required_lift_coefficient, w.angle_of_attack_rad * kRadToDeg,
+               w.lift_to_weight, w.drag_coefficient, w.drag_N, w.stalled ? " STALLED" : "");
+  }
+  out += "\nHydrogen\n";
+  out += fmt("  mission (eq. 57)          %10.5f kg\n", mi.hydrogen_kg);
+  out += fmt("  with reserve (eq. 58)     %10.5f kg (f_reserve %.2f)\n", mi.hydrogen_with_reserve_kg,
+             d.study.mission.reserve_fraction);
+  out += fmt("  loaded (eq. 65 / usable)  %10.5f kg (design %.5f kg)\n", r.hydrogen_required_kg,
+             m.hydrogen_kg);
+  out += fmt("  battery energy above FC rating %.2f Wh of %.2f Wh capacity\n",
+             mi.battery_energy_J / kJoulePerWh, mi.battery_capacity_J / kJoulePerWh);
+
+  out += "\nMetrics (section 12, 9.3, 13.3)\n";
+  out += fmt("  disk loading (eq. 79)     %10.2f N/m2\n", x.disk_loading_N_m2);
+  out += fmt("  power loading (eq. 80)    %10.4f N/W = %.2f g/W\n", x.power_loading_N_W,
+             x.power_loading_g_W);
+  out += fmt("  wing loading (eq. 81)     %10.2f N/m2\n", x.wing_loading_N_m2);
+  out += fmt("  thrust-to-weight (eq. 82) %10.3f (required >= %.2f)\n", x.thrust_to_weight,
+             d.study.requirements.min_thrust_to_weight);
+  out += fmt("  energy density (eq. 83)   %10.2f Wh/kg\n", x.energy_density_Wh_kg);
+  out += fmt("  (L/D)max (eq. 61)         %10.3f\n", x.max_lift_to_drag);
+  out += fmt("  max range (eq. 62)        %10.2f km\n", x.max_range_m / 1000.0);
+  out += fmt("  V_Pmin / eq. 44 V         %10.2f / %.2f m/s\n", x.min_power_speed_m_s,
+             x.min_drag_speed_m_s);
+  out += fmt("  max endurance (eq. 63)    %10.2f h\n", x.max_endurance_s / 3600.0);
+  out += fmt("  stall speed               %10.2f m/s\n", x.stall_speed_m_s);
+  out += fmt("  hover endurance (13.3)    %10.2f min\n", x.hover_endurance_s / 60.0);
+  out += fmt("  cruise range (13.3)       %10.2f km\n", x.cruise_range_m / 1000.0);
+
+  const DesignChecks& c = d.checks;
+  out += "\nChecks\n";
+  out += fmt("  thrust-to-weight %s, cruise stall %s, loiter stall %s, battery %s, fuel cell curve %s\n",
+             yes_no(c.thrust_to_weight_ok), yes_no(c.cruise_stall_ok), yes_no(c.loiter_stall_ok),
+             yes_no(c.battery_ok), yes_no(c.fuel_cell_curve_ok));
+
+  out += "\nIteration history (eq. 64-68)\n";
+  for (int k = 0; k <= r.iterations; ++k) {
+    const double mk = r.mass_history_kg.x[k];
+    out += fmt("  m_total^(%d) = %.5f kg", k, mk);
+    if (k > 0) out += fmt("   change %+.5f kg", mk - r.mass_history_kg.x[k - 1]);
+    out += "\n";
+  }
+  return out;
+}
+
+std::string sizing_report_json(const SizedDesign& d) {
+  const SizingResult& r = d.result;
+  const MissionResult& mi = r.mission;
+  const Metrics& x = r.metrics;
+  JsonWriter j;
+  j.begin_object();
+  j.field("study", d.study.name);
+  j.field("status", sizing_status_name(r.status));
+  j.field("infeasibility", infeasibility_name(r.infeasibility));
+  j.field("iterations", r.iterations);
+  j.field("takeoff_mass_kg", r.masses.total_kg);
+  j.field("hydrogen_mass_kg", r.masses.hydrogen_kg);
+  j.field("hydrogen_required_kg", r.hydrogen_required_kg);
+  j.field("tank_mass_kg", r.masses.tank_system_kg);
+  j.field("tank_vessel_mass_kg", r.masses.tank_vessel_kg);
+  j.key("masses_kg").begin_object();
+  j.field("airframe", r.masses.airframe_kg);
+  j.field("fuel_cell", r.masses.fuel_cell_kg);
+  j.field("hydrogen", r.masses.hydrogen_kg);
+  j.field("tank_vessel", r.masses.tank_vessel_kg);
+  j.field("battery", r.masses.battery_kg);
+  j.field("avionics", r.masses.avionics_kg);
+  j.field("payload", r.masses.payload_kg);
+  j.field("total", r.masses.total_kg);
+  j.end_object();
+  j.field("hover_power_W", mi.hover_power_W);
+  j.field("transition_power_W", mi.transition_power_W);
+  j.field("cruise_power_W", mi.cruise_power_W);
+  j.field("loiter_power_W", mi.loiter_power_W);
+  j.field("mission_energy_Wh", mi.energy_J / kJoulePerWh);
+  j.field("mission_hydrogen_kg", mi.hydrogen_kg);
+  j.field("battery_energy_used_Wh", mi.battery_energy_J / kJoulePerWh);
+  j.field("battery_capacity_Wh", mi.battery_capacity_J / kJoulePerWh);
+  j.key("segments").begin_array();
+  for (int i = 0; i < kSegmentCount; ++i) {
+    const SegmentResult& s = mi.segments[i];
+    j.begin_object();
+    j.field("name", segment_name(static_cast<Segment>(i)));
+    j.field("duration_s", s.duration_s);
+    j.field("airspeed_m_s", s.airspeed_m_s);
+    j.field("ground_speed_m_s", s.ground_speed_m_s);
+    j.field("power_W", s.power_W);
+    j.field("energy_Wh", s.energy_J / kJoulePerWh);
+    j.field("fuel_cell_power_W", s.fuel_cell_power_W);
+    j.field("battery_power_W", s.battery_power_W);
+    j.field("fuel_cell_efficiency", s.fuel_cell_efficiency);
+    j.field("hydrogen_kg", s.hydrogen_kg);
+    j.end_object();
+  }
+  j.end_array();
+  j.field("cruise_lift_coefficient", mi.cruise_wing.lift_coefficient);
+  j.field("cruise_required_lift_coefficient", mi.cruise_wing.required_lift_coefficient);
+  j.field("cruise_drag_N", mi.cruise_wing.drag_N);
+  j.field("wing_loading_N_m2", x.wing_loading_N_m2);
+  j.field("disk_loading_N_m2", x.disk_loading_N_m2);
+  j.field("power_loading_g_W", x.power_loading_g_W);
+  j.field("thrust_to_weight", x.thrust_to_weight);
+  j.field("energy_density_Wh_kg", x.energy_density_Wh_kg);
+  j.field("max_lift_to_drag", x.max_lift_to_drag);
+  j.field("max_range_km", x.max_range_m / 1000.0);
+  j.field("min_power_speed_m_s", x.min_power_speed_m_s);
+  j.field("max_endurance_h", x.max_endurance_s / 3600.0);
+  j.field("stall_speed_m_s", x.stall_speed_m_s);
+  j.field("hover_endurance_min", x.hover_endurance_s / 60.0);
+  j.field("cruise_range_km", x.cruise_range_m / 1000.0);
+  j.key("checks").begin_object();
+  j.field("thrust_to_weight", d.checks.thrust_to_weight_ok);
+  j.field("cruise_stall", d.checks.cruise_stall_ok);
+  j.field("loiter_stall", d.checks.loiter_stall_ok);
+  j.field("battery", d.checks.battery_ok);
+  j.field("fuel_cell_curve", d.checks.fuel_cell_curve_ok);
+  j.end_object();
+  j.key("mass_history_kg").begin_array();
+  for (int k = 0; k <= r.iterations; ++k) j.value(r.mass_history_kg.x[k]);
+  j.end_array();
+  j.end_object();
+  return j.str();
+}
+
+}  // namespace h2vtol

@@ -1,0 +1,17 @@
+# h2vtol::models -- pure physics of the seed document. No I/O, no threads, no TOML.
+add_library(h2vtol_models
+  src/atmosphere.cpp
+  src/rotor.cpp
+  src/wing.cpp
+  src/fuel_cell.cpp
+  src/storage.cpp
+  src/mass.cpp
+  src/mission.cpp
+  src/sizing.cpp
+  src/metrics.cpp
+  src/validate.cpp
+)
+add_library(h2vtol::models ALIAS h2vtol_models)
+target_include_directories(h2vtol_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(h2vtol_models PUBLIC cxx_std_20)
+target_link_libraries(h2vtol_models PUBLIC Eigen3::Eigen PRIVATE h2vtol_warnings)

@@ -1,0 +1,101 @@
+#pragma once
+// Mission model, seed section 9 (eq. 60) with the hydrogen of eq. (55)-(58).
+#include <array>
+#include <string_view>
+
+#include "h2vtol/models/aircraft.hpp"
+#include "h2vtol/models/atmosphere.hpp"
+#include "h2vtol/models/fuel_cell.hpp"
+#include "h2vtol/models/wing.hpp"
+
+namespace h2vtol {
+
+enum class LoiterMode { hover, cruise_min_power };
+// Steady along-track wind: `speed` head on the way out and tail on the way back, or given per leg.
+enum class WindMode { head_out_tail_back, per_leg };
+
+struct WindParams {
+  WindMode mode = WindMode::head_out_tail_back;
+  double speed_m_s = 0.0;             // head_out_tail_back: headwind out, tailwind back
+  double headwind_out_m_s = 0.0;      // per_leg: headwind on the outbound leg (< 0: tailwind)
+  double headwind_return_m_s = 0.0;   // per_leg: headwind on the return leg (< 0: tailwind)
+};
+
+// The six segments of seed section 9.1.
+struct MissionParams {
+  double takeoff_hover_s;         // segment 1, t_1
+  double climb_transition_s;      // segment 2, t_2
+  double climb_rate_m_s = 0.0;    // vertical speed during segment 2 (adds m g V_climb)
+  double cruise_out_m;            // segment 3, d_out
+  double cruise_speed_m_s;        // V_cruise (airspeed)
+  double loiter_s;                // segment 4, t_loiter
+  LoiterMode loiter_mode = LoiterMode::hover;
+  double cruise_return_m;         // segment 5, d_ret
+  double transition_landing_s;    // segment 6, t_3
+  double reserve_fraction;        // f_reserve, eq. (58)
+  WindParams wind;
+};
+
+void validate(const MissionParams& params);
+
+enum class Segment : int {
+  takeoff_hover = 0,
+  climb_transition,
+  cruise_out,
+  loiter,
+  cruise_return,
+  transition_landing,
+};
+inline constexpr int kSegmentCount = 6;
+std::string_view segment_name(Segment segment);
+
+struct SegmentResult {
+  double duration_s;
+  double airspeed_m_s;        // 0 in hover
+  double ground_speed_m_s;    // airspeed - headwind (cruise legs)
+  double distance_m;          // ground distance covered
+  double power_W;             // electrical power, avionics included
+  double energy_J;            // power * duration (one term of eq. 60)
+  double fuel_cell_power_W;   // min(power, rating)
+  double battery_power_W;     // power above the fuel cell's rating
+  double fuel_cell_efficiency;
+  double hydrogen_kg;         // eq. (55) integrated over the segment
+  bool within_fuel_cell_curve;
+};
+
+enum class MissionStatus { ok, infeasible };
+enum class MissionInfeasibility {
+  none,
+  headwind_out_at_or_above_airspeed,
+  headwind_return_at_or_above_airspeed,
+};
+std::string_view infeasibility_name(MissionInfeasibility reason);
+
+struct MissionResult {
+  MissionStatus status;
+  MissionInfeasibility reason;
+  std::array<SegmentResult, kSegmentCount> segments;
+  double hover_power_W;           // eq. (38) with P_av
+  double transition_power_W;      // hover power (plus climb) until the 6-DOF transition exists
+  double cruise_power_W;          // eq. (43)
+  double loiter_power_W;
+  double loiter_speed_m_s;        // 0 when hovering
+  WingFlight cruise_wing;
+  WingFlight loiter_wing;         // only meaningful when loiter_mode == cruise_min_power
+  double energy_J;                // eq. (60)
+  double hydrogen_kg;             // eq. (56)-(57), no reserve
+  double hydrogen_with_reserve_kg;  // eq. (58)
+  double battery_energy_J;        // energy drawn above the fuel cell's rating
+  double battery_capacity_J;      // battery mass x specific energy
+  bool battery_sufficient;
+  bool fuel_cell_curve_sufficient;  // every segment under the polarization curve's maximum
+  double duration_s;
+};
+
+// Flies the mission at constant mass (takeoff mass throughout, as eq. 60 does). A wind at or
+// above the airspeed on a leg makes the result infeasible with the leg named; the remaining
+// numbers are then zero, never NaN or infinite.
+MissionResult fly_mission(const AircraftParams& aircraft, const MissionParams& mission,
+                          double mass_kg, const Air& air);
+
+}  // namespace h2vtol

@@ -1,0 +1,63 @@
+#pragma once
+// Rotor propulsion model, seed section 3 (momentum theory) and sections 6.1.2, 12.1.
+#include "h2vtol/models/atmosphere.hpp"
+
+namespace h2vtol {
+
+struct RotorParams {
+  int count = 5;                  // number of identical lifting rotors (seed: 5)
+  double radius_m;                // R_i
+  double figure_of_merit;         // FM, eq. (10); seed: ~0.75
+  double motor_efficiency;        // eta_motor (motor + ESC), eq. (11)
+  double propulsive_efficiency;   // eta_prop, electrical to thrust power in cruise, eq. (43), (62)
+  double max_thrust_N;            // T_i,max per rotor, for thrust-to-weight, eq. (82)
+};
+
+void validate(const RotorParams& params);
+
+struct ThrustComponents {
+  double x_N;  // T_i^(x) = T_i sin(phi_i), eq. (5)
+  double z_N;  // T_i^(z) = -T_i cos(phi_i), eq. (6) (negative is up)
+};
+
+// eq. (4)-(6): body-frame components of a rotor's thrust at tilt phi (0 = hover, pi/2 = cruise).
+ThrustComponents thrust_components(double thrust_N, double tilt_rad);
+
+// A_i = pi R_i^2 (section 3.3.1).
+double disk_area_m2(double radius_m);
+
+// eq. (7) (and eq. (8) at phi = 0): v_ind = sqrt(T cos(phi) / (2 rho A)).
+double hover_induced_velocity_m_s(double thrust_N, double tilt_rad, double density_kg_m3,
+                                  double disk_area_m2);
+
+// eq. (9): P_ind = (T cos(phi))^(3/2) sqrt(1 / (2 rho A)).
+double ideal_induced_power_W(double thrust_N, double tilt_rad, double density_kg_m3,
+                             double disk_area_m2);
+
+// eq. (12), Glauert: v(V) = v_h sqrt((-V^2 + sqrt(V^4 + 4 v_h^4)) / (2 v_h^2)), the exact root of
+// v^4 + V^2 v^2 = v_h^4. Evaluated in the algebraically equal form
+// v^2 = 2 v_h^4 / (V^2 + sqrt(V^4 + 4 v_h^4)), which has no cancellation at high speed.
+double glauert_induced_velocity_m_s(double hover_induced_velocity_m_s, double airspeed_m_s);
+
+// eq. (13): high-speed limit v ~ v_h^2 / V (V >> v_h). Requires V > 0.
+double high_speed_induced_velocity_m_s(double hover_induced_velocity_m_s, double airspeed_m_s);
+
+// eq. (79): DL = T / (pi R^2).
+double disk_loading_N_m2(double thrust_N, double radius_m);
+
+// Power of the rotor set in hover or vertical climb, thrust shared equally by the `count` rotors.
+struct VerticalFlightPower {
+  double thrust_per_rotor_N;
+  double induced_velocity_m_s;  // eq. (8)
+  double ideal_W;               // eq. (9) summed over rotors (eq. (38) without losses)
+  double climb_W;               // m g V_climb, added to the ideal power
+  double shaft_W;               // eq. (10): (ideal + climb) / FM
+  double electrical_W;          // eq. (11): shaft / eta_motor (avionics not included)
+};
+
+// eq. (38) without P_avionics: sum_i T_i^(3/2) / (eta_motor FM) sqrt(1 / (2 rho A_i)), with
+// T_i = total_thrust / count; plus the climb power m g V_climb (= total_thrust V_climb).
+VerticalFlightPower vertical_flight_power(const RotorParams& rotor, double total_thrust_N,
+                                          double climb_rate_m_s, const Air& air);
+
+}  // namespace h2vtol

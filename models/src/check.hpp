@@ -1,0 +1,41 @@
+#pragma once
+// Always-on precondition helpers for the validators: they name the field and print the value.
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "h2vtol/models/error.hpp"
+
+namespace h2vtol::detail {
+
+inline std::string format_value(double value) {
+  std::ostringstream out;
+  out.precision(10);
+  out << value;
+  return out.str();
+}
+
+// Requires lo <(=) value <(=) hi; lo_open/hi_open pick the strict side. Infinite bounds allowed.
+inline void require_range(const char* field, double value, double lo, bool lo_open, double hi,
+                          bool hi_open) {
+  const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) &&
+                  (hi_open ? value < hi : value <= hi);
+  if (ok) return;
+  std::string range = std::string(lo_open ? "(" : "[") + format_value(lo) + ", " +
+                      (std::isinf(hi) ? std::string("inf") : format_value(hi)) +
+                      (hi_open ? ")" : "]");
+  throw InputError(std::string(field) + " = " + format_value(value) + ": must be in " + range);
+}
+
+inline void require_positive(const char* field, double value) {
+  require_range(field, value, 0.0, true, INFINITY, true);
+}
+inline void require_non_negative(const char* field, double value) {
+  require_range(field, value, 0.0, false, INFINITY, true);
+}
+// Efficiencies and fractions in (0, 1].
+inline void require_efficiency(const char* field, double value) {
+  require_range(field, value, 0.0, true, 1.0, false);
+}
+
+}  // namespace h2vtol::detail

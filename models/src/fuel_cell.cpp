@@ -1,0 +1,138 @@
+#include "h2vtol/models/fuel_cell.hpp"
+
+#include <cmath>
+
+#include "check.hpp"
+#include "h2vtol/models/constants.hpp"
+
+namespace h2vtol {
+
+PolarizationCurve aerostak_200w_curve() { return {0.83, 0.014, 0.24, 5.63e-6, 11.42}; }
+
+double ideal_cell_voltage_V(HeatingValueBasis basis) {
+  return basis == HeatingValueBasis::lhv ? 1.25 : 1.48;  // eq. (51)
+}
+
+double heating_value_J_kg(HeatingValueBasis basis) {
+  return basis == HeatingValueBasis::lhv ? kLhvH2_J_kg : kHhvH2_J_kg;
+}
+
+double cell_voltage_V(const PolarizationCurve& c, double i) {
+  // eq. (52): V = V_oc - b ln(i) - R i - m exp(n i)
+  return c.open_circuit_V - c.tafel_V * std::log(i) - c.resistance_ohm_cm2 * i -
+         c.mass_transport_V * std::exp(c.mass_transport_cm2_A * i);
+}
+
+double stack_power_W(const FuelCellParams& fc, double i) {
+  return fc.cell_count * fc.cell_area_cm2 * i * cell_voltage_V(fc.curve, i);
+}
+
+namespace {
+// dP/di per unit (N A): V(i) + i V'(i) = V - b - R i - m n i exp(n i). Strictly decreasing in i
+// (d2P/di2 = -b/i - 2R - m n (2 + n i) exp(n i) < 0), so its root is the unique maximum.
+double power_slope(const PolarizationCurve& c, double i) {
+  return cell_voltage_V(c, i) - c.tafel_V - c.resistance_ohm_cm2 * i -
+         c.mass_transport_V * c.mass_transport_cm2_A * i * std::exp(c.mass_transport_cm2_A * i);
+}
+}  // namespace
+
+MaxPowerPoint polarization_max_power(const FuelCellParams& fc) {
+  double lo = 1e-9;
+  double hi = 1.0;
+  while (power_slope(fc.curve, hi) > 0.0 && hi < 1e3) hi *= 2.0;
+  for (int k = 0; k < 100; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (power_slope(fc.curve, mid) > 0.0 ? lo : hi) = mid;
+  }
+  const double i = 0.5 * (lo + hi);
+  return {i, stack_power_W(fc, i)};
+}
+
+double stack_mass_kg(const FuelCellParams& fc) {
+  return fc.specific_power_W_kg > 0.0 ? fc.rated_power_W / fc.specific_power_W_kg : fc.mass_kg;
+}
+
+double hydrogen_flow_kg_s(double power_W, double efficiency, double heating_value) {
+  return power_W / (efficiency * heating_value);  // eq. (55)
+}
+
+double hydrogen_for_energy_kg(double energy_J, double efficiency, double heating_value) {
+  return energy_J / (efficiency * heating_value);  // eq. (57)
+}
+
+FuelCellOperatingPoint fuel_cell_operating_point(const FuelCellParams& fc, double power_W,
+                                                 const MaxPowerPoint& max_power) {
+  FuelCellOperatingPoint op{};
+  op.power_W = power_W;
+  op.within_curve = true;
+  const double hv = heating_value_J_kg(fc.basis);
+  if (fc.model == FuelCellModel::constant) {
+    op.efficiency = fc.efficiency;  // eq. (53)
+    op.hydrogen_flow_kg_s = hydrogen_flow_kg_s(power_W, op.efficiency, hv);
+    return op;
+  }
+  double i = max_power.current_density_A_cm2;
+  if (power_W >= max_power.power_W) {
+    op.within_curve = power_W <= max_power.power_W;
+  } else if (power_W <= 0.0) {
+    // No load: the efficiency is taken at the lowest current the curve is evaluated at; the
+    // hydrogen flow is zero either way.
+    i = 1e-9;
+  } else {
+    // P(i) rises monotonically on (0, i_max]: bisection on the bracket, Newton would need P'.
+    double lo = 0.0;
+    double hi = max_power.current_density_A_cm2;
+    for (int k = 0; k < 60; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (stack_power_W(fc, mid) < power_W ? lo : hi) = mid;
+    }
+    i = 0.5 * (lo + hi);
+  }
+  op.current_density_A_cm2 = i;
+  op.cell_voltage_V = cell_voltage_V(fc.curve, i);
+  op.efficiency = op.cell_voltage_V / ideal_cell_voltage_V(fc.basis);  // eq. (51)
+  op.hydrogen_flow_kg_s = hydrogen_flow_kg_s(power_W, op.efficiency, hv);
+  return op;
+}
+
+void validate(const FuelCellParams& fc) {
+  if (fc.model == FuelCellModel::constant) {
+    detail::require_efficiency("fuel_cell.efficiency", fc.efficiency);
+  }
+  detail::require_positive("fuel_cell.rated_power_W", fc.rated_power_W);
+  if (fc.specific_power_W_kg > 0.0) {
+    detail::require_positive("fuel_cell.specific_power_W_kg", fc.specific_power_W_kg);
+  } else {
+    detail::require_non_negative("fuel_cell.specific_power_W_kg", fc.specific_power_W_kg);
+    detail::require_non_negative("fuel_cell.mass_kg", fc.mass_kg);
+  }
+  if (fc.model == FuelCellModel::polarization) {
+    detail::require_positive("fuel_cell.polarization.open_circuit_V", fc.curve.open_circuit_V);
+    detail::require_non_negative("fuel_cell.polarization.tafel_V", fc.curve.tafel_V);
+    detail::require_non_negative("fuel_cell.polarization.resistance_ohm_cm2",
+                                 fc.curve.resistance_ohm_cm2);
+    detail::require_non_negative("fuel_cell.polarization.mass_transport_V",
+                                 fc.curve.mass_transport_V);
+    detail::require_non_negative("fuel_cell.polarization.mass_transport_cm2_A",
+                                 fc.curve.mass_transport_cm2_A);
+    if (fc.cell_count < 1) {
+      throw InputError("fuel_cell.cell_count = " + std::to_string(fc.cell_count) +
+                       ": must be >= 1");
+    }
+    detail::require_positive("fuel_cell.cell_area_cm2", fc.cell_area_cm2);
+    const MaxPowerPoint top = polarization_max_power(fc);
+    if (!(top.power_W > 0.0) || fc.rated_power_W > top.power_W) {
+      throw InputError("fuel_cell.rated_power_W = " + detail::format_value(fc.rated_power_W) +
+                       ": must not exceed the polarization curve's maximum stack power " +
+                       detail::format_value(top.power_W) + " W (fuel_cell.cell_count x " +
+                       "fuel_cell.cell_area_cm2 x the curve's best i V)");
+    }
+    const double v_top = cell_voltage_V(fc.curve, top.current_density_A_cm2);
+    if (v_top / ideal_cell_voltage_V(fc.basis) > 1.0) {
+      throw InputError("fuel_cell.polarization: the cell voltage at maximum power exceeds "
+                       "V_ideal of eq. (51): efficiency above 1");
+    }
+  }
+}
+
+}  // namespace h2vtol

@@ -1,0 +1,72 @@
+#include "h2vtol/models/rotor.hpp"
+
+#include <cmath>
+
+#include "check.hpp"
+#include "h2vtol/models/constants.hpp"
+
+namespace h2vtol {
+
+void validate(const RotorParams& p) {
+  if (p.count < 1 || p.count > 64) {
+    throw InputError("rotor.count = " + std::to_string(p.count) + ": must be in [1, 64]");
+  }
+  detail::require_positive("rotor.radius_m", p.radius_m);
+  detail::require_efficiency("rotor.figure_of_merit", p.figure_of_merit);
+  detail::require_efficiency("rotor.motor_efficiency", p.motor_efficiency);
+  detail::require_efficiency("rotor.propulsive_efficiency", p.propulsive_efficiency);
+  detail::require_positive("rotor.max_thrust_N", p.max_thrust_N);
+}
+
+ThrustComponents thrust_components(double thrust_N, double tilt_rad) {
+  return {thrust_N * std::sin(tilt_rad), -thrust_N * std::cos(tilt_rad)};  // eq. (5), (6)
+}
+
+double disk_area_m2(double radius_m) { return kPi * radius_m * radius_m; }
+
+double hover_induced_velocity_m_s(double thrust_N, double tilt_rad, double density_kg_m3,
+                                  double disk_area) {
+  // eq. (7): v_ind = sqrt(T cos(phi) / (2 rho A))
+  return std::sqrt(thrust_N * std::cos(tilt_rad) / (2.0 * density_kg_m3 * disk_area));
+}
+
+double ideal_induced_power_W(double thrust_N, double tilt_rad, double density_kg_m3,
+                             double disk_area) {
+  // eq. (9): P = (T cos(phi))^(3/2) sqrt(1 / (2 rho A))
+  const double t_axial = thrust_N * std::cos(tilt_rad);
+  return t_axial * std::sqrt(t_axial / (2.0 * density_kg_m3 * disk_area));
+}
+
+double glauert_induced_velocity_m_s(double v_h, double airspeed_m_s) {
+  // eq. (12) in the cancellation-free form v^2 = 2 v_h^4 / (V^2 + sqrt(V^4 + 4 v_h^4)).
+  if (v_h == 0.0) return 0.0;
+  const double v2 = airspeed_m_s * airspeed_m_s;
+  const double vh2 = v_h * v_h;
+  const double root = std::sqrt(v2 * v2 + 4.0 * vh2 * vh2);
+  return std::sqrt(2.0 * vh2 * vh2 / (v2 + root));
+}
+
+double high_speed_induced_velocity_m_s(double v_h, double airspeed_m_s) {
+  return v_h * v_h / airspeed_m_s;  // eq. (13)
+}
+
+double disk_loading_N_m2(double thrust_N, double radius_m) {
+  return thrust_N / disk_area_m2(radius_m);  // eq. (79)
+}
+
+VerticalFlightPower vertical_flight_power(const RotorParams& rotor, double total_thrust_N,
+                                          double climb_rate_m_s, const Air& air) {
+  VerticalFlightPower out{};
+  const double area = disk_area_m2(rotor.radius_m);
+  out.thrust_per_rotor_N = total_thrust_N / rotor.count;
+  out.induced_velocity_m_s =
+      hover_induced_velocity_m_s(out.thrust_per_rotor_N, 0.0, air.density_kg_m3, area);  // (8)
+  // eq. (38): sum over the rotors of eq. (9) at phi = 0.
+  out.ideal_W = rotor.count * out.thrust_per_rotor_N * out.induced_velocity_m_s;
+  out.climb_W = total_thrust_N * climb_rate_m_s;  // m g V_climb
+  out.shaft_W = (out.ideal_W + out.climb_W) / rotor.figure_of_merit;  // eq. (10)
+  out.electrical_W = out.shaft_W / rotor.motor_efficiency;            // eq. (11)
+  return out;
+}
+
+}  // namespace h2vtol
