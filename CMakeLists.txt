@@ -21,7 +21,14 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Boost 1.74 REQUIRED)          # header-only parts: Boost.Random, Boost.Math
-find_package(NLopt REQUIRED)
+find_package(NLopt CONFIG REQUIRED)
+# Debian ships the C library (libnlopt-dev, NLopt::nlopt) and a C++ build (libnlopt-cxx-dev,
+# NLopt::nlopt_cxx); either config may be found first. Both export the C API.
+if(TARGET NLopt::nlopt)
+  set(H2VTOL_NLOPT NLopt::nlopt)
+else()
+  set(H2VTOL_NLOPT NLopt::nlopt_cxx)
+endif()
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 

@@ -12,7 +12,7 @@ target_compile_features(h2vtol_engine PUBLIC cxx_std_20)
 target_compile_definitions(h2vtol_engine PUBLIC H2VTOL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(h2vtol_engine
   PUBLIC h2vtol::models tomlplusplus::tomlplusplus
-  PRIVATE h2vtol_warnings TBB::tbb HDF5::HDF5 Boost::headers NLopt::nlopt)
+  PRIVATE h2vtol_warnings TBB::tbb HDF5::HDF5 Boost::headers ${H2VTOL_NLOPT})
 
 add_executable(h2vtol cli/main.cpp)
 target_link_libraries(h2vtol PRIVATE h2vtol::engine CLI11::CLI11 h2vtol_warnings)

@@ -15,10 +15,12 @@
 namespace {
 
 // Exit codes: 0 success; 1 unexpected failure; 2 bad input (study file, flag, field);
-// 3 the sizing did not converge (status diverged, max_iterations or infeasible).
+// 3 the sizing did not converge (status diverged, max_iterations or infeasible);
+// 4 it converged but a design check failed (thrust-to-weight, stall, battery, fuel cell curve).
 constexpr int kExitInternal = 1;
 constexpr int kExitInput = 2;
 constexpr int kExitNotConverged = 3;
+constexpr int kExitCheckFailed = 4;
 
 int run_size(const std::string& path, const std::vector<std::string>& sets, bool json) {
   std::vector<h2vtol::Override> overrides;
@@ -27,7 +29,8 @@ int run_size(const std::string& path, const std::vector<std::string>& sets, bool
   const h2vtol::SizedDesign design = h2vtol::size_study(study);
   std::cout << (json ? h2vtol::sizing_report_json(design) + "\n"
                      : h2vtol::sizing_report_text(design));
-  return design.result.status == h2vtol::SizingStatus::converged ? 0 : kExitNotConverged;
+  if (design.result.status != h2vtol::SizingStatus::converged) return kExitNotConverged;
+  return design.checks.all_ok() ? 0 : kExitCheckFailed;
 }
 
 int run_fields(bool json) {

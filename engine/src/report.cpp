@@ -127,6 +127,7 @@ std::string sizing_report_text(const SizedDesign& d) {
   out += fmt("  thrust-to-weight %s, cruise stall %s, loiter stall %s, battery %s, fuel cell curve %s\n",
              yes_no(c.thrust_to_weight_ok), yes_no(c.cruise_stall_ok), yes_no(c.loiter_stall_ok),
              yes_no(c.battery_ok), yes_no(c.fuel_cell_curve_ok));
+  out += c.all_ok() ? "  design meets every check\n" : "  DESIGN FAILS A CHECK\n";
 
   out += "\nIteration history (eq. 64-68)\n";
   for (int k = 0; k <= r.iterations; ++k) {
@@ -209,6 +210,7 @@ std::string sizing_report_json(const SizedDesign& d) {
   j.field("loiter_stall", d.checks.loiter_stall_ok);
   j.field("battery", d.checks.battery_ok);
   j.field("fuel_cell_curve", d.checks.fuel_cell_curve_ok);
+  j.field("all", d.checks.all_ok());
   j.end_object();
   j.key("mass_history_kg").begin_array();
   for (int k = 0; k <= r.iterations; ++k) j.value(r.mass_history_kg.x[k]);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "check.hpp"
+#include "h2vtol/models/constants.hpp"
 
 namespace h2vtol {
 namespace {
@@ -26,7 +27,10 @@ Air isa_atmosphere(const AtmosphereParams& params) {
   const double t_isa = kT0_K - kLapse_K_m * params.altitude_m;
   const double pressure = kP0_Pa * std::pow(t_isa / kT0_K, kG0_m_s2 / (kR_J_kgK * kLapse_K_m));
   const double temperature = t_isa + params.isa_offset_K;
-  return Air{temperature, pressure, pressure / (kR_J_kgK * temperature)};
+  // rho = p / (R T), written as rho0 (p / p0) (T0 / T) so that sea level gives the seed's
+  // 1.225 kg/m^3 exactly (p0 / (R T0) = 1.2250001 with the rounded ISA constants).
+  const double density = kSeaLevelDensity_kg_m3 * (pressure / kP0_Pa) * (kT0_K / temperature);
+  return Air{temperature, pressure, density};
 }
 
 }  // namespace h2vtol

@@ -14,6 +14,11 @@ struct DesignChecks {
   bool loiter_stall_ok;
   bool battery_ok;           // battery capacity covers the energy above the fuel cell rating
   bool fuel_cell_curve_ok;   // every segment under the polarization curve's maximum
+
+  bool all_ok() const {
+    return thrust_to_weight_ok && cruise_stall_ok && loiter_stall_ok && battery_ok &&
+           fuel_cell_curve_ok;
+  }
 };
 
 DesignChecks check_design(const Study& study, const SizingResult& result);

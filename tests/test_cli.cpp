@@ -1,0 +1,147 @@
+// The h2vtol executable: exit codes, JSON keys, and messages for bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+namespace {
+
+struct CliRun {
+  int exit_code;
+  std::string output;  // stdout and stderr together
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(H2VTOL_EXE) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+const std::string kSeed = std::string(H2VTOL_SOURCE_DIR) + "/studies/seed_example.toml";
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+TEST(Cli, SizeJsonHasEveryRequiredKeyAndNoNonFinite) {
+  const CliRun r = run("size " + kSeed + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* key :
+       {"status", "iterations", "takeoff_mass_kg", "hydrogen_mass_kg", "tank_mass_kg",
+        "hover_power_W", "cruise_power_W", "mission_energy_Wh", "wing_loading_N_m2",
+        "disk_loading_N_m2", "thrust_to_weight", "hover_endurance_min", "cruise_range_km",
+        "mass_history_kg"}) {
+    EXPECT_TRUE(has(r.output, std::string("\"") + key + "\":")) << key;
+  }
+  EXPECT_TRUE(has(r.output, "\"status\":\"converged\""));
+  EXPECT_FALSE(has(r.output, "nan")) << r.output;
+  EXPECT_FALSE(has(r.output, "null")) << r.output;
+  // One JSON object on one line.
+  EXPECT_EQ(r.output.front(), '{');
+  EXPECT_EQ(r.output.find('\n'), r.output.size() - 1);
+}
+
+TEST(Cli, SizeTextReportHasItsSections) {
+  const CliRun r = run("size " + kSeed);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* section : {"Mass breakdown", "Mission segments", "Hydrogen", "Metrics",
+                              "Iteration history", "m_total^(0) = 21.80000 kg"}) {
+    EXPECT_TRUE(has(r.output, section)) << section;
+  }
+}
+
+TEST(Cli, SetOverridesAField) {
+  const CliRun a = run("size " + kSeed + " --json --set payload.mass_kg=3");
+  const CliRun b = run("size " + kSeed + " --json");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  EXPECT_NE(a.output, b.output);
+}
+
+TEST(Cli, BadSetValueExitsNonZeroNamingTheField) {
+  const CliRun r = run("size " + kSeed + " --set wing.area_m2=-1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(has(r.output, "wing.area_m2 = -1: must be in (0, 1000] m2")) << r.output;
+}
+
+TEST(Cli, UnknownKeyInAFileExitsNonZeroWithFileAndLine) {
+  const std::string path = ::testing::TempDir() + "h2vtol_bad_study.toml";
+  std::ofstream(path) << "[wing]\narea_m2 = 0.8\nspan = 2.0\n";
+  const CliRun r = run("size " + path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(has(r.output, path + ":3: unknown field 'wing.span'")) << r.output;
+}
+
+TEST(Cli, MissingFileExitsNonZero) {
+  const CliRun r = run("size /nonexistent.toml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(has(r.output, "/nonexistent.toml: cannot open")) << r.output;
+}
+
+TEST(Cli, UnknownFlagExitsNonZero) {
+  EXPECT_NE(run("size " + kSeed + " --frobnicate").exit_code, 0);
+  EXPECT_NE(run("").exit_code, 0);
+}
+
+TEST(Cli, RunawayDesignReportsDivergedWithExit3AndFiniteNumbers) {
+  // GD = 0.0005: every kg of hydrogen brings 2 kg of tank; with a stack rated high enough that
+  // the battery does not cap the hydrogen, the mass grows without bound.
+  const CliRun r = run("size " + kSeed +
+                    " --json --set storage.preset=custom --set storage.gravimetric_density=0.0005"
+                    " --set fuel_cell.rated_power_W=1e6");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_TRUE(has(r.output, "\"status\":\"diverged\"")) << r.output;
+  EXPECT_FALSE(has(r.output, "nan"));
+  EXPECT_FALSE(has(r.output, "null"));
+}
+
+TEST(Cli, HeadwindAboveAirspeedIsInfeasibleNotACrash) {
+  const CliRun r = run("size " + kSeed + " --json --set wind.speed_m_s=25");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_TRUE(has(r.output, "\"status\":\"infeasible\"")) << r.output;
+  EXPECT_TRUE(has(r.output, "headwind_out_at_or_above_airspeed")) << r.output;
+  EXPECT_FALSE(has(r.output, "nan"));
+  EXPECT_FALSE(has(r.output, "null"));
+}
+
+TEST(Cli, FailedDesignCheckExits4) {
+  // GD = 0.0005 with the 2 kW stack: the sizing converges (the stack's rating caps the hydrogen,
+  // the battery takes the rest) at a mass whose hover power the battery cannot cover.
+  const CliRun r = run("size " + kSeed +
+                       " --json --set storage.preset=custom --set storage.gravimetric_density=0.0005");
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_TRUE(has(r.output, "\"status\":\"converged\"")) << r.output;
+  EXPECT_TRUE(has(r.output, "\"battery\":false")) << r.output;
+  EXPECT_TRUE(has(r.output, "\"all\":false")) << r.output;
+}
+
+TEST(Cli, FieldsPrintsTheTable) {
+  const CliRun r = run("fields");
+  ASSERT_EQ(r.exit_code, 0);
+  for (const char* p : {"wing.area_m2", "storage.gravimetric_density", "sizing.relaxation",
+                        "fuel_cell.polarization.preset"}) {
+    EXPECT_TRUE(has(r.output, p)) << p;
+  }
+  const CliRun j = run("fields --json");
+  ASSERT_EQ(j.exit_code, 0);
+  EXPECT_TRUE(has(j.output, "\"path\":\"wing.area_m2\""));
+}
+
+TEST(Cli, AuditPrintsTheTableAndJson) {
+  const CliRun r = run("audit");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(has(r.output, "DIFFERS"));
+  EXPECT_TRUE(has(r.output, "eq. 86") || has(r.output, "eq. 85-86"));
+  const CliRun j = run("audit --json");
+  ASSERT_EQ(j.exit_code, 0);
+  EXPECT_TRUE(has(j.output, "\"rows\":["));
+  EXPECT_TRUE(has(j.output, "\"flagged\":true"));
+}
+
+}  // namespace

@@ -1,0 +1,214 @@
+// Study files: the field table, defaults, the seed example, and bad input naming file:line:field.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+#include "h2vtol/engine/audit.hpp"
+#include "h2vtol/engine/fields.hpp"
+#include "h2vtol/engine/study.hpp"
+#include "h2vtol/models/error.hpp"
+
+namespace h2vtol {
+namespace {
+
+const std::string kSeedPath = std::string(H2VTOL_SOURCE_DIR) + "/studies/seed_example.toml";
+
+// The message of the InputError that parsing `text` throws ("" if none is thrown).
+std::string error_of(const std::string& text, const std::vector<Override>& overrides = {}) {
+  try {
+    parse_study(text, "bad.toml", overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(FieldTable, PathsUniqueDefaultsInRangeChoicesKnown) {
+  std::set<std::string_view> seen;
+  for (const FieldSpec& f : study_fields()) {
+    EXPECT_TRUE(seen.insert(f.path).second) << "duplicate " << f.path;
+    EXPECT_FALSE(f.meaning.empty()) << f.path;
+    if (f.type == FieldType::real || f.type == FieldType::integer) {
+      EXPECT_TRUE(f.in_range(f.default_number)) << f.path << " default " << f.default_number;
+    }
+    if (f.type == FieldType::choice) {
+      bool found = false;
+      for (auto c : f.choices) found = found || c == f.default_text;
+      EXPECT_TRUE(found) << f.path;
+    }
+  }
+  EXPECT_GT(seen.size(), 50u);
+}
+
+TEST(FieldTable, DefaultStudyHoldsEveryDefault) {
+  const Study s = default_study();
+  for (const FieldSpec& f : study_fields()) {
+    EXPECT_EQ(f.value_string(s), f.default_string()) << f.path;
+  }
+}
+
+TEST(FieldTable, RangeTextShowsOpenAndClosedEnds) {
+  EXPECT_EQ(find_field("fuel_cell.efficiency")->range_text(), "(0, 1]");
+  EXPECT_EQ(find_field("storage.gravimetric_density")->range_text(), "(0, 1)");
+  EXPECT_EQ(find_field("payload.mass_kg")->range_text(), "[0, 10000]");
+  EXPECT_EQ(find_field("nonexistent.field"), nullptr);
+}
+
+TEST(SeedExample, FileEqualsTheSeedStudyFieldByField) {
+  const Study file = load_study(kSeedPath);
+  const Study seed = seed_example_study();
+  for (const FieldSpec& f : study_fields()) {
+    if (f.type == FieldType::text) continue;  // name and description
+    EXPECT_EQ(f.value_string(file), f.value_string(seed)) << f.path;
+  }
+  EXPECT_EQ(file.name, "seed_example");
+  // The file writes its fields out: hover, ranges, reserve and the guess are all set there.
+  for (const char* p : {"mission.takeoff_hover_s", "mission.reserve_fraction",
+                        "sizing.initial_hydrogen_kg", "wing.cruise_lift_coefficient"}) {
+    EXPECT_NE(std::find(file.fields_set.begin(), file.fields_set.end(), p), file.fields_set.end())
+        << p;
+  }
+}
+
+TEST(Loader, EmptyFileIsTheDefaultStudy) {
+  const Study s = parse_study("", "empty.toml");
+  const Study d = default_study();
+  for (const FieldSpec& f : study_fields()) EXPECT_EQ(f.value_string(s), f.value_string(d));
+}
+
+TEST(Loader, IntegersAreAcceptedForRealFields) {
+  const Study s = parse_study("[wing]\narea_m2 = 1\n", "x.toml");
+  EXPECT_DOUBLE_EQ(s.aircraft.wing.area_m2, 1.0);
+}
+
+TEST(Loader, StoragePresetSetsTheDefaultGravimetricDensity) {
+  const Study s = parse_study("[storage]\npreset = \"liquid\"\n", "x.toml");
+  EXPECT_DOUBLE_EQ(s.aircraft.storage.gravimetric_density, 0.15);  // seed 8.3.1: 10-20 %
+}
+
+TEST(Loader, OverridesApplyAfterTheFile) {
+  const Study s = parse_study("[wing]\narea_m2 = 1.0\n", "x.toml",
+                              {parse_override("wing.area_m2=0.9"),
+                               parse_override("storage.preset=\"compressed_700bar\"")});
+  EXPECT_DOUBLE_EQ(s.aircraft.wing.area_m2, 0.9);
+  EXPECT_EQ(s.aircraft.storage.preset, StoragePreset::compressed_700bar);
+  EXPECT_DOUBLE_EQ(s.aircraft.storage.gravimetric_density, 0.05);
+}
+
+TEST(BadInput, UnknownKeyNamesFileLineAndSuggests) {
+  const std::string e = error_of("[wing]\narea_m2 = 0.8\naera_m2 = 0.9\n");
+  EXPECT_NE(e.find("bad.toml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown field 'wing.aera_m2'"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'wing.area_m2'"), std::string::npos) << e;
+}
+
+TEST(BadInput, UnknownTableIsAnError) {
+  const std::string e = error_of("[wingz]\narea_m2 = 0.8\n");
+  EXPECT_NE(e.find("unknown field 'wingz'"), std::string::npos) << e;
+}
+
+TEST(BadInput, WrongTypeNamesFieldAndTypes) {
+  const std::string e = error_of("\n[wing]\narea_m2 = \"big\"\n");
+  EXPECT_NE(e.find("bad.toml:3: wing.area_m2: expected a number, got a string"),
+            std::string::npos)
+      << e;
+  const std::string e2 = error_of("[rotor]\ncount = 5.5\n");
+  EXPECT_NE(e2.find("rotor.count: expected an integer"), std::string::npos) << e2;
+  const std::string e3 = error_of("[storage]\npreset = 3\n");
+  EXPECT_NE(e3.find("storage.preset: expected a string"), std::string::npos) << e3;
+  const std::string e4 = error_of("[wing]\narea_m2 = [1, 2]\n");
+  EXPECT_NE(e4.find("got an array"), std::string::npos) << e4;
+}
+
+TEST(BadInput, NegativeMassNamesFieldAndRange) {
+  const std::string e = error_of("[airframe]\nmass_kg = -1.0\n");
+  EXPECT_NE(e.find("bad.toml:2: airframe.mass_kg = -1: must be in (0, 10000] kg"),
+            std::string::npos)
+      << e;
+  const std::string e2 = error_of("[payload]\nmass_kg = -0.1\n");
+  EXPECT_NE(e2.find("payload.mass_kg = -0.1: must be in [0, 10000] kg"), std::string::npos) << e2;
+}
+
+TEST(BadInput, EfficienciesOutsideZeroOne) {
+  for (const char* text : {"[rotor]\nfigure_of_merit = 1.2\n", "[rotor]\nmotor_efficiency = 0\n",
+                           "[fuel_cell]\nefficiency = -0.5\n",
+                           "[rotor]\npropulsive_efficiency = 1.0001\n"}) {
+    const std::string e = error_of(text);
+    EXPECT_NE(e.find("must be in (0, 1]"), std::string::npos) << text << " -> " << e;
+  }
+  // Exactly 1 is allowed: an ideal component.
+  EXPECT_EQ(error_of("[rotor]\nfigure_of_merit = 1.0\n"), "");
+}
+
+TEST(BadInput, GravimetricDensityOutsideZeroOne) {
+  for (const char* gd : {"0.0", "1.0", "1.5", "-0.1"}) {
+    const std::string e =
+        error_of(std::string("[storage]\npreset = \"custom\"\ngravimetric_density = ") + gd + "\n");
+    EXPECT_NE(e.find("storage.gravimetric_density"), std::string::npos) << gd << " -> " << e;
+    EXPECT_NE(e.find("(0, 1)"), std::string::npos) << e;
+  }
+  // Inside (0, 1) but outside the preset's range: named with the preset and the hint.
+  const std::string e = error_of("[storage]\ngravimetric_density = 0.08\n");
+  EXPECT_NE(e.find("bad.toml:2: storage.gravimetric_density = 0.08: must be in [0.03, 0.05] for "
+                   "storage.preset = compressed_350bar"),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(error_of("[storage]\npreset = \"custom\"\ngravimetric_density = 0.08\n"), "");
+}
+
+TEST(BadInput, ZeroRadius) {
+  const std::string e = error_of("[rotor]\nradius_m = 0\n");
+  EXPECT_NE(e.find("rotor.radius_m = 0: must be in (0, 10] m"), std::string::npos) << e;
+}
+
+TEST(BadInput, UnknownChoiceListsTheAllowedOnes) {
+  const std::string e = error_of("[storage]\npreset = \"unobtainium\"\n");
+  EXPECT_NE(e.find("storage.preset = \"unobtainium\": must be one of \"compressed_350bar\""),
+            std::string::npos)
+      << e;
+}
+
+TEST(BadInput, SyntaxErrorHasLine) {
+  const std::string e = error_of("[wing]\narea_m2 = = 3\n");
+  EXPECT_NE(e.find("bad.toml:2:"), std::string::npos) << e;
+  EXPECT_NE(e.find("TOML syntax error"), std::string::npos) << e;
+}
+
+TEST(BadInput, PolarizationCoefficientsNeedTheCustomPreset) {
+  const std::string e = error_of("[fuel_cell.polarization]\ntafel_V = 0.02\n");
+  EXPECT_NE(e.find("bad.toml:2: fuel_cell.polarization.tafel_V"), std::string::npos) << e;
+  EXPECT_NE(e.find("custom"), std::string::npos) << e;
+  const Study s = parse_study(
+      "[fuel_cell.polarization]\npreset = \"custom\"\ntafel_V = 0.02\n", "x.toml");
+  EXPECT_DOUBLE_EQ(s.aircraft.fuel_cell.curve.tafel_V, 0.02);
+}
+
+TEST(BadInput, CrossFieldErrorsCarryTheLineOfTheField) {
+  // 40 cells x 1 cm^2 cannot deliver 2 kW: the models' validator names the field, the loader
+  // adds where it was set.
+  const std::string e = error_of(
+      "[fuel_cell]\nmodel = \"polarization\"\ncell_area_cm2 = 1.0\nrated_power_W = 2000\n");
+  EXPECT_NE(e.find("bad.toml:4: fuel_cell.rated_power_W = 2000: must not exceed"),
+            std::string::npos)
+      << e;
+}
+
+TEST(BadInput, OverridesAreCheckedLikeTheFile) {
+  const std::string e = error_of("", {parse_override("wing.area_m2=-3")});
+  EXPECT_NE(e.find("--set wing.area_m2=-3"), std::string::npos) << e;
+  EXPECT_NE(e.find("must be in (0, 1000] m2"), std::string::npos) << e;
+  const std::string e2 = error_of("", {parse_override("wing.area_m2=abc")});
+  EXPECT_NE(e2.find("expected a number, got \"abc\""), std::string::npos) << e2;
+  const std::string e3 = error_of("", {parse_override("wing.arae_m2=1")});
+  EXPECT_NE(e3.find("unknown field 'wing.arae_m2'"), std::string::npos) << e3;
+  EXPECT_THROW(parse_override("novalue"), InputError);
+  EXPECT_THROW(parse_override("=3"), InputError);
+}
+
+TEST(BadInput, MissingFileIsAnInputError) {
+  EXPECT_THROW(load_study("/nonexistent/study.toml"), InputError);
+}
+
+}  // namespace
+}  // namespace h2vtol
