@@ -12,4 +12,6 @@ function(h2vtol_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-h2vtol_test(test_smoke)
+h2vtol_test(test_study)
+h2vtol_test(test_cli)
+h2vtol_test(test_audit)
