@@ -34,17 +34,42 @@ double power_slope(const PolarizationCurve& c, double i) {
   return cell_voltage_V(c, i) - c.tafel_V - c.resistance_ohm_cm2 * i -
          c.mass_transport_V * c.mass_transport_cm2_A * i * std::exp(c.mass_transport_cm2_A * i);
 }
+double power_curvature(const PolarizationCurve& c, double i) {
+  const double n = c.mass_transport_cm2_A;
+  return -c.tafel_V / i - 2.0 * c.resistance_ohm_cm2 -
+         c.mass_transport_V * n * (2.0 + n * i) * std::exp(n * i);
+}
+
+// Root of an increasing or decreasing f on [lo, hi] (f(lo), f(hi) of opposite signs or zero):
+// Newton steps kept inside the bracket, bisection when a step would leave it.
+template <class F, class DF>
+double safeguarded_newton(F&& f, DF&& df, double lo, double hi) {
+  const double f_lo = f(lo);
+  double x = 0.5 * (lo + hi);
+  for (int k = 0; k < 100; ++k) {
+    const double fx = f(x);
+    if (fx == 0.0) return x;
+    if ((fx > 0.0) == (f_lo > 0.0)) {
+      lo = x;
+    } else {
+      hi = x;
+    }
+    const double d = df(x);
+    double next = d != 0.0 ? x - fx / d : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - x) <= 1e-14 * std::abs(x) || hi - lo <= 1e-15 * hi) return next;
+    x = next;
+  }
+  return x;
+}
 }  // namespace
 
 MaxPowerPoint polarization_max_power(const FuelCellParams& fc) {
-  double lo = 1e-9;
+  const PolarizationCurve& c = fc.curve;
   double hi = 1.0;
-  while (power_slope(fc.curve, hi) > 0.0 && hi < 1e3) hi *= 2.0;
-  for (int k = 0; k < 100; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (power_slope(fc.curve, mid) > 0.0 ? lo : hi) = mid;
-  }
-  const double i = 0.5 * (lo + hi);
+  while (power_slope(c, hi) > 0.0 && hi < 1e3) hi *= 2.0;
+  const double i = safeguarded_newton([&](double x) { return power_slope(c, x); },
+                                      [&](double x) { return power_curvature(c, x); }, 1e-9, hi);
   return {i, stack_power_W(fc, i)};
 }
 
@@ -79,14 +104,11 @@ FuelCellOperatingPoint fuel_cell_operating_point(const FuelCellParams& fc, doubl
     // hydrogen flow is zero either way.
     i = 1e-9;
   } else {
-    // P(i) rises monotonically on (0, i_max]: bisection on the bracket, Newton would need P'.
-    double lo = 0.0;
-    double hi = max_power.current_density_A_cm2;
-    for (int k = 0; k < 60; ++k) {
-      const double mid = 0.5 * (lo + hi);
-      (stack_power_W(fc, mid) < power_W ? lo : hi) = mid;
-    }
-    i = 0.5 * (lo + hi);
+    // P(i) rises monotonically on (0, i_max]: solve P(i) = power_W there.
+    const double na = fc.cell_count * fc.cell_area_cm2;
+    i = safeguarded_newton([&](double x) { return stack_power_W(fc, x) - power_W; },
+                           [&](double x) { return na * power_slope(fc.curve, x); }, 1e-12,
+                           max_power.current_density_A_cm2);
   }
   op.current_density_A_cm2 = i;
   op.cell_voltage_V = cell_voltage_V(fc.curve, i);

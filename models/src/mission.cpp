@@ -52,13 +52,13 @@ namespace {
 
 // Splits a segment's electrical power between fuel cell (up to its rating) and battery, and
 // integrates eq. (55) over the segment.
+// `op` is the fuel cell's operating point at min(power_W, rating).
 void fill_power(SegmentResult& seg, double power_W, const FuelCellParams& fc,
-                const MaxPowerPoint& top) {
+                const FuelCellOperatingPoint& op) {
   seg.power_W = power_W;
   seg.energy_J = power_W * seg.duration_s;  // a term of eq. (60)
   seg.fuel_cell_power_W = std::min(power_W, fc.rated_power_W);
   seg.battery_power_W = power_W - seg.fuel_cell_power_W;
-  const FuelCellOperatingPoint op = fuel_cell_operating_point(fc, seg.fuel_cell_power_W, top);
   seg.fuel_cell_efficiency = op.efficiency;
   seg.within_fuel_cell_curve = op.within_curve;
   seg.hydrogen_kg = op.hydrogen_flow_kg_s * seg.duration_s;  // eq. (55)-(56)
@@ -123,37 +123,50 @@ MissionResult fly_mission(const AircraftParams& ac, const MissionParams& m, doub
                        ac.avionics_power_W;
   }
 
+  // The fuel cell's operating point for each distinct power (the polarization model solves
+  // eq. 52 once per power).
+  auto operating_point = [&](double power_W) {
+    return fuel_cell_operating_point(fc, std::min(power_W, fc.rated_power_W), top);
+  };
+  const FuelCellOperatingPoint hover_op = operating_point(r.hover_power_W);
+  const FuelCellOperatingPoint transition_op = r.transition_power_W == r.hover_power_W
+                                                   ? hover_op
+                                                   : operating_point(r.transition_power_W);
+  const FuelCellOperatingPoint cruise_op = operating_point(r.cruise_power_W);
+  const FuelCellOperatingPoint loiter_op =
+      m.loiter_mode == LoiterMode::hover ? hover_op : operating_point(r.loiter_power_W);
+
   auto& seg = r.segments;
   auto at = [&seg](Segment s) -> SegmentResult& { return seg[static_cast<int>(s)]; };
 
   at(Segment::takeoff_hover).duration_s = m.takeoff_hover_s;
-  fill_power(at(Segment::takeoff_hover), r.hover_power_W, fc, top);
+  fill_power(at(Segment::takeoff_hover), r.hover_power_W, fc, hover_op);
 
   at(Segment::climb_transition).duration_s = m.climb_transition_s;
-  fill_power(at(Segment::climb_transition), r.transition_power_W, fc, top);
+  fill_power(at(Segment::climb_transition), r.transition_power_W, fc, transition_op);
 
   SegmentResult& out = at(Segment::cruise_out);
   out.airspeed_m_s = v;
   out.ground_speed_m_s = ground_out;
   out.distance_m = m.cruise_out_m;
   out.duration_s = m.cruise_out_m > 0.0 ? m.cruise_out_m / ground_out : 0.0;
-  fill_power(out, r.cruise_power_W, fc, top);
+  fill_power(out, r.cruise_power_W, fc, cruise_op);
 
   SegmentResult& loiter = at(Segment::loiter);
   loiter.duration_s = m.loiter_s;
   loiter.airspeed_m_s = r.loiter_speed_m_s;
-  fill_power(loiter, r.loiter_power_W, fc, top);
+  fill_power(loiter, r.loiter_power_W, fc, loiter_op);
 
   SegmentResult& ret = at(Segment::cruise_return);
   ret.airspeed_m_s = v;
   ret.ground_speed_m_s = ground_ret;
   ret.distance_m = m.cruise_return_m;
   ret.duration_s = m.cruise_return_m > 0.0 ? m.cruise_return_m / ground_ret : 0.0;
-  fill_power(ret, r.cruise_power_W, fc, top);
+  fill_power(ret, r.cruise_power_W, fc, cruise_op);
 
   // Segment 6: P_trans t_3 (eq. 60); the descent is flown at hover power (no climb credit).
   at(Segment::transition_landing).duration_s = m.transition_landing_s;
-  fill_power(at(Segment::transition_landing), r.hover_power_W, fc, top);
+  fill_power(at(Segment::transition_landing), r.hover_power_W, fc, hover_op);
 
   r.fuel_cell_curve_sufficient = true;
   for (const SegmentResult& s : seg) {
