@@ -115,8 +115,8 @@ std::string sizing_report_text(const SizedDesign& d) {
   out += fmt("  energy density (eq. 83)   %10.2f Wh/kg\n", x.energy_density_Wh_kg);
   out += fmt("  (L/D)max (eq. 61)         %10.3f\n", x.max_lift_to_drag);
   out += fmt("  max range (eq. 62)        %10.2f km\n", x.max_range_m / 1000.0);
-  out += fmt("  V_Pmin / eq. 44 V         %10.2f / %.2f m/s\n", x.min_power_speed_m_s,
-             x.min_drag_speed_m_s);
+  out += fmt("  min-power speed V_Pmin    %10.2f m/s (min-drag %.2f m/s; eq. 44 as printed %.2f m/s)\n",
+             x.min_power_speed_m_s, x.min_drag_speed_m_s, x.seed_eq44_speed_m_s);
   out += fmt("  max endurance (eq. 63)    %10.2f h\n", x.max_endurance_s / 3600.0);
   out += fmt("  stall speed               %10.2f m/s\n", x.stall_speed_m_s);
   out += fmt("  hover endurance (13.3)    %10.2f min\n", x.hover_endurance_s / 60.0);
@@ -200,6 +200,8 @@ std::string sizing_report_json(const SizedDesign& d) {
   j.field("max_lift_to_drag", x.max_lift_to_drag);
   j.field("max_range_km", x.max_range_m / 1000.0);
   j.field("min_power_speed_m_s", x.min_power_speed_m_s);
+  j.field("min_drag_speed_m_s", x.min_drag_speed_m_s);
+  j.field("seed_eq44_speed_m_s", x.seed_eq44_speed_m_s);
   j.field("max_endurance_h", x.max_endurance_s / 3600.0);
   j.field("stall_speed_m_s", x.stall_speed_m_s);
   j.field("hover_endurance_min", x.hover_endurance_s / 60.0);

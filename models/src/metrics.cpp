@@ -34,6 +34,8 @@ Metrics compute_metrics(const AircraftParams& ac, double mass_kg, double hydroge
   out.max_range_m = ac.rotor.propulsive_efficiency * eta_cruise * hv / kGravity_m_s2 *
                     out.max_lift_to_drag * std::log(mass_kg / m_final);
   out.min_drag_speed_m_s = min_drag_speed_m_s(mass_kg, air.density_kg_m3, ac.wing.area_m2, cd0, k);
+  out.seed_eq44_speed_m_s =
+      seed_eq44_speed_m_s(mass_kg, air.density_kg_m3, ac.wing.area_m2, cd0, k);
   out.min_power_speed_m_s =
       min_power_speed_m_s(mass_kg, air.density_kg_m3, ac.wing.area_m2, cd0, k);
   const WingFlight at_min_power =

@@ -49,8 +49,13 @@ double drag_N(double rho, double v, double s, double cd) { return 0.5 * rho * v 
 
 double max_lift_to_drag(double cd0, double k) { return 1.0 / (2.0 * std::sqrt(cd0 * k)); }
 
-double min_drag_speed_m_s(double mass_kg, double rho, double s, double cd0, double k) {
+double seed_eq44_speed_m_s(double mass_kg, double rho, double s, double cd0, double k) {
   // eq. (44) as printed.
+  return std::sqrt(2.0 * mass_kg * kGravity_m_s2 / (rho * s)) * std::sqrt(k / cd0);
+}
+
+double min_drag_speed_m_s(double mass_kg, double rho, double s, double cd0, double k) {
+  // C_L = sqrt(C_D0 / K) in L = m g.
   return std::sqrt(2.0 * mass_kg * kGravity_m_s2 / (rho * s)) * std::sqrt(std::sqrt(k / cd0));
 }
 

@@ -16,8 +16,9 @@ struct Metrics {
   double energy_density_Wh_kg;     // eq. (83), on the hydrogen loaded
   double max_lift_to_drag;         // eq. (61)
   double max_range_m;              // eq. (62), burning the usable hydrogen at (L/D)max
-  double min_power_speed_m_s;      // V_Pmin (3^(-1/4) x eq. 44, see wing.hpp)
-  double min_drag_speed_m_s;       // eq. (44) as printed
+  double min_power_speed_m_s;      // V_Pmin, C_L = sqrt(3 C_D0 / K) (see wing.hpp)
+  double min_drag_speed_m_s;       // (L/D)max speed, C_L = sqrt(C_D0 / K)
+  double seed_eq44_speed_m_s;      // eq. (44) as printed (C_L = C_D0 / K)
   double min_power_W;              // D V at V_Pmin (aerodynamic power)
   double max_endurance_s;          // eq. (63)
   double stall_speed_m_s;          // sqrt(2 m g / (rho S C_L,max))

@@ -48,14 +48,20 @@ double drag_N(double density_kg_m3, double airspeed_m_s, double area_m2, double 
 // eq. (61): (L/D)max = 1 / (2 sqrt(C_D,0 K)), reached at C_L = sqrt(C_D,0 / K).
 double max_lift_to_drag(double zero_lift_drag_coefficient, double induced_drag_factor);
 
-// eq. (44) as printed: V = sqrt(2 m g / (rho S)) (K / C_D,0)^(1/4). This is the speed at which
-// C_L = sqrt(C_D,0 / K), i.e. the minimum-DRAG (maximum L/D) speed, although the seed calls it
-// the minimum-power speed.
+// eq. (44) as printed: V = sqrt(2 m g / (rho S)) sqrt(K / C_D,0). It is dimensionally a speed
+// but flies at C_L = C_D,0 / K, which is neither the minimum-drag nor the minimum-power lift
+// coefficient of the polar of eq. (17); kept so the report can show what the seed's formula gives.
+double seed_eq44_speed_m_s(double mass_kg, double density_kg_m3, double area_m2,
+                           double zero_lift_drag_coefficient, double induced_drag_factor);
+
+// Minimum-drag (maximum L/D, eq. 61) speed: V = sqrt(2 m g / (rho S)) (K / C_D,0)^(1/4), where
+// C_L = sqrt(C_D,0 / K). Eq. (44) with its inner square root read as a fourth root.
 double min_drag_speed_m_s(double mass_kg, double density_kg_m3, double area_m2,
                           double zero_lift_drag_coefficient, double induced_drag_factor);
 
 // True minimum-power speed of the parabolic polar of eq. (17): P = D V is least where
-// C_L = sqrt(3 C_D,0 / K), i.e. V_Pmin = 3^(-1/4) times eq. (44). Used for loiter and eq. (63).
+// C_L = sqrt(3 C_D,0 / K), i.e. V_Pmin = 3^(-1/4) x the minimum-drag speed. What the seed's
+// eq. (44) is named for; used for loiter and for eq. (63).
 double min_power_speed_m_s(double mass_kg, double density_kg_m3, double area_m2,
                            double zero_lift_drag_coefficient, double induced_drag_factor);
 
