@@ -6,6 +6,7 @@
 
 #include "h2vtol/engine/json.hpp"
 #include "h2vtol/models/constants.hpp"
+#include "h2vtol/models/mass.hpp"
 
 namespace h2vtol {
 namespace {
@@ -70,6 +71,9 @@ std::string sizing_report_text(const SizedDesign& d) {
   mass_row("avionics", m.avionics_kg);
   mass_row("payload", m.payload_kg);
   out += fmt("  %-28s %10.4f kg\n", "takeoff mass", m.total_kg);
+  const Eigen::Matrix3d inertia = diagonal_inertia_tensor(m.total_kg, d.study.aircraft.inertia);
+  out += fmt("  inertia (eq. 2, principal)  I_xx %.4f, I_yy %.4f, I_zz %.4f kg m2\n",
+             inertia(0, 0), inertia(1, 1), inertia(2, 2));
 
   if (mi.status == MissionStatus::ok) {
     out += "\nMission segments (eq. 60, 55)\n";
@@ -163,6 +167,13 @@ std::string sizing_report_json(const SizedDesign& d) {
   j.field("avionics", r.masses.avionics_kg);
   j.field("payload", r.masses.payload_kg);
   j.field("total", r.masses.total_kg);
+  j.end_object();
+  const Eigen::Matrix3d inertia =
+      diagonal_inertia_tensor(r.masses.total_kg, d.study.aircraft.inertia);
+  j.key("inertia_kg_m2").begin_object();
+  j.field("Ixx", inertia(0, 0));
+  j.field("Iyy", inertia(1, 1));
+  j.field("Izz", inertia(2, 2));
   j.end_object();
   j.field("hover_power_W", mi.hover_power_W);
   j.field("transition_power_W", mi.transition_power_W);
