@@ -2,6 +2,8 @@
 // Every expected value is derived here from the formula in the comment beside it.
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -20,12 +22,13 @@ constexpr double kP0 = 101325.0;     // Pa
 constexpr double kLapse = 0.0065;    // K/m
 constexpr double kR = 287.05287;     // J/(kg K)
 constexpr double kG0 = 9.80665;      // m/s^2
-constexpr double kRelTight = 1e-12;  // relative tolerance where the math is exact
 // The model writes rho = 1.225 (p / p0) (T0 / T) so that sea level is the seed's 1.225 exactly;
 // p0 / (R T0) = 1.2250000181, so rho = p / (R T) holds to 1.225 / 1.2250000181 - 1 = -1.5e-8.
 constexpr double kGasLawRel = 2e-8;
 
-double rel(double expected) { return kRelTight * std::abs(expected); }
+using test::expect_input_error_naming;
+using test::kRelTight;
+using test::rel;
 
 // ---------------------------------------------------------------------------------------------
 // Atmosphere

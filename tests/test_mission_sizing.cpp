@@ -4,6 +4,8 @@
 // the test from the formula in the comment beside it.
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -23,21 +25,12 @@ namespace {
 constexpr double kG = 9.81;                       // seed 1.1.1
 constexpr double kRho = 1.225;                    // seed 1.1.1
 constexpr double kLhv = 33.33 * 1000.0 * 3600.0;  // 33.33 kWh/kg in J/kg (seed 1.1.1)
-constexpr double kRelTight = 1e-12;
-double rel(double expected) { return kRelTight * std::abs(expected); }
+using test::expect_input_error_naming;
+using test::kRelTight;
+using test::rel;
 
 const Air kSeaLevel{288.15, 101325.0, kRho};
 
-template <class F>
-void expect_input_error_naming(F&& f, const std::string& field) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError; expected one naming " << field;
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos)
-        << "message '" << e.what() << "' does not name " << field;
-  }
-}
 
 // Seed section 13.2: airframe 5, FC 1.5 kg (2 kW, eta 0.55), battery 0.5, avionics 0.3 kg and
 // 20 W, payload 2 kg; S 0.8, b 2, C_D0 0.025, K 0.05, C_L 0.6 fixed; eta_prop 0.75; GD 0.04;

@@ -3,6 +3,8 @@
 // the comments.
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -19,8 +21,9 @@ namespace {
 
 constexpr double kRho = 1.225;      // seed 1.1.1
 constexpr double kG = 9.81;         // seed 1.1.1
-constexpr double kRelTight = 1e-12;
-double rel(double expected) { return kRelTight * std::abs(expected); }
+using test::expect_input_error_naming;
+using test::kRelTight;
+using test::rel;
 
 const Air kSeaLevel{288.15, 101325.0, kRho};
 
@@ -40,16 +43,6 @@ WingParams seed_wing() {
   return w;
 }
 
-template <class F>
-void expect_input_error_naming(F&& f, const std::string& field) {
-  try {
-    f();
-    ADD_FAILURE() << "no InputError; expected one naming " << field;
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos)
-        << "message '" << e.what() << "' does not name " << field;
-  }
-}
 
 // ---------------------------------------------------------------------------------------------
 // Wing
