@@ -26,7 +26,6 @@ constexpr double kG0 = 9.80665;      // m/s^2
 // p0 / (R T0) = 1.2250000181, so rho = p / (R T) holds to 1.225 / 1.2250000181 - 1 = -1.5e-8.
 constexpr double kGasLawRel = 2e-8;
 
-using test::expect_input_error_naming;
 using test::kRelTight;
 using test::rel;
 
