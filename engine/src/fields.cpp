@@ -13,22 +13,22 @@ constexpr double kInf = INFINITY;
 #define H2_REAL(PATH, MEMBER, UNIT, LO, LO_OPEN, HI, HI_OPEN, DEF, MEANING)                 \
   FieldSpec {                                                                              \
     PATH, FieldType::real, UNIT, LO, LO_OPEN, HI, HI_OPEN, DEF, "", {}, MEANING,           \
-        [](const Study& s) -> double { return s.MEMBER; },                                 \
-        [](Study& s, double v) { s.MEMBER = v; }, nullptr, nullptr, nullptr, nullptr       \
+        [](const ModelParams& s) -> double { return s.MEMBER; },                           \
+        [](ModelParams& s, double v) { s.MEMBER = v; }, nullptr, nullptr, nullptr, nullptr \
   }
 
 #define H2_INT(PATH, MEMBER, LO, HI, DEF, MEANING)                                          \
   FieldSpec {                                                                              \
     PATH, FieldType::integer, "-", LO, false, HI, false, DEF, "", {}, MEANING, nullptr,    \
-        nullptr, [](const Study& s) -> int { return s.MEMBER; },                           \
-        [](Study& s, int v) { s.MEMBER = v; }, nullptr, nullptr                            \
+        nullptr, [](const ModelParams& s) -> int { return s.MEMBER; },                     \
+        [](ModelParams& s, int v) { s.MEMBER = v; }, nullptr, nullptr                      \
   }
 
 #define H2_CHOICE(PATH, MEMBER, ENUM, DEF, CHOICES, MEANING)                                \
   FieldSpec {                                                                              \
     PATH, FieldType::choice, "-", 0, false, 0, false, 0, DEF, CHOICES, MEANING, nullptr,   \
-        nullptr, [](const Study& s) -> int { return static_cast<int>(s.MEMBER); },         \
-        [](Study& s, int v) { s.MEMBER = static_cast<ENUM>(v); }, nullptr, nullptr         \
+        nullptr, [](const ModelParams& s) -> int { return static_cast<int>(s.MEMBER); },   \
+        [](ModelParams& s, int v) { s.MEMBER = static_cast<ENUM>(v); }, nullptr, nullptr   \
   }
 
 #define H2_TEXT(PATH, MEMBER, DEF, MEANING)                                                 \

@@ -24,11 +24,11 @@ struct FieldSpec {
   std::string_view default_text;  // choice/text default
   std::vector<std::string_view> choices;  // allowed names (choice)
   std::string_view meaning;
-  // Accessors (exactly one pair is set, by type).
-  double (*get_real)(const Study&) = nullptr;
-  void (*set_real)(Study&, double) = nullptr;
-  int (*get_choice)(const Study&) = nullptr;       // integer fields and choice indices
-  void (*set_choice)(Study&, int) = nullptr;
+  // Accessors (exactly one pair is set, by type). Numeric and choice fields live in ModelParams.
+  double (*get_real)(const ModelParams&) = nullptr;
+  void (*set_real)(ModelParams&, double) = nullptr;
+  int (*get_choice)(const ModelParams&) = nullptr;  // integer fields and choice indices
+  void (*set_choice)(ModelParams&, int) = nullptr;
   const std::string& (*get_text)(const Study&) = nullptr;
   void (*set_text)(Study&, std::string) = nullptr;
 

@@ -17,15 +17,20 @@ struct Requirements {
 // Coefficients of eq. (52): the published AeroStak fit, or the fuel_cell.polarization.* fields.
 enum class PolarizationPreset { aerostak_200w, custom };
 
-struct Study {
-  std::string name;
-  std::string description;
+// Every numeric and choice field of a study: what one sample copies and varies. Plain data
+// (no strings, no heap), so a per-sample copy is a memcpy.
+struct ModelParams {
   AircraftParams aircraft{};
   MissionParams mission{};
   SizingParams sizing{};
   AtmosphereParams atmosphere{};
   Requirements requirements{};
   PolarizationPreset polarization_preset = PolarizationPreset::aerostak_200w;
+};
+
+struct Study : ModelParams {
+  std::string name;
+  std::string description;
 
   std::string source_path;              // the file it came from ("" when built in code)
   std::vector<std::string> fields_set;  // dotted paths given in the file or by --set
