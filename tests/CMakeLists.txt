@@ -18,3 +18,13 @@ h2vtol_test(test_audit)
 h2vtol_test(test_atmosphere_rotor)
 h2vtol_test(test_wing_fuel_cell)
 h2vtol_test(test_mission_sizing)
+h2vtol_test(test_statistics)
+h2vtol_test(test_distributions)
+h2vtol_test(test_run)
+target_link_libraries(test_run PRIVATE HDF5::HDF5)
+
+# The results file read by h5py, pandas and h5dump alone (Debian's /usr/bin/python3).
+add_test(NAME hdf5_readback_h5py_pandas_h5dump
+  COMMAND sh -c "rm -f \"$1\" && \"$0\" run \"$2\" --samples 5000 --out \"$1\" > /dev/null && /usr/bin/python3 \"$3\" \"$1\""
+          $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/readback.h5
+          ${PROJECT_SOURCE_DIR}/studies/baseline.toml ${CMAKE_CURRENT_SOURCE_DIR}/read_results.py)

@@ -121,6 +121,58 @@ TEST(Cli, FailedDesignCheckExits4) {
   EXPECT_TRUE(has(r.output, "\"all\":false")) << r.output;
 }
 
+const std::string kBaseline = std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline.toml";
+
+TEST(CliRun, WritesNeverOverwritesWithoutForce) {
+  const std::string out = ::testing::TempDir() + "h2vtol_cli_run.h5";
+  std::remove(out.c_str());
+  const CliRun a = run("run " + kBaseline + " --samples 2000 --out " + out);
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  EXPECT_TRUE(has(a.output, "P(success) = ")) << a.output;
+  EXPECT_TRUE(has(a.output, "expectations of")) << a.output;
+  const CliRun b = run("run " + kBaseline + " --samples 2000 --out " + out);
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_TRUE(has(b.output, out + ": exists; use --force")) << b.output;
+  EXPECT_EQ(run("run " + kBaseline + " --samples 2000 --force --out " + out).exit_code, 0);
+  std::remove(out.c_str());
+}
+
+TEST(CliRun, FailedExpectationExits5) {
+  // With no design reserve the landing reserve cannot be met: P(success) ~ 0 < 0.95.
+  const CliRun r = run("run " + kBaseline + " --samples 2000 --no-write --set mission.reserve_fraction=0");
+  EXPECT_EQ(r.exit_code, 5) << r.output;
+  EXPECT_TRUE(has(r.output, "expect.p_success_min = 0.95 not demonstrated")) << r.output;
+}
+
+TEST(CliRun, BadStudyWritesNothing) {
+  const std::string study = ::testing::TempDir() + "h2vtol_bad_mc.toml";
+  const std::string out = ::testing::TempDir() + "h2vtol_bad_mc.h5";
+  std::remove(out.c_str());
+  std::ofstream(study) << "[study]\nkind = \"reliability\"\n[fuel_cell]\n"
+                          "efficiency = { dist = \"uniform\", min = 0.6, max = 0.5 }\n";
+  const CliRun r = run("run " + study + " --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(has(r.output, "fuel_cell.efficiency")) << r.output;
+  std::ifstream check(out);
+  EXPECT_FALSE(check.good());
+}
+
+TEST(CliRun, BadFlagsAreRejected) {
+  EXPECT_NE(run("run " + kBaseline + " --threads 0 --no-write").exit_code, 0);
+  EXPECT_NE(run("run " + kBaseline + " --samples -5 --no-write").exit_code, 0);
+  EXPECT_NE(run("run " + kBaseline + " --out /nonexistent/dir/x.h5").exit_code, 0);
+}
+
+TEST(CliRun, NestedAndDesignSpaceStudiesRun) {
+  const CliRun n = run("run " + std::string(H2VTOL_SOURCE_DIR) +
+                       "/studies/nested.toml --samples 4 --set study.inner_samples=50 --no-write");
+  EXPECT_EQ(n.exit_code, 0) << n.output;
+  EXPECT_TRUE(has(n.output, "p_success")) << n.output;
+  const CliRun d = run("run " + std::string(H2VTOL_SOURCE_DIR) +
+                       "/studies/design_space.toml --samples 500 --no-write");
+  EXPECT_EQ(d.exit_code, 0) << d.output;
+}
+
 TEST(Cli, FieldsPrintsTheTable) {
   const CliRun r = run("fields");
   ASSERT_EQ(r.exit_code, 0);

@@ -1,6 +1,12 @@
 // h2vtol command line: size, fields, audit.
 #include <CLI/CLI.hpp>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <thread>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -9,6 +15,7 @@
 #include "h2vtol/engine/fields.hpp"
 #include "h2vtol/engine/json.hpp"
 #include "h2vtol/engine/report.hpp"
+#include "h2vtol/engine/run.hpp"
 #include "h2vtol/engine/study.hpp"
 #include "h2vtol/models/error.hpp"
 
@@ -21,6 +28,8 @@ constexpr int kExitInternal = 1;
 constexpr int kExitInput = 2;
 constexpr int kExitNotConverged = 3;
 constexpr int kExitCheckFailed = 4;
+// 5 (run): an [expect] of the study file did not hold.
+constexpr int kExitExpectFailed = 5;
 
 int run_size(const std::string& path, const std::vector<std::string>& sets, bool json) {
   std::vector<h2vtol::Override> overrides;
@@ -31,6 +40,112 @@ int run_size(const std::string& path, const std::vector<std::string>& sets, bool
                      : h2vtol::sizing_report_text(design));
   if (design.result.status != h2vtol::SizingStatus::converged) return kExitNotConverged;
   return design.checks.all_ok() ? 0 : kExitCheckFailed;
+}
+
+std::vector<h2vtol::Override> overrides_of(const std::vector<std::string>& sets) {
+  std::vector<h2vtol::Override> overrides;
+  for (const std::string& s : sets) overrides.push_back(h2vtol::parse_override(s));
+  return overrides;
+}
+
+struct RunFlags {
+  uint64_t samples = 0;
+  int64_t seed = -1;
+  int threads = 0;
+  uint64_t chunk = 16384;
+  std::string out;
+  bool force = false;
+  bool compress = false;
+  bool no_write = false;
+};
+
+int run_run(const std::string& path, const std::vector<std::string>& sets, const RunFlags& flags) {
+  const h2vtol::Study study = h2vtol::load_study(path, overrides_of(sets));
+  h2vtol::RunOptions options;
+  options.samples = flags.samples;
+  if (flags.seed >= 0) {
+    options.has_seed = true;
+    options.seed = static_cast<uint64_t>(flags.seed);
+  }
+  options.threads = flags.threads;
+  options.chunk = flags.chunk;
+  options.compress = flags.compress;
+  options.progress = isatty(fileno(stderr)) != 0;
+  if (!flags.no_write) {
+    options.out_path = flags.out.empty() ? "results/" + study.name + ".h5" : flags.out;
+    if (!flags.force && std::filesystem::exists(options.out_path)) {
+      throw h2vtol::InputError(options.out_path +
+                               ": exists; use --force to overwrite or --out for another file");
+    }
+    const std::filesystem::path parent = std::filesystem::path(options.out_path).parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent)) {
+      throw h2vtol::InputError(options.out_path + ": the folder " + parent.string() +
+                               " does not exist");
+    }
+  }
+  const h2vtol::RunResult result = h2vtol::run_study(study, options);
+  std::cout << h2vtol::run_summary_text(study, result);
+  if (!options.out_path.empty()) std::cout << "wrote " << options.out_path << "\n";
+  if (!options.progress) {
+    std::fprintf(stderr, "h2vtol run: %llu samples in %.2f s (%.3g samples/s, %d threads)\n",
+                 static_cast<unsigned long long>(result.samples), result.seconds,
+                 result.seconds > 0 ? static_cast<double>(result.samples) / result.seconds : 0.0,
+                 result.threads);
+  }
+  std::string message;
+  if (!h2vtol::check_expectations(study, result, &message)) {
+    std::cerr << path << ": " << message;
+    return kExitExpectFailed;
+  }
+  if (study.expect.has_p_success_min || study.expect.has_p_success_max) {
+    std::cout << "expectations of " << path << " hold\n";
+  }
+  return 0;
+}
+
+long peak_rss_kb() {
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
+}
+
+// Samples per second of the study: one thread and all threads, without and with the HDF5
+// write (to a temporary file removed afterwards).
+int run_bench(const std::string& path, const std::vector<std::string>& sets, uint64_t samples,
+              int repeats) {
+  const h2vtol::Study study = h2vtol::load_study(path, overrides_of(sets));
+  const int all = static_cast<int>(std::thread::hardware_concurrency());
+  const std::string tmp = "results/.bench_" + std::to_string(getpid()) + ".h5";
+  std::printf("h2vtol bench: %s (%s), %llu samples per run, median of %d runs\n",
+              study.name.c_str(), h2vtol::study_kind_name(study.run.kind),
+              static_cast<unsigned long long>(samples), repeats);
+  std::printf("%-8s %-10s %14s %12s\n", "threads", "hdf5", "samples/s", "seconds");
+  double single_write = 0.0;
+  for (const bool write : {false, true}) {
+    for (const int threads : {1, all}) {
+      std::vector<double> rates;
+      for (int r = 0; r < repeats; ++r) {
+        h2vtol::RunOptions options;
+        options.samples = samples;
+        options.threads = threads;
+        if (write) options.out_path = tmp;
+        std::filesystem::remove(tmp);
+        const h2vtol::RunResult result = h2vtol::run_study(study, options);
+        rates.push_back(static_cast<double>(result.samples) / result.seconds);
+      }
+      std::filesystem::remove(tmp);
+      std::sort(rates.begin(), rates.end());
+      const double median = rates[rates.size() / 2];
+      if (write && threads == 1) single_write = median;
+      std::printf("%-8d %-10s %14.4g %12.3f\n", threads, write ? "write" : "none", median,
+                  static_cast<double>(samples) / median);
+      if (write && threads == all && threads > 1) {
+        std::printf("speed-up %d threads / 1 thread (with write): %.2f\n", all, median / single_write);
+      }
+    }
+  }
+  std::printf("peak resident memory: %.1f MB\n", static_cast<double>(peak_rss_kb()) / 1024.0);
+  return 0;
 }
 
 int run_fields(bool json) {
@@ -82,6 +197,33 @@ int main(int argc, char** argv) {
   size->add_option("--set", sets, "override a field: --set path=value (repeatable)");
   size->add_flag("--json", json, "print one JSON object");
 
+  RunFlags run_flags;
+  CLI::App* run = app.add_subcommand("run", "run a Monte Carlo study and write its HDF5 results");
+  run->add_option("study", study_path, "study file (TOML)")->required();
+  run->add_option("--samples", run_flags.samples, "samples (default: study.samples)")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 40));
+  run->add_option("--seed", run_flags.seed, "seed (default: study.seed)")
+      ->check(CLI::Range(int64_t{0}, int64_t{2147483647}));
+  run->add_option("--threads", run_flags.threads, "threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  run->add_option("--chunk", run_flags.chunk, "samples per block and HDF5 chunk (default 16384)")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 24));
+  run->add_option("--out", run_flags.out, "results file (default results/<study.name>.h5)");
+  run->add_flag("--force", run_flags.force, "overwrite an existing results file");
+  run->add_flag("--compress", run_flags.compress, "shuffle + deflate the datasets");
+  run->add_flag("--no-write", run_flags.no_write, "write no file (summary only)");
+  run->add_option("--set", sets, "override a field: --set path=value (repeatable)");
+
+  uint64_t bench_samples = 2000000;
+  int bench_repeats = 3;
+  CLI::App* bench = app.add_subcommand("bench", "samples per second of a study, 1 and all threads, with and without HDF5");
+  bench->add_option("study", study_path, "study file (TOML)")->required();
+  bench->add_option("--samples", bench_samples, "samples per run (default 2 000 000)")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 40));
+  bench->add_option("--repeats", bench_repeats, "runs per configuration; the median is shown")
+      ->check(CLI::Range(1, 100));
+  bench->add_option("--set", sets, "override a field: --set path=value (repeatable)");
+
   CLI::App* fields = app.add_subcommand("fields", "print the table of study fields");
   fields->add_flag("--json", json, "print JSON");
 
@@ -97,6 +239,8 @@ int main(int argc, char** argv) {
 
   try {
     if (*size) return run_size(study_path, sets, json);
+    if (*run) return run_run(study_path, sets, run_flags);
+    if (*bench) return run_bench(study_path, sets, bench_samples, bench_repeats);
     if (*fields) return run_fields(json);
     if (*audit) return run_audit(json);
   } catch (const h2vtol::InputError& e) {

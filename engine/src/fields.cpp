@@ -46,6 +46,19 @@ const std::vector<FieldSpec>& table() {
   static const std::vector<FieldSpec> kFields = {
       H2_TEXT("study.name", name, "unnamed", "name of the study (results/<name>.h5)"),
       H2_TEXT("study.description", description, "", "free text"),
+      H2_CHOICE("study.kind", run.kind, StudyKind, "sizing",
+                (SV{"sizing", "design_space", "reliability", "nested"}),
+                "sizing: one design; design_space: sample and size designs; reliability: size "
+                "the nominal design, fly sampled as-built/as-flown values; nested: both"),
+      H2_INT("study.samples", run.samples, 1, 2000000000, 1000,
+             "samples of a run (nested: outer designs); --samples overrides"),
+      H2_INT("study.seed", run.seed, 0, 2147483647, 1,
+             "study seed: sample i's random numbers depend only on (seed, i)"),
+      H2_CHOICE("study.sampler", run.sampler, SamplerKind, "monte_carlo",
+                (SV{"monte_carlo", "latin_hypercube", "sobol"}),
+                "plain Monte Carlo (Boost.Random), Latin hypercube, or scrambled Sobol"),
+      H2_INT("study.inner_samples", run.inner_samples, 1, 100000000, 1000,
+             "nested: reliability samples flown per sampled design"),
 
       H2_REAL("airframe.mass_kg", aircraft.mass.airframe_kg, "kg", 0, true, 10000, false, 5.0,
               "m_airframe: structure, wings, fuselage, motors, ESCs (eq. 1; seed 13.2.1: 5.0)"),
@@ -61,6 +74,8 @@ const std::vector<FieldSpec>& table() {
       H2_REAL("battery.specific_energy_Wh_kg", aircraft.battery.specific_energy_Wh_kg, "Wh/kg", 0,
               true, 1000, false, 150.0,
               "battery capacity per kg for the peak-power check (seed 12.5: Li-Po 150-250)"),
+      H2_REAL("battery.max_power_W", aircraft.battery.max_power_W, "W", 0, false, 1e7, false,
+              1500.0, "most the battery adds to the fuel cell (seed silent; assumed 75 Wh at 20 C)"),
 
       H2_CHOICE("fuel_cell.model", aircraft.fuel_cell.model, FuelCellModel, "constant",
                 (SV{"constant", "polarization"}),
@@ -199,6 +214,9 @@ const std::vector<FieldSpec>& table() {
 
       H2_REAL("requirements.min_thrust_to_weight", requirements.min_thrust_to_weight, "-", 0,
               true, 10, false, 1.5, "T_max/W required (seed 12.4: > 1.5)"),
+      H2_REAL("requirements.landing_reserve_fraction", requirements.landing_reserve_fraction, "-",
+              0, false, 10, false, 0.1,
+              "hydrogen that must remain at landing, as a share of the hydrogen used"),
   };
   return kFields;
 }
@@ -232,6 +250,12 @@ size_t edit_distance(std::string_view a, std::string_view b) {
 }
 
 }  // namespace
+
+bool FieldSpec::can_vary() const {
+  if (type != FieldType::real && type != FieldType::choice) return false;
+  return !path.starts_with("study.") && !path.starts_with("sizing.") &&
+         !path.starts_with("fuel_cell.polarization.preset");
+}
 
 bool FieldSpec::in_range(double v) const {
   if (!std::isfinite(v)) return false;

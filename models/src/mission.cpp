@@ -175,7 +175,9 @@ MissionResult fly_mission(const AircraftParams& ac, const MissionParams& m, doub
     r.battery_energy_J += s.battery_power_W * s.duration_s;
     r.duration_s += s.duration_s;
     r.fuel_cell_curve_sufficient = r.fuel_cell_curve_sufficient && s.within_fuel_cell_curve;
+    if (s.duration_s > 0.0) r.peak_power_W = std::max(r.peak_power_W, s.power_W);
   }
+  r.power_sufficient = r.peak_power_W <= fc.rated_power_W + ac.battery.max_power_W;
   r.hydrogen_with_reserve_kg = (1.0 + m.reserve_fraction) * r.hydrogen_kg;  // eq. (58)
   r.battery_capacity_J = ac.battery.mass_kg * ac.battery.specific_energy_Wh_kg * kJoulePerWh;
   r.battery_sufficient = r.battery_energy_J <= r.battery_capacity_J;

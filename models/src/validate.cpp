@@ -6,6 +6,7 @@ namespace h2vtol {
 void validate(const BatteryParams& b) {
   detail::require_non_negative("battery.mass_kg", b.mass_kg);
   detail::require_positive("battery.specific_energy_Wh_kg", b.specific_energy_Wh_kg);
+  detail::require_non_negative("battery.max_power_W", b.max_power_W);
 }
 
 void validate(const AircraftParams& a) {

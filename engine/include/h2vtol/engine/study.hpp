@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "h2vtol/engine/distributions.hpp"
+
 #include "h2vtol/models/aircraft.hpp"
 #include "h2vtol/models/atmosphere.hpp"
 #include "h2vtol/models/mission.hpp"
@@ -11,7 +13,22 @@
 namespace h2vtol {
 
 struct Requirements {
-  double min_thrust_to_weight = 1.5;  // seed 12.4
+  double min_thrust_to_weight = 1.5;     // seed 12.4
+  double landing_reserve_fraction = 0.1;  // hydrogen left at landing, share of the hydrogen used
+};
+
+// What a study does (study.kind): size one design; sample designs and size each
+// (design_space); size the nominal design once and fly it with sampled as-built and as-flown
+// values (reliability); or both, an inner reliability sample per sampled design (nested).
+enum class StudyKind { sizing, design_space, reliability, nested };
+enum class SamplerKind { monte_carlo, latin_hypercube, sobol };
+
+struct RunParams {
+  StudyKind kind = StudyKind::sizing;
+  int samples = 1000;        // samples (nested: outer designs)
+  int seed = 1;
+  SamplerKind sampler = SamplerKind::monte_carlo;
+  int inner_samples = 1000;  // nested: reliability samples per design
 };
 
 // Coefficients of eq. (52): the published AeroStak fit, or the fuel_cell.polarization.* fields.
@@ -26,11 +43,49 @@ struct ModelParams {
   AtmosphereParams atmosphere{};
   Requirements requirements{};
   PolarizationPreset polarization_preset = PolarizationPreset::aerostak_200w;
+  RunParams run{};
+};
+
+struct FieldSpec;
+
+// Which values a sampled field stands for in a nested study: the design (outer sample) or the
+// aircraft as built and flown (inner sample). design_space uses every sampled field as design,
+// reliability every one as flight.
+enum class Stage { design, flight };
+
+struct SampledField {
+  std::string path;
+  const FieldSpec* field = nullptr;
+  Distribution distribution;
+  double nominal = 0.0;  // the value the nominal design is sized with (for a choice: its index)
+  Stage stage = Stage::flight;
+  int line = 0;
+};
+
+// A Spearman rank correlation between two sampled fields (Gaussian copula).
+struct RankCorrelation {
+  std::string a;
+  std::string b;
+  double rank = 0.0;
+  int line = 0;
+};
+
+// [expect]: checks `h2vtol run` makes against the 95 % interval of the probability of success.
+struct Expectations {
+  bool has_p_success_min = false;
+  double p_success_min = 0.0;  // passes when the interval's lower end is >= this
+  bool has_p_success_max = false;
+  double p_success_max = 1.0;  // passes when the interval's upper end is <= this
 };
 
 struct Study : ModelParams {
   std::string name;
   std::string description;
+  std::vector<SampledField> sampled;        // in file order
+  std::vector<RankCorrelation> correlations;
+  Expectations expect;
+  // storage.gravimetric_density was not given: it follows the (possibly sampled) preset.
+  bool gravimetric_density_from_preset = true;
 
   std::string source_path;              // the file it came from ("" when built in code)
   std::vector<std::string> fields_set;  // dotted paths given in the file or by --set
@@ -58,6 +113,13 @@ Study parse_study(const std::string& toml_text, const std::string& source_name,
 Override parse_override(const std::string& text);
 
 // The air of the study's atmosphere.
-Air study_air(const Study& study);
+Air study_air(const ModelParams& params);
+
+// The effective study as TOML text (every field, sampled ones as distribution tables,
+// correlations and expectations): parse_study of it gives the same study.
+std::string study_to_toml(const Study& study);
+
+const char* study_kind_name(StudyKind kind);
+const char* sampler_kind_name(SamplerKind kind);
 
 }  // namespace h2vtol

@@ -12,6 +12,7 @@ namespace h2vtol {
 struct BatteryParams {
   double mass_kg;
   double specific_energy_Wh_kg;  // seed 12.5: Li-Po ~150-250 Wh/kg
+  double max_power_W = 1.0e9;    // the most the battery can deliver on top of the fuel cell
 };
 
 void validate(const BatteryParams& params);

@@ -88,6 +88,8 @@ struct MissionResult {
   double battery_energy_J;        // energy drawn above the fuel cell's rating
   double battery_capacity_J;      // battery mass x specific energy
   bool battery_sufficient;
+  double peak_power_W;            // the largest segment power (segments of zero duration excluded)
+  bool power_sufficient;          // peak power <= fuel cell rating + battery.max_power_W
   bool fuel_cell_curve_sufficient;  // every segment under the polarization curve's maximum
   double duration_s;
 };

@@ -1,0 +1,92 @@
+#pragma once
+// One sample of a study: a design sized (design_space), or the nominal design flown with
+// as-built and as-flown values (reliability). Pure functions of the parameters: no I/O, no
+// exceptions for physics failures -- a failure is a status and a bit mask.
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+#include "h2vtol/engine/study.hpp"
+#include "h2vtol/models/sizing.hpp"
+
+namespace h2vtol {
+
+// Outputs stored per sample (HDF5 /outputs/<name>).
+enum class Output : int {
+  takeoff_mass_kg,
+  hydrogen_loaded_kg,
+  hydrogen_used_kg,
+  hydrogen_margin_kg,
+  mission_energy_Wh,
+  hover_power_W,
+  cruise_power_W,
+  peak_power_W,
+  battery_energy_used_Wh,
+  thrust_to_weight,
+  tank_mass_kg,
+  mission_time_min,
+};
+inline constexpr int kOutputCount = 12;
+std::string_view output_name(int output);
+std::string_view output_unit(int output);
+
+// /status codes.
+enum class SampleStatus : uint8_t {
+  success = 0,
+  criteria_failed = 1,       // flown (or sized), but a success criterion failed
+  sizing_max_iterations = 2,
+  sizing_diverged = 3,
+  mission_infeasible = 4,    // a headwind at or above the airspeed
+  input_out_of_range = 5,    // a sampled value outside its field's allowed range
+};
+inline constexpr int kStatusCount = 6;
+std::string_view status_name(int status);
+
+// /failure_modes bits.
+enum FailureBit : uint32_t {
+  kFailHydrogen = 1u << 0,        // hydrogen carried < used + landing reserve
+  kFailPower = 1u << 1,           // peak power > fuel cell rating + battery.max_power_W
+  kFailBatteryEnergy = 1u << 2,   // battery energy above the rating > its capacity
+  kFailThrustToWeight = 1u << 3,  // T_max / W < requirements.min_thrust_to_weight
+  kFailStall = 1u << 4,           // cruise (or loiter) C_L above C_L,max
+  kFailWind = 1u << 5,            // ground speed <= 0 on a leg
+  kFailSizing = 1u << 6,          // design_space: the sizing loop did not converge
+  kFailInput = 1u << 7,           // a sampled value outside its field's range
+  kFailFuelCellCurve = 1u << 8,   // a segment above the polarization curve's maximum power
+};
+inline constexpr int kFailureBitCount = 9;
+std::string_view failure_bit_name(int bit);
+
+struct SampleResult {
+  std::array<double, kOutputCount> outputs{};
+  SampleStatus status = SampleStatus::success;
+  uint32_t failures = 0;
+};
+
+// The nominal design of a reliability study: sized once with the nominal values.
+struct NominalDesign {
+  ModelParams params;
+  SizingResult sizing;
+  double hydrogen_loaded_kg;  // what the tank is filled with
+};
+NominalDesign size_nominal(const ModelParams& params);
+
+// reliability: `flown` is the design's parameters with the as-built/as-flown values applied.
+// The hydrogen loaded is the design's; the tank's mass follows the flown gravimetric density.
+// `air` is study_air(flown), passed in so that a run whose atmosphere is not sampled computes
+// it once.
+SampleResult fly_design(const ModelParams& flown, const NominalDesign& design, const Air& air);
+inline SampleResult fly_design(const ModelParams& flown, const NominalDesign& design) {
+  return fly_design(flown, design, study_air(flown));
+}
+
+// design_space: the sample's parameters are sized by the loop of section 10.
+SampleResult size_design(const ModelParams& params, const Air& air);
+inline SampleResult size_design(const ModelParams& params) {
+  return size_design(params, study_air(params));
+}
+
+// A sample whose inputs fell outside their range.
+SampleResult out_of_range_sample();
+
+}  // namespace h2vtol

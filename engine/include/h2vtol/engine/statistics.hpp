@@ -1,0 +1,69 @@
+#pragma once
+// Mergeable statistics of a stream of samples: moments (Welford / Chan), a relative-error
+// quantile sketch, and binomial confidence intervals. Merging partial statistics of sample
+// ranges in a fixed order gives the same result whatever the thread count.
+#include <cstdint>
+#include <vector>
+
+namespace h2vtol {
+
+// Count, mean, M2 (sum of squared deviations), min, max; merge by Chan et al.'s formula.
+struct Moments {
+  uint64_t count = 0;
+  double mean = 0.0;
+  double m2 = 0.0;
+  double min = 0.0;
+  double max = 0.0;
+
+  void add(double x);
+  void merge(const Moments& other);
+  double variance() const;  // sample variance (n - 1); 0 when count < 2
+  double std() const;
+};
+
+// Quantile sketch with relative accuracy: a value's bucket is given by the top bits of its
+// IEEE-754 representation (exponent and kMantissaBits mantissa bits of |x|), so a bucket spans a
+// relative width of 2^-kMantissaBits and a quantile is returned within 2^-10 (~0.1 %) of the
+// exact order statistic's value. Zeros are counted exactly; negative and positive values have
+// their own dense stores. Each store keeps at most kMaxBuckets magnitudes (32 binades, a factor
+// of 4e9): values more than that below the largest magnitude seen are counted in the smallest
+// kept bucket (their quantiles lose relative accuracy, nothing else). Memory is bounded
+// (2 x 128 KiB) whatever the count; merging in any order gives the same counts.
+class QuantileSketch {
+ public:
+  static constexpr int kMantissaBits = 9;
+  static constexpr int64_t kMaxBuckets = int64_t{1} << 14;
+
+  void add(double x);  // NaN and +-inf are ignored (not counted)
+  void merge(const QuantileSketch& other);
+  uint64_t count() const;
+  // q in [0, 1]; for an empty sketch returns 0. The value v with rank ceil(q n) (q = 0: min,
+  // q = 1: max), to within the relative accuracy above, clamped into [min, max].
+  double quantile(double q) const;
+
+ private:
+  // Counts of magnitude keys (bits of |x| >> 43) over the dense range [lo, lo + size).
+  struct Store {
+    std::vector<uint64_t> counts;
+    int64_t lo = 0;
+    void add(int64_t mag);
+    void merge(const Store& other);
+    void cover(int64_t key_lo, int64_t key_hi);
+    void fold_below(int64_t new_lo);
+  };
+  Store positive_;
+  Store negative_;
+  uint64_t zeros_ = 0;
+  uint64_t count_ = 0;
+  double min_ = 0.0, max_ = 0.0;
+};
+
+// 95 % (or 1 - alpha) confidence intervals for a binomial proportion k / n.
+struct Interval {
+  double lo;
+  double hi;
+};
+Interval wilson_interval(uint64_t successes, uint64_t n, double confidence = 0.95);
+Interval clopper_pearson_interval(uint64_t successes, uint64_t n, double confidence = 0.95);
+
+}  // namespace h2vtol

@@ -1,0 +1,381 @@
+// Monte Carlo runs: determinism, statistics against closed forms, reliability logic, the HDF5
+// file, and bad input.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "h2vtol/engine/evaluate.hpp"
+#include "h2vtol/engine/run.hpp"
+#include "h2vtol/engine/sampling.hpp"
+#include "h2vtol/engine/study.hpp"
+#include "h2vtol/models/constants.hpp"
+#include "h2vtol/models/error.hpp"
+
+namespace h2vtol {
+namespace {
+
+const std::string kSeed = std::string(H2VTOL_SOURCE_DIR) + "/studies/seed_example.toml";
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::path(::testing::TempDir()) / ("h2vtol_" + name)).string();
+}
+
+// The seed example plus a [study] table and extra TOML (distributions).
+Study seed_study(const std::string& study_table, const std::string& extra = "",
+                 const std::vector<Override>& overrides = {}) {
+  std::string text = "[study]\nname = \"t\"\n" + study_table + "\n" + extra;
+  return parse_study(text, "test.toml", overrides);
+}
+
+template <class T>
+std::vector<T> read_dataset(const std::string& file, const std::string& path, hid_t mem_type) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  EXPECT_GE(f, 0) << file;
+  const hid_t d = H5Dopen2(f, path.c_str(), H5P_DEFAULT);
+  EXPECT_GE(d, 0) << path;
+  const hid_t space = H5Dget_space(d);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  std::vector<T> out(static_cast<size_t>(n));
+  H5Dread(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
+  H5Sclose(space);
+  H5Dclose(d);
+  H5Fclose(f);
+  return out;
+}
+
+bool has_string_attribute(const std::string& file, const std::string& object, const std::string& name) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const htri_t ok = H5Aexists_by_name(f, object.c_str(), name.c_str(), H5P_DEFAULT);
+  H5Fclose(f);
+  return ok > 0;
+}
+
+// Reliability study varying only the fuel cell efficiency, uniform on [a, b]: the mass and
+// every power are fixed, so hydrogen used = c / eta with c = E / LHV (constant model, no
+// battery share) and E[1 / eta] = ln(b / a) / (b - a).
+const char* kEfficiencyOnly =
+    "[fuel_cell]\nefficiency = { dist = \"uniform\", min = 0.45, max = 0.65, nominal = 0.55 }\n";
+
+double mean_hydrogen_used_exact(const Study& s) {
+  const NominalDesign d = size_nominal(s);
+  const double energy_J = d.sizing.mission.energy_J;  // mass fixed: the same in every sample
+  const double c = energy_J / kLhvH2_J_kg;
+  const double a = 0.45, b = 0.65;
+  return c * std::log(b / a) / (b - a);
+}
+
+TEST(Run, SameSeedIsBitIdenticalAtAnyThreadCountAndChunk) {
+  const Study s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline.toml");
+  const std::string a = temp_path("det_a.h5"), b = temp_path("det_b.h5");
+  std::filesystem::remove(a);
+  std::filesystem::remove(b);
+  RunOptions o1;
+  o1.samples = 5000;
+  o1.threads = 1;
+  o1.chunk = 1000;
+  o1.out_path = a;
+  RunOptions o2 = o1;
+  o2.threads = 2;
+  o2.chunk = 777;
+  o2.out_path = b;
+  run_study(s, o1);
+  run_study(s, o2);
+  for (const SampledField& sf : s.sampled) {
+    EXPECT_EQ(read_dataset<double>(a, "/inputs/" + sf.path, H5T_NATIVE_DOUBLE),
+              read_dataset<double>(b, "/inputs/" + sf.path, H5T_NATIVE_DOUBLE))
+        << sf.path;
+  }
+  for (int k = 0; k < kOutputCount; ++k) {
+    const std::string p = "/outputs/" + std::string(output_name(k));
+    EXPECT_EQ(read_dataset<double>(a, p, H5T_NATIVE_DOUBLE), read_dataset<double>(b, p, H5T_NATIVE_DOUBLE)) << p;
+  }
+  EXPECT_EQ(read_dataset<uint8_t>(a, "/status", H5T_NATIVE_UINT8),
+            read_dataset<uint8_t>(b, "/status", H5T_NATIVE_UINT8));
+  EXPECT_EQ(read_dataset<uint32_t>(a, "/failure_modes", H5T_NATIVE_UINT32),
+            read_dataset<uint32_t>(b, "/failure_modes", H5T_NATIVE_UINT32));
+}
+
+TEST(Run, SampleValuesDependOnlyOnSeedAndIndex) {
+  const Study s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline.toml");
+  std::vector<int> all;
+  for (size_t k = 0; k < s.sampled.size(); ++k) all.push_back(static_cast<int>(k));
+  const StudySampler x(s, all, 1000, 42), y(s, all, 1000, 42), z(s, all, 1000, 43);
+  std::vector<double> vx(all.size()), vy(all.size()), vz(all.size());
+  x.draw(123, vx.data());
+  y.draw(123, vy.data());
+  z.draw(123, vz.data());
+  EXPECT_EQ(vx, vy);
+  EXPECT_NE(vx, vz);  // a different seed gives different samples
+  x.draw(124, vy.data());
+  EXPECT_NE(vx, vy);
+}
+
+TEST(Run, MeanHydrogenUsedMatchesTheClosedFormForUniformEfficiency) {
+  const Study s = seed_study("kind = \"reliability\"\n", kEfficiencyOnly);
+  const double exact = mean_hydrogen_used_exact(s);
+  RunOptions o;
+  o.samples = 20000;
+  const RunResult r = run_study(s, o);
+  const OutputStatistics& used = r.outputs[static_cast<int>(Output::hydrogen_used_kg)];
+  // Standard error: std(c / eta) / sqrt(N); 4 standard errors.
+  const double se = used.moments.std() / std::sqrt(static_cast<double>(used.moments.count));
+  EXPECT_NEAR(used.moments.mean, exact, 4.0 * se) << "se " << se;
+  EXPECT_EQ(used.moments.count, 20000u);
+}
+
+TEST(Run, LatinHypercubeAndSobolBeatMonteCarloOnASmoothMean) {
+  // RMS error of the mean hydrogen used over 8 seeds at N = 512.
+  auto rms_error = [&](const char* sampler) {
+    const Study s = seed_study(std::string("kind = \"reliability\"\nsampler = \"") + sampler + "\"\n",
+                               kEfficiencyOnly);
+    const double exact = mean_hydrogen_used_exact(s);
+    double sum = 0.0;
+    for (int seed = 1; seed <= 8; ++seed) {
+      RunOptions o;
+      o.samples = 512;
+      o.has_seed = true;
+      o.seed = static_cast<uint64_t>(seed);
+      o.threads = 1;
+      const RunResult r = run_study(s, o);
+      const double e = r.outputs[static_cast<int>(Output::hydrogen_used_kg)].moments.mean - exact;
+      sum += e * e;
+    }
+    return std::sqrt(sum / 8.0);
+  };
+  const double mc = rms_error("monte_carlo");
+  const double lhs = rms_error("latin_hypercube");
+  const double sobol = rms_error("sobol");
+  EXPECT_LT(lhs, 0.5 * mc) << "mc " << mc << " lhs " << lhs;
+  EXPECT_LT(sobol, 0.5 * mc) << "mc " << mc << " sobol " << sobol;
+}
+
+TEST(Run, LatinHypercubeStratifiesEveryDimension) {
+  const Study s = seed_study("kind = \"reliability\"\nsampler = \"latin_hypercube\"\n",
+                             "[fuel_cell]\nefficiency = { dist = \"uniform\", min = 0.0001, max = 1 }\n"
+                             "[rotor]\nfigure_of_merit = { dist = \"uniform\", min = 0.0001, max = 1 }\n");
+  const uint64_t n = 1000;
+  const StudySampler sampler(s, {0, 1}, n, 5);
+  std::vector<int> hits0(n, 0), hits1(n, 0);
+  for (uint64_t i = 0; i < n; ++i) {
+    double v[2];
+    sampler.draw(i, v);
+    // uniform(a, 1) with a ~ 0: stratum = floor((v - a) / (1 - a) * n)
+    const auto stratum = [&](double x) { return static_cast<size_t>((x - 0.0001) / (1 - 0.0001) * n); };
+    ++hits0[std::min<size_t>(stratum(v[0]), n - 1)];
+    ++hits1[std::min<size_t>(stratum(v[1]), n - 1)];
+  }
+  for (uint64_t k = 0; k < n; ++k) {
+    EXPECT_EQ(hits0[k], 1) << k;
+    EXPECT_EQ(hits1[k], 1) << k;
+  }
+}
+
+TEST(Run, RankCorrelationIsReproduced) {
+  const Study s = seed_study(
+      "kind = \"reliability\"\n",
+      "[fuel_cell]\nefficiency = { dist = \"uniform\", min = 0.5, max = 0.6 }\n"
+      "[rotor]\nfigure_of_merit = { dist = \"uniform\", min = 0.7, max = 0.8 }\n"
+      "[[correlation]]\nfields = [\"fuel_cell.efficiency\", \"rotor.figure_of_merit\"]\nrank = 0.6\n");
+  const uint64_t n = 20000;
+  const StudySampler sampler(s, {0, 1}, n, 9);
+  // For uniform margins the Spearman correlation is the Pearson correlation of the values.
+  double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  for (uint64_t i = 0; i < n; ++i) {
+    double v[2];
+    sampler.draw(i, v);
+    sx += v[0]; sy += v[1]; sxx += v[0] * v[0]; syy += v[1] * v[1]; sxy += v[0] * v[1];
+  }
+  const double dn = static_cast<double>(n);
+  const double cov = sxy / dn - sx * sy / (dn * dn);
+  const double r = cov / std::sqrt((sxx / dn - sx * sx / (dn * dn)) * (syy / dn - sy * sy / (dn * dn)));
+  // Standard error of a correlation ~ (1 - r^2) / sqrt(n) = 0.0045; 4 of them.
+  EXPECT_NEAR(r, 0.6, 0.02);
+}
+
+TEST(Reliability, NominalSeedDesignWithItsReserveSucceeds) {
+  const Study s = seed_study("kind = \"reliability\"\n");
+  const NominalDesign d = size_nominal(s);
+  const SampleResult r = fly_design(s, d);
+  EXPECT_EQ(r.status, SampleStatus::success);
+  EXPECT_EQ(r.failures, 0u);
+  // margin = loaded - used x (1 + landing reserve 0.1); loaded = 1.4 x the hydrogen of the last
+  // sizing pass, so the margin is close to (1.4 - 1.1) x used = 0.3 x used.
+  const double used = r.outputs[static_cast<int>(Output::hydrogen_used_kg)];
+  const double loaded = r.outputs[static_cast<int>(Output::hydrogen_loaded_kg)];
+  const double margin = r.outputs[static_cast<int>(Output::hydrogen_margin_kg)];
+  EXPECT_NEAR(margin, loaded - 1.1 * used, 1e-15);
+  EXPECT_NEAR(margin, 0.3 * used, 0.01 * used);
+  EXPECT_GT(margin, 0.0);
+}
+
+TEST(Reliability, UnderFuelledDesignFailsWithTheHydrogenBit) {
+  const Study s = seed_study("kind = \"reliability\"\n");
+  NominalDesign d = size_nominal(s);
+  d.hydrogen_loaded_kg *= 0.5;  // half the hydrogen the sizing asked for
+  const SampleResult r = fly_design(s, d);
+  EXPECT_EQ(r.status, SampleStatus::criteria_failed);
+  EXPECT_TRUE(r.failures & kFailHydrogen);
+  EXPECT_LT(r.outputs[static_cast<int>(Output::hydrogen_margin_kg)], 0.0);
+}
+
+TEST(Reliability, HeadwindAboveAirspeedFailsWithTheWindBit) {
+  const Study s = seed_study("kind = \"reliability\"\n");
+  const NominalDesign d = size_nominal(s);
+  ModelParams windy = s;
+  windy.mission.wind.speed_m_s = 25.0;  // above the 20 m/s airspeed
+  const SampleResult r = fly_design(windy, d);
+  EXPECT_EQ(r.status, SampleStatus::mission_infeasible);
+  EXPECT_TRUE(r.failures & kFailWind);
+  for (double v : r.outputs) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST(Reliability, WeibullWindFailuresCarryTheWindBitInARun) {
+  const Study s = seed_study("kind = \"reliability\"\n",
+                             "[wind]\nspeed_m_s = { dist = \"weibull\", shape = 2, scale = 18, nominal = 0 }\n");
+  RunOptions o;
+  o.samples = 4000;
+  const RunResult r = run_study(s, o);
+  // P(V_wind >= 20) = exp(-(20/18)^2) = 0.291
+  const double p_wind = std::exp(-std::pow(20.0 / 18.0, 2.0));
+  const double share = static_cast<double>(r.failure_counts[5]) / 4000.0;
+  EXPECT_NEAR(share, p_wind, 4.0 * std::sqrt(p_wind * (1 - p_wind) / 4000.0));
+  EXPECT_EQ(r.status_counts[static_cast<int>(SampleStatus::mission_infeasible)], r.failure_counts[5]);
+}
+
+TEST(Run, FileHasEveryDatasetWithUnits) {
+  const std::string path = temp_path("layout.h5");
+  std::filesystem::remove(path);
+  const Study s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline.toml");
+  RunOptions o;
+  o.samples = 3000;
+  o.out_path = path;
+  o.compress = true;
+  const RunResult r = run_study(s, o);
+  for (const char* a : {"h2vtol_version", "format_version", "study_toml", "study_kind", "seed",
+                        "sampler", "samples", "created_utc"}) {
+    EXPECT_TRUE(has_string_attribute(path, "/", a)) << a;
+  }
+  for (const SampledField& sf : s.sampled) {
+    EXPECT_EQ(read_dataset<double>(path, "/inputs/" + sf.path, H5T_NATIVE_DOUBLE).size(), 3000u);
+    EXPECT_TRUE(has_string_attribute(path, "/inputs/" + sf.path, "units")) << sf.path;
+  }
+  for (const char* name : {"takeoff_mass_kg", "hydrogen_loaded_kg", "hydrogen_used_kg",
+                           "hydrogen_margin_kg", "mission_energy_Wh", "hover_power_W",
+                           "cruise_power_W", "battery_energy_used_Wh", "thrust_to_weight"}) {
+    const auto v = read_dataset<double>(path, std::string("/outputs/") + name, H5T_NATIVE_DOUBLE);
+    EXPECT_EQ(v.size(), 3000u) << name;
+    for (double x : v) ASSERT_TRUE(std::isfinite(x)) << name;
+    EXPECT_TRUE(has_string_attribute(path, std::string("/outputs/") + name, "units")) << name;
+  }
+  EXPECT_TRUE(has_string_attribute(path, "/status", "code_names"));
+  EXPECT_TRUE(has_string_attribute(path, "/failure_modes", "bit_names"));
+  const auto p = read_dataset<double>(path, "/summary/p_success", H5T_NATIVE_DOUBLE);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_DOUBLE_EQ(p[0], r.p_success());
+  const auto ci = read_dataset<double>(path, "/summary/p_success_ci95", H5T_NATIVE_DOUBLE);
+  ASSERT_EQ(ci.size(), 2u);
+  EXPECT_LE(ci[0], p[0]);
+  EXPECT_GE(ci[1], p[0]);
+  EXPECT_EQ(read_dataset<double>(path, "/summary/outputs/takeoff_mass_kg/quantiles", H5T_NATIVE_DOUBLE).size(), 4u);
+  EXPECT_TRUE(has_string_attribute(path, "/summary/outputs/takeoff_mass_kg/quantiles", "probabilities"));
+  EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+}
+
+TEST(Run, StudyTomlAttributeReparsesToTheSameStudy) {
+  const Study s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline.toml",
+                             {parse_override("payload.mass_kg=2.2")});
+  const Study back = parse_study(study_to_toml(s), "roundtrip.toml");
+  EXPECT_EQ(study_to_toml(back), study_to_toml(s));
+  EXPECT_EQ(back.sampled.size(), s.sampled.size());
+  EXPECT_EQ(s.sampled.size(), 7u);  // baseline samples 8 fields; --set fixed the payload
+  EXPECT_DOUBLE_EQ(back.aircraft.mass.payload_kg, 2.2);
+}
+
+// ---- bad input: a clear error naming the field, nothing written ----------------------------
+std::string error_of(const std::string& extra) {
+  try {
+    seed_study("kind = \"reliability\"\n", extra);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RunBadInput, UnknownDistribution) {
+  const std::string e = error_of("[fuel_cell]\nefficiency = { dist = \"gaussian\", mean = 0.5 }\n");
+  EXPECT_NE(e.find("fuel_cell.efficiency: unknown distribution \"gaussian\""), std::string::npos) << e;
+}
+
+TEST(RunBadInput, NegativeStandardDeviation) {
+  const std::string e = error_of(
+      "[fuel_cell]\nefficiency = { dist = \"truncated_normal\", mean = 0.5, std = -0.1, min = 0.4, max = 0.6 }\n");
+  EXPECT_NE(e.find("fuel_cell.efficiency"), std::string::npos) << e;
+  EXPECT_NE(e.find("std"), std::string::npos) << e;
+}
+
+TEST(RunBadInput, MinAboveMax) {
+  const std::string e = error_of("[wing]\narea_m2 = { dist = \"uniform\", min = 1.0, max = 0.5 }\n");
+  EXPECT_NE(e.find("wing.area_m2"), std::string::npos) << e;
+  EXPECT_NE(e.find("min"), std::string::npos) << e;
+}
+
+TEST(RunBadInput, MissingParameterAndUnknownKey) {
+  EXPECT_NE(error_of("[wing]\narea_m2 = { dist = \"uniform\", min = 0.5 }\n").find("needs 'max'"),
+            std::string::npos);
+  EXPECT_NE(error_of("[wing]\narea_m2 = { dist = \"uniform\", min = 0.5, max = 1, sd = 3 }\n")
+                .find("sd: unknown key"),
+            std::string::npos);
+}
+
+TEST(RunBadInput, DistributionOutsideTheFieldsRange) {
+  const std::string e = error_of("[fuel_cell]\nefficiency = { dist = \"normal\", mean = 0.95, std = 0.1 }\n");
+  EXPECT_NE(e.find("fuel_cell.efficiency"), std::string::npos) << e;
+  EXPECT_NE(e.find("outside the field's range (0, 1]"), std::string::npos) << e;
+}
+
+TEST(RunBadInput, CorrelationNotPositiveDefinite) {
+  const std::string e = error_of(
+      "[fuel_cell]\nefficiency = { dist = \"uniform\", min = 0.5, max = 0.6 }\n"
+      "[rotor]\nfigure_of_merit = { dist = \"uniform\", min = 0.7, max = 0.8 }\n"
+      "motor_efficiency = { dist = \"uniform\", min = 0.8, max = 0.9 }\n"
+      "[[correlation]]\nfields = [\"fuel_cell.efficiency\", \"rotor.figure_of_merit\"]\nrank = 0.95\n"
+      "[[correlation]]\nfields = [\"fuel_cell.efficiency\", \"rotor.motor_efficiency\"]\nrank = 0.95\n"
+      "[[correlation]]\nfields = [\"rotor.figure_of_merit\", \"rotor.motor_efficiency\"]\nrank = -0.95\n");
+  EXPECT_NE(e.find("not positive definite"), std::string::npos) << e;
+  EXPECT_NE(e.find("fuel_cell.efficiency"), std::string::npos) << e;
+  EXPECT_NE(e.find("rotor.motor_efficiency"), std::string::npos) << e;
+}
+
+TEST(RunBadInput, UnknownFieldPath) {
+  EXPECT_NE(error_of("[fuel_cell]\nefficency = { dist = \"uniform\", min = 0.5, max = 0.6 }\n")
+                .find("unknown field 'fuel_cell.efficency'"),
+            std::string::npos);
+  const std::string e = error_of(
+      "[fuel_cell]\nefficiency = { dist = \"uniform\", min = 0.5, max = 0.6 }\n"
+      "[[correlation]]\nfields = [\"fuel_cell.efficiency\", \"rotor.fig_of_merit\"]\nrank = 0.3\n");
+  EXPECT_NE(e.find("rotor.fig_of_merit"), std::string::npos) << e;
+}
+
+TEST(RunBadInput, FieldsThatCannotVary) {
+  EXPECT_NE(error_of("[rotor]\ncount = { dist = \"uniform\", min = 4, max = 6 }\n")
+                .find("cannot be given a distribution"),
+            std::string::npos);
+}
+
+TEST(RunBadInput, SizingKindCannotRunAndNothingIsWritten) {
+  const std::string path = temp_path("sizing_kind.h5");
+  std::filesystem::remove(path);
+  const Study s = load_study(kSeed);
+  RunOptions o;
+  o.out_path = path;
+  EXPECT_THROW(run_study(s, o), InputError);
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+}
+
+}  // namespace
+}  // namespace h2vtol
