@@ -52,7 +52,7 @@ struct RunFlags {
   uint64_t samples = 0;
   int64_t seed = -1;
   int threads = 0;
-  uint64_t chunk = 16384;
+  uint64_t chunk = 4096;
   std::string out;
   bool force = false;
   bool compress = false;
@@ -206,7 +206,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(int64_t{0}, int64_t{2147483647}));
   run->add_option("--threads", run_flags.threads, "threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
-  run->add_option("--chunk", run_flags.chunk, "samples per block and HDF5 chunk (default 16384)")
+  run->add_option("--chunk", run_flags.chunk, "samples per block and HDF5 chunk (default 4096)")
       ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 24));
   run->add_option("--out", run_flags.out, "results file (default results/<study.name>.h5)");
   run->add_flag("--force", run_flags.force, "overwrite an existing results file");

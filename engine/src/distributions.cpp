@@ -12,6 +12,8 @@
 #include <boost/math/distributions/beta.hpp>
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/policies/policy.hpp>
+
+#include "math_policy.hpp"
 #include <boost/math/special_functions/beta.hpp>
 #include <cmath>
 #include <cstddef>
@@ -29,15 +31,8 @@
 namespace h2vtol {
 namespace {
 
-// Hot-loop policy: report errors by returning a value (inf or NaN, which quantile() then bounds),
-// never by throwing; compute in double (the default promotes to long double, several times slower).
-namespace bmp = boost::math::policies;
-using FastPolicy =
-    bmp::policy<bmp::domain_error<bmp::ignore_error>, bmp::pole_error<bmp::ignore_error>,
-                bmp::overflow_error<bmp::ignore_error>, bmp::underflow_error<bmp::ignore_error>,
-                bmp::evaluation_error<bmp::ignore_error>, bmp::rounding_error<bmp::ignore_error>,
-                bmp::promote_float<false>, bmp::promote_double<false>>;
-using StdNormal = boost::math::normal_distribution<double, FastPolicy>;
+using detail::FastPolicy;  // math_policy.hpp: no throwing, no long double
+using detail::StdNormal;
 
 // Standard normal Phi and Phi^-1 in double.
 inline double Phi(double z) { return boost::math::cdf(StdNormal(), z); }

@@ -100,7 +100,7 @@ SampleResult fly_design(const ModelParams& p, const NominalDesign& design, const
 
 SampleResult size_design(const ModelParams& p, const Air& air) {
   SampleResult r;
-  const SizingResult s = size_aircraft(p.aircraft, p.mission, p.sizing, air);
+  const SizingResult s = size_aircraft(p.aircraft, p.mission, p.sizing, air, false);
   judge(p, s.masses.total_kg, s.masses.hydrogen_kg, s.masses.tank_system_kg, s.mission, r);
   switch (s.status) {
     case SizingStatus::converged: break;

@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -73,6 +74,28 @@ struct H5ResultWriter::Impl {
   hid_t status = -1, failures = -1;
   uint64_t samples = 0;
   bool committed = false;
+  // Rows are staged and written one HDF5 chunk at a time (blocks arrive in row order), so the
+  // number of H5Dwrite calls does not depend on the run's block size.
+  uint64_t stage_rows = 0;    // capacity in rows (= the dataset chunk)
+  uint64_t staged_first = 0;  // row of staged[0]
+  uint64_t staged = 0;        // rows staged
+  std::vector<std::vector<double>> stage_in, stage_out;
+  std::vector<uint8_t> stage_status;
+  std::vector<uint32_t> stage_failures;
+
+  void flush() {
+    if (staged == 0) return;
+    for (size_t k = 0; k < inputs.size(); ++k) {
+      write_rows(inputs[k], H5T_NATIVE_DOUBLE, staged_first, staged, stage_in[k].data());
+    }
+    for (size_t k = 0; k < outputs.size(); ++k) {
+      write_rows(outputs[k], H5T_NATIVE_DOUBLE, staged_first, staged, stage_out[k].data());
+    }
+    write_rows(status, H5T_NATIVE_UINT8, staged_first, staged, stage_status.data());
+    write_rows(failures, H5T_NATIVE_UINT32, staged_first, staged, stage_failures.data());
+    staged_first += staged;
+    staged = 0;
+  }
 
   hid_t group(const std::string& path) {
     // Creates intermediate groups as needed.
@@ -89,12 +112,17 @@ struct H5ResultWriter::Impl {
     const hid_t space = H5Screate_simple(1, &dims, nullptr);
     const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
     const hsize_t c = std::max<hsize_t>(1, std::min<hsize_t>(chunk, samples));
+    stage_rows = c;
     H5Pset_chunk(dcpl, 1, &c);
     if (compress) {
       H5Pset_shuffle(dcpl);
       H5Pset_deflate(dcpl, 4);
     }
-    const hid_t d = H5Dcreate2(parent, name.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    // Whole chunks are written once each, in order: no chunk cache, HDF5 writes them through.
+    const hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
+    H5Pset_chunk_cache(dapl, 0, 0, 1.0);
+    const hid_t d = H5Dcreate2(parent, name.c_str(), file_type, space, H5P_DEFAULT, dcpl, dapl);
+    H5Pclose(dapl);
     H5Pclose(dcpl);
     H5Sclose(space);
     return checked(d, "dataset " + name);
@@ -163,6 +191,11 @@ H5ResultWriter::H5ResultWriter(const std::string& path, uint64_t samples, uint64
     impl_->failures = impl_->column(impl_->file, "failure_modes", H5T_STD_U32LE, chunk, compress);
     string_array_attribute(impl_->failures, "bit_names", failure_bit_names);
     string_attribute(impl_->failures, "units", "-");
+    const size_t rows = static_cast<size_t>(impl_->stage_rows);
+    impl_->stage_in.assign(inputs.size(), std::vector<double>(rows));
+    impl_->stage_out.assign(outputs.size(), std::vector<double>(rows));
+    impl_->stage_status.assign(rows, 0);
+    impl_->stage_failures.assign(rows, 0);
   } catch (...) {
     impl_->close_all();
     std::remove(impl_->temp_path.c_str());
@@ -182,15 +215,23 @@ H5ResultWriter::~H5ResultWriter() {
 void H5ResultWriter::write_block(uint64_t first, uint64_t n, const double* inputs,
                                  const double* outputs, const uint8_t* status,
                                  const uint32_t* failures) {
-  if (n == 0) return;
-  for (size_t k = 0; k < impl_->inputs.size(); ++k) {
-    impl_->write_rows(impl_->inputs[k], H5T_NATIVE_DOUBLE, first, n, inputs + k * n);
+  Impl& w = *impl_;
+  if (first != w.staged_first + w.staged) throw std::logic_error("HDF5 blocks out of order");
+  uint64_t done = 0;
+  while (done < n) {
+    const uint64_t take = std::min(n - done, w.stage_rows - w.staged);
+    for (size_t k = 0; k < w.inputs.size(); ++k) {
+      std::copy_n(inputs + k * n + done, take, w.stage_in[k].begin() + static_cast<std::ptrdiff_t>(w.staged));
+    }
+    for (size_t k = 0; k < w.outputs.size(); ++k) {
+      std::copy_n(outputs + k * n + done, take, w.stage_out[k].begin() + static_cast<std::ptrdiff_t>(w.staged));
+    }
+    std::copy_n(status + done, take, w.stage_status.begin() + static_cast<std::ptrdiff_t>(w.staged));
+    std::copy_n(failures + done, take, w.stage_failures.begin() + static_cast<std::ptrdiff_t>(w.staged));
+    w.staged += take;
+    done += take;
+    if (w.staged == w.stage_rows) w.flush();
   }
-  for (size_t k = 0; k < impl_->outputs.size(); ++k) {
-    impl_->write_rows(impl_->outputs[k], H5T_NATIVE_DOUBLE, first, n, outputs + k * n);
-  }
-  impl_->write_rows(impl_->status, H5T_NATIVE_UINT8, first, n, status);
-  impl_->write_rows(impl_->failures, H5T_NATIVE_UINT32, first, n, failures);
 }
 
 void H5ResultWriter::root_string_attribute(const std::string& name, const std::string& value) {
@@ -244,6 +285,7 @@ void H5ResultWriter::dataset_u64(const std::string& path, const std::vector<uint
 }
 
 void H5ResultWriter::commit() {
+  impl_->flush();
   impl_->close_all();
   std::error_code ec;
   std::filesystem::rename(impl_->temp_path, impl_->final_path, ec);

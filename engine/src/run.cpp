@@ -46,7 +46,8 @@ struct Block {
     status.assign(rows, 0);
     failures.assign(rows, 0);
     moments.assign(static_cast<size_t>(n_outputs), Moments{});
-    sketches.assign(static_cast<size_t>(n_outputs), QuantileSketch{});
+    sketches.resize(static_cast<size_t>(n_outputs));
+    for (QuantileSketch& s : sketches) s.clear();
     successes = trials = 0;
     status_counts.fill(0);
     failure_counts.fill(0);
@@ -278,8 +279,8 @@ RunResult run_study(const Study& study, const RunOptions& options) {
     std::vector<std::string> status_names, bit_names;
     for (int s = 0; s < kStatusCount; ++s) status_names.emplace_back(status_name(s));
     for (int b = 0; b < kFailureBitCount; ++b) bit_names.emplace_back(failure_bit_name(b));
-    writer = std::make_unique<H5ResultWriter>(options.out_path, result.samples,
-                                              std::min<uint64_t>(chunk, 1u << 16),
+    // HDF5 chunks of 65536 rows (512 KiB of float64), whatever the block size.
+    writer = std::make_unique<H5ResultWriter>(options.out_path, result.samples, uint64_t{1} << 16,
                                               options.compress, inputs, outputs, status_names,
                                               bit_names);
   }

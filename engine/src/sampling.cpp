@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "h2vtol/engine/fields.hpp"
+#include "math_policy.hpp"
 #include "h2vtol/models/constants.hpp"
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/storage.hpp"
@@ -32,9 +33,8 @@ inline double unit_from_bits(uint64_t bits) { return static_cast<double>(bits >>
 
 Sampler::Sampler(SamplerKind kind, uint64_t seed, uint64_t samples, int dimensions)
     : kind_(kind), seed_(seed), samples_(std::max<uint64_t>(samples, 1)), dimensions_(dimensions) {
-  int bits = 1;
-  while ((uint64_t{1} << bits) < samples_) ++bits;
-  half_bits_ = (bits + 1) / 2;
+  bits_ = 1;
+  while ((uint64_t{1} << bits_) < samples_) ++bits_;
   if (kind_ == SamplerKind::sobol && dimensions_ > 0) {
     sobol_ = std::make_unique<tbb::enumerable_thread_specific<boost::random::sobol>>(
         boost::random::sobol(static_cast<std::size_t>(dimensions_)));
@@ -45,21 +45,30 @@ Sampler::Sampler(SamplerKind kind, uint64_t seed, uint64_t samples, int dimensio
 }
 
 uint64_t Sampler::permute(uint64_t index, int dimension) const {
-  // A balanced Feistel network on 2 * half_bits_ bits is a bijection of [0, 4^half_bits_);
-  // cycle-walking (re-applying until the result is < N) restricts it to [0, N).
-  const uint64_t mask = (uint64_t{1} << half_bits_) - 1;
+  // An alternating (unbalanced) Feistel network on exactly `bits_` bits, x = (L, R) with
+  // L of bits_ / 2 bits and R of the rest: each step XORs one part with a keyed hash of the
+  // other, so each is invertible and their composition is a bijection of [0, 2^bits_). Cycle
+  // walking (re-applying until the result is < N) restricts it to [0, N); 2^bits_ < 2N, so it
+  // takes fewer than two passes on average.
+  const int left_bits = bits_ / 2;
+  const int right_bits = bits_ - left_bits;
+  const uint64_t left_mask = (uint64_t{1} << left_bits) - 1;
+  const uint64_t right_mask = (uint64_t{1} << right_bits) - 1;
   const uint64_t key = stream_key(seed_, kStreamPermutation, static_cast<uint64_t>(dimension));
+  auto hash = [key](uint64_t half, uint64_t round) {
+    uint64_t h = (half ^ (key + round * 0x9e3779b97f4a7c15ULL)) * 0xbf58476d1ce4e5b9ULL;
+    h ^= h >> 31;
+    return h * 0x94d049bb133111ebULL >> 20;
+  };
   uint64_t x = index;
   do {
-    uint64_t left = x >> half_bits_;
-    uint64_t right = x & mask;
-    for (uint64_t round = 0; round < 4; ++round) {
-      const uint64_t f = mix64(key ^ (right + (round << 56))) & mask;
-      const uint64_t next = left ^ f;
-      left = right;
-      right = next;
-    }
-    x = (left << half_bits_) | right;
+    uint64_t left = x >> right_bits;
+    uint64_t right = x & right_mask;
+    left ^= hash(right, 0) & left_mask;
+    right ^= hash(left, 1) & right_mask;
+    left ^= hash(right, 2) & left_mask;
+    right ^= hash(left, 3) & right_mask;
+    x = (left << right_bits) | right;
   } while (x >= samples_);
   return x;
 }
@@ -161,14 +170,13 @@ void StudySampler::draw(uint64_t index, double* values) const {
   sampler_.uniforms(index, point);
   if (!correlated_.empty()) {
     // Gaussian copula: z = Phi^-1(u), z' = L z, u' = Phi(z').
-    static const boost::math::normal_distribution<double> standard;
     const int m = static_cast<int>(correlated_.size());
     double z[64];
-    for (int a = 0; a < m; ++a) z[a] = boost::math::quantile(standard, point[correlated_[a]]);
+    for (int a = 0; a < m; ++a) z[a] = detail::normal_quantile(point[correlated_[a]]);
     for (int a = 0; a < m; ++a) {
       double zc = 0.0;
       for (int b = 0; b <= a; ++b) zc += cholesky_(a, b) * z[b];
-      point[correlated_[a]] = std::clamp(boost::math::cdf(standard, zc), 0x1p-53, 1.0 - 0x1p-53);
+      point[correlated_[a]] = std::clamp(detail::normal_cdf(zc), 0x1p-53, 1.0 - 0x1p-53);
     }
   }
   for (int k = 0; k < d; ++k) values[k] = quantile(study_.sampled[fields_[k]].distribution, point[k]);

@@ -2,6 +2,8 @@
 // Wilson and Clopper-Pearson binomial intervals.
 #include "h2vtol/engine/statistics.hpp"
 
+#include "math_policy.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -203,6 +205,14 @@ void QuantileSketch::merge(const QuantileSketch& other) {
   max_ = std::max(max_, other.max_);
 }
 
+void QuantileSketch::clear() {
+  positive_.clear();
+  negative_.clear();
+  zeros_ = 0;
+  count_ = 0;
+  min_ = max_ = 0.0;
+}
+
 uint64_t QuantileSketch::count() const { return count_; }
 
 double QuantileSketch::quantile(double q) const {
@@ -243,6 +253,9 @@ double QuantileSketch::quantile(double q) const {
 // ---------------------------------------------------------------------------------------------
 namespace {
 
+// Clopper-Pearson: Boost.Math's ibeta_inv in double (errors still throw: they would be bugs).
+using DoublePolicy = boost::math::policies::policy<boost::math::policies::promote_double<false>>;
+
 void check_binomial(uint64_t successes, uint64_t n, double confidence, const char* what) {
   if (successes > n) {
     std::ostringstream msg;
@@ -266,8 +279,7 @@ Interval wilson_interval(uint64_t successes, uint64_t n, double confidence) {
   check_binomial(successes, n, confidence, "wilson_interval");
   if (n == 0) return {0.0, 1.0};
   const double alpha = 1.0 - confidence;
-  const double z = boost::math::quantile(boost::math::normal_distribution<double>(0.0, 1.0),
-                                         1.0 - alpha / 2.0);
+  const double z = detail::normal_quantile(1.0 - alpha / 2.0);
   const double nn = static_cast<double>(n);
   const double p = static_cast<double>(successes) / nn;
   const double z2 = z * z;
@@ -287,9 +299,9 @@ Interval clopper_pearson_interval(uint64_t successes, uint64_t n, double confide
   const double alpha = 1.0 - confidence;
   const double k = static_cast<double>(successes);
   const double nn = static_cast<double>(n);
-  const double lo = successes == 0 ? 0.0 : boost::math::ibeta_inv(k, nn - k + 1.0, alpha / 2.0);
+  const double lo = successes == 0 ? 0.0 : boost::math::ibeta_inv(k, nn - k + 1.0, alpha / 2.0, DoublePolicy());
   const double hi =
-      successes == n ? 1.0 : boost::math::ibeta_inv(k + 1.0, nn - k, 1.0 - alpha / 2.0);
+      successes == n ? 1.0 : boost::math::ibeta_inv(k + 1.0, nn - k, 1.0 - alpha / 2.0, DoublePolicy());
   return {lo, hi};
 }
 

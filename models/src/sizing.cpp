@@ -32,8 +32,9 @@ double fixed_mass_kg(const AircraftParams& ac) {
 }
 
 SizingResult size_aircraft(const AircraftParams& ac, const MissionParams& mission,
-                           const SizingParams& sizing, const Air& air) {
-  SizingResult result{};
+                           const SizingParams& sizing, const Air& air, bool with_metrics) {
+  SizingResult result;  // every member is assigned below (the history only up to its count)
+  result.metrics = Metrics{};
   const double fixed = fixed_mass_kg(ac);
   const double gd = ac.storage.gravimetric_density;
   const double usable = ac.storage.usable_fraction;
@@ -78,7 +79,7 @@ SizingResult size_aircraft(const AircraftParams& ac, const MissionParams& missio
   result.masses = mass_breakdown(ac.mass, fc_kg, ac.battery.mass_kg, hydrogen, gd);
   result.mission = fly_mission(ac, mission, m_design, air);
   result.hydrogen_required_kg = result.mission.hydrogen_with_reserve_kg / usable;
-  result.metrics = compute_metrics(ac, m_design, hydrogen, result.mission, air);
+  if (with_metrics) result.metrics = compute_metrics(ac, m_design, hydrogen, result.mission, air);
   return result;
 }
 

@@ -28,6 +28,7 @@ class H5ResultWriter {
   H5ResultWriter& operator=(const H5ResultWriter&) = delete;
 
   // Rows [first, first + n): inputs[k * n + j], outputs[k * n + j] (column-major blocks).
+  // Blocks must come in row order; rows are staged and written a chunk at a time.
   void write_block(uint64_t first, uint64_t n, const double* inputs, const double* outputs,
                    const uint8_t* status, const uint32_t* failures);
 

@@ -18,7 +18,7 @@ struct RunOptions {
   bool has_seed = false;      // override study.seed
   uint64_t seed = 0;
   int threads = 0;            // 0: all cores
-  uint64_t chunk = 16384;     // samples per block (nested: designs per block = chunk / inner)
+  uint64_t chunk = 4096;      // samples per block (nested: designs per block = chunk / inner)
   std::string out_path;       // "" writes no file
   bool compress = false;      // shuffle + deflate
   bool progress = false;      // live progress on stderr

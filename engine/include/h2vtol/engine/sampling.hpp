@@ -48,7 +48,7 @@ class Sampler {
   uint64_t seed_;
   uint64_t samples_;
   int dimensions_;
-  int half_bits_ = 1;                 // Feistel half width
+  int bits_ = 1;                      // Feistel width: 2^bits_ >= N > 2^(bits_ - 1)
   std::vector<double> sobol_shift_;   // Cranley-Patterson rotation per dimension
   // One Sobol engine per thread (building its direction tables per sample would dominate).
   std::unique_ptr<tbb::enumerable_thread_specific<boost::random::sobol>> sobol_;

@@ -2,6 +2,7 @@
 // Mergeable statistics of a stream of samples: moments (Welford / Chan), a relative-error
 // quantile sketch, and binomial confidence intervals. Merging partial statistics of sample
 // ranges in a fixed order gives the same result whatever the thread count.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -36,6 +37,8 @@ class QuantileSketch {
 
   void add(double x);  // NaN and +-inf are ignored (not counted)
   void merge(const QuantileSketch& other);
+  // Empties the sketch, keeping its memory (a block of a run reuses its sketches).
+  void clear();
   uint64_t count() const;
   // q in [0, 1]; for an empty sketch returns 0. The value v with rank ceil(q n) (q = 0: min,
   // q = 1: max), to within the relative accuracy above, clamped into [min, max].
@@ -50,6 +53,7 @@ class QuantileSketch {
     void merge(const Store& other);
     void cover(int64_t key_lo, int64_t key_hi);
     void fold_below(int64_t new_lo);
+    void clear() { std::fill(counts.begin(), counts.end(), uint64_t{0}); }
   };
   Store positive_;
   Store negative_;

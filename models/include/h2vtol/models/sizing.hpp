@@ -38,7 +38,9 @@ struct FixedPointOptions {
 };
 
 struct FixedPointHistory {
-  std::array<double, kMaxSizingIterations + 1> x{};  // x[0] = start, x[k] after iteration k
+  // x[0] = start, x[k] after iteration k; only x[0..iterations] are set (the rest is left
+  // uninitialised on purpose: zeroing 1.6 kB per sizing costs as much as a mission).
+  std::array<double, kMaxSizingIterations + 1> x;
   int iterations = 0;
 };
 
@@ -101,8 +103,10 @@ struct SizingResult {
 // m_total^(k+1) by eq. (66), relax by eq. (68) and test eq. (67). The final design has
 // m_H2 = (m_total - m_fixed) GD so that eq. (66) holds exactly; its mission and metrics are
 // evaluated at that mass.
+// `with_metrics` = false leaves `metrics` zero (a Monte Carlo sample that needs none of them
+// saves their cost).
 SizingResult size_aircraft(const AircraftParams& aircraft, const MissionParams& mission,
-                           const SizingParams& sizing, const Air& air);
+                           const SizingParams& sizing, const Air& air, bool with_metrics = true);
 
 // m_airframe + m_FC + m_battery + m_avionics + m_payload: the part of eq. (66) that does not
 // depend on the hydrogen.
