@@ -28,3 +28,7 @@ add_test(NAME hdf5_readback_h5py_pandas_h5dump
   COMMAND sh -c "rm -f \"$1\" && \"$0\" run \"$2\" --samples 5000 --out \"$1\" > /dev/null && /usr/bin/python3 \"$3\" \"$1\""
           $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/readback.h5
           ${PROJECT_SOURCE_DIR}/studies/baseline.toml ${CMAKE_CURRENT_SOURCE_DIR}/read_results.py)
+
+# Designs kept under version control are tests: each study's [expect] must hold (exit 5 if not).
+add_test(NAME study_expectations_baseline
+  COMMAND $<TARGET_FILE:h2vtol> run ${PROJECT_SOURCE_DIR}/studies/baseline.toml --no-write)

@@ -102,9 +102,11 @@ MissionResult fly_mission(const AircraftParams& ac, const MissionParams& m, doub
   // Hover: eq. (38) with thrust = weight (eq. 35) shared equally.
   const VerticalFlightPower hover = vertical_flight_power(ac.rotor, weight_N, 0.0, air);
   r.hover_power_W = hover.electrical_W + ac.avionics_power_W;
-  const VerticalFlightPower climb =
-      vertical_flight_power(ac.rotor, weight_N, m.climb_rate_m_s, air);
-  r.transition_power_W = climb.electrical_W + ac.avionics_power_W;
+  r.transition_power_W =
+      m.climb_rate_m_s == 0.0
+          ? r.hover_power_W
+          : vertical_flight_power(ac.rotor, weight_N, m.climb_rate_m_s, air).electrical_W +
+                ac.avionics_power_W;
 
   // Cruise: eq. (40)-(43).
   r.cruise_wing = wing_level_flight(ac.wing, mass_kg, v, air);
