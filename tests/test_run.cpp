@@ -362,8 +362,42 @@ TEST(RunBadInput, UnknownFieldPath) {
 
 TEST(RunBadInput, FieldsThatCannotVary) {
   EXPECT_NE(error_of("[rotor]\ncount = { dist = \"uniform\", min = 4, max = 6 }\n")
+                .find("an integer field takes dist = \"choice\""),
+            std::string::npos);
+  EXPECT_NE(error_of("[rotor]\ncount = { dist = \"choice\", values = [4, 5.5] }\n").find("not an integer"),
+            std::string::npos);
+  EXPECT_NE(error_of("[sizing]\nmax_iterations = { dist = \"choice\", values = [4, 5] }\n")
                 .find("cannot be given a distribution"),
             std::string::npos);
+}
+
+TEST(Run, IntegerAndChoiceFieldsTakeChoiceDistributions) {
+  const Study s = seed_study(
+      "kind = \"design_space\"\n",
+      "[rotor]\ncount = { dist = \"choice\", values = [4, 5, 6], weights = [1, 2, 1] }\n"
+      "[storage]\npreset = { dist = \"choice\", values = [\"compressed_350bar\", \"liquid\"] }\n");
+  EXPECT_EQ(s.aircraft.rotor.count, 5);  // nominal: the most likely value
+  const StudySampler sampler(s, {0, 1}, 1000, 3);
+  int counts[7] = {0};
+  int liquid = 0;
+  for (uint64_t i = 0; i < 1000; ++i) {
+    double v[2];
+    sampler.draw(i, v);
+    ModelParams p = s;
+    ASSERT_TRUE(sampler.apply(v, p));
+    ASSERT_GE(p.aircraft.rotor.count, 4);
+    ASSERT_LE(p.aircraft.rotor.count, 6);
+    ++counts[p.aircraft.rotor.count];
+    if (p.aircraft.storage.preset == StoragePreset::liquid) {
+      ++liquid;
+      // GD was not given: it follows the sampled preset (seed 8.3.1: liquid 0.15).
+      EXPECT_DOUBLE_EQ(p.aircraft.storage.gravimetric_density, 0.15);
+    }
+  }
+  // weights 1:2:1 -> 250, 500, 250 of 1000 (binomial sd ~ 14-16; 5 sd)
+  EXPECT_NEAR(counts[5], 500, 80);
+  EXPECT_NEAR(counts[4], 250, 70);
+  EXPECT_NEAR(liquid, 500, 80);
 }
 
 TEST(RunBadInput, SizingKindCannotRunAndNothingIsWritten) {

@@ -252,7 +252,7 @@ size_t edit_distance(std::string_view a, std::string_view b) {
 }  // namespace
 
 bool FieldSpec::can_vary() const {
-  if (type != FieldType::real && type != FieldType::choice) return false;
+  if (type == FieldType::text) return false;
   return !path.starts_with("study.") && !path.starts_with("sizing.") &&
          !path.starts_with("fuel_cell.polarization.preset");
 }

@@ -186,11 +186,11 @@ bool StudySampler::apply(const double* values, ModelParams& params) const {
   bool in_range = true;
   for (size_t k = 0; k < fields_.size(); ++k) {
     const FieldSpec& f = *study_.sampled[fields_[k]].field;
-    if (f.type == FieldType::choice) {
-      f.set_choice(params, static_cast<int>(values[k]));
-    } else {
+    if (f.type == FieldType::real) {
       in_range = in_range && f.in_range(values[k]);
       f.set_real(params, values[k]);
+    } else {  // choice index, or an integer from a choice of integers
+      f.set_choice(params, static_cast<int>(values[k]));
     }
   }
   if (preset_field_ >= 0 && study_.gravimetric_density_from_preset) {

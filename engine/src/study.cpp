@@ -251,6 +251,10 @@ struct Loader {
         d.kind != DistributionKind::fixed) {
       throw InputError(at + ": a choice field takes dist = \"choice\" (values = [names])");
     }
+    if (f.type == FieldType::integer && d.kind != DistributionKind::choice &&
+        d.kind != DistributionKind::fixed) {
+      throw InputError(at + ": an integer field takes dist = \"choice\" (values = [integers])");
+    }
     struct Param {
       const char* key;
       double* target;
@@ -368,7 +372,7 @@ struct Loader {
   // Nominal value of a sampled field: its mean; for a choice, the most likely value.
   static double default_nominal(const FieldSpec& f, const Distribution& d) {
     if (d.kind == DistributionKind::choice) {
-      if (f.type == FieldType::choice || d.values.size() < 2) {
+      if (f.type != FieldType::real || d.values.size() < 2) {
         size_t best = 0;
         for (size_t i = 0; i < d.weights.size(); ++i) {
           if (d.weights[i] > d.weights[best]) best = i;
@@ -390,8 +394,14 @@ struct Loader {
       throw InputError(at + "nominal " + detail_number(sf.nominal) + " outside the field's range " +
                        f.range_text());
     }
+    if (f.type == FieldType::integer && sf.nominal != std::floor(sf.nominal)) {
+      throw InputError(at + "nominal " + detail_number(sf.nominal) + " is not an integer");
+    }
     if (d.kind == DistributionKind::choice) {
       for (double v : d.values) {
+        if (f.type == FieldType::integer && v != std::floor(v)) {
+          throw InputError(at + "choice value " + detail_number(v) + " is not an integer");
+        }
         if (!f.in_range(v)) {
           throw InputError(at + "choice value " + detail_number(v) + " outside the field's range " +
                            f.range_text());
@@ -419,10 +429,10 @@ struct Loader {
   void add_sampled(SampledField sf) {
     std::erase_if(study.sampled, [&](const SampledField& o) { return o.path == sf.path; });
     const FieldSpec& f = *sf.field;
-    if (f.type == FieldType::choice) {
-      f.set_choice(study, static_cast<int>(sf.nominal));
-    } else {
+    if (f.type == FieldType::real) {
       f.set_real(study, sf.nominal);
+    } else {
+      f.set_choice(study, static_cast<int>(std::lround(sf.nominal)));
     }
     record(f, sf.line);
     study.sampled.push_back(std::move(sf));

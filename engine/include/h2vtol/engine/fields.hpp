@@ -33,8 +33,8 @@ struct FieldSpec {
   void (*set_text)(Study&, std::string) = nullptr;
 
   bool in_range(double value) const;
-  // Whether a study may give this field a distribution (real and choice fields, not the
-  // study's own settings or the sizing loop's controls).
+  // Whether a study may give this field a distribution (real, integer -- with a choice of
+  // integers -- and choice fields; not the study's own settings or the sizing loop's controls).
   bool can_vary() const;
   std::string range_text() const;   // "(0, 1]", "one of: a, b"
   std::string default_string() const;
