@@ -108,13 +108,8 @@ class Evaluator {
   void compute(Block& b) const {
     const int d = inputs();
     const int k_out = outputs();
-    double values[256];
-    std::vector<double> heap;
-    double* v = values;
-    if (d > 256) {
-      heap.resize(static_cast<size_t>(d));
-      v = heap.data();
-    }
+    ScratchValues scratch(d);
+    double* v = scratch.data();
     for (uint64_t j = 0; j < b.n; ++j) {
       const uint64_t index = b.first + j;
       outer_->draw(index, v);
@@ -169,7 +164,8 @@ class Evaluator {
       NominalDesign design{p, {}, r.outputs[static_cast<int>(Output::hydrogen_loaded_kg)]};
       const StudySampler sampler(study_, flight_fields_, inner,
                                  stream_key(seed_, kStreamInner, design_index));
-      double v[256];
+      ScratchValues scratch(sampler.dimensions());
+      double* v = scratch.data();
       for (uint64_t i = 0; i < inner; ++i) {
         sampler.draw(i, v);
         ModelParams q = p;

@@ -160,13 +160,8 @@ StudySampler::StudySampler(const Study& study, std::vector<int> fields, uint64_t
 
 void StudySampler::draw(uint64_t index, double* values) const {
   const int d = dimensions();
-  double u[64];
-  std::vector<double> heap;
-  double* point = u;
-  if (d > 64) {
-    heap.resize(static_cast<size_t>(d));
-    point = heap.data();
-  }
+  ScratchValues scratch(d);
+  double* point = scratch.data();
   sampler_.uniforms(index, point);
   if (!correlated_.empty()) {
     // Gaussian copula: z = Phi^-1(u), z' = L z, u' = Phi(z').

@@ -28,6 +28,20 @@ inline uint64_t stream_key(uint64_t seed, uint64_t stream, uint64_t index) {
   return mix64(mix64(mix64(seed) ^ stream) ^ index);
 }
 
+// n doubles, on the stack when there are few (the per-sample buffers of the samplers).
+class ScratchValues {
+ public:
+  explicit ScratchValues(int n) {
+    if (n > kInline) heap_.resize(static_cast<size_t>(n));
+  }
+  double* data() { return heap_.empty() ? inline_ : heap_.data(); }
+
+ private:
+  static constexpr int kInline = 64;
+  double inline_[kInline];
+  std::vector<double> heap_;
+};
+
 class Sampler {
  public:
   // `samples`: N of the study (Latin hypercube strata); `dimensions`: sampled fields.
