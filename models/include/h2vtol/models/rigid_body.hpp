@@ -1,0 +1,44 @@
+#pragma once
+// Rigid-body equations of motion, seed section 5 (eq. 18-26) with the state of eq. (71):
+// x = [u v w p q r phi theta psi x_N y_N z_N]: body-axis velocity v_B, body rates w_B, Euler
+// angles (roll phi, pitch theta, yaw psi; Z-Y-X sequence) and NED position p_N (z down).
+#include <Eigen/Dense>  // cross products (Geometry), solves (Cholesky, LU)
+
+namespace h2vtol {
+
+using State12 = Eigen::Matrix<double, 12, 1>;
+
+namespace state {
+inline constexpr int u = 0, v = 1, w = 2, p = 3, q = 4, r = 5, phi = 6, theta = 7, psi = 8,
+                     x_N = 9, y_N = 10, z_N = 11;
+}  // namespace state
+
+struct RigidBodyParams {
+  double mass_kg;
+  Eigen::Matrix3d inertia_kg_m2;  // eq. (2); any symmetric positive definite tensor
+};
+
+// Throws InputError naming the field (mass > 0, inertia symmetric positive definite).
+void validate(const RigidBodyParams& params);
+
+// R_NB: body-to-NED rotation of the Euler angles (Z-Y-X: psi, then theta, then phi).
+Eigen::Matrix3d rotation_ned_from_body(double phi, double theta, double psi);
+
+// eq. (22): gravity in body axes, m g [-sin(theta), cos(theta) sin(phi), cos(theta) cos(phi)].
+Eigen::Vector3d gravity_body_N(double mass_kg, double phi, double theta);
+
+// dx/dt for body-axis force F_B (gravity included by the caller) and moment M_B about the CG:
+// eq. (18): m dv_B/dt = F_B - w_B x (m v_B);
+// eq. (23): I dw_B/dt = M_B - w_B x (I w_B) (eq. 24-26 for principal axes);
+// Euler-angle kinematics: dphi = p + (q sin(phi) + r cos(phi)) tan(theta),
+//   dtheta = q cos(phi) - r sin(phi), dpsi = (q sin(phi) + r cos(phi)) / cos(theta);
+// position: dp_N/dt = R_NB v_B. Singular at theta = +-90 deg (Euler angles).
+State12 rigid_body_derivative(const RigidBodyParams& body, const State12& x,
+                              const Eigen::Vector3d& F_B, const Eigen::Vector3d& M_B);
+
+// Kinetic energy 1/2 m |v_B|^2 + 1/2 w_B^T I w_B, and the angular momentum about the CG in NED
+// axes, R_NB I w_B: both conserved by a torque-free body (the invariants the tests check).
+double kinetic_energy_J(const RigidBodyParams& body, const State12& x);
+Eigen::Vector3d angular_momentum_ned(const RigidBodyParams& body, const State12& x);
+
+}  // namespace h2vtol
