@@ -115,7 +115,9 @@ int run_bench(const std::string& path, const std::vector<std::string>& sets, uin
               int repeats) {
   const h2vtol::Study study = h2vtol::load_study(path, overrides_of(sets));
   const int all = static_cast<int>(std::thread::hardware_concurrency());
-  const std::string tmp = "results/.bench_" + std::to_string(getpid()) + ".h5";
+  const std::string tmp =
+      (std::filesystem::temp_directory_path() / ("h2vtol_bench_" + std::to_string(getpid()) + ".h5"))
+          .string();
   std::printf("h2vtol bench: %s (%s), %llu samples per run, median of %d runs\n",
               study.name.c_str(), h2vtol::study_kind_name(study.run.kind),
               static_cast<unsigned long long>(samples), repeats);

@@ -309,7 +309,10 @@ RunResult run_study(const Study& study, const RunOptions& options) {
                 return nullptr;
               }
               Block* b = nullptr;
-              pool.try_pop(b);
+              if (!pool.try_pop(b)) {  // cannot happen (tokens == pool size); stay safe anyway
+                blocks.push_back(std::make_unique<Block>());
+                b = blocks.back().get();
+              }
               const uint64_t rows = std::min(chunk, result.samples - next);
               b->reset(next, rows, n_in, n_out);
               next += rows;
