@@ -12,6 +12,7 @@ add_library(h2vtol_models
   src/validate.cpp
   src/rigid_body.cpp
   src/effectiveness.cpp
+  src/trim.cpp
 )
 add_library(h2vtol::models ALIAS h2vtol_models)
 target_include_directories(h2vtol_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,0 +1,52 @@
+#pragma once
+// Trim (seed section 11.1, eq. 69-70): hover (eq. 35-37 with the yaw balance) through the
+// bounded allocator, and steady level cruise (eq. 40-42 with angle of attack and pitch).
+#include <array>
+
+#include "h2vtol/models/allocation.hpp"
+#include "h2vtol/models/atmosphere.hpp"
+#include "h2vtol/models/effectiveness.hpp"
+#include "h2vtol/models/wing.hpp"
+
+namespace h2vtol {
+
+enum class TrimStatus { trimmed, infeasible, no_convergence };
+
+struct HoverTrim {
+  TrimStatus status;
+  std::array<double, kRotorCount> thrust_N;
+  Eigen::Matrix<double, 4, 1> residual;  // [F_z + m g, M_x, M_y, M_z] left over
+  double residual_norm;
+  std::array<bool, kRotorCount> saturated;
+};
+
+// Hover at zero tilt: thrusts with sum T_i = m g (eq. 35), sum x_i T_i = 0 (eq. 36),
+// sum y_i T_i = 0 (eq. 37) and the reaction torques balanced, within [min, max] per rotor
+// (a failed rotor: min = max = 0), closest to equal shares. Infeasible when no such thrusts
+// exist; the residual says by how much.
+HoverTrim trim_hover(const VehicleGeometry& geometry, double mass_kg,
+                     const std::array<double, kRotorCount>& min_thrust_N,
+                     const std::array<double, kRotorCount>& max_thrust_N);
+
+struct CruiseTrim {
+  TrimStatus status;
+  double angle_of_attack_rad;  // = pitch theta in level flight
+  double thrust_N;             // total of rotors 1-3 at phi = 90 deg, along x_B
+  double lift_N;
+  double drag_N;
+  double lift_coefficient;
+  double residual_x_N;         // sum of body-x forces at the solution
+  double residual_z_N;         // sum of body-z forces
+  int iterations;
+};
+
+// Level flight at airspeed V with the tilt rotors horizontal and the wing rotors off
+// (eq. 40-42): unknowns alpha and the thrust T; body-axis balance with the aerodynamic force of
+// eq. (21), the lift of eq. (14)-(15) with C_L = C_L0 + C_La alpha, the drag polar of eq. (17)
+// and gravity of eq. (22) at theta = alpha:
+//   T - D cos(a) + L sin(a) - m g sin(a) = 0,   -D sin(a) - L cos(a) + m g cos(a) = 0.
+// Newton's method; infeasible when the required C_L exceeds C_L,max (stall) or T < 0.
+CruiseTrim trim_cruise(const WingParams& wing, double mass_kg, double airspeed_m_s,
+                       const Air& air);
+
+}  // namespace h2vtol

@@ -1,0 +1,87 @@
+#include "h2vtol/models/trim.hpp"
+
+#include <cmath>
+
+#include "h2vtol/models/constants.hpp"
+
+namespace h2vtol {
+
+HoverTrim trim_hover(const VehicleGeometry& g, double mass_kg,
+                     const std::array<double, kRotorCount>& min_thrust_N,
+                     const std::array<double, kRotorCount>& max_thrust_N) {
+  const Eigen::Matrix<double, 4, kRotorCount> B = control_effectiveness(g, {0.0, 0.0, 0.0});
+  const double weight = mass_kg * kGravity_m_s2;
+  const Eigen::Matrix<double, 4, 1> u(-weight, 0.0, 0.0, 0.0);  // F_z = -m g (up), no moments
+  Eigen::Matrix<double, kRotorCount, 1> lo, hi, nominal;
+  for (int i = 0; i < kRotorCount; ++i) {
+    lo[i] = min_thrust_N[static_cast<size_t>(i)];
+    hi[i] = max_thrust_N[static_cast<size_t>(i)];
+    nominal[i] = weight / kRotorCount;
+  }
+  const auto r = bounded_allocate(B, u, lo, hi, nominal);
+  HoverTrim t;
+  t.status = r.status == AllocationStatus::achieved ? TrimStatus::trimmed
+             : r.status == AllocationStatus::no_convergence ? TrimStatus::no_convergence
+                                                             : TrimStatus::infeasible;
+  for (int i = 0; i < kRotorCount; ++i) {
+    t.thrust_N[static_cast<size_t>(i)] = r.a[i];
+    t.saturated[static_cast<size_t>(i)] = r.at_upper[i] || (r.at_lower[i] && lo[i] < hi[i] && lo[i] > 0.0);
+  }
+  t.residual = r.achieved - u;
+  t.residual_norm = r.residual_norm;
+  return t;
+}
+
+CruiseTrim trim_cruise(const WingParams& wing, double mass_kg, double v, const Air& air) {
+  const double weight = mass_kg * kGravity_m_s2;
+  const double qs = 0.5 * air.density_kg_m3 * v * v * wing.area_m2;
+  const double cla = lift_curve_slope_per_rad(aspect_ratio(wing.span_m, wing.area_m2));  // (15)
+  const double k = induced_drag_factor(wing);
+  auto residual = [&](double alpha, double thrust, double* rx, double* rz) {
+    const double cl = wing.zero_lift_coefficient + cla * alpha;               // eq. (15)
+    const double lift = qs * cl;                                              // eq. (14)
+    const double drag = qs * (wing.zero_lift_drag_coefficient + k * cl * cl);  // eq. (16)-(17)
+    const double ca = std::cos(alpha), sa = std::sin(alpha);
+    *rx = thrust - drag * ca + lift * sa - weight * sa;  // eq. (20)-(22), x
+    *rz = -drag * sa - lift * ca + weight * ca;          // z
+  };
+  // Start from eq. (41)-(42) and (40): L = m g, T = D.
+  CruiseTrim t{};
+  double alpha = (weight / qs - wing.zero_lift_coefficient) / cla;
+  double thrust = qs * (wing.zero_lift_drag_coefficient + k * std::pow(weight / qs, 2));
+  t.status = TrimStatus::no_convergence;
+  for (int it = 0; it < 50; ++it) {
+    double rx, rz;
+    residual(alpha, thrust, &rx, &rz);
+    t.iterations = it;
+    if (std::abs(rx) + std::abs(rz) < 1e-12 * weight) {
+      t.status = TrimStatus::trimmed;
+      break;
+    }
+    // Jacobian by central differences in alpha; d/dT is exact (rx: 1, rz: 0).
+    const double h = 1e-7;
+    double rx_p, rz_p, rx_m, rz_m;
+    residual(alpha + h, thrust, &rx_p, &rz_p);
+    residual(alpha - h, thrust, &rx_m, &rz_m);
+    const double dx_da = (rx_p - rx_m) / (2 * h), dz_da = (rz_p - rz_m) / (2 * h);
+    if (dz_da == 0.0) break;
+    // [dx_da 1; dz_da 0] [da; dT] = -[rx; rz]
+    const double da = -rz / dz_da;
+    const double dT = -rx - dx_da * da;
+    alpha += da;
+    thrust += dT;
+  }
+  const double cl = wing.zero_lift_coefficient + cla * alpha;
+  t.angle_of_attack_rad = alpha;
+  t.thrust_N = thrust;
+  t.lift_coefficient = cl;
+  t.lift_N = qs * cl;
+  t.drag_N = qs * (wing.zero_lift_drag_coefficient + k * cl * cl);
+  residual(alpha, thrust, &t.residual_x_N, &t.residual_z_N);
+  if (t.status == TrimStatus::trimmed && (cl > wing.max_lift_coefficient || thrust < 0.0)) {
+    t.status = TrimStatus::infeasible;  // stalled, or a glide (no thrust needed)
+  }
+  return t;
+}
+
+}  // namespace h2vtol

@@ -1,0 +1,94 @@
+// Trim (seed 11.1): hover by eq. (35)-(37) with the yaw balance, cruise by eq. (40)-(42).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "h2vtol/models/trim.hpp"
+
+namespace h2vtol {
+namespace {
+
+constexpr double kG = 9.81;
+constexpr double kXf = 0.6, kXr = -0.4, kYw = 0.8, kR = 0.25, kCq = 0.01;
+
+TEST(HoverTrim, SatisfiesEq35To37AndTheYawBalance) {
+  const VehicleGeometry g = seed_layout(kXf, kXr, kYw, kR, kCq);
+  const double m = 9.78;
+  const HoverTrim t = trim_hover(g, m, {0, 0, 0, 0, 0}, {36, 36, 36, 36, 36});
+  ASSERT_EQ(t.status, TrimStatus::trimmed);
+  double sum = 0, sum_x = 0, sum_y = 0, yaw = 0;
+  for (int i = 0; i < kRotorCount; ++i) {
+    const auto& r = g.rotors[static_cast<size_t>(i)];
+    const double T = t.thrust_N[static_cast<size_t>(i)];
+    sum += T;
+    sum_x += r.position_m.x() * T;
+    sum_y += r.position_m.y() * T;
+    yaw += r.spin * kCq * kR * T;  // eq. (30)-(31) at phi = 0
+    EXPECT_GE(T, 0.0);
+    EXPECT_LE(T, 36.0);
+  }
+  EXPECT_NEAR(sum, m * kG, 1e-9);  // eq. (35)
+  EXPECT_NEAR(sum_x, 0.0, 1e-9);   // eq. (36)
+  EXPECT_NEAR(sum_y, 0.0, 1e-9);   // eq. (37)
+  EXPECT_NEAR(yaw, 0.0, 1e-9);
+}
+
+TEST(HoverTrim, TooHeavyAircraftHasNoHoverTrimAndSaysSo) {
+  const VehicleGeometry g = seed_layout(kXf, kXr, kYw, kR, kCq);
+  // 5 x 36 N = 180 N < m g = 196 N at 20 kg.
+  const HoverTrim t = trim_hover(g, 20.0, {0, 0, 0, 0, 0}, {36, 36, 36, 36, 36});
+  EXPECT_EQ(t.status, TrimStatus::infeasible);
+  EXPECT_GT(t.residual_norm, 10.0);
+  for (bool s : t.saturated) EXPECT_TRUE(s);
+}
+
+WingParams seed_wing() {
+  WingParams w{};
+  w.area_m2 = 0.8;
+  w.span_m = 2.0;
+  w.zero_lift_drag_coefficient = 0.025;
+  w.induced_drag_model = InducedDragModel::given;
+  w.induced_drag_factor = 0.05;
+  w.max_lift_coefficient = 1.4;
+  w.zero_lift_coefficient = 0.0;
+  w.lift_coefficient_mode = LiftCoefficientMode::required;
+  w.cruise_lift_coefficient = 0.6;
+  return w;
+}
+
+TEST(CruiseTrim, SatisfiesTheBodyForceBalanceAndEq40To42) {
+  const WingParams w = seed_wing();
+  const Air air{288.15, 101325.0, 1.225};
+  const double m = 9.78, v = 20.0;
+  const CruiseTrim t = trim_cruise(w, m, v, air);
+  ASSERT_EQ(t.status, TrimStatus::trimmed);
+  // Recompute the forces from the formulas at the returned alpha and T.
+  const double qs = 0.5 * 1.225 * v * v * 0.8;
+  const double cla = 2 * 3.14159265358979323846 / (1 + 2 / (2.0 * 2.0 / 0.8));  // eq. (15), AR 5
+  const double a = t.angle_of_attack_rad;
+  const double cl = cla * a;
+  const double lift = qs * cl, drag = qs * (0.025 + 0.05 * cl * cl);
+  const double weight = m * kG;
+  EXPECT_NEAR(t.thrust_N - drag * std::cos(a) + lift * std::sin(a) - weight * std::sin(a), 0.0,
+              1e-9 * weight);
+  EXPECT_NEAR(-drag * std::sin(a) - lift * std::cos(a) + weight * std::cos(a), 0.0, 1e-9 * weight);
+  // Eliminating between the two: L = W - D tan(alpha) and T = D / cos(alpha), which become
+  // eq. (41)-(42) L = m g and eq. (40) T = D as alpha -> 0.
+  EXPECT_NEAR(lift, weight - drag * std::tan(a), 1e-9 * weight);
+  EXPECT_NEAR(t.thrust_N, drag / std::cos(a), 1e-9 * weight);
+  EXPECT_GT(a, 0.0);
+  EXPECT_NEAR(t.lift_N, lift, 1e-9 * weight);
+  EXPECT_NEAR(t.drag_N, drag, 1e-9 * weight);
+}
+
+TEST(CruiseTrim, TooSlowStallsAndSaysSo) {
+  const WingParams w = seed_wing();
+  const Air air{288.15, 101325.0, 1.225};
+  // C_L needed ~ m g / (q S) > 1.4 below ~11.8 m/s (the stall speed of the report).
+  const CruiseTrim t = trim_cruise(w, 9.78, 9.0, air);
+  EXPECT_EQ(t.status, TrimStatus::infeasible);
+  EXPECT_GT(t.lift_coefficient, 1.4);
+}
+
+}  // namespace
+}  // namespace h2vtol
