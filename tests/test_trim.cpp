@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "h2vtol/models/authority.hpp"
 #include "h2vtol/models/trim.hpp"
 
 namespace h2vtol {
@@ -88,6 +89,40 @@ TEST(CruiseTrim, TooSlowStallsAndSaysSo) {
   const CruiseTrim t = trim_cruise(w, 9.78, 9.0, air);
   EXPECT_EQ(t.status, TrimStatus::infeasible);
   EXPECT_GT(t.lift_coefficient, 1.4);
+}
+
+}  // namespace
+}  // namespace h2vtol
+
+namespace h2vtol {
+namespace {
+
+TEST(ControlAuthority, SeedFormulasAndTheAllocatorsLimits) {
+  const VehicleGeometry g = seed_layout(kXf, kXr, kYw, kR, 0.0);  // no reaction torques
+  const double m = 9.78;
+  const Eigen::Vector3d inertia(1.5, 1.2, 2.4);
+  const std::array<double, kRotorCount> lo{0, 0, 0, 0, 0}, hi{36, 36, 36, 36, 36};
+  const ControlAuthority a = hover_control_authority(g, m, inertia, lo, hi);
+  // eq. (76)-(77): 2 y_w T_max = 2 x 0.8 x 36 = 57.6 N m; / I_xx = 38.4 rad/s^2.
+  EXPECT_NEAR(a.seed_roll_moment_Nm, 57.6, 1e-12);
+  EXPECT_NEAR(a.seed_roll_acceleration_rad_s2, 38.4, 1e-12);
+  // eq. (78) at T_1 = T_max, T_2 = T_3 = 0: 36 x 0.6 = 21.6 N m.
+  EXPECT_NEAR(a.seed_pitch_moment_Nm, 21.6, 1e-12);
+  // Holding the weight (95.9 N) costs authority: the allocator's roll limit is below eq. (76)'s,
+  // and it is attainable (a hover trim with that moment exists) while 1 % more is not.
+  EXPECT_GT(a.max_moment_Nm.x(), 0.0);
+  EXPECT_LT(a.max_moment_Nm.x(), a.seed_roll_moment_Nm);
+  // The defining property of the limit: the allocator meets that roll moment while holding the
+  // weight with pitch and yaw balanced, and does not meet 1 % more.
+  const Eigen::Matrix<double, 4, kRotorCount> B = control_effectiveness(g, {0, 0, 0});
+  Eigen::Matrix<double, kRotorCount, 1> lov = Eigen::Matrix<double, kRotorCount, 1>::Zero(),
+                                        hiv = Eigen::Matrix<double, kRotorCount, 1>::Constant(36),
+                                        nom = Eigen::Matrix<double, kRotorCount, 1>::Constant(m * kG / 5);
+  Eigen::Matrix<double, 4, 1> u(-m * kG, a.max_moment_Nm.x(), 0, 0);
+  EXPECT_EQ(bounded_allocate(B, u, lov, hiv, nom).status, AllocationStatus::achieved);
+  u[1] *= 1.01;
+  EXPECT_NE(bounded_allocate(B, u, lov, hiv, nom).status, AllocationStatus::achieved);
+  EXPECT_NEAR(a.max_angular_acceleration_rad_s2.x(), a.max_moment_Nm.x() / 1.5, 1e-12);
 }
 
 }  // namespace
