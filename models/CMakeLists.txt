@@ -14,6 +14,7 @@ add_library(h2vtol_models
   src/effectiveness.cpp
   src/trim.cpp
   src/authority.cpp
+  src/aircraft_dynamics.cpp
 )
 add_library(h2vtol::models ALIAS h2vtol_models)
 target_include_directories(h2vtol_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

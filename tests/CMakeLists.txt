@@ -25,6 +25,7 @@ h2vtol_test(test_dynamics)
 h2vtol_test(test_allocation)
 h2vtol_test(test_trim)
 h2vtol_test(test_linearize)
+h2vtol_test(test_aircraft_dynamics)
 target_link_libraries(test_run PRIVATE HDF5::HDF5)
 
 # The results file read by h5py, pandas and h5dump alone (Debian's /usr/bin/python3).
