@@ -6,6 +6,7 @@
 #include <string>
 
 #include "h2vtol/models/error.hpp"
+#include "h2vtol/models/wing.hpp"
 
 namespace h2vtol::test {
 
@@ -22,6 +23,23 @@ void expect_input_error_naming(F&& f, const std::string& field) {
     EXPECT_NE(std::string(e.what()).find(field), std::string::npos)
         << "message '" << e.what() << "' does not name " << field;
   }
+}
+
+// Seed 13.2.1's wing: S = 0.8 m^2, b = 2 m, C_D0 = 0.025, K = 0.05, C_L fixed at 0.6;
+// C_L,max 1.4 (seed silent), e 0.85 (seed 4.1.2: 0.8-0.9).
+inline WingParams seed_wing() {
+  WingParams w{};
+  w.area_m2 = 0.8;
+  w.span_m = 2.0;
+  w.zero_lift_drag_coefficient = 0.025;
+  w.induced_drag_model = InducedDragModel::given;
+  w.induced_drag_factor = 0.05;
+  w.oswald_efficiency = 0.85;
+  w.max_lift_coefficient = 1.4;
+  w.zero_lift_coefficient = 0.0;
+  w.lift_coefficient_mode = LiftCoefficientMode::fixed;
+  w.cruise_lift_coefficient = 0.6;
+  return w;
 }
 
 }  // namespace h2vtol::test

@@ -5,6 +5,7 @@
 
 #include "h2vtol/models/authority.hpp"
 #include "h2vtol/models/trim.hpp"
+#include "test_support.hpp"
 
 namespace h2vtol {
 namespace {
@@ -44,16 +45,8 @@ TEST(HoverTrim, TooHeavyAircraftHasNoHoverTrimAndSaysSo) {
 }
 
 WingParams seed_wing() {
-  WingParams w{};
-  w.area_m2 = 0.8;
-  w.span_m = 2.0;
-  w.zero_lift_drag_coefficient = 0.025;
-  w.induced_drag_model = InducedDragModel::given;
-  w.induced_drag_factor = 0.05;
-  w.max_lift_coefficient = 1.4;
-  w.zero_lift_coefficient = 0.0;
-  w.lift_coefficient_mode = LiftCoefficientMode::required;
-  w.cruise_lift_coefficient = 0.6;
+  WingParams w = test::seed_wing();
+  w.lift_coefficient_mode = LiftCoefficientMode::required;  // trim solves for C_L
   return w;
 }
 

@@ -27,21 +27,7 @@ using test::rel;
 
 const Air kSeaLevel{288.15, 101325.0, kRho};
 
-// Seed 13.2.1: S = 0.8 m^2, b = 2 m, C_D0 = 0.025, K = 0.05, C_L,cruise = 0.6.
-WingParams seed_wing() {
-  WingParams w{};
-  w.area_m2 = 0.8;
-  w.span_m = 2.0;
-  w.zero_lift_drag_coefficient = 0.025;
-  w.induced_drag_model = InducedDragModel::given;
-  w.induced_drag_factor = 0.05;
-  w.oswald_efficiency = 0.85;
-  w.max_lift_coefficient = 1.4;
-  w.zero_lift_coefficient = 0.0;
-  w.lift_coefficient_mode = LiftCoefficientMode::fixed;
-  w.cruise_lift_coefficient = 0.6;
-  return w;
-}
+using test::seed_wing;
 
 
 // ---------------------------------------------------------------------------------------------
