@@ -120,3 +120,55 @@ TEST(ControlAuthority, SeedFormulasAndTheAllocatorsLimits) {
 
 }  // namespace
 }  // namespace h2vtol
+
+namespace h2vtol {
+namespace {
+
+CorridorAero corridor_aero(double cm_alpha = 0.0) {
+  // Seed 13.2.1 wing, AR 5 lift slope 2 pi / 1.4 (eq. 15); the seed gives no C_m,alpha.
+  return {0.8, 2.0, 0.4, 0.0, 2 * 3.14159265358979323846 / 1.4, 0.025, 0.05, cm_alpha, 1.4};
+}
+
+TEST(TransitionTrim, AtZeroSpeedAndTiltItIsTheHoverTrim) {
+  const VehicleGeometry g = seed_layout(kXf, kXr, kYw, kR, kCq);
+  const std::array<double, kRotorCount> hi{36, 36, 36, 36, 36};
+  const TransitionTrim t = trim_transition(g, corridor_aero(), 9.78, 0.0, 0.0, 1.225, hi, 0.0, 0.0, 1);
+  ASSERT_EQ(t.status, TrimStatus::trimmed);
+  // eq. (35): the thrusts carry the weight; the moments balance as in the hover trim.
+  EXPECT_NEAR(t.total_thrust_N, 9.78 * kG, 1e-6);
+  double sum_x = 0;
+  for (int i = 0; i < kRotorCount; ++i) sum_x += g.rotors[static_cast<size_t>(i)].position_m.x() * t.thrust_N[static_cast<size_t>(i)];
+  EXPECT_NEAR(sum_x, 0.0, 1e-6);  // eq. (36)
+}
+
+TEST(TransitionTrim, FastAndTiltedFliesOnTheWing) {
+  // At 20 m/s with the rotors horizontal, the wing carries the weight: the wing rotors carry
+  // little, and the forward thrust is of the order of the drag (eq. 40-42).
+  const VehicleGeometry g = seed_layout(kXf, kXr, kYw, kR, kCq);
+  const std::array<double, kRotorCount> hi{36, 36, 36, 36, 36};
+  const double pi = 3.14159265358979323846;
+  const TransitionTrim t = trim_transition(g, corridor_aero(), 9.78, 20.0, pi / 2, 1.225, hi);
+  ASSERT_EQ(t.status, TrimStatus::trimmed);
+  EXPECT_LT(t.thrust_N[3] + t.thrust_N[4], 0.5 * 9.78 * kG);
+  EXPECT_GT(t.angle_of_attack_rad, 0.0);
+  // With a pitch-stable wing (C_m,alpha < 0) nothing can balance its nose-down moment at
+  // phi = 90 deg: horizontal rotors at z = 0 and the wing rotors at x = 0 give no M_y (eq. 29),
+  // so trim needs alpha = 0, where the wing lifts nothing. A tail or elevator is missing from
+  // the seed's model; the corridor says so.
+  const TransitionTrim stable = trim_transition(g, corridor_aero(-0.5), 9.78, 20.0, pi / 2, 1.225, hi);
+  EXPECT_EQ(stable.status, TrimStatus::infeasible);
+}
+
+TEST(TransitionTrim, SlowWithRotorsTiltedHasNoTrim) {
+  // At 5 m/s the wing lifts ~1/16 of what it does at 20 m/s; with rotors 1-3 horizontal the
+  // wing rotors (2 x 36 N = 72 N) cannot carry 96 N: no trim, and it says so.
+  const VehicleGeometry g = seed_layout(kXf, kXr, kYw, kR, kCq);
+  const std::array<double, kRotorCount> hi{36, 36, 36, 36, 36};
+  const double pi = 3.14159265358979323846;
+  const TransitionTrim t = trim_transition(g, corridor_aero(), 9.78, 5.0, pi / 2, 1.225, hi);
+  EXPECT_EQ(t.status, TrimStatus::infeasible);
+  EXPECT_GT(t.residual_norm, 1.0);
+}
+
+}  // namespace
+}  // namespace h2vtol

@@ -84,4 +84,47 @@ CruiseTrim trim_cruise(const WingParams& wing, double mass_kg, double v, const A
   return t;
 }
 
+TransitionTrim trim_transition(const VehicleGeometry& g, const CorridorAero& a, double mass_kg,
+                               double v, double tilt, double rho,
+                               const std::array<double, kRotorCount>& max_thrust_N,
+                               double alpha_min, double alpha_max, int steps) {
+  const auto W = wrench_effectiveness(g, {tilt, tilt, tilt});
+  // Rows [F_x, F_z, M_x, M_y, M_z] of the wrench (F_y is zero for every rotor).
+  Eigen::Matrix<double, 5, kRotorCount> B;
+  B.row(0) = W.row(0);
+  B.bottomRows<4>() = W.bottomRows<4>();
+  Eigen::Matrix<double, kRotorCount, 1> lo = Eigen::Matrix<double, kRotorCount, 1>::Zero(), hi;
+  for (int i = 0; i < kRotorCount; ++i) hi[i] = max_thrust_N[static_cast<size_t>(i)];
+  const double weight = mass_kg * kGravity_m_s2;
+  const double qs = 0.5 * rho * v * v * a.area_m2;
+  TransitionTrim best{TrimStatus::infeasible, v, tilt, 0.0, {}, INFINITY, INFINITY};
+  for (int k = 0; k < steps; ++k) {
+    const double alpha = alpha_min + (alpha_max - alpha_min) * k / std::max(1, steps - 1);
+    const double cl = a.zero_lift_coefficient + a.lift_slope_per_rad * alpha;  // eq. (15)
+    if (v > 0.0 && cl > a.max_lift_coefficient) continue;                     // stalled
+    const double lift = qs * cl;                                               // eq. (14)
+    const double drag = qs * (a.zero_lift_drag_coefficient + a.induced_drag_factor * cl * cl);
+    const double ca = std::cos(alpha), sa = std::sin(alpha);
+    // Wing (eq. 21, 33) and gravity at theta = alpha (eq. 22), in [F_x, F_z, M_x, M_y, M_z].
+    Eigen::Matrix<double, 5, 1> external;
+    external << -drag * ca + lift * sa - weight * sa, -drag * sa - lift * ca + weight * ca, 0.0,
+        qs * a.mean_chord_m * a.pitch_moment_alpha * alpha, 0.0;
+    Eigen::Matrix<double, kRotorCount, 1> nominal =
+        Eigen::Matrix<double, kRotorCount, 1>::Constant(0.0);
+    const auto r = bounded_allocate(B, (-external).eval(), lo, hi, nominal);
+    const double total = r.a.sum();
+    const bool attained = r.status == AllocationStatus::achieved;
+    const bool better = attained ? (best.status != TrimStatus::trimmed || total < best.total_thrust_N)
+                                 : (best.status != TrimStatus::trimmed && r.residual_norm < best.residual_norm);
+    if (better) {
+      best.status = attained ? TrimStatus::trimmed : TrimStatus::infeasible;
+      best.angle_of_attack_rad = alpha;
+      for (int i = 0; i < kRotorCount; ++i) best.thrust_N[static_cast<size_t>(i)] = r.a[i];
+      best.total_thrust_N = total;
+      best.residual_norm = r.residual_norm;
+    }
+  }
+  return best;
+}
+
 }  // namespace h2vtol

@@ -49,4 +49,34 @@ struct CruiseTrim {
 CruiseTrim trim_cruise(const WingParams& wing, double mass_kg, double airspeed_m_s,
                        const Air& air);
 
+// Trim at an intermediate tilt (the transition corridor, seed 6.2 and 11.1): level flight at
+// airspeed V with rotors 1-3 at tilt phi and the body pitched to theta = alpha; for each alpha
+// on a grid in [alpha_min, alpha_max] the five thrusts are allocated (bounded_allocate) to
+// cancel the wing's force and moment (eq. 21, 32-34) and gravity (eq. 22) in the rows
+// [F_x, F_z, M_x, M_y, M_z]; the trim is the attainable alpha with the least total thrust.
+struct CorridorAero {
+  double area_m2, span_m, mean_chord_m;
+  double zero_lift_coefficient, lift_slope_per_rad;
+  double zero_lift_drag_coefficient, induced_drag_factor;
+  double pitch_moment_alpha;  // C_m,alpha (eq. 33)
+  double max_lift_coefficient;
+};
+
+struct TransitionTrim {
+  TrimStatus status;
+  double airspeed_m_s;
+  double tilt_rad;
+  double angle_of_attack_rad;
+  std::array<double, kRotorCount> thrust_N;
+  double total_thrust_N;
+  double residual_norm;  // of the best alpha when infeasible
+};
+
+TransitionTrim trim_transition(const VehicleGeometry& geometry, const CorridorAero& aero,
+                               double mass_kg, double airspeed_m_s, double tilt_rad,
+                               double density_kg_m3,
+                               const std::array<double, kRotorCount>& max_thrust_N,
+                               double alpha_min_rad = -0.1, double alpha_max_rad = 0.25,
+                               int alpha_steps = 71);
+
 }  // namespace h2vtol
