@@ -173,6 +173,16 @@ TEST(CliRun, NestedAndDesignSpaceStudiesRun) {
   EXPECT_EQ(d.exit_code, 0) << d.output;
 }
 
+TEST(Cli, PeakPowerAboveStackPlusBatteryFailsThePowerCheck) {
+  // Hover needs 970 W; a 500 W stack plus a battery limited to 100 W gives 600 W. The battery's
+  // energy (470 W x 300 s = 39 Wh) is within its 75 Wh: only the power check fails.
+  const CliRun r = run("size " + kSeed +
+                       " --json --set fuel_cell.rated_power_W=500 --set battery.max_power_W=100");
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_TRUE(has(r.output, "\"power\":false")) << r.output;
+  EXPECT_TRUE(has(r.output, "\"battery\":true")) << r.output;
+}
+
 TEST(Cli, FieldsPrintsTheTable) {
   const CliRun r = run("fields");
   ASSERT_EQ(r.exit_code, 0);

@@ -45,15 +45,7 @@ AircraftParams seed_aircraft() {
   a.rotor.motor_efficiency = 0.85;
   a.rotor.propulsive_efficiency = 0.75;
   a.rotor.max_thrust_N = 36.0;
-  a.wing.area_m2 = 0.8;
-  a.wing.span_m = 2.0;
-  a.wing.zero_lift_drag_coefficient = 0.025;
-  a.wing.induced_drag_model = InducedDragModel::given;
-  a.wing.induced_drag_factor = 0.05;
-  a.wing.oswald_efficiency = 0.85;
-  a.wing.max_lift_coefficient = 1.4;
-  a.wing.lift_coefficient_mode = LiftCoefficientMode::fixed;
-  a.wing.cruise_lift_coefficient = 0.6;
+  a.wing = test::seed_wing();
   a.fuel_cell.model = FuelCellModel::constant;
   a.fuel_cell.efficiency = 0.55;
   a.fuel_cell.rated_power_W = 2000.0;

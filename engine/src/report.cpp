@@ -34,6 +34,7 @@ DesignChecks check_design(const Study& study, const SizingResult& r) {
   c.loiter_stall_ok = study.mission.loiter_mode != LoiterMode::cruise_min_power ||
                       study.mission.loiter_s == 0.0 || !r.mission.loiter_wing.stalled;
   c.battery_ok = r.mission.battery_sufficient;
+  c.power_ok = r.mission.power_sufficient;
   c.fuel_cell_curve_ok = r.mission.fuel_cell_curve_sufficient;
   return c;
 }
@@ -128,9 +129,10 @@ std::string sizing_report_text(const SizedDesign& d) {
 
   const DesignChecks& c = d.checks;
   out += "\nChecks\n";
-  out += fmt("  thrust-to-weight %s, cruise stall %s, loiter stall %s, battery %s, fuel cell curve %s\n",
+  out += fmt("  thrust-to-weight %s, cruise stall %s, loiter stall %s, battery energy %s, "
+             "peak power %s, fuel cell curve %s\n",
              yes_no(c.thrust_to_weight_ok), yes_no(c.cruise_stall_ok), yes_no(c.loiter_stall_ok),
-             yes_no(c.battery_ok), yes_no(c.fuel_cell_curve_ok));
+             yes_no(c.battery_ok), yes_no(c.power_ok), yes_no(c.fuel_cell_curve_ok));
   out += c.all_ok() ? "  design meets every check\n" : "  DESIGN FAILS A CHECK\n";
 
   out += "\nIteration history (eq. 64-68)\n";
@@ -222,6 +224,7 @@ std::string sizing_report_json(const SizedDesign& d) {
   j.field("cruise_stall", d.checks.cruise_stall_ok);
   j.field("loiter_stall", d.checks.loiter_stall_ok);
   j.field("battery", d.checks.battery_ok);
+  j.field("power", d.checks.power_ok);
   j.field("fuel_cell_curve", d.checks.fuel_cell_curve_ok);
   j.field("all", d.checks.all_ok());
   j.end_object();

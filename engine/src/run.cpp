@@ -234,7 +234,6 @@ RunResult run_study(const Study& study, const RunOptions& options) {
   }
   const int n_in = evaluator.inputs();
   const int n_out = evaluator.outputs();
-  for (int k : evaluator.outer().fields()) result.input_names.push_back(study.sampled[k].path);
   for (int k = 0; k < n_out; ++k) {
     OutputStatistics o;
     if (k < kOutputCount) {
@@ -254,6 +253,11 @@ RunResult run_study(const Study& study, const RunOptions& options) {
     chunk = std::max<uint64_t>(1, options.chunk / static_cast<uint64_t>(study.run.inner_samples));
   }
 
+  // The names of /status codes and /failure_modes bits (index = code, bit).
+  std::vector<std::string> status_names, bit_names;
+  for (int s = 0; s < kStatusCount; ++s) status_names.emplace_back(status_name(s));
+  for (int b = 0; b < kFailureBitCount; ++b) bit_names.emplace_back(failure_bit_name(b));
+
   std::unique_ptr<H5ResultWriter> writer;
   if (!options.out_path.empty()) {
     std::vector<H5Column> inputs, outputs;
@@ -272,9 +276,6 @@ RunResult run_study(const Study& study, const RunOptions& options) {
       inputs.push_back(std::move(c));
     }
     for (const OutputStatistics& o : result.outputs) outputs.push_back({o.name, o.unit, {}});
-    std::vector<std::string> status_names, bit_names;
-    for (int s = 0; s < kStatusCount; ++s) status_names.emplace_back(status_name(s));
-    for (int b = 0; b < kFailureBitCount; ++b) bit_names.emplace_back(failure_bit_name(b));
     // HDF5 chunks of 65536 rows (512 KiB of float64), whatever the block size.
     writer = std::make_unique<H5ResultWriter>(options.out_path, result.samples, uint64_t{1} << 16,
                                               options.compress, inputs, outputs, status_names,
@@ -380,9 +381,6 @@ RunResult run_study(const Study& study, const RunOptions& options) {
     writer->dataset_u64("/summary/successes", {result.successes});
     std::vector<uint64_t> status_counts(result.status_counts.begin(), result.status_counts.end());
     std::vector<uint64_t> failure_counts(result.failure_counts.begin(), result.failure_counts.end());
-    std::vector<std::string> status_names, bit_names;
-    for (int s = 0; s < kStatusCount; ++s) status_names.emplace_back(status_name(s));
-    for (int b = 0; b < kFailureBitCount; ++b) bit_names.emplace_back(failure_bit_name(b));
     writer->dataset_u64("/summary/status_counts", status_counts, status_names);
     writer->dataset_u64("/summary/failure_mode_counts", failure_counts, bit_names);
     const std::vector<double> probs(kSummaryQuantiles.begin(), kSummaryQuantiles.end());

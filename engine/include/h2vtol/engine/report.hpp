@@ -13,10 +13,11 @@ struct DesignChecks {
   bool cruise_stall_ok;      // cruise C_L (fixed or required) <= C_L,max
   bool loiter_stall_ok;
   bool battery_ok;           // battery capacity covers the energy above the fuel cell rating
+  bool power_ok;             // peak power <= fuel cell rating + battery.max_power_W
   bool fuel_cell_curve_ok;   // every segment under the polarization curve's maximum
 
   bool all_ok() const {
-    return thrust_to_weight_ok && cruise_stall_ok && loiter_stall_ok && battery_ok &&
+    return thrust_to_weight_ok && cruise_stall_ok && loiter_stall_ok && battery_ok && power_ok &&
            fuel_cell_curve_ok;
   }
 };

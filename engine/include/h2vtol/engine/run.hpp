@@ -44,7 +44,6 @@ struct RunResult {
   Interval clopper_pearson{0, 1};
   std::array<uint64_t, kStatusCount> status_counts{};
   std::array<uint64_t, kFailureBitCount> failure_counts{};
-  std::vector<std::string> input_names;
   std::vector<OutputStatistics> outputs;
   double seconds = 0.0;
   bool has_nominal = false;
