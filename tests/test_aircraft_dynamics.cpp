@@ -31,12 +31,44 @@ RotorControls hover_controls(const AircraftDynamicsParams& p) {
 }
 
 TEST(AircraftDynamics, InflowThrustFollowsMomentumTheory) {
-  // v_h = sqrt(T / (2 rho A)); T(V_c) = T (1 - V_c / (3 v_h)); zero below 0.
-  const double A = 0.19635, T = 20.0, vh = std::sqrt(T / (2 * 1.225 * A));
-  EXPECT_DOUBLE_EQ(inflow_corrected_thrust_N(T, 0.0, 1.225, A), T);
-  EXPECT_NEAR(inflow_corrected_thrust_N(T, 0.3, 1.225, A), T * (1 - 0.3 / (3 * vh)), 1e-12);
-  EXPECT_DOUBLE_EQ(inflow_corrected_thrust_N(T, 100.0, 1.225, A), 0.0);
-  EXPECT_DOUBLE_EQ(inflow_corrected_thrust_N(0.0, 1.0, 1.225, A), 0.0);
+  // Constant ideal power P = T_cmd v_h, v_h = sqrt(T_cmd / (2 rho A)) (eq. 8-9); at inflow V_c
+  // the thrust T satisfies P = T (V_c + v_i), v_i = -V_c/2 + sqrt(V_c^2/4 + T/(2 rho A)).
+  const double rho = 1.225, A = 0.19635, T = 20.0, vh = std::sqrt(T / (2 * rho * A));
+  const double P = T * vh;
+  EXPECT_NEAR(inflow_corrected_thrust_N(T, 0.0, rho, A), T, 1e-12);
+  for (double vc : {-1.0, 0.3, 2.0, 10.0, 25.0}) {
+    const double t = inflow_corrected_thrust_N(T, vc, rho, A);
+    const double vi = -vc / 2 + std::sqrt(vc * vc / 4 + t / (2 * rho * A));
+    EXPECT_NEAR(t * (vc + vi), P, 1e-9 * P) << vc;
+    EXPECT_NEAR(command_for_thrust_N(t, vc, rho, A), T, 1e-9 * T) << vc;  // the inverse
+  }
+  // Small climb rates: dT/dV_c = -T / (3 v_h) (differentiate P = T (V_c + v_i) at V_c = 0).
+  const double h = 1e-4;
+  const double slope = (inflow_corrected_thrust_N(T, h, rho, A) - inflow_corrected_thrust_N(T, -h, rho, A)) / (2 * h);
+  EXPECT_NEAR(slope, -T / (3 * vh), 1e-6);
+  // Fast climb: T -> P / V_c (a propeller at constant power).
+  EXPECT_NEAR(inflow_corrected_thrust_N(T, 1000.0, rho, A), P / 1000.0, 1e-3 * P / 1000.0);
+  EXPECT_DOUBLE_EQ(inflow_corrected_thrust_N(0.0, 1.0, rho, A), 0.0);
+}
+
+TEST(AircraftDynamics, ElevatorAndDampingAddToEq33) {
+  // M_y = qbar S c (C_m0 + C_m,a alpha + C_m,de de) + qbar S c C_m,q q c / (2 V).
+  AeroParams a{0.8, 2.0, 0.4, 0.0, 4.0, 0.025, 0.05, 0.0, -0.5, 0.0};
+  a.pitch_moment_zero = 0.02;
+  a.elevator_pitch_moment_per_rad = -1.0;
+  a.pitch_damping = -8.0;
+  const double V = 20.0, alpha = 0.05, de = 0.1, q = 0.3;
+  const Eigen::Vector3d v(V * std::cos(alpha), 0.0, V * std::sin(alpha));
+  const BodyWrench w = wing_wrench(a, 1.225, v, Eigen::Vector3d(0, q, 0), de);
+  const double qsc = 0.5 * 1.225 * V * V * 0.8 * 0.4;
+  EXPECT_NEAR(w.M_B.y(), qsc * (0.02 - 0.5 * alpha - de) + qsc * (-8.0) * q * 0.4 / (2 * V), 1e-9);
+  // Past the stall the lift is held: C_L = C_L,max, and drag rises.
+  const double a_stall = 1.4 / 4.0;
+  const Eigen::Vector3d vs(V * std::cos(a_stall + 0.3), 0.0, V * std::sin(a_stall + 0.3));
+  const BodyWrench ws = wing_wrench(a, 1.225, vs, Eigen::Vector3d::Zero(), 0.0);
+  const double al = a_stall + 0.3, qs = 0.5 * 1.225 * V * V * 0.8;
+  const double lift = -ws.F_B.z() * std::cos(al) + ws.F_B.x() * std::sin(al);
+  EXPECT_NEAR(lift, qs * 1.4, 1e-9);
 }
 
 TEST(AircraftDynamics, HoverTrimIsAnEquilibrium) {

@@ -124,50 +124,86 @@ TEST(ControlAuthority, SeedFormulasAndTheAllocatorsLimits) {
 namespace h2vtol {
 namespace {
 
-CorridorAero corridor_aero(double cm_alpha = 0.0) {
-  // Seed 13.2.1 wing, AR 5 lift slope 2 pi / 1.4 (eq. 15); the seed gives no C_m,alpha.
-  return {0.8, 2.0, 0.4, 0.0, 2 * 3.14159265358979323846 / 1.4, 0.025, 0.05, cm_alpha, 1.4};
+AircraftDynamicsParams corridor_aircraft(double cm_alpha = 0.0, double elevator = 0.0) {
+  // Seed 13.2.1 wing, AR 5 lift slope 2 pi / 1.4 (eq. 15); the seed gives no C_m,alpha and no
+  // elevator: an elevator of C_m,de = -1 per rad, +-25 deg when `elevator` is set.
+  AircraftDynamicsParams p;
+  p.body.mass_kg = 9.78;
+  p.body.inertia_kg_m2 = Eigen::Vector3d(1.56, 1.20, 2.44).asDiagonal();
+  p.geometry = seed_layout(kXf, kXr, kYw, kR, kCq);
+  p.aero = {0.8, 2.0, 0.4, 0.0, 2 * 3.14159265358979323846 / 1.4, 0.025, 0.05, 0.0, cm_alpha, 0.0};
+  p.aero.max_lift_coefficient = 1.4;
+  p.aero.elevator_pitch_moment_per_rad = elevator;
+  p.aero.elevator_max_rad = elevator != 0.0 ? 25.0 * 3.14159265358979323846 / 180.0 : 0.0;
+  p.density_kg_m3 = 1.225;
+  p.rotor_disk_area_m2 = 3.14159265358979323846 * kR * kR;
+  p.max_thrust_N = 36.0;
+  return p;
 }
 
 TEST(TransitionTrim, AtZeroSpeedAndTiltItIsTheHoverTrim) {
-  const VehicleGeometry g = seed_layout(kXf, kXr, kYw, kR, kCq);
-  const std::array<double, kRotorCount> hi{36, 36, 36, 36, 36};
-  const TransitionTrim t = trim_transition(g, corridor_aero(), 9.78, 0.0, 0.0, 1.225, hi, 0.0, 0.0, 1);
+  const AircraftDynamicsParams p = corridor_aircraft();
+  const TransitionTrim t = trim_transition(p, 0.0, 0.0, 0.0, 0.0, 1);
   ASSERT_EQ(t.status, TrimStatus::trimmed);
   // eq. (35): the thrusts carry the weight; the moments balance as in the hover trim.
   EXPECT_NEAR(t.total_thrust_N, 9.78 * kG, 1e-6);
   double sum_x = 0;
-  for (int i = 0; i < kRotorCount; ++i) sum_x += g.rotors[static_cast<size_t>(i)].position_m.x() * t.thrust_N[static_cast<size_t>(i)];
+  for (int i = 0; i < kRotorCount; ++i) sum_x += p.geometry.rotors[static_cast<size_t>(i)].position_m.x() * t.thrust_N[static_cast<size_t>(i)];
   EXPECT_NEAR(sum_x, 0.0, 1e-6);  // eq. (36)
+  // In still air the commands are the thrusts, and the power is eq. (38).
+  double power = 0;
+  for (int i = 0; i < kRotorCount; ++i) {
+    const double T = t.thrust_N[static_cast<size_t>(i)];
+    EXPECT_NEAR(t.command_N[static_cast<size_t>(i)], T, 1e-9);
+    power += std::pow(T, 1.5) / (0.85 * 0.7) / std::sqrt(2 * 1.225 * p.rotor_disk_area_m2);
+  }
+  EXPECT_NEAR(t.power_W, power, 1e-9);
 }
 
 TEST(TransitionTrim, FastAndTiltedFliesOnTheWing) {
   // At 20 m/s with the rotors horizontal, the wing carries the weight: the wing rotors carry
   // little, and the forward thrust is of the order of the drag (eq. 40-42).
-  const VehicleGeometry g = seed_layout(kXf, kXr, kYw, kR, kCq);
-  const std::array<double, kRotorCount> hi{36, 36, 36, 36, 36};
   const double pi = 3.14159265358979323846;
-  const TransitionTrim t = trim_transition(g, corridor_aero(), 9.78, 20.0, pi / 2, 1.225, hi);
+  const TransitionTrim t = trim_transition(corridor_aircraft(), 20.0, pi / 2);
   ASSERT_EQ(t.status, TrimStatus::trimmed);
   EXPECT_LT(t.thrust_N[3] + t.thrust_N[4], 0.5 * 9.78 * kG);
   EXPECT_GT(t.angle_of_attack_rad, 0.0);
-  // With a pitch-stable wing (C_m,alpha < 0) nothing can balance its nose-down moment at
-  // phi = 90 deg: horizontal rotors at z = 0 and the wing rotors at x = 0 give no M_y (eq. 29),
-  // so trim needs alpha = 0, where the wing lifts nothing. A tail or elevator is missing from
-  // the seed's model; the corridor says so.
-  const TransitionTrim stable = trim_transition(g, corridor_aero(-0.5), 9.78, 20.0, pi / 2, 1.225, hi);
+  // The horizontal rotors see the flight speed as axial inflow: their commands (still-air
+  // thrust at the same power) exceed their thrusts.
+  EXPECT_GT(t.command_N[0] + t.command_N[1] + t.command_N[2],
+            t.thrust_N[0] + t.thrust_N[1] + t.thrust_N[2]);
+  // With a pitch-stable wing (C_m,alpha < 0) and no elevator nothing can balance its nose-down
+  // moment at phi = 90 deg: horizontal rotors at z = 0 and the wing rotors at x = 0 give no M_y
+  // (eq. 29), so trim needs alpha = 0, where the wing lifts nothing. The seed's model lacks the
+  // tail; the corridor says so.
+  const TransitionTrim stable = trim_transition(corridor_aircraft(-0.5), 20.0, pi / 2);
   EXPECT_EQ(stable.status, TrimStatus::infeasible);
+  // With an elevator it trims: C_m,alpha alpha + C_m,de de = 0 (eq. 33 with the elevator), so
+  // de = -C_m,alpha alpha / C_m,de = -0.5 alpha.
+  const TransitionTrim tail = trim_transition(corridor_aircraft(-0.5, -1.0), 20.0, pi / 2);
+  ASSERT_EQ(tail.status, TrimStatus::trimmed);
+  EXPECT_GT(tail.angle_of_attack_rad, 0.0);
+  EXPECT_NEAR(tail.elevator_rad, -0.5 * tail.angle_of_attack_rad, 1e-6);
 }
 
 TEST(TransitionTrim, SlowWithRotorsTiltedHasNoTrim) {
   // At 5 m/s the wing lifts ~1/16 of what it does at 20 m/s; with rotors 1-3 horizontal the
   // wing rotors (2 x 36 N = 72 N) cannot carry 96 N: no trim, and it says so.
-  const VehicleGeometry g = seed_layout(kXf, kXr, kYw, kR, kCq);
-  const std::array<double, kRotorCount> hi{36, 36, 36, 36, 36};
   const double pi = 3.14159265358979323846;
-  const TransitionTrim t = trim_transition(g, corridor_aero(), 9.78, 5.0, pi / 2, 1.225, hi);
+  const TransitionTrim t = trim_transition(corridor_aircraft(), 5.0, pi / 2);
   EXPECT_EQ(t.status, TrimStatus::infeasible);
   EXPECT_GT(t.residual_norm, 1.0);
+}
+
+TEST(TransitionTrim, CorridorGridIsAirspeedMajor) {
+  const double pi = 3.14159265358979323846;
+  const auto grid = transition_corridor(corridor_aircraft(-0.5, -1.0), {0.0, 5.0, 20.0}, {0.0, pi / 2});
+  ASSERT_EQ(grid.size(), 6u);
+  EXPECT_EQ(grid[0].status, TrimStatus::trimmed);     // hover
+  EXPECT_EQ(grid[3].status, TrimStatus::infeasible);  // 5 m/s, rotors horizontal
+  EXPECT_EQ(grid[5].status, TrimStatus::trimmed);     // 20 m/s, rotors horizontal
+  EXPECT_DOUBLE_EQ(grid[5].airspeed_m_s, 20.0);
+  EXPECT_DOUBLE_EQ(grid[5].tilt_rad, pi / 2);
 }
 
 }  // namespace

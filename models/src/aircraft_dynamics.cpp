@@ -7,15 +7,95 @@ namespace h2vtol {
 
 double inflow_corrected_thrust_N(double commanded_N, double v_c, double rho, double area) {
   if (commanded_N <= 0.0) return 0.0;
-  const double v_h = std::sqrt(commanded_N / (2.0 * rho * area));  // eq. (8)
-  return std::max(0.0, commanded_N * (1.0 - v_c / (3.0 * v_h)));
+  // With a = V_c / 2 and s = sqrt(a^2 + T / (2 rho A)) (so v_i = s - a, T = 2 rho A (s^2 - a^2)),
+  // P = T (V_c + v_i) = 2 rho A (s - a)(s + a)^2. Solve g(s) = (s - a)(s + a)^2 - c = 0,
+  // c = P / (2 rho A), P = T_cmd^{3/2} / sqrt(2 rho A) (eq. 9). g is increasing and convex for
+  // s > |a| and g(|a| + c^{1/3}) >= 0, so Newton from there falls monotonically to the root.
+  const double k = 2.0 * rho * area;
+  const double a = 0.5 * v_c;
+  const double c = commanded_N * std::sqrt(commanded_N / k) / k;  // P / k = T^{3/2} / k^{3/2}
+  double s = std::abs(a) + std::cbrt(c);
+  for (int it = 0; it < 40; ++it) {
+    const double sp = s + a, sm = s - a;
+    const double g = sm * sp * sp - c;
+    const double dg = sp * (3.0 * s - a);
+    const double step = g / dg;
+    s -= step;
+    if (std::abs(step) <= 1e-14 * s) break;
+  }
+  return std::max(0.0, k * (s - a) * (s + a));
+}
+
+double command_for_thrust_N(double thrust_N, double v_c, double rho, double area) {
+  if (thrust_N <= 0.0) return 0.0;
+  const double k = 2.0 * rho * area;
+  const double power = thrust_N * (0.5 * v_c + std::sqrt(0.25 * v_c * v_c + thrust_N / k));
+  if (power <= 0.0) return 0.0;
+  return std::cbrt(power * power * k);  // P = T_cmd^{3/2} / sqrt(k)
+}
+
+double rotor_electrical_power_W(const AircraftDynamicsParams& p, double t) {
+  if (t <= 0.0) return 0.0;
+  return t * std::sqrt(t / (2.0 * p.density_kg_m3 * p.rotor_disk_area_m2)) /
+         (p.motor_efficiency * p.figure_of_merit);  // eq. (38)
+}
+
+double aircraft_power_W(const AircraftDynamicsParams& p, const RotorControls& c) {
+  double power = p.avionics_power_W;
+  for (double t : c.thrust_N) power += rotor_electrical_power_W(p, t);
+  return power;
+}
+
+double rotor_axial_velocity_m_s(const AircraftDynamicsParams& p, int i, const Eigen::Vector3d& v_air_B,
+                                const Eigen::Vector3d& w_B, double tilt_rad) {
+  const RotorGeometry& r = p.geometry.rotors[static_cast<size_t>(i)];
+  const double phi = r.tilts && i < 3 ? tilt_rad : 0.0;
+  return (v_air_B + w_B.cross(r.position_m)).dot(thrust_direction(phi));
+}
+
+BodyWrench wing_wrench(const AeroParams& a, double rho, const Eigen::Vector3d& v_air_B,
+                       const Eigen::Vector3d& w_B, double elevator_rad) {
+  BodyWrench w{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  const double V = v_air_B.norm();
+  if (V <= 1e-9) return w;
+  // eq. (21) with alpha = atan2(w, u), beta = asin(v / V).
+  const double alpha = std::atan2(v_air_B.z(), v_air_B.x());
+  const double beta = std::asin(std::clamp(v_air_B.y() / V, -1.0, 1.0));
+  const double qbar = 0.5 * rho * V * V;
+  const double qs = qbar * a.area_m2;
+  // Linear lift up to the stall, held there beyond (see the header).
+  const double alpha_hi = (a.max_lift_coefficient - a.zero_lift_coefficient) / a.lift_slope_per_rad;
+  const double alpha_lo = (-a.max_lift_coefficient - a.zero_lift_coefficient) / a.lift_slope_per_rad;
+  const double alpha_eff = std::clamp(alpha, alpha_lo, alpha_hi);
+  const double cl = a.zero_lift_coefficient + a.lift_slope_per_rad * alpha_eff;  // eq. (15)
+  double cd = a.zero_lift_drag_coefficient + a.induced_drag_factor * cl * cl;     // eq. (17)
+  if (alpha != alpha_eff) {
+    const double sa = std::sin(alpha), se = std::sin(alpha_eff);
+    cd += 1.2 * std::max(0.0, sa * sa - se * se);
+  }
+  const double lift = qs * cl;  // eq. (14)
+  const double drag = qs * cd;  // eq. (16)
+  const double ca = std::cos(alpha), sa = std::sin(alpha);
+  w.F_B = Eigen::Vector3d(-drag * ca + lift * sa, 0.0, -drag * sa - lift * ca);  // eq. (21)
+  // eq. (32)-(34), with C_m0, the elevator and the rate damping.
+  const double half_rho_v_s = 0.5 * rho * V * a.area_m2;
+  w.M_B = Eigen::Vector3d(
+      qs * a.span_m * a.roll_moment_beta * beta +
+          half_rho_v_s * a.span_m * a.span_m * 0.5 * a.roll_damping * w_B.x(),
+      qs * a.mean_chord_m *
+              (a.pitch_moment_zero + a.pitch_moment_alpha * alpha_eff +
+               a.elevator_pitch_moment_per_rad * elevator_rad) +
+          half_rho_v_s * a.mean_chord_m * a.mean_chord_m * 0.5 * a.pitch_damping * w_B.y(),
+      qs * a.span_m * a.yaw_moment_beta * beta +
+          half_rho_v_s * a.span_m * a.span_m * 0.5 * a.yaw_damping * w_B.z());
+  return w;
 }
 
 BodyWrench aircraft_wrench(const AircraftDynamicsParams& p, const State12& x,
-                           const RotorControls& c) {
-  BodyWrench w{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  const Eigen::Vector3d v_B = x.segment<3>(state::u);
+                           const RotorControls& c, const Eigen::Vector3d& wind_B) {
+  const Eigen::Vector3d v_air = x.segment<3>(state::u) - wind_B;
   const Eigen::Vector3d w_B = x.segment<3>(state::p);
+  BodyWrench w = wing_wrench(p.aero, p.density_kg_m3, v_air, w_B, c.elevator_rad);
   // Rotors: thrust along n_i (eq. 4), moment r_i x T_i (eq. 27) and reaction torque (eq. 30-31).
   for (int i = 0; i < kRotorCount; ++i) {
     const RotorGeometry& r = p.geometry.rotors[static_cast<size_t>(i)];
@@ -23,36 +103,19 @@ BodyWrench aircraft_wrench(const AircraftDynamicsParams& p, const State12& x,
     const Eigen::Vector3d n = thrust_direction(phi);
     double T = c.thrust_N[static_cast<size_t>(i)];
     if (p.rotor_inflow) {
-      const Eigen::Vector3d v_hub = v_B + w_B.cross(r.position_m);
-      T = inflow_corrected_thrust_N(T, v_hub.dot(n), p.density_kg_m3, p.rotor_disk_area_m2);
+      const double v_c = (v_air + w_B.cross(r.position_m)).dot(n);
+      T = inflow_corrected_thrust_N(T, v_c, p.density_kg_m3, p.rotor_disk_area_m2);
     }
     w.F_B += T * n;
     w.M_B += r.position_m.cross(T * n) - r.spin * p.geometry.torque_coefficient * r.radius_m * T * n;
-  }
-  // Wing: eq. (21) with alpha = atan2(w, u), beta = asin(v / V); moments eq. (32)-(34).
-  const double V = v_B.norm();
-  if (V > 1e-9) {
-    const AeroParams& a = p.aero;
-    const double alpha = std::atan2(v_B.z(), v_B.x());
-    const double beta = std::asin(std::clamp(v_B.y() / V, -1.0, 1.0));
-    const double qbar = 0.5 * p.density_kg_m3 * V * V;
-    const double cl = a.zero_lift_coefficient + a.lift_slope_per_rad * alpha;  // eq. (15)
-    const double lift = qbar * a.area_m2 * cl;                                  // eq. (14)
-    const double drag = qbar * a.area_m2 *
-                        (a.zero_lift_drag_coefficient + a.induced_drag_factor * cl * cl);  // (16)
-    const double ca = std::cos(alpha), sa = std::sin(alpha);
-    w.F_B += Eigen::Vector3d(-drag * ca + lift * sa, 0.0, -drag * sa - lift * ca);  // eq. (21)
-    w.M_B += Eigen::Vector3d(qbar * a.area_m2 * a.span_m * a.roll_moment_beta * beta,      // (32)
-                             qbar * a.area_m2 * a.mean_chord_m * a.pitch_moment_alpha * alpha,  // (33)
-                             qbar * a.area_m2 * a.span_m * a.yaw_moment_beta * beta);     // (34)
   }
   w.F_B += gravity_body_N(p.body.mass_kg, x[state::phi], x[state::theta]);  // eq. (22)
   return w;
 }
 
 State12 aircraft_derivative(const AircraftDynamicsParams& p, const State12& x,
-                            const RotorControls& c) {
-  const BodyWrench w = aircraft_wrench(p, x, c);
+                            const RotorControls& c, const Eigen::Vector3d& wind_B) {
+  const BodyWrench w = aircraft_wrench(p, x, c, wind_B);
   return rigid_body_derivative(p.body, x, w.F_B, w.M_B);
 }
 

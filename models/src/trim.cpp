@@ -1,5 +1,6 @@
 #include "h2vtol/models/trim.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "h2vtol/models/constants.hpp"
@@ -84,47 +85,76 @@ CruiseTrim trim_cruise(const WingParams& wing, double mass_kg, double v, const A
   return t;
 }
 
-TransitionTrim trim_transition(const VehicleGeometry& g, const CorridorAero& a, double mass_kg,
-                               double v, double tilt, double rho,
-                               const std::array<double, kRotorCount>& max_thrust_N,
+TransitionTrim trim_transition(const AircraftDynamicsParams& p, double v, double tilt,
                                double alpha_min, double alpha_max, int steps) {
-  const auto W = wrench_effectiveness(g, {tilt, tilt, tilt});
-  // Rows [F_x, F_z, M_x, M_y, M_z] of the wrench (F_y is zero for every rotor).
-  Eigen::Matrix<double, 5, kRotorCount> B;
-  B.row(0) = W.row(0);
-  B.bottomRows<4>() = W.bottomRows<4>();
-  Eigen::Matrix<double, kRotorCount, 1> lo = Eigen::Matrix<double, kRotorCount, 1>::Zero(), hi;
-  for (int i = 0; i < kRotorCount; ++i) hi[i] = max_thrust_N[static_cast<size_t>(i)];
-  const double weight = mass_kg * kGravity_m_s2;
+  constexpr int N = kRotorCount + 1;  // five thrusts and the elevator
+  const auto W = wrench_effectiveness(p.geometry, {tilt, tilt, tilt});
+  const AeroParams& a = p.aero;
+  const double rho = p.density_kg_m3;
+  const double weight = p.body.mass_kg * kGravity_m_s2;
   const double qs = 0.5 * rho * v * v * a.area_m2;
-  TransitionTrim best{TrimStatus::infeasible, v, tilt, 0.0, {}, INFINITY, INFINITY};
+  // Rows [F_x, F_z, M_x, M_y, M_z] of the wrench (F_y is zero for every actuator).
+  Eigen::Matrix<double, 5, N> B = Eigen::Matrix<double, 5, N>::Zero();
+  B.block<1, kRotorCount>(0, 0) = W.row(0);
+  B.block<4, kRotorCount>(1, 0) = W.bottomRows<4>();
+  B(3, kRotorCount) = qs * a.mean_chord_m * a.elevator_pitch_moment_per_rad;  // M_y of the elevator
+  Eigen::Matrix<double, N, 1> lo = Eigen::Matrix<double, N, 1>::Zero(), hi;
+  lo[kRotorCount] = -a.elevator_max_rad;
+  hi[kRotorCount] = a.elevator_max_rad;
+  TransitionTrim best{TrimStatus::infeasible, v, tilt, 0.0, {}, {}, 0.0, INFINITY, INFINITY, INFINITY};
   for (int k = 0; k < steps; ++k) {
     const double alpha = alpha_min + (alpha_max - alpha_min) * k / std::max(1, steps - 1);
+    const double ca = std::cos(alpha), sa = std::sin(alpha);
+    const Eigen::Vector3d v_air(v * ca, 0.0, v * sa);
     const double cl = a.zero_lift_coefficient + a.lift_slope_per_rad * alpha;  // eq. (15)
     if (v > 0.0 && cl > a.max_lift_coefficient) continue;                     // stalled
-    const double lift = qs * cl;                                               // eq. (14)
-    const double drag = qs * (a.zero_lift_drag_coefficient + a.induced_drag_factor * cl * cl);
-    const double ca = std::cos(alpha), sa = std::sin(alpha);
+    const BodyWrench wing = wing_wrench(a, rho, v_air, Eigen::Vector3d::Zero(), 0.0);
     // Wing (eq. 21, 33) and gravity at theta = alpha (eq. 22), in [F_x, F_z, M_x, M_y, M_z].
     Eigen::Matrix<double, 5, 1> external;
-    external << -drag * ca + lift * sa - weight * sa, -drag * sa - lift * ca + weight * ca, 0.0,
-        qs * a.mean_chord_m * a.pitch_moment_alpha * alpha, 0.0;
-    Eigen::Matrix<double, kRotorCount, 1> nominal =
-        Eigen::Matrix<double, kRotorCount, 1>::Constant(0.0);
+    external << wing.F_B.x() - weight * sa, wing.F_B.z() + weight * ca, wing.M_B.x(),
+        wing.M_B.y(), wing.M_B.z();
+    std::array<double, kRotorCount> v_c{};
+    for (int i = 0; i < kRotorCount; ++i) {
+      v_c[static_cast<size_t>(i)] = rotor_axial_velocity_m_s(p, i, v_air, Eigen::Vector3d::Zero(), tilt);
+      hi[i] = p.rotor_inflow ? inflow_corrected_thrust_N(p.max_thrust_N, v_c[static_cast<size_t>(i)],
+                                                         rho, p.rotor_disk_area_m2)
+                             : p.max_thrust_N;
+    }
+    const Eigen::Matrix<double, N, 1> nominal = Eigen::Matrix<double, N, 1>::Zero();
     const auto r = bounded_allocate(B, (-external).eval(), lo, hi, nominal);
-    const double total = r.a.sum();
     const bool attained = r.status == AllocationStatus::achieved;
-    const bool better = attained ? (best.status != TrimStatus::trimmed || total < best.total_thrust_N)
+    RotorControls c{{}, {tilt, tilt, tilt}, r.a[kRotorCount]};
+    for (int i = 0; i < kRotorCount; ++i) {
+      c.thrust_N[static_cast<size_t>(i)] =
+          p.rotor_inflow ? command_for_thrust_N(r.a[i], v_c[static_cast<size_t>(i)], rho, p.rotor_disk_area_m2)
+                         : r.a[i];
+    }
+    const double power = aircraft_power_W(p, c);
+    const bool better = attained ? (best.status != TrimStatus::trimmed || power < best.power_W)
                                  : (best.status != TrimStatus::trimmed && r.residual_norm < best.residual_norm);
     if (better) {
       best.status = attained ? TrimStatus::trimmed : TrimStatus::infeasible;
       best.angle_of_attack_rad = alpha;
       for (int i = 0; i < kRotorCount; ++i) best.thrust_N[static_cast<size_t>(i)] = r.a[i];
-      best.total_thrust_N = total;
+      best.command_N = c.thrust_N;
+      best.elevator_rad = r.a[kRotorCount];
+      best.total_thrust_N = r.a.head<kRotorCount>().sum();
+      best.power_W = power;
       best.residual_norm = r.residual_norm;
     }
   }
   return best;
+}
+
+std::vector<TransitionTrim> transition_corridor(const AircraftDynamicsParams& p,
+                                                const std::vector<double>& airspeeds,
+                                                const std::vector<double>& tilts) {
+  std::vector<TransitionTrim> out;
+  out.reserve(airspeeds.size() * tilts.size());
+  for (double v : airspeeds) {
+    for (double phi : tilts) out.push_back(trim_transition(p, v, phi));
+  }
+  return out;
 }
 
 }  // namespace h2vtol

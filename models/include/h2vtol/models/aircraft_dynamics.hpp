@@ -1,9 +1,19 @@
 #pragma once
 // Forces and moments of the five-motor aircraft for the 6-DOF equations (seed section 5):
 // rotor thrusts along their tilted axes with their moments (eq. 4, 20, 27-31), each rotor's
-// thrust responding to its axial inflow (momentum theory), the wing's aerodynamic force in the
-// wind frame rotated to body axes (eq. 21) with the linear moments of eq. (32)-(34), and
-// gravity (eq. 22).
+// thrust responding to its axial inflow (momentum theory at constant power), the wing's
+// aerodynamic force in the wind frame rotated to body axes (eq. 21) with the linear moments of
+// eq. (32)-(34), and gravity (eq. 22).
+//
+// Beyond the seed (each defaults to the seed's model where the seed has one):
+// - pitch control in forward flight: C_m0 and an elevator C_m,de * de added to eq. (33). The
+//   seed's aircraft has none (its horizontal rotors at z = 0 and wing rotors at x = 0 give no
+//   pitch moment at phi = 90 deg, eq. 29), so with C_m,alpha < 0 it cannot trim in cruise; the
+//   seed says eq. (32)-(34) "include wing and tail contributions", which is where these live.
+// - rate damping C_l,p, C_m,q, C_n,r (zero by default, as the seed has none).
+// - past the stall angle the lift coefficient and the moment's alpha are held at the stall
+//   value and a flat-plate drag 1.2 (sin^2 alpha - sin^2 alpha_stall) is added, so that low
+//   speeds at large alpha (early transition, gusts) stay bounded.
 #include <array>
 
 #include "h2vtol/models/effectiveness.hpp"
@@ -22,6 +32,13 @@ struct AeroParams {
   double roll_moment_beta;          // C_l,beta (eq. 32)
   double pitch_moment_alpha;        // C_m,alpha (eq. 33)
   double yaw_moment_beta;           // C_n,beta (eq. 34)
+  double max_lift_coefficient = 1.4;       // C_L,max: the stall
+  double pitch_moment_zero = 0.0;          // C_m0 (added to eq. 33)
+  double elevator_pitch_moment_per_rad = 0.0;  // C_m,de (added to eq. 33); 0: no elevator
+  double elevator_max_rad = 0.0;           // |de| limit
+  double roll_damping = 0.0;               // C_l,p per p b / (2 V)
+  double pitch_damping = 0.0;              // C_m,q per q c / (2 V)
+  double yaw_damping = 0.0;                // C_n,r per r b / (2 V)
 };
 
 struct AircraftDynamicsParams {
@@ -29,13 +46,20 @@ struct AircraftDynamicsParams {
   VehicleGeometry geometry;
   AeroParams aero;
   double density_kg_m3;
-  double rotor_disk_area_m2;  // A_i of each rotor
-  bool rotor_inflow = true;   // thrust responds to axial inflow (the hover damping)
+  double rotor_disk_area_m2;   // A_i of each rotor
+  bool rotor_inflow = true;    // thrust responds to axial inflow (the hover damping)
+  double max_thrust_N = 36.0;  // per rotor, in still air (the command's upper bound)
+  double figure_of_merit = 0.7;    // eq. (38)
+  double motor_efficiency = 0.85;  // eq. (38)
+  double avionics_power_W = 0.0;   // eq. (38)
 };
 
+// The commands: each rotor's thrust setting, expressed as the thrust it gives in still air
+// (a power setting, P = T^{3/2} / sqrt(2 rho A)); tilts of rotors 1-3 (eq. 4); the elevator.
 struct RotorControls {
   std::array<double, kRotorCount> thrust_N;  // commanded thrust in still air
   std::array<double, 3> tilt_rad;            // rotors 1-3 (eq. 4)
+  double elevator_rad = 0.0;
 };
 
 struct BodyWrench {
@@ -44,17 +68,44 @@ struct BodyWrench {
 };
 
 // Thrust of a rotor commanded to T_cmd in still air when its hub moves at V_c along its thrust
-// axis (climb positive): at constant power, momentum theory P = T (V_c + v) with
-// v = v_h - V_c / 2 gives dT/dV_c = -T / (3 v_h), v_h = sqrt(T / (2 rho A)) (eq. 8):
-// T = T_cmd (1 - V_c / (3 v_h)), never below zero.
+// axis (climb positive), at the constant ideal power P = T_cmd v_h (eq. 8-9): momentum theory
+// P = T (V_c + v_i), v_i = -V_c / 2 + sqrt(V_c^2 / 4 + T / (2 rho A)) (eq. 10-11), solved for T.
+// At V_c = 0 it is T_cmd and dT/dV_c = -T / (3 v_h): the hover damping. T falls as P / V_c at
+// large climb ratios (a propeller at constant power). The same expression is continued into
+// slow descent (where momentum theory is an approximation: the vortex-ring state).
 double inflow_corrected_thrust_N(double commanded_N, double axial_velocity_m_s,
                                  double density_kg_m3, double disk_area_m2);
 
+// The inverse: the command (still-air thrust) that gives thrust T at axial inflow V_c.
+double command_for_thrust_N(double thrust_N, double axial_velocity_m_s, double density_kg_m3,
+                            double disk_area_m2);
+
+// Electrical power of one rotor at command T_cmd, eq. (38) without avionics:
+// T_cmd^{3/2} / (eta_motor FM) sqrt(1 / (2 rho A)); the power is the same at any inflow.
+double rotor_electrical_power_W(const AircraftDynamicsParams& p, double commanded_N);
+
+// Total electrical power of the commands, avionics included.
+double aircraft_power_W(const AircraftDynamicsParams& p, const RotorControls& c);
+
+// Axial inflow of rotor i (hub velocity relative to the air along its thrust axis).
+double rotor_axial_velocity_m_s(const AircraftDynamicsParams& p, int rotor,
+                                const Eigen::Vector3d& v_air_B, const Eigen::Vector3d& w_B,
+                                double tilt_rad);
+
+// Aerodynamic force and moment of the wing alone at air-relative body velocity v_air_B and
+// rates w_B (eq. 21, 32-34 with the additions above).
+BodyWrench wing_wrench(const AeroParams& a, double density_kg_m3, const Eigen::Vector3d& v_air_B,
+                       const Eigen::Vector3d& w_B, double elevator_rad);
+
+// Everything on the body: rotors, wing, gravity. `wind_B` is the air's velocity in body axes
+// (the aerodynamics and the rotor inflow see v_B - wind_B).
 BodyWrench aircraft_wrench(const AircraftDynamicsParams& p, const State12& x,
-                           const RotorControls& c);
+                           const RotorControls& c,
+                           const Eigen::Vector3d& wind_B = Eigen::Vector3d::Zero());
 
 // dx/dt of eq. (18)-(26) with aircraft_wrench.
 State12 aircraft_derivative(const AircraftDynamicsParams& p, const State12& x,
-                            const RotorControls& c);
+                            const RotorControls& c,
+                            const Eigen::Vector3d& wind_B = Eigen::Vector3d::Zero());
 
 }  // namespace h2vtol

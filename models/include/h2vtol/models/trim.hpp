@@ -3,6 +3,9 @@
 // bounded allocator, and steady level cruise (eq. 40-42 with angle of attack and pitch).
 #include <array>
 
+#include <vector>
+
+#include "h2vtol/models/aircraft_dynamics.hpp"
 #include "h2vtol/models/allocation.hpp"
 #include "h2vtol/models/atmosphere.hpp"
 #include "h2vtol/models/effectiveness.hpp"
@@ -51,32 +54,32 @@ CruiseTrim trim_cruise(const WingParams& wing, double mass_kg, double airspeed_m
 
 // Trim at an intermediate tilt (the transition corridor, seed 6.2 and 11.1): level flight at
 // airspeed V with rotors 1-3 at tilt phi and the body pitched to theta = alpha; for each alpha
-// on a grid in [alpha_min, alpha_max] the five thrusts are allocated (bounded_allocate) to
-// cancel the wing's force and moment (eq. 21, 32-34) and gravity (eq. 22) in the rows
-// [F_x, F_z, M_x, M_y, M_z]; the trim is the attainable alpha with the least total thrust.
-struct CorridorAero {
-  double area_m2, span_m, mean_chord_m;
-  double zero_lift_coefficient, lift_slope_per_rad;
-  double zero_lift_drag_coefficient, induced_drag_factor;
-  double pitch_moment_alpha;  // C_m,alpha (eq. 33)
-  double max_lift_coefficient;
-};
-
+// on a grid in [alpha_min, alpha_max] the five thrusts and the elevator are allocated
+// (bounded_allocate) to cancel the wing's force and moment (eq. 21, 32-34) and gravity
+// (eq. 22) in the rows [F_x, F_z, M_x, M_y, M_z]. Each rotor's thrust is bounded by what its
+// maximum command gives at its axial inflow V sin(phi_i - alpha) (aircraft_dynamics.hpp). The
+// trim is the attainable alpha with the least electrical power; when none is attainable, the
+// alpha with the least residual, status infeasible.
 struct TransitionTrim {
   TrimStatus status;
   double airspeed_m_s;
   double tilt_rad;
   double angle_of_attack_rad;
-  std::array<double, kRotorCount> thrust_N;
+  std::array<double, kRotorCount> thrust_N;   // actual thrusts at the inflow
+  std::array<double, kRotorCount> command_N;  // the still-air commands that give them
+  double elevator_rad;
   double total_thrust_N;
+  double power_W;        // electrical, eq. (38) at the commands, avionics included
   double residual_norm;  // of the best alpha when infeasible
 };
 
-TransitionTrim trim_transition(const VehicleGeometry& geometry, const CorridorAero& aero,
-                               double mass_kg, double airspeed_m_s, double tilt_rad,
-                               double density_kg_m3,
-                               const std::array<double, kRotorCount>& max_thrust_N,
-                               double alpha_min_rad = -0.1, double alpha_max_rad = 0.25,
-                               int alpha_steps = 71);
+TransitionTrim trim_transition(const AircraftDynamicsParams& params, double airspeed_m_s,
+                               double tilt_rad, double alpha_min_rad = -0.1,
+                               double alpha_max_rad = 0.25, int alpha_steps = 71);
+
+// The corridor: trim_transition on every (airspeed, tilt) of the grid, airspeed-major.
+std::vector<TransitionTrim> transition_corridor(const AircraftDynamicsParams& params,
+                                                const std::vector<double>& airspeeds_m_s,
+                                                const std::vector<double>& tilts_rad);
 
 }  // namespace h2vtol
