@@ -12,6 +12,10 @@ add_library(h2vtol_engine
   src/evaluate.cpp
   src/h5file.cpp
   src/run.cpp
+  src/flight.cpp
+  src/optimize_spec.cpp
+  src/optimize.cpp
+  src/optimize_report.cpp
 )
 add_library(h2vtol::engine ALIAS h2vtol_engine)
 target_include_directories(h2vtol_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -21,5 +25,5 @@ target_link_libraries(h2vtol_engine
   PUBLIC h2vtol::models tomlplusplus::tomlplusplus TBB::tbb Boost::headers
   PRIVATE h2vtol_warnings HDF5::HDF5 ${H2VTOL_NLOPT})
 
-add_executable(h2vtol cli/main.cpp)
+add_executable(h2vtol cli/main.cpp cli/optimize_command.cpp)
 target_link_libraries(h2vtol PRIVATE h2vtol::engine CLI11::CLI11 h2vtol_warnings)

@@ -15,6 +15,8 @@ add_library(h2vtol_models
   src/trim.cpp
   src/authority.cpp
   src/aircraft_dynamics.cpp
+  src/transition.cpp
+  src/wind.cpp
 )
 add_library(h2vtol::models ALIAS h2vtol_models)
 target_include_directories(h2vtol_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -26,7 +26,13 @@ h2vtol_test(test_allocation)
 h2vtol_test(test_trim)
 h2vtol_test(test_linearize)
 h2vtol_test(test_aircraft_dynamics)
+h2vtol_test(test_wind)
+h2vtol_test(test_transition)
+h2vtol_test(test_flight)
+target_link_libraries(test_flight PRIVATE HDF5::HDF5)
 target_link_libraries(test_run PRIVATE HDF5::HDF5)
+h2vtol_test(test_optimize)
+target_link_libraries(test_optimize PRIVATE HDF5::HDF5)
 
 # The results file read by h5py, pandas and h5dump alone (Debian's /usr/bin/python3).
 add_test(NAME hdf5_readback_h5py_pandas_h5dump
@@ -34,6 +40,22 @@ add_test(NAME hdf5_readback_h5py_pandas_h5dump
           $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/readback.h5
           ${PROJECT_SOURCE_DIR}/studies/baseline.toml ${CMAKE_CURRENT_SOURCE_DIR}/read_results.py)
 
+# The transition time history read by h5py, numpy and h5dump alone.
+add_test(NAME hdf5_simulate_h5py_h5dump
+  COMMAND sh -c "rm -f \"$1\" && \"$0\" simulate \"$2\" --out \"$1\" --set transition.step_s=0.005 > /dev/null && /usr/bin/python3 \"$3\" \"$1\""
+          $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/simulate.h5
+          ${PROJECT_SOURCE_DIR}/studies/seed_example.toml ${CMAKE_CURRENT_SOURCE_DIR}/read_simulation.py)
+
+# The optimize file read by h5py and h5dump alone.
+add_test(NAME optimize_hdf5_readback_h5py_h5dump
+  COMMAND sh -c "rm -f \"$1\" && \"$0\" optimize \"$2\" --quiet --samples 1000 --max-evaluations 60 --check-samples 5000 --out \"$1\" > /dev/null && /usr/bin/python3 \"$3\" \"$1\""
+          $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/optimize_readback.h5
+          ${PROJECT_SOURCE_DIR}/studies/robust_design.toml ${CMAKE_CURRENT_SOURCE_DIR}/read_optimize.py)
+
 # Designs kept under version control are tests: each study's [expect] must hold (exit 5 if not).
 add_test(NAME study_expectations_baseline
   COMMAND $<TARGET_FILE:h2vtol> run ${PROJECT_SOURCE_DIR}/studies/baseline.toml --no-write)
+
+# The transition study's [expect] on a 300-sample run (the study's own 2000 are for h2vtol run).
+add_test(NAME study_expectations_transition
+  COMMAND $<TARGET_FILE:h2vtol> run ${PROJECT_SOURCE_DIR}/studies/transition.toml --samples 300 --no-write)

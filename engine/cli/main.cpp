@@ -1,4 +1,4 @@
-// h2vtol command line: size, fields, audit.
+// h2vtol command line: size, run, bench, trim, stability, simulate, fields, audit.
 #include <CLI/CLI.hpp>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -13,11 +13,13 @@
 
 #include "h2vtol/engine/audit.hpp"
 #include "h2vtol/engine/fields.hpp"
+#include "h2vtol/engine/flight.hpp"
 #include "h2vtol/engine/json.hpp"
 #include "h2vtol/engine/report.hpp"
 #include "h2vtol/engine/run.hpp"
 #include "h2vtol/engine/study.hpp"
 #include "h2vtol/models/error.hpp"
+#include "optimize_command.hpp"
 
 namespace {
 
@@ -150,6 +152,39 @@ int run_bench(const std::string& path, const std::vector<std::string>& sets, uin
   return 0;
 }
 
+// h2vtol trim / stability / simulate: the sized design's 6-DOF model (seed 5, 6.2, 7, 11).
+int run_trim(const std::string& path, const std::vector<std::string>& sets, bool json) {
+  const h2vtol::FlightDesign d = h2vtol::size_for_flight(h2vtol::load_study(path, overrides_of(sets)));
+  int code = 0;
+  std::cout << h2vtol::trim_report(d, json, &code);
+  return code == 0 ? 0 : kExitCheckFailed;
+}
+
+int run_stability(const std::string& path, const std::vector<std::string>& sets, bool json) {
+  const h2vtol::FlightDesign d = h2vtol::size_for_flight(h2vtol::load_study(path, overrides_of(sets)));
+  std::cout << h2vtol::stability_report(d, json);
+  return 0;
+}
+
+int run_simulate(const std::string& path, const std::vector<std::string>& sets, bool json,
+                 const std::string& out, bool force, int record_every) {
+  const h2vtol::Study study = h2vtol::load_study(path, overrides_of(sets));
+  if (!out.empty()) {
+    if (!force && std::filesystem::exists(out)) {
+      throw h2vtol::InputError(out + ": exists; use --force to overwrite or --out for another file");
+    }
+    const std::filesystem::path parent = std::filesystem::path(out).parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent)) {
+      throw h2vtol::InputError(out + ": the folder " + parent.string() + " does not exist");
+    }
+  }
+  const h2vtol::FlightDesign d = h2vtol::size_for_flight(study);
+  const h2vtol::TransitionResult r = h2vtol::simulate_design(d, out, record_every);
+  std::cout << h2vtol::transition_report(d, r, json);
+  if (!out.empty() && !json) std::cout << "wrote " << out << "\n";
+  return r.success() ? 0 : kExitCheckFailed;
+}
+
 int run_fields(bool json) {
   if (json) {
     h2vtol::JsonWriter j;
@@ -226,6 +261,30 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100));
   bench->add_option("--set", sets, "override a field: --set path=value (repeatable)");
 
+  h2vtol::cli::OptimizeCommand optimize;
+  h2vtol::cli::add_optimize_command(app, optimize);
+
+  CLI::App* trim = app.add_subcommand("trim", "hover, cruise and transition-corridor trims of the sized design");
+  trim->add_option("study", study_path, "study file (TOML)")->required();
+  trim->add_option("--set", sets, "override a field: --set path=value (repeatable)");
+  trim->add_flag("--json", json, "print one JSON object");
+
+  CLI::App* stability = app.add_subcommand("stability", "eigenvalues, derivatives, control authority, motor out");
+  stability->add_option("study", study_path, "study file (TOML)")->required();
+  stability->add_option("--set", sets, "override a field: --set path=value (repeatable)");
+  stability->add_flag("--json", json, "print one JSON object");
+
+  std::string sim_out;
+  bool sim_force = false;
+  int sim_every = 10;
+  CLI::App* simulate = app.add_subcommand("simulate", "fly the 6-DOF hover-to-cruise transition");
+  simulate->add_option("study", study_path, "study file (TOML)")->required();
+  simulate->add_option("--out", sim_out, "time history file (HDF5); none when not given");
+  simulate->add_flag("--force", sim_force, "overwrite an existing file");
+  simulate->add_option("--every", sim_every, "record every N-th step (default 10)")->check(CLI::Range(1, 1000000));
+  simulate->add_option("--set", sets, "override a field: --set path=value (repeatable)");
+  simulate->add_flag("--json", json, "print one JSON object");
+
   CLI::App* fields = app.add_subcommand("fields", "print the table of study fields");
   fields->add_flag("--json", json, "print JSON");
 
@@ -243,6 +302,10 @@ int main(int argc, char** argv) {
     if (*size) return run_size(study_path, sets, json);
     if (*run) return run_run(study_path, sets, run_flags);
     if (*bench) return run_bench(study_path, sets, bench_samples, bench_repeats);
+    if (*optimize.app) return h2vtol::cli::run_optimize_command(optimize);
+    if (*trim) return run_trim(study_path, sets, json);
+    if (*stability) return run_stability(study_path, sets, json);
+    if (*simulate) return run_simulate(study_path, sets, json, sim_out, sim_force, sim_every);
     if (*fields) return run_fields(json);
     if (*audit) return run_audit(json);
   } catch (const h2vtol::InputError& e) {

@@ -1,5 +1,8 @@
 #include "h2vtol/engine/evaluate.hpp"
 
+#include "h2vtol/engine/flight.hpp"
+#include "h2vtol/models/error.hpp"
+
 #include <algorithm>
 
 #include "h2vtol/models/constants.hpp"
@@ -32,7 +35,9 @@ std::string_view status_name(int s) {
 std::string_view failure_bit_name(int bit) {
   static constexpr std::string_view kNames[kFailureBitCount] = {
       "hydrogen", "power", "battery_energy", "thrust_to_weight", "stall",
-      "wind",     "sizing", "input_out_of_range", "fuel_cell_curve"};
+      "wind",     "sizing", "input_out_of_range", "fuel_cell_curve",
+      "transition_altitude_loss", "transition_pitch", "transition_saturation",
+      "transition_not_reached", "transition_diverged"};
   return kNames[bit];
 }
 
@@ -81,6 +86,15 @@ void judge(const ModelParams& p, double mass_kg, double hydrogen_loaded_kg, doub
 }  // namespace
 
 NominalDesign size_nominal(const ModelParams& params) {
+  if (params.flight.transition_model == TransitionModel::simulated) {
+    // Segment 2 at the simulated transition of the nominal design; the flights keep that power.
+    Study s;
+    static_cast<ModelParams&>(s) = params;
+    const SizedDesign sized = size_with_simulated_transition(s);
+    NominalDesign d{sized.study, sized.result, sized.result.masses.hydrogen_kg};
+    d.params.flight.transition_model = TransitionModel::hover_power;  // power now fixed in mission
+    return d;
+  }
   NominalDesign d{params, size_aircraft(params.aircraft, params.mission, params.sizing,
                                         study_air(params)),
                   0.0};
@@ -114,6 +128,48 @@ SampleResult size_design(const ModelParams& p, const Air& air) {
       r.status = SampleStatus::sizing_diverged;
       break;
   }
+  return r;
+}
+
+std::string_view transition_output_name(int o) {
+  static constexpr std::string_view kNames[kTransitionOutputCount] = {
+      "takeoff_mass_kg", "time_to_cruise_s", "transition_energy_Wh", "altitude_loss_m",
+      "altitude_gain_m", "max_pitch_deg",    "saturation_time_s",    "final_airspeed_m_s"};
+  return kNames[o];
+}
+
+std::string_view transition_output_unit(int o) {
+  static constexpr std::string_view kUnits[kTransitionOutputCount] = {"kg", "s", "Wh", "m",
+                                                                      "m",  "deg", "s", "m/s"};
+  return kUnits[o];
+}
+
+SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, uint64_t seed) {
+  SampleResult r;
+  const double tank_kg =
+      tank_system_mass_kg(design.hydrogen_loaded_kg, p.aircraft.storage.gravimetric_density);
+  const double mass = fixed_mass_kg(p.aircraft) + tank_kg;  // eq. (66) with the as-built values
+  TransitionResult t;
+  try {
+    t = simulate_transition(flight_model(p, mass), transition_params(p, seed));
+  } catch (const InputError&) {
+    return out_of_range_sample();  // a sampled combination the transition cannot take
+  }
+  auto set_t = [&](TransitionOutput o, double v) { r.outputs[static_cast<int>(o)] = v; };
+  set_t(TransitionOutput::takeoff_mass_kg, mass);
+  set_t(TransitionOutput::time_to_cruise_s, t.time_to_cruise_s);
+  set_t(TransitionOutput::transition_energy_Wh, t.energy_J / kJoulePerWh);
+  set_t(TransitionOutput::altitude_loss_m, t.altitude_loss_m);
+  set_t(TransitionOutput::altitude_gain_m, t.altitude_gain_m);
+  set_t(TransitionOutput::max_pitch_deg, t.max_pitch_rad * 180.0 / 3.14159265358979323846);
+  set_t(TransitionOutput::saturation_time_s, t.saturation_time_s);
+  set_t(TransitionOutput::final_airspeed_m_s, t.final_airspeed_m_s);
+  if (t.failures & kTransitionAltitude) r.failures |= kFailTransitionAltitude;
+  if (t.failures & kTransitionPitch) r.failures |= kFailTransitionPitch;
+  if (t.failures & kTransitionSaturation) r.failures |= kFailTransitionSaturation;
+  if (t.failures & kTransitionNotReached) r.failures |= kFailTransitionNotReached;
+  if (t.failures & kTransitionDiverged) r.failures |= kFailTransitionDiverged;
+  if (r.failures != 0) r.status = SampleStatus::criteria_failed;
   return r;
 }
 

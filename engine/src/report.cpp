@@ -1,5 +1,7 @@
 #include "h2vtol/engine/report.hpp"
 
+#include "h2vtol/engine/flight.hpp"
+
 #include <cstdarg>
 #include <cstdio>
 #include <string>
@@ -40,6 +42,9 @@ DesignChecks check_design(const Study& study, const SizingResult& r) {
 }
 
 SizedDesign size_study(const Study& study) {
+  if (study.flight.transition_model == TransitionModel::simulated) {
+    return size_with_simulated_transition(study);
+  }
   SizedDesign d{study, size_aircraft(study.aircraft, study.mission, study.sizing, study_air(study)),
                 {}};
   d.checks = check_design(study, d.result);

@@ -21,6 +21,7 @@ namespace h2vtol {
 namespace {
 
 constexpr uint64_t kStreamInner = 4;
+constexpr uint64_t kStreamTurbulence = 5;  // transition: the Dryden seed of sample i
 constexpr int kNestedExtraOutputs = 3;  // p_success, p_success_ci95_lo, p_success_ci95_hi
 
 // Results of a block of consecutive samples, with the block's own statistics.
@@ -74,6 +75,7 @@ class Evaluator {
         outer_ = std::make_unique<StudySampler>(study, design, samples, seed);
         break;
       case StudyKind::reliability:
+      case StudyKind::transition:
         outer_ = std::make_unique<StudySampler>(study, flight, samples, seed);
         break;
       case StudyKind::nested:
@@ -88,7 +90,13 @@ class Evaluator {
       atmosphere_sampled_ = atmosphere_sampled_ || sf.path.starts_with("atmosphere.");
     }
     air_ = study_air(study);
-    if (study.run.kind == StudyKind::reliability) {
+    if (study.flight.transition_model == TransitionModel::simulated &&
+        (study.run.kind == StudyKind::design_space || study.run.kind == StudyKind::nested)) {
+      throw InputError(study.source_path + ": mission.transition_model = \"simulated\" sizes each "
+                       "design with repeated 6-DOF transitions; it is available for sizing, "
+                       "reliability and transition studies, not " + std::string(study_kind_name(study.run.kind)));
+    }
+    if (study.run.kind == StudyKind::reliability || study.run.kind == StudyKind::transition) {
       nominal_ = size_nominal(study);
       if (nominal_.sizing.status != SizingStatus::converged) {
         throw InputError(study.source_path + ": the nominal design does not size (status " +
@@ -99,8 +107,12 @@ class Evaluator {
   }
 
   int inputs() const { return outer_->dimensions(); }
+  // Per-sample outputs of the kind (transition: its own set), then nested's extras.
+  int base_outputs() const {
+    return study_.run.kind == StudyKind::transition ? kTransitionOutputCount : kOutputCount;
+  }
   int outputs() const {
-    return kOutputCount + (study_.run.kind == StudyKind::nested ? kNestedExtraOutputs : 0);
+    return base_outputs() + (study_.run.kind == StudyKind::nested ? kNestedExtraOutputs : 0);
   }
   const NominalDesign& nominal() const { return nominal_; }
   const StudySampler& outer() const { return *outer_; }
@@ -108,6 +120,7 @@ class Evaluator {
   void compute(Block& b) const {
     const int d = inputs();
     const int k_out = outputs();
+    const int k_base = base_outputs();
     ScratchValues scratch(d);
     double* v = scratch.data();
     for (uint64_t j = 0; j < b.n; ++j) {
@@ -121,6 +134,12 @@ class Evaluator {
         r = outer_->apply(v, p) ? fly_design(p, nominal_, air_of(p)) : out_of_range_sample();
         ++b.trials;
         if (r.status == SampleStatus::success) ++b.successes;
+      } else if (study_.run.kind == StudyKind::transition) {
+        ModelParams p = nominal_.params;
+        r = outer_->apply(v, p) ? fly_transition(p, nominal_, stream_key(seed_, kStreamTurbulence, index))
+                                : out_of_range_sample();
+        ++b.trials;
+        if (r.status == SampleStatus::success) ++b.successes;
       } else {
         ModelParams p = study_;
         r = outer_->apply(v, p) ? size_design(p, air_of(p)) : out_of_range_sample();
@@ -131,9 +150,9 @@ class Evaluator {
           fly_inner(p, index, r, extra, b);
         }
       }
-      for (int k = 0; k < kOutputCount; ++k) b.outputs[static_cast<size_t>(k) * b.n + j] = r.outputs[k];
-      for (int k = kOutputCount; k < k_out; ++k) {
-        b.outputs[static_cast<size_t>(k) * b.n + j] = extra[k - kOutputCount];
+      for (int k = 0; k < k_base; ++k) b.outputs[static_cast<size_t>(k) * b.n + j] = r.outputs[k];
+      for (int k = k_base; k < k_out; ++k) {
+        b.outputs[static_cast<size_t>(k) * b.n + j] = extra[k - k_base];
       }
       b.status[j] = static_cast<uint8_t>(r.status);
       b.failures[j] = r.failures;
@@ -142,14 +161,14 @@ class Evaluator {
         if (r.failures & (1u << bit)) ++b.failure_counts[bit];
       }
       if (flown(r.status)) {
-        for (int k = 0; k < kOutputCount; ++k) {
+        for (int k = 0; k < k_base; ++k) {
           b.moments[k].add(r.outputs[k]);
           b.sketches[k].add(r.outputs[k]);
         }
       }
-      for (int k = kOutputCount; k < k_out; ++k) {  // nested: every design's p_success
-        b.moments[k].add(extra[k - kOutputCount]);
-        b.sketches[k].add(extra[k - kOutputCount]);
+      for (int k = k_base; k < k_out; ++k) {  // nested: every design's p_success
+        b.moments[k].add(extra[k - k_base]);
+        b.sketches[k].add(extra[k - k_base]);
       }
     }
   }
@@ -228,7 +247,7 @@ RunResult run_study(const Study& study, const RunOptions& options) {
   if (options.chunk < 1) throw InputError("--chunk must be >= 1");
 
   const Evaluator evaluator(study, result.samples, result.seed);
-  if (study.run.kind == StudyKind::reliability) {
+  if (study.run.kind == StudyKind::reliability || study.run.kind == StudyKind::transition) {
     result.has_nominal = true;
     result.nominal = evaluator.nominal().sizing;
   }
@@ -236,7 +255,10 @@ RunResult run_study(const Study& study, const RunOptions& options) {
   const int n_out = evaluator.outputs();
   for (int k = 0; k < n_out; ++k) {
     OutputStatistics o;
-    if (k < kOutputCount) {
+    if (study.run.kind == StudyKind::transition) {
+      o.name = transition_output_name(k);
+      o.unit = transition_output_unit(k);
+    } else if (k < kOutputCount) {
       o.name = output_name(k);
       o.unit = output_unit(k);
     } else {
@@ -251,6 +273,12 @@ RunResult run_study(const Study& study, const RunOptions& options) {
   uint64_t chunk = options.chunk;
   if (study.run.kind == StudyKind::nested) {
     chunk = std::max<uint64_t>(1, options.chunk / static_cast<uint64_t>(study.run.inner_samples));
+  }
+  if (study.run.kind == StudyKind::transition) {
+    // A transition is ~10^4 RK4 steps (tens of milliseconds, 3x longer when it never reaches
+    // cruise): one sample per block at the default chunk (chunk / 4096) keeps the threads
+    // balanced; 8 per block measured 67 % parallel efficiency on 2 cores, 1 per block 98 %.
+    chunk = std::max<uint64_t>(1, options.chunk / 4096);
   }
 
   // The names of /status codes and /failure_modes bits (index = code, bit).

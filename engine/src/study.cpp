@@ -15,6 +15,7 @@
 #include "h2vtol/engine/fields.hpp"
 #include "h2vtol/models/constants.hpp"
 #include "h2vtol/models/error.hpp"
+#include "optimize_parse.hpp"
 
 namespace h2vtol {
 namespace {
@@ -167,6 +168,10 @@ struct Loader {
       }
       if (prefix.empty() && key.str() == "correlation") {
         parse_correlations(node, line);
+        continue;
+      }
+      if (prefix.empty() && key.str() == "optimize") {
+        parse_optimize_table(node, source, study.optimize);
         continue;
       }
       const FieldSpec* f = find_field(path);
@@ -593,6 +598,7 @@ struct Loader {
       }
     }
     s.gravimetric_density_from_preset = !was_set("storage.gravimetric_density");
+    finish_optimize_spec(s, source);
     try {
       validate(s.aircraft);
       validate(s.mission);
@@ -669,6 +675,7 @@ const char* study_kind_name(StudyKind kind) {
     case StudyKind::design_space: return "design_space";
     case StudyKind::reliability: return "reliability";
     case StudyKind::nested: return "nested";
+    case StudyKind::transition: return "transition";
   }
   return "unknown";
 }
@@ -785,6 +792,7 @@ std::string study_to_toml(const Study& study) {
     out += "\n[[correlation]]\nfields = [" + toml_string(c.a) + ", " + toml_string(c.b) +
            "]\nrank = " + toml_number(c.rank) + "\n";
   }
+  out += optimize_spec_toml(study.optimize);
   return out;
 }
 

@@ -13,6 +13,7 @@ void validate(const MissionParams& m) {
   detail::require_non_negative("mission.takeoff_hover_s", m.takeoff_hover_s);
   detail::require_non_negative("mission.climb_transition_s", m.climb_transition_s);
   detail::require_non_negative("mission.climb_rate_m_s", m.climb_rate_m_s);
+  detail::require_non_negative("mission.transition_power_W", m.transition_power_W);
   detail::require_non_negative("mission.cruise_out_m", m.cruise_out_m);
   detail::require_positive("mission.cruise_speed_m_s", m.cruise_speed_m_s);
   detail::require_non_negative("mission.loiter_s", m.loiter_s);
@@ -103,7 +104,8 @@ MissionResult fly_mission(const AircraftParams& ac, const MissionParams& m, doub
   const VerticalFlightPower hover = vertical_flight_power(ac.rotor, weight_N, 0.0, air);
   r.hover_power_W = hover.electrical_W + ac.avionics_power_W;
   r.transition_power_W =
-      m.climb_rate_m_s == 0.0
+      m.transition_power_W > 0.0 ? m.transition_power_W
+      : m.climb_rate_m_s == 0.0
           ? r.hover_power_W
           : vertical_flight_power(ac.rotor, weight_N, m.climb_rate_m_s, air).electrical_W +
                 ac.avionics_power_W;

@@ -53,8 +53,14 @@ enum FailureBit : uint32_t {
   kFailSizing = 1u << 6,          // design_space: the sizing loop did not converge
   kFailInput = 1u << 7,           // a sampled value outside its field's range
   kFailFuelCellCurve = 1u << 8,   // a segment above the polarization curve's maximum power
+  // study.kind = "transition" (seed 6.2.2 limits):
+  kFailTransitionAltitude = 1u << 9,    // altitude loss > transition.max_altitude_loss_m
+  kFailTransitionPitch = 1u << 10,      // |theta| > transition.max_pitch_deg
+  kFailTransitionSaturation = 1u << 11, // saturated longer than transition.max_saturation_time_s
+  kFailTransitionNotReached = 1u << 12, // cruise not reached within transition.max_time_s
+  kFailTransitionDiverged = 1u << 13,   // the state left the envelope
 };
-inline constexpr int kFailureBitCount = 9;
+inline constexpr int kFailureBitCount = 14;
 std::string_view failure_bit_name(int bit);
 
 struct SampleResult {
@@ -85,6 +91,27 @@ SampleResult size_design(const ModelParams& params, const Air& air);
 inline SampleResult size_design(const ModelParams& params) {
   return size_design(params, study_air(params));
 }
+
+// study.kind = "transition": outputs (HDF5 /outputs/<name>) of one simulated transition.
+enum class TransitionOutput : int {
+  takeoff_mass_kg,
+  time_to_cruise_s,
+  transition_energy_Wh,
+  altitude_loss_m,
+  altitude_gain_m,
+  max_pitch_deg,
+  saturation_time_s,
+  final_airspeed_m_s,
+};
+inline constexpr int kTransitionOutputCount = 8;
+std::string_view transition_output_name(int output);
+std::string_view transition_output_unit(int output);
+
+// transition: the nominal design with the as-built / as-flown values of `flown` (mass as in
+// fly_design, CG, inertia, wind, gust, turbulence) flies the 6-DOF transition; turbulence is
+// seeded with `turbulence_seed` (from the study seed and the sample index).
+SampleResult fly_transition(const ModelParams& flown, const NominalDesign& design,
+                            uint64_t turbulence_seed);
 
 // A sample whose inputs fell outside their range.
 SampleResult out_of_range_sample();

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "h2vtol/engine/distributions.hpp"
+#include "h2vtol/engine/optimize_spec.hpp"
 
 #include "h2vtol/models/aircraft.hpp"
 #include "h2vtol/models/atmosphere.hpp"
@@ -20,7 +21,9 @@ struct Requirements {
 // What a study does (study.kind): size one design; sample designs and size each
 // (design_space); size the nominal design once and fly it with sampled as-built and as-flown
 // values (reliability); or both, an inner reliability sample per sampled design (nested).
-enum class StudyKind { sizing, design_space, reliability, nested };
+// transition: size the nominal design once and fly its hover-to-cruise transition (6-DOF) with
+// sampled mass, CG, inertia, wind and gust values.
+enum class StudyKind { sizing, design_space, reliability, nested, transition };
 enum class SamplerKind { monte_carlo, latin_hypercube, sobol };
 
 struct RunParams {
@@ -34,6 +37,54 @@ struct RunParams {
 // Coefficients of eq. (52): the published AeroStak fit, or the fuel_cell.polarization.* fields.
 enum class PolarizationPreset { aerostak_200w, custom };
 
+// The 6-DOF model's fields beyond the sizing model (geometry of seed 2.3, aerodynamic
+// derivatives of eq. 32-34 and the elevator, the transition of section 6.2 and its limits).
+// Angles are in degrees here (as a study file gives them) and converted where the model is built.
+enum class TransitionModel { hover_power, simulated };  // segment 2 of the mission
+enum class GustAxis { vertical, longitudinal, lateral };
+enum class TiltScheduleChoice { smoothstep, linear };
+
+struct FlightStudyParams {
+  double front_rotor_x_m = 0.6;   // x_f (seed 2.3)
+  double rear_rotor_x_m = -0.4;   // x_r
+  double wing_rotor_y_m = 0.8;    // y_w
+  double cg_offset_x_m = 0.0;     // CG ahead of the reference point
+  double cg_offset_y_m = 0.0;     // CG to the right
+  double torque_coefficient = 0.01;  // C_Q (eq. 31)
+  double mean_chord_m = 0.0;      // 0: S / b
+  double roll_moment_beta = -0.05;
+  double pitch_moment_alpha = -0.5;
+  double yaw_moment_beta = 0.05;
+  double pitch_moment_zero = 0.0;
+  double elevator_pitch_moment_per_rad = -1.0;
+  double elevator_max_deg = 25.0;
+  double roll_damping = 0.0;
+  double pitch_damping = 0.0;
+  double yaw_damping = 0.0;
+  double inertia_scale = 1.0;     // multiplies the eq. (2) tensor
+  TiltScheduleChoice schedule = TiltScheduleChoice::smoothstep;
+  double duration_s = 8.0;
+  double max_tilt_deg = 90.0;
+  double target_airspeed_m_s = 0.0;  // 0: mission.cruise_speed_m_s
+  double step_s = 1e-3;
+  double control_rate_Hz = 100.0;
+  double max_time_s = 30.0;
+  double altitude_m = 30.0;
+  double speed_tolerance = 0.05;
+  double hold_s = 1.0;
+  double max_altitude_loss_m = 5.0;
+  double max_pitch_deg = 20.0;
+  double max_saturation_time_s = 2.0;
+  double wind_speed_m_s = 0.0;
+  double wind_from_deg = 0.0;        // relative to the heading: 0 head-on, 90 from the right
+  double gust_amplitude_m_s = 0.0;
+  double gust_start_s = 4.0;
+  double gust_duration_s = 1.0;
+  GustAxis gust_axis = GustAxis::vertical;
+  double turbulence_wind_at_20ft_m_s = 0.0;  // 0: no turbulence
+  TransitionModel transition_model = TransitionModel::hover_power;
+};
+
 // Every numeric and choice field of a study: what one sample copies and varies. Plain data
 // (no strings, no heap), so a per-sample copy is a memcpy.
 struct ModelParams {
@@ -42,6 +93,7 @@ struct ModelParams {
   SizingParams sizing{};
   AtmosphereParams atmosphere{};
   Requirements requirements{};
+  FlightStudyParams flight{};
   PolarizationPreset polarization_preset = PolarizationPreset::aerostak_200w;
   RunParams run{};
 };
@@ -84,6 +136,7 @@ struct Study : ModelParams {
   std::vector<SampledField> sampled;        // in file order
   std::vector<RankCorrelation> correlations;
   Expectations expect;
+  OptimizeSpec optimize;                    // [optimize] (h2vtol optimize)
   // storage.gravimetric_density was not given: it follows the (possibly sampled) preset.
   bool gravimetric_density_from_preset = true;
 

@@ -26,6 +26,9 @@ struct MissionParams {
   double takeoff_hover_s;         // segment 1, t_1
   double climb_transition_s;      // segment 2, t_2
   double climb_rate_m_s = 0.0;    // vertical speed during segment 2 (adds m g V_climb)
+  // > 0: segment 2 is flown at this mean electrical power instead of hover (+ climb) power:
+  // the simulated transition's E / t (engine: mission.transition_model = "simulated").
+  double transition_power_W = 0.0;
   double cruise_out_m;            // segment 3, d_out
   double cruise_speed_m_s;        // V_cruise (airspeed)
   double loiter_s;                // segment 4, t_loiter

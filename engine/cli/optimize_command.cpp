@@ -1,0 +1,88 @@
+#include "optimize_command.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "h2vtol/engine/optimize.hpp"
+#include "h2vtol/engine/study.hpp"
+#include "h2vtol/models/error.hpp"
+
+namespace h2vtol::cli {
+namespace {
+
+constexpr int kExitNoFeasibleDesign = 3;
+
+}  // namespace
+
+void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
+  c.app = app.add_subcommand(
+      "optimize", "robust design optimisation (NLopt) of a study's [optimize] section");
+  c.app->add_option("study", c.study_path, "study file (TOML) with an [optimize] section")->required();
+  c.app->add_option("--samples", c.samples, "inner samples per evaluation (default: optimize.inner_samples)")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{10000000}));
+  c.app->add_option("--seed", c.seed, "seed of the common random numbers (default: optimize.seed, else study.seed)")
+      ->check(CLI::Range(int64_t{0}, int64_t{2147483647}));
+  c.app->add_option("--threads", c.threads, "threads (default: all cores)")->check(CLI::Range(1, 1024));
+  c.app->add_option("--max-evaluations", c.max_evaluations, "evaluation budget (default: optimize.max_evaluations)")
+      ->check(CLI::Range(1, 1000000));
+  c.app->add_option("--check-samples", c.check_samples,
+                    "samples of the out-of-sample check (default: optimize.check_samples)")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{10000000}));
+  c.app->add_option("--out", c.out, "results file (default results/<study.name>_optimize.h5)");
+  c.app->add_flag("--force", c.force, "overwrite an existing results file");
+  c.app->add_flag("--no-write", c.no_write, "write no file (report only)");
+  c.app->add_flag("--quiet", c.quiet, "no progress line per evaluation");
+  c.app->add_option("--set", c.sets, "override a field: --set path=value (repeatable)");
+}
+
+int run_optimize_command(const OptimizeCommand& c) {
+  std::vector<Override> overrides;
+  for (const std::string& s : c.sets) overrides.push_back(parse_override(s));
+  const Study study = load_study(c.study_path, overrides);
+  if (!study.optimize.present) {
+    throw InputError(c.study_path + ": has no [optimize] section (design variables, objective, "
+                     "constraints); see studies/robust_design.toml");
+  }
+  std::string out_path;
+  if (!c.no_write) {
+    out_path = c.out.empty() ? "results/" + study.name + "_optimize.h5" : c.out;
+    if (!c.force && std::filesystem::exists(out_path)) {
+      throw InputError(out_path + ": exists; use --force to overwrite or --out for another file");
+    }
+    const std::filesystem::path parent = std::filesystem::path(out_path).parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent)) {
+      throw InputError(out_path + ": the folder " + parent.string() + " does not exist");
+    }
+  }
+  OptimizeOptions options;
+  options.inner_samples = c.samples;
+  if (c.seed >= 0) {
+    options.has_seed = true;
+    options.seed = static_cast<uint64_t>(c.seed);
+  }
+  options.threads = c.threads;
+  options.max_evaluations = c.max_evaluations;
+  options.check_samples = c.check_samples;
+  if (!c.quiet) {
+    options.on_evaluation = [&study](const Evaluation& e) {
+      std::fputs(optimize_evaluation_line(study, e).c_str(), stderr);
+      std::fflush(stderr);
+    };
+  }
+  const OptimizeResult result = optimize_study(study, options);
+  std::cout << optimize_summary_text(study, result);
+  if (!out_path.empty()) {
+    write_optimize_h5(out_path, study, result);
+    std::cout << "wrote " << out_path << "\n";
+  }
+  if (!result.feasible) {
+    std::cerr << c.study_path << ": " << result.message << "\n";
+    return kExitNoFeasibleDesign;
+  }
+  return 0;
+}
+
+}  // namespace h2vtol::cli

@@ -1,0 +1,33 @@
+#pragma once
+// h2vtol optimize: robust design optimisation of a study's [optimize] section.
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace h2vtol::cli {
+
+struct OptimizeCommand {
+  CLI::App* app = nullptr;  // the subcommand
+  std::string study_path;
+  std::vector<std::string> sets;
+  uint64_t samples = 0;      // inner samples (0: optimize.inner_samples)
+  int64_t seed = -1;         // common random numbers' seed (-1: optimize.seed / study.seed)
+  int threads = 0;
+  int max_evaluations = 0;
+  uint64_t check_samples = 0;
+  std::string out;
+  bool force = false;
+  bool no_write = false;
+  bool quiet = false;
+};
+
+// Registers the subcommand and its options on `app`.
+void add_optimize_command(CLI::App& app, OptimizeCommand& command);
+
+// Runs it: 0 a feasible design was found, 3 none is feasible within the bounds (the least
+// infeasible design is reported and written). Throws h2vtol::InputError for bad input (exit 2).
+int run_optimize_command(const OptimizeCommand& command);
+
+}  // namespace h2vtol::cli

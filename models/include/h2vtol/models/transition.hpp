@@ -1,0 +1,139 @@
+#pragma once
+// The hover-to-cruise transition (seed section 6.2): the 6-DOF equations (eq. 18-34) integrated
+// with fixed-step RK4 while rotors 1-3 tilt from 0 to phi_max on the schedule of eq. (39) (or a
+// linear one), under a simple controller whose force and moment commands go through the bounded
+// allocator (eq. 50) to the five thrusts and the elevator; optional steady wind, a 1-cosine gust
+// and Dryden turbulence (wind.hpp). Limits (seed 6.2.2): altitude loss, |theta| < theta_max,
+// and the time the actuators spend saturated.
+//
+// The controller (everything it uses is measured or known: state, air data, the model):
+// - altitude hold: upward acceleration k_h (h_0 - h) - c_h dh/dt;
+// - speed build-up: forward acceleration clamp(k_V (V_target - V_air,x), +-a_max);
+// - lateral hold by roll: phi_ref = clamp((k_y (-y) - c_y dy/dt) / g, +-phi_ref_max);
+// - attitude hold: theta_ref = theta_cruise s(t) with s = phi(t) / phi_max the schedule's
+//   progress and theta_cruise the alpha of the full-tilt trim at V_target (trim_transition);
+//   psi_ref = 0; angular acceleration k_a (ref - angle) - c_a rate, per axis.
+// The accelerations become a body force F = R^T m a_ref - F_gravity - F_wing and a moment
+// M = I dw_ref + w x I w - M_wing (dynamic inversion with the model's wing), allocated on the
+// rows [F_x, F_z, M_x, M_y, M_z] with weights (moments first, then F_z, then F_x: speed is
+// given up first when the actuators cannot do everything). Each rotor's thrust is bounded by
+// what its maximum command gives at its current axial inflow; the commands are the still-air
+// thrusts that give the allocated thrusts at that inflow (command_for_thrust_N). The controller
+// runs at control_rate_Hz, its commands held between updates (zero-order hold).
+#include <array>
+#include <cstdint>
+
+#include "h2vtol/models/aircraft_dynamics.hpp"
+#include "h2vtol/models/wind.hpp"
+
+namespace h2vtol {
+
+enum class TiltSchedule { smoothstep, linear };  // eq. (39); phi_max t / t_trans
+
+// phi(t) of the schedule, clamped to [0, phi_max] outside [0, t_trans].
+double scheduled_tilt_rad(TiltSchedule schedule, double max_tilt_rad, double duration_s, double t_s);
+
+struct TransitionGains {
+  double altitude_stiffness_per_s2 = 4.0;   // k_h
+  double altitude_damping_per_s = 4.0;      // c_h (critical at k_h = 4)
+  double speed_gain_per_s = 0.8;            // k_V
+  double max_acceleration_m_s2 = 3.0;       // a_max
+  double lateral_stiffness_per_s2 = 0.5;    // k_y
+  double lateral_damping_per_s = 1.4;       // c_y
+  double max_roll_reference_rad = 0.26;     // phi_ref_max
+  double attitude_stiffness_per_s2 = 36.0;  // k_a
+  double attitude_damping_per_s = 12.0;     // c_a
+  double control_rate_Hz = 100.0;
+  // Row weights of the allocation [F_x, F_z, M_x, M_y, M_z] (per N and per N m).
+  double weight_force_x = 0.3;
+  double weight_force_z = 1.0;
+  double weight_moment = 3.0;
+};
+
+struct TransitionParams {
+  TiltSchedule schedule = TiltSchedule::smoothstep;
+  double duration_s = 8.0;            // t_trans of eq. (39)
+  double max_tilt_rad = 1.5707963267948966;  // phi_max
+  double target_airspeed_m_s = 20.0;  // cruise speed to reach
+  double step_s = 1e-3;               // RK4 step
+  double max_time_s = 25.0;           // simulated time at most
+  double altitude_m = 30.0;           // start height above ground (the Dryden scales)
+  // Cruise is reached once t >= t_trans, |V_air - V_target| <= tolerance V_target and the wing
+  // rotors carry less than wing_rotor_fraction of the weight, held for hold_s.
+  double speed_tolerance = 0.05;
+  double wing_rotor_fraction = 0.1;
+  double hold_s = 1.0;
+  // Limits (seed 6.2.2).
+  double max_altitude_loss_m = 5.0;
+  double max_pitch_rad = 0.35;
+  double max_saturation_time_s = 2.0;
+  // Disturbances.
+  SteadyWind wind;
+  OneCosineGust gust;           // amplitude 0: none
+  bool turbulence = false;
+  DrydenParams dryden{0, 0, 0, 1, 1, 1, 1.0};
+  std::uint64_t turbulence_seed = 1;
+  TransitionGains gains;
+};
+
+// Throws InputError naming the field (transition.duration_s > 0, step_s in (0, 0.05], ...).
+void validate(const TransitionParams& params);
+
+enum class TransitionStatus {
+  reached_cruise,
+  altitude_loss_exceeded,  // reached or not, the altitude loss passed the limit
+  pitch_exceeded,
+  saturation_exceeded,
+  not_reached,             // cruise not reached within max_time_s
+  diverged,                // the state left the envelope (|theta| > 80 deg, |V| > 100 m/s, NaN)
+};
+const char* transition_status_name(TransitionStatus status);
+
+// Failure bits (several may hold at once).
+enum TransitionFailure : std::uint32_t {
+  kTransitionAltitude = 1u << 0,
+  kTransitionPitch = 1u << 1,
+  kTransitionSaturation = 1u << 2,
+  kTransitionNotReached = 1u << 3,
+  kTransitionDiverged = 1u << 4,
+};
+
+struct TransitionResult {
+  TransitionStatus status = TransitionStatus::not_reached;
+  std::uint32_t failures = 0;
+  bool success() const { return failures == 0; }
+  double time_to_cruise_s = 0.0;   // when the cruise condition began to hold (max_time_s if never)
+  double energy_J = 0.0;           // electrical energy to time_to_cruise (all of it if not reached)
+  double altitude_loss_m = 0.0;    // max(h_0 - h), >= 0
+  double altitude_gain_m = 0.0;    // max(h - h_0), >= 0
+  double max_pitch_rad = 0.0;      // max |theta|
+  double saturation_time_s = 0.0;  // time with an actuator at a limit or a command not met
+  double final_airspeed_m_s = 0.0;
+  double cruise_pitch_reference_rad = 0.0;  // theta_cruise
+  double simulated_s = 0.0;
+  long steps = 0;
+  State12 final_state = State12::Zero();
+};
+
+// One row of a recorded time history (every `record_every` steps, and the first and last).
+struct TransitionSample {
+  double t_s;
+  const State12& x;
+  const RotorControls& commands;                     // still-air thrust commands, tilts, elevator
+  const std::array<double, kRotorCount>& thrust_N;   // allocated (actual) thrusts
+  double power_W;
+  double airspeed_m_s;
+  bool saturated;
+};
+class TransitionObserver {
+ public:
+  virtual ~TransitionObserver() = default;
+  virtual void record(const TransitionSample& sample) = 0;
+};
+
+// Starts in hover trim at rest, altitude params.altitude_m, heading north.
+TransitionResult simulate_transition(const AircraftDynamicsParams& aircraft,
+                                     const TransitionParams& params,
+                                     TransitionObserver* observer = nullptr, int record_every = 10);
+
+}  // namespace h2vtol

@@ -1,0 +1,288 @@
+#include "h2vtol/models/transition.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "h2vtol/models/allocation.hpp"
+#include "h2vtol/models/constants.hpp"
+#include "h2vtol/models/error.hpp"
+#include "h2vtol/models/integrators.hpp"
+#include "h2vtol/models/trim.hpp"
+
+namespace h2vtol {
+
+double scheduled_tilt_rad(TiltSchedule schedule, double max_tilt, double duration, double t) {
+  const double tau = std::clamp(t / duration, 0.0, 1.0);
+  if (schedule == TiltSchedule::linear) return max_tilt * tau;
+  return max_tilt * tau * tau * (3.0 - 2.0 * tau);  // eq. (39)
+}
+
+namespace {
+
+void require(bool ok, const char* field, double value, const char* range) {
+  if (!ok) {
+    throw InputError(std::string(field) + " = " + std::to_string(value) + ": must be in " + range);
+  }
+}
+
+}  // namespace
+
+void validate(const TransitionParams& p) {
+  require(p.duration_s > 0.0 && p.duration_s <= 120.0, "transition.duration_s", p.duration_s, "(0, 120]");
+  require(p.max_tilt_rad > 0.0 && p.max_tilt_rad <= 1.5707963267948966 + 1e-12, "transition.max_tilt_deg",
+          p.max_tilt_rad * 57.29577951308232, "(0, 90]");
+  require(p.target_airspeed_m_s > 0.0 && p.target_airspeed_m_s <= 100.0, "transition.target_airspeed_m_s",
+          p.target_airspeed_m_s, "(0, 100]");
+  require(p.step_s > 0.0 && p.step_s <= 0.05, "transition.step_s", p.step_s, "(0, 0.05]");
+  require(p.max_time_s >= p.duration_s && p.max_time_s <= 600.0, "transition.max_time_s", p.max_time_s,
+          "[transition.duration_s, 600]");
+  require(p.max_time_s / p.step_s <= 1e8, "transition.step_s", p.step_s, "steps of at least max_time_s / 1e8");
+  require(p.altitude_m > 0.0, "transition.altitude_m", p.altitude_m, "(0, inf)");
+  require(p.speed_tolerance > 0.0 && p.speed_tolerance < 1.0, "transition.speed_tolerance", p.speed_tolerance, "(0, 1)");
+  require(p.wing_rotor_fraction > 0.0 && p.wing_rotor_fraction <= 1.0, "transition.wing_rotor_fraction",
+          p.wing_rotor_fraction, "(0, 1]");
+  require(p.hold_s >= 0.0 && p.hold_s < p.max_time_s, "transition.hold_s", p.hold_s, "[0, max_time_s)");
+  require(p.max_altitude_loss_m > 0.0, "transition.max_altitude_loss_m", p.max_altitude_loss_m, "(0, inf)");
+  require(p.max_pitch_rad > 0.0 && p.max_pitch_rad < 1.4, "transition.max_pitch_deg", p.max_pitch_rad * 57.29577951308232,
+          "(0, 80)");
+  require(p.max_saturation_time_s >= 0.0, "transition.max_saturation_time_s", p.max_saturation_time_s, "[0, inf)");
+  require(p.gains.control_rate_Hz > 0.0 && p.gains.control_rate_Hz * p.step_s <= 1.0 + 1e-12,
+          "transition.control_rate_Hz", p.gains.control_rate_Hz, "(0, 1 / transition.step_s]");
+  require(p.wind.velocity_ned_m_s.allFinite(), "wind.speed_m_s", p.wind.velocity_ned_m_s.norm(), "finite values");
+  if (p.gust.amplitude_m_s != 0.0) validate(p.gust);
+  if (p.turbulence) validate(p.dryden);
+}
+
+const char* transition_status_name(TransitionStatus s) {
+  switch (s) {
+    case TransitionStatus::reached_cruise: return "reached_cruise";
+    case TransitionStatus::altitude_loss_exceeded: return "altitude_loss_exceeded";
+    case TransitionStatus::pitch_exceeded: return "pitch_exceeded";
+    case TransitionStatus::saturation_exceeded: return "saturation_exceeded";
+    case TransitionStatus::not_reached: return "not_reached";
+    case TransitionStatus::diverged: return "diverged";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr int kActuators = kRotorCount + 1;  // five thrusts and the elevator
+
+struct Allocated {
+  RotorControls commands;
+  std::array<double, kRotorCount> thrust_N;
+  bool saturated;
+};
+
+// One controller update (see the header): reference accelerations, dynamic inversion, bounded
+// allocation on [F_x, F_z, M_x, M_y, M_z], commands at the current inflow.
+Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, double theta_cruise,
+                  double h0, double t, const State12& x, const Eigen::Vector3d& wind_N,
+                  const Eigen::Vector3d& wind_B, const Eigen::Matrix3d& R) {
+  const TransitionGains& k = tp.gains;
+  const double m = p.body.mass_kg;
+  const Eigen::Vector3d v_B = x.segment<3>(state::u);
+  const Eigen::Vector3d w_B = x.segment<3>(state::p);
+  const Eigen::Vector3d v_N = R * v_B;
+  const Eigen::Vector3d v_air_B = v_B - wind_B;
+  const double tilt = scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, tp.duration_s, t);
+  const double progress = tilt / tp.max_tilt_rad;
+
+  const double h = -x[state::z_N];
+  const double a_up = k.altitude_stiffness_per_s2 * (h0 - h) - k.altitude_damping_per_s * (-v_N.z());
+  const double v_air_north = v_N.x() - wind_N.x();
+  const double a_fwd = std::clamp(k.speed_gain_per_s * (tp.target_airspeed_m_s - v_air_north),
+                                  -k.max_acceleration_m_s2, k.max_acceleration_m_s2);
+  const double a_lat = -k.lateral_stiffness_per_s2 * x[state::y_N] - k.lateral_damping_per_s * v_N.y();
+  const double phi_ref = std::clamp(a_lat / kGravity_m_s2, -k.max_roll_reference_rad, k.max_roll_reference_rad);
+  const double theta_ref = theta_cruise * progress;
+
+  const BodyWrench wing = wing_wrench(p.aero, p.density_kg_m3, v_air_B, w_B, 0.0);
+  const Eigen::Vector3d F_need = R.transpose() * (m * Eigen::Vector3d(a_fwd, 0.0, -a_up)) -
+                                 gravity_body_N(m, x[state::phi], x[state::theta]) - wing.F_B;
+  const Eigen::Vector3d angle_error(phi_ref - x[state::phi], theta_ref - x[state::theta], -x[state::psi]);
+  const Eigen::Vector3d dw_ref = k.attitude_stiffness_per_s2 * angle_error - k.attitude_damping_per_s * w_B;
+  const Eigen::Matrix3d& I = p.body.inertia_kg_m2;
+  const Eigen::Vector3d M_need = I * dw_ref + w_B.cross(I * w_B) - wing.M_B;
+
+  // B on [F_x, F_z, M_x, M_y, M_z], weighted.
+  const auto W6 = wrench_effectiveness(p.geometry, {tilt, tilt, tilt});
+  Eigen::Matrix<double, 5, kActuators> B = Eigen::Matrix<double, 5, kActuators>::Zero();
+  B.block<1, kRotorCount>(0, 0) = W6.row(0);
+  B.block<4, kRotorCount>(1, 0) = W6.bottomRows<4>();
+  const double V = v_air_B.norm();
+  // The elevator's variable is scaled so that its full deflection counts like a rotor's full
+  // thrust in the allocator's least-change term: e = de T_max / de_max.
+  const double e_scale = p.aero.elevator_max_rad > 0.0 ? p.max_thrust_N / p.aero.elevator_max_rad : 1.0;
+  B(3, kRotorCount) = 0.5 * p.density_kg_m3 * V * V * p.aero.area_m2 * p.aero.mean_chord_m *
+                      p.aero.elevator_pitch_moment_per_rad / e_scale;
+  Eigen::Matrix<double, 5, 1> u(F_need.x(), F_need.z(), M_need.x(), M_need.y(), M_need.z());
+  const Eigen::Matrix<double, 5, 1> wts(k.weight_force_x, k.weight_force_z, k.weight_moment,
+                                        k.weight_moment, k.weight_moment);
+  B = wts.asDiagonal() * B;
+  u = wts.asDiagonal() * u;
+
+  Eigen::Matrix<double, kActuators, 1> lo = Eigen::Matrix<double, kActuators, 1>::Zero(), hi;
+  std::array<double, kRotorCount> v_c{};
+  for (int i = 0; i < kRotorCount; ++i) {
+    v_c[static_cast<size_t>(i)] = rotor_axial_velocity_m_s(p, i, v_air_B, w_B, tilt);
+    hi[i] = p.rotor_inflow
+                ? inflow_corrected_thrust_N(p.max_thrust_N, v_c[static_cast<size_t>(i)], p.density_kg_m3,
+                                            p.rotor_disk_area_m2)
+                : p.max_thrust_N;
+  }
+  lo[kRotorCount] = -p.aero.elevator_max_rad * e_scale;
+  hi[kRotorCount] = p.aero.elevator_max_rad * e_scale;
+  // Two passes, so that the speed build-up only uses what altitude and attitude leave over.
+  // Pass 1: the primary rows [F_z, M_x, M_y, M_z] alone, with the full limits; saturation here
+  // means the aircraft needed an actuator at its limit to hold altitude and attitude.
+  const Eigen::Matrix<double, kActuators, 1> zero = Eigen::Matrix<double, kActuators, 1>::Zero();
+  const Eigen::Matrix<double, 4, kActuators> B1 = B.bottomRows<4>();
+  const Eigen::Matrix<double, 4, 1> u1 = u.tail<4>();
+  const auto r1 = bounded_allocate(B1, u1, lo, hi, zero);
+  bool saturated = r1.status != AllocationStatus::achieved ||
+                   (p.aero.elevator_max_rad > 0.0 && (r1.at_lower[kRotorCount] || r1.at_upper[kRotorCount]));
+  for (int i = 0; i < kRotorCount; ++i) saturated = saturated || (r1.at_upper[i] && hi[i] > 0.0);
+  // Pass 2: all five rows within a reserve of the limits (but never tighter than pass 1 needed),
+  // so the forward force does not spend the last of the control margin.
+  constexpr double kReserve = 0.9;
+  Eigen::Matrix<double, kActuators, 1> lo2 = lo, hi2 = hi;
+  for (int i = 0; i < kActuators; ++i) {
+    hi2[i] = std::max(kReserve * hi[i], r1.a[i]);
+    lo2[i] = std::min(kReserve * lo[i], r1.a[i]);
+  }
+  const auto r = bounded_allocate(B, u, lo2, hi2, zero);
+
+  Allocated out;
+  out.commands.tilt_rad = {tilt, tilt, tilt};
+  out.commands.elevator_rad = r.a[kRotorCount] / e_scale;
+  out.saturated = saturated;
+  for (int i = 0; i < kRotorCount; ++i) {
+    const auto si = static_cast<size_t>(i);
+    out.thrust_N[si] = r.a[i];
+    out.commands.thrust_N[si] =
+        p.rotor_inflow ? command_for_thrust_N(r.a[i], v_c[si], p.density_kg_m3, p.rotor_disk_area_m2) : r.a[i];
+    out.commands.thrust_N[si] = std::min(out.commands.thrust_N[si], p.max_thrust_N);
+  }
+  return out;
+}
+
+}  // namespace
+
+TransitionResult simulate_transition(const AircraftDynamicsParams& p, const TransitionParams& tp,
+                                     TransitionObserver* observer, int record_every) {
+  validate(tp);
+  TransitionResult res;
+  const double m = p.body.mass_kg;
+  const double weight = m * kGravity_m_s2;
+  const double dt = tp.step_s;
+  const double h0 = tp.altitude_m;
+
+  const TransitionTrim cruise = trim_transition(p, tp.target_airspeed_m_s, tp.max_tilt_rad);
+  const double theta_cruise = std::isfinite(cruise.angle_of_attack_rad) ? cruise.angle_of_attack_rad : 0.0;
+  res.cruise_pitch_reference_rad = theta_cruise;
+
+  State12 x = State12::Zero();
+  x[state::z_N] = -h0;
+  const bool gust = tp.gust.amplitude_m_s != 0.0;
+  DrydenTurbulence turbulence(tp.turbulence ? tp.dryden : DrydenParams{0, 0, 0, 1, 1, 1, 1.0},
+                              0.0, dt, tp.turbulence_seed);
+  auto wind_ned = [&](double t) -> Eigen::Vector3d {
+    return gust ? Eigen::Vector3d(tp.wind.velocity_ned_m_s + one_cosine_gust_ned_m_s(tp.gust, t))
+                : tp.wind.velocity_ned_m_s;
+  };
+
+  const int control_every = std::max(1, static_cast<int>(std::lround(1.0 / (tp.gains.control_rate_Hz * dt))));
+  const long max_steps = static_cast<long>(std::ceil(tp.max_time_s / dt - 1e-9));
+  Allocated a{};
+  double hold_start = -1.0, energy_at_hold = 0.0, energy = 0.0;
+  bool reached = false, diverged = false;
+  long k = 0;
+  double t = 0.0;
+  for (; k <= max_steps; ++k) {
+    t = static_cast<double>(k) * dt;
+    const Eigen::Vector3d wind_N = wind_ned(t);
+    const Eigen::Vector3d turb_B = tp.turbulence ? turbulence.current() : Eigen::Vector3d::Zero();
+    const Eigen::Matrix3d R = rotation_ned_from_body(x[state::phi], x[state::theta], x[state::psi]);
+    const Eigen::Vector3d wind_B = R.transpose() * wind_N + turb_B;
+    if (k % control_every == 0) {
+      a = control(p, tp, theta_cruise, h0, t, x, wind_N, wind_B, R);
+    }
+    a.commands.tilt_rad.fill(scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, tp.duration_s, t));
+    const double power = aircraft_power_W(p, a.commands);
+    const double airspeed = (x.segment<3>(state::u) - wind_B).norm();
+
+    // Metrics at t.
+    const double h = -x[state::z_N];
+    res.altitude_loss_m = std::max(res.altitude_loss_m, h0 - h);
+    res.altitude_gain_m = std::max(res.altitude_gain_m, h - h0);
+    res.max_pitch_rad = std::max(res.max_pitch_rad, std::abs(x[state::theta]));
+    if (!x.allFinite() || std::abs(x[state::theta]) > 1.4 || std::abs(x[state::phi]) > 1.4 ||
+        x.segment<3>(state::u).norm() > 100.0) {
+      diverged = true;
+      break;
+    }
+    const bool cruising = t >= tp.duration_s &&
+                          std::abs(airspeed - tp.target_airspeed_m_s) <= tp.speed_tolerance * tp.target_airspeed_m_s &&
+                          a.thrust_N[3] + a.thrust_N[4] < tp.wing_rotor_fraction * weight;
+    if (cruising && hold_start < 0.0) {
+      hold_start = t;
+      energy_at_hold = energy;
+    } else if (!cruising) {
+      hold_start = -1.0;
+    }
+    if (observer && (k % record_every == 0)) {
+      observer->record({t, x, a.commands, a.thrust_N, power, airspeed, a.saturated});
+    }
+    if (hold_start >= 0.0 && t - hold_start >= tp.hold_s - 1e-12) {
+      reached = true;
+      break;
+    }
+    if (k == max_steps) break;
+
+    // Step: RK4 with the commands held, the wind at the step's start (turbulence per step).
+    auto f = [&](double, const State12& xs) -> State12 {
+      const Eigen::Matrix3d Rs = rotation_ned_from_body(xs[state::phi], xs[state::theta], xs[state::psi]);
+      return aircraft_derivative(p, xs, a.commands, (Rs.transpose() * wind_N + turb_B).eval());
+    };
+    x = rk4_step(f, t, x, dt);
+    energy += power * dt;
+    if (a.saturated) res.saturation_time_s += dt;
+    if (tp.turbulence) {
+      turbulence.set_airspeed(airspeed);
+      turbulence.step();
+    }
+  }
+  if (observer && k % record_every != 0) {
+    const Eigen::Matrix3d R = rotation_ned_from_body(x[state::phi], x[state::theta], x[state::psi]);
+    const double airspeed = (x.segment<3>(state::u) - R.transpose() * wind_ned(t)).norm();
+    observer->record({t, x, a.commands, a.thrust_N, aircraft_power_W(p, a.commands), airspeed, a.saturated});
+  }
+  res.steps = k;
+  res.simulated_s = t;
+  res.final_state = x;
+  {
+    const Eigen::Matrix3d R = rotation_ned_from_body(x[state::phi], x[state::theta], x[state::psi]);
+    const Eigen::Vector3d v = x.segment<3>(state::u) - R.transpose() * wind_ned(t);
+    res.final_airspeed_m_s = v.allFinite() ? v.norm() : 0.0;
+  }
+  res.time_to_cruise_s = reached ? hold_start : tp.max_time_s;
+  res.energy_J = reached ? energy_at_hold : energy;
+  if (diverged) res.failures |= kTransitionDiverged;
+  if (!reached) res.failures |= kTransitionNotReached;
+  if (res.altitude_loss_m > tp.max_altitude_loss_m) res.failures |= kTransitionAltitude;
+  if (res.max_pitch_rad > tp.max_pitch_rad) res.failures |= kTransitionPitch;
+  if (res.saturation_time_s > tp.max_saturation_time_s) res.failures |= kTransitionSaturation;
+  res.status = diverged ? TransitionStatus::diverged
+               : (res.failures & kTransitionAltitude) ? TransitionStatus::altitude_loss_exceeded
+               : (res.failures & kTransitionPitch) ? TransitionStatus::pitch_exceeded
+               : (res.failures & kTransitionSaturation) ? TransitionStatus::saturation_exceeded
+               : !reached ? TransitionStatus::not_reached
+                          : TransitionStatus::reached_cruise;
+  if (!std::isfinite(res.altitude_loss_m)) res.altitude_loss_m = 0.0;
+  return res;
+}
+
+}  // namespace h2vtol

@@ -1,0 +1,546 @@
+// Robust design optimisation (issue 5): the [optimize] section, the estimators over common random
+// numbers, the NLopt driver against a grid scan and closed-form optima, infeasible problems, bad
+// input, the HDF5 file and the command line.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "h2vtol/engine/optimize.hpp"
+#include "h2vtol/engine/report.hpp"
+#include "h2vtol/engine/study.hpp"
+#include "test_support.hpp"
+
+namespace h2vtol {
+namespace {
+
+// The seed aircraft with the required-C_L wing (so cruise drag has a minimum in speed), and
+// three uncertainties: airframe mass, fuel cell efficiency, Weibull wind. Two design
+// variables: cruise speed and hydrogen reserve; minimise the mean takeoff mass subject to
+// P(success) >= target.
+const char* kUncertain = R"(
+[airframe]
+mass_kg = { dist = "normal", mean = 5.0, std = 0.1, nominal = 5.0 }
+[fuel_cell]
+efficiency = { dist = "truncated_normal", mean = 0.55, std = 0.02, min = 0.48, max = 0.60, nominal = 0.55 }
+[wind]
+speed_m_s = { dist = "weibull", shape = 2.0, scale = 3.0, nominal = 0.0 }
+)";
+
+std::string two_variable_study(const std::string& uncertainty, double target, double reserve_min,
+                               double reserve_max, const std::string& extra_optimize = "") {
+  return R"(
+[study]
+name = "opt_test"
+kind = "reliability"
+seed = 7
+[wing]
+lift_coefficient_mode = "required"
+[sizing]
+tolerance_kg = 1e-9
+max_iterations = 200
+)" + uncertainty + R"(
+[optimize]
+inner_samples = 500
+check_samples = 2000
+max_evaluations = 300
+relative_tolerance = 1e-6
+)" + extra_optimize + R"(
+[optimize.objective]
+output = "takeoff_mass_kg"
+statistic = "mean"
+[[optimize.variables]]
+path = "mission.cruise_speed_m_s"
+min = 12.0
+max = 28.0
+start = 20.0
+[[optimize.variables]]
+path = "mission.reserve_fraction"
+min = )" + std::to_string(reserve_min) + R"(
+max = )" + std::to_string(reserve_max) + R"(
+start = )" + std::to_string(reserve_max) + R"(
+[[optimize.constraints]]
+type = "p_success"
+min = )" + std::to_string(target) + "\n";
+}
+
+Study parse(const std::string& text) { return parse_study(text, "opt_test.toml"); }
+
+OptimizeOptions quick(int threads = 2) {
+  OptimizeOptions o;
+  o.threads = threads;
+  o.check = false;
+  return o;
+}
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("h2vtol_opt_" + name)).string();
+}
+
+// ---- the [optimize] section ---------------------------------------------------------------------
+
+TEST(OptimizeSpec, ParsesEveryPartAndRoundTripsThroughStudyToToml) {
+  const Study s = parse(two_variable_study(kUncertain, 0.9, 0.1, 0.8, R"(
+algorithm = "direct_l"
+local_algorithm = "sbplx"
+multistart = 2
+[[optimize.constraints]]
+type = "quantile"
+output = "hydrogen_used_kg"
+probability = 0.95
+min = 0.001
+max = 0.05
+[[optimize.constraints]]
+type = "thrust_to_weight"
+min = 1.6
+[[optimize.constraints]]
+type = "stall_speed"
+max = 14.0
+)"));
+  const OptimizeSpec& o = s.optimize;
+  ASSERT_TRUE(o.present);
+  EXPECT_EQ(o.algorithm, OptimizeAlgorithm::direct_l);
+  EXPECT_EQ(o.local_algorithm, OptimizeAlgorithm::sbplx);
+  EXPECT_EQ(o.multistart, 2);
+  ASSERT_EQ(o.variables.size(), 2u);
+  EXPECT_EQ(o.variables[1].path, "mission.reserve_fraction");
+  EXPECT_EQ(o.objective.output, static_cast<int>(Output::takeoff_mass_kg));
+  // quantile with min and max: two constraints; then p_success (its table comes after the
+  // extra ones in the file), T/W and stall.
+  std::vector<std::string> names;
+  for (const OptimizeConstraint& c : o.constraints) names.push_back(c.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"q0.95_hydrogen_used_kg_min", "q0.95_hydrogen_used_kg_max",
+                                             "thrust_to_weight_min", "stall_speed_m_s_max",
+                                             "p_success_min"}));
+  const Study back = parse_study(study_to_toml(s), "roundtrip.toml");
+  ASSERT_TRUE(back.optimize.present);
+  EXPECT_EQ(back.optimize.algorithm, o.algorithm);
+  EXPECT_EQ(back.optimize.multistart, o.multistart);
+  ASSERT_EQ(back.optimize.constraints.size(), o.constraints.size());
+  for (size_t j = 0; j < o.constraints.size(); ++j) {
+    EXPECT_EQ(back.optimize.constraints[j].name, o.constraints[j].name);
+    EXPECT_EQ(back.optimize.constraints[j].limit, o.constraints[j].limit);
+  }
+  ASSERT_EQ(back.optimize.variables.size(), 2u);
+  EXPECT_EQ(back.optimize.variables[0].start, 20.0);
+  EXPECT_EQ(back.optimize.variables[1].max, 0.8);
+}
+
+TEST(OptimizeSpec, StartDefaultsToTheStudysValue) {
+  std::string text = two_variable_study(kUncertain, 0.9, 0.1, 0.8);
+  text.replace(text.find("start = 20.0\n"), 13, "");
+  const Study s = parse(text + "[mission]\ncruise_speed_m_s = 18.5\n");
+  EXPECT_EQ(s.optimize.variables[0].start, 18.5);
+}
+
+struct BadCase {
+  const char* what;
+  std::string text;
+  const char* must_name;
+};
+
+TEST(OptimizeBadInput, ClearErrorsNamingTheKey) {
+  const std::string ok = two_variable_study(kUncertain, 0.9, 0.1, 0.8);
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string t = ok;
+    const size_t at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return t.replace(at, from.size(), to);
+  };
+  const std::vector<BadCase> cases = {
+      {"bounds reversed", with("min = 12.0\nmax = 28.0", "min = 28.0\nmax = 12.0"),
+       "optimize.variables[1].min = 28 is above optimize.variables[1].max = 12: bounds reversed"},
+      {"empty range", with("min = 12.0\nmax = 28.0", "min = 12.0\nmax = 12.0"), "optimize.variables[1]"},
+      {"unknown algorithm", with("[optimize]\n", "[optimize]\nalgorithm = \"simplex\"\n"),
+       "optimize.algorithm = \"simplex\": unknown; must be one of \"cobyla\", \"bobyqa\""},
+      {"global polish", with("[optimize]\n", "[optimize]\nlocal_algorithm = \"isres\"\n"),
+       "optimize.local_algorithm"},
+      {"unknown output", with("output = \"takeoff_mass_kg\"", "output = \"takeoff_weight\""),
+       "optimize.objective.output = \"takeoff_weight\": unknown output (allowed: takeoff_mass_kg"},
+      {"unknown statistic", with("statistic = \"mean\"", "statistic = \"median\""),
+       "optimize.objective.statistic"},
+      {"quantile without probability", with("statistic = \"mean\"", "statistic = \"quantile\""),
+       "probability"},
+      {"unknown field", with("path = \"mission.cruise_speed_m_s\"", "path = \"mission.cruise_speed\""),
+       "optimize.variables[1].path = \"mission.cruise_speed\": unknown field (did you mean"},
+      {"integer field", with("path = \"mission.cruise_speed_m_s\"", "path = \"rotor.count\""),
+       "must be a real field"},
+      {"bound outside the field", with("min = 12.0\nmax = 28.0", "min = -1.0\nmax = 28.0"),
+       "optimize.variables[1].min = -1: must be in (0, 200] m/s"},
+      {"start outside the bounds", with("start = 20.0", "start = 40.0"),
+       "optimize.variables[1].start = 40: must be in [12, 28]"},
+      {"sampled variable", with("path = \"mission.reserve_fraction\"", "path = \"fuel_cell.efficiency\""),
+       "optimize.variables[2].path = \"fuel_cell.efficiency\": the field has a distribution"},
+      {"target out of range", with("type = \"p_success\"\nmin = 0.900000", "type = \"p_success\"\nmin = 1.5"),
+       "optimize.constraints[1].min = 1.5: must be in (0, 1)"},
+      {"unknown constraint", with("type = \"p_success\"", "type = \"range\""), "optimize.constraints[1].type"},
+      {"unknown key", with("[optimize]\n", "[optimize]\nbudget = 10\n"),
+       "optimize.budget: unknown key"},
+      {"not reliability", with("kind = \"reliability\"", "kind = \"design_space\""),
+       "optimize: needs study.kind = \"reliability\""},
+  };
+  for (const BadCase& c : cases) {
+    SCOPED_TRACE(c.what);
+    try {
+      parse(c.text);
+      ADD_FAILURE() << "no InputError";
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("opt_test.toml:"), std::string::npos) << msg;  // the file, with a line
+      EXPECT_NE(msg.find(c.must_name), std::string::npos) << msg;
+    }
+  }
+}
+
+TEST(OptimizeBadInput, StudyWithoutOptimizeSectionCannotOptimize) {
+  const Study s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline.toml");
+  test::expect_input_error_naming([&] { optimize_study(s, quick()); }, "[optimize]");
+}
+
+// ---- the estimators -----------------------------------------------------------------------------
+
+TEST(RobustEvaluator, SameDesignSameValuesAtAnyThreadCount) {
+  const Study s = parse(two_variable_study(kUncertain, 0.9, 0.1, 0.8));
+  const RobustEvaluator one(s, 700, 7, 1), two(s, 700, 7, 2);
+  const std::vector<double> x = {17.0, 0.25};
+  const Evaluation a = one.evaluate(x), b = two.evaluate(x);
+  EXPECT_EQ(a.objective, b.objective);
+  EXPECT_EQ(a.successes, b.successes);
+  EXPECT_EQ(a.limit_state_quantile, b.limit_state_quantile);
+  EXPECT_EQ(a.violations, b.violations);
+}
+
+TEST(RobustEvaluator, SmoothChanceConstraintAgreesWithTheIndicator) {
+  // Type-7 quantile: Q_{1-t}(g) interpolates order statistics k = floor((N-1)(1-t)) + 1 and
+  // k + 1. Q >= 0 then means at most k samples have g < 0, Q < 0 at least k: so
+  // p >= 1 - k/N when Q > 0 and p <= 1 - k/N + 1/N... within 1/N of t on either side.
+  const Study s = parse(two_variable_study(kUncertain, 0.9, 0.1, 0.8));
+  const uint64_t n = 500;
+  const RobustEvaluator ev(s, n, 7, 2);
+  int both_signs = 0;
+  for (double r = 0.1; r <= 0.4; r += 0.01) {
+    const Evaluation e = ev.evaluate(std::vector<double>{17.0, r});
+    ASSERT_EQ(e.status, CandidateStatus::evaluated);
+    if (e.limit_state_quantile > 0.0) {
+      EXPECT_GE(e.p_success, 0.9 - 1.0 / n) << r;
+    }
+    if (e.limit_state_quantile < 0.0) {
+      EXPECT_LE(e.p_success, 0.9 + 1.0 / n) << r;
+    }
+    both_signs |= e.limit_state_quantile > 0.0 ? 1 : 2;
+  }
+  EXPECT_EQ(both_signs, 3);  // the scan crosses the constraint
+}
+
+TEST(RobustEvaluator, ADesignThatCannotBeSizedIsInfeasibleNotAnError) {
+  // The sizing loop's runaway guard at 9.8 kg: the slow, heavily reserved corner of the box
+  // (about 10 kg) ends `diverged`; the optimiser sees a violation and moves away.
+  std::string text = two_variable_study(kUncertain, 0.9, 0.1, 0.8);
+  // The loop starts at 9.3 kg fixed + 0.015 kg / 0.04 of tank: below the guard.
+  text.replace(text.find("max_iterations = 200\n"), 21,
+               "max_iterations = 200\nmax_takeoff_mass_kg = 9.8\ninitial_hydrogen_kg = 0.015\n");
+  const Study s = parse(text);
+  const RobustEvaluator ev(s, 300, 7, 2);
+  const Evaluation heavy = ev.evaluate(std::vector<double>{28.0, 0.8});
+  EXPECT_EQ(heavy.status, CandidateStatus::sizing_diverged);
+  EXPECT_FALSE(heavy.feasible);
+  EXPECT_EQ(heavy.total_violation, 1e6);
+  EXPECT_EQ(heavy.objective, 0.0);  // no NaN
+  const Evaluation fine = ev.evaluate(std::vector<double>{17.0, 0.3});
+  EXPECT_EQ(fine.status, CandidateStatus::evaluated);
+  // Started in the failing corner, COBYLA sees the same penalty everywhere around it and
+  // stops; a multistart (Halton points of the box) gives it starts that size, and the search
+  // ends feasible with the failures in its history.
+  text.replace(text.find("start = 20.0"), 12, "start = 28.0");
+  text.replace(text.find("[optimize]\n"), 11, "[optimize]\nmultistart = 2\n");
+  const OptimizeResult r = optimize_study(parse(text), quick());
+  EXPECT_EQ(r.history.front().status, CandidateStatus::sizing_diverged);
+  EXPECT_TRUE(r.feasible) << r.message;
+}
+
+// ---- the optimum --------------------------------------------------------------------------------
+
+TEST(Optimize, TwoVariableOptimumMatchesAGridScanWithTheSameSamples) {
+  const Study s = parse(two_variable_study(kUncertain, 0.9, 0.1, 0.8));
+  const OptimizeResult r = optimize_study(s, quick());
+  ASSERT_TRUE(r.feasible) << r.message;
+  const Evaluation& best = r.best_evaluation();
+
+  // The same objective and constraint (same seed, same N: common random numbers) on a grid.
+  const RobustEvaluator ev(s, r.inner_samples, r.seed, 2);
+  const double dv = 1.0, dr = 0.05;
+  double grid_best = INFINITY, grid_v = 0.0, grid_r = 0.0;
+  for (int i = 0; i <= 16; ++i) {
+    for (int j = 0; j <= 14; ++j) {
+      const std::vector<double> x = {12.0 + dv * i, 0.1 + dr * j};
+      const Evaluation e = ev.evaluate(x);
+      if (e.feasible && e.objective < grid_best) {
+        grid_best = e.objective;
+        grid_v = x[0];
+        grid_r = x[1];
+      }
+    }
+  }
+  ASSERT_TRUE(std::isfinite(grid_best));
+  // Every grid point is a candidate the optimiser could have found: it does at least as well.
+  EXPECT_LE(best.objective, grid_best + 1e-9);
+  // The optimum lies within one grid spacing of the grid's best point.
+  EXPECT_LE(std::abs(best.x[0] - grid_v), dv) << best.x[0] << " vs " << grid_v;
+  EXPECT_LE(std::abs(best.x[1] - grid_r), dr) << best.x[1] << " vs " << grid_r;
+  // The constraint is active: the mass grows with the reserve, so the optimum sits on the
+  // boundary Q_{0.1}(g) = 0 (to the optimiser's tolerance).
+  EXPECT_NEAR(best.limit_state_quantile, 0.0, 1e-5);
+}
+
+TEST(Optimize, WithoutUncertaintyTheRobustOptimumIsTheDeterministicOne) {
+  // No sampled field: every inner sample is the nominal flight. Success then needs
+  // usable - used (1 + L) >= 0 with usable = used (1 + f_reserve) (the sized design), i.e.
+  // f_reserve >= L = requirements.landing_reserve_fraction = 0.1; the mass grows with the
+  // reserve, so the optimum reserve is 0.1. The optimum speed is the one that minimises the
+  // deterministically sized mass at that reserve, found here by golden-section search on
+  // size_study (the `h2vtol size` path, independent of the optimiser).
+  const Study s = parse(two_variable_study("", 0.99, 0.0, 0.8));
+  ASSERT_TRUE(s.sampled.empty());
+  const OptimizeResult r = optimize_study(s, quick());
+  ASSERT_TRUE(r.feasible) << r.message;
+  const Evaluation& best = r.best_evaluation();
+  EXPECT_NEAR(best.x[1], 0.1, 1e-4);
+
+  auto sized_mass = [&](double v) {
+    Study d = s;
+    d.mission.cruise_speed_m_s = v;
+    d.mission.reserve_fraction = 0.1;
+    const SizedDesign sized = size_study(d);
+    EXPECT_EQ(sized.result.status, SizingStatus::converged);
+    return sized.result.masses.total_kg;
+  };
+  double a = 12.0, b = 28.0;
+  const double phi = (std::sqrt(5.0) - 1.0) / 2.0;
+  for (int k = 0; k < 60; ++k) {
+    const double c = b - phi * (b - a), d = a + phi * (b - a);
+    if (sized_mass(c) < sized_mass(d)) {
+      b = d;
+    } else {
+      a = c;
+    }
+  }
+  const double v_det = 0.5 * (a + b);
+  const double m_det = sized_mass(v_det);
+  EXPECT_NEAR(best.objective, m_det, 1e-5);
+  // m(V) ~ m* + m''/2 dV^2 with m'' ~ 2.4e-3 kg/(m/s)^2 (a grid scan): 0.3 m/s is 1e-4 kg.
+  EXPECT_NEAR(best.x[0], v_det, 0.3);
+  // Every sample is the same flight: p is 0 or 1, here 1.
+  EXPECT_EQ(best.p_success, 1.0);
+}
+
+TEST(Optimize, TighteningTheSuccessTargetNeverMakesTheOptimumLighter) {
+  // Q_{1-t}(g) falls as t rises (a lower quantile of the same samples), so the feasible set of
+  // a higher target lies inside that of a lower one: the optimum cannot get lighter.
+  double previous = 0.0;
+  for (const double target : {0.5, 0.8, 0.9, 0.95}) {
+    SCOPED_TRACE(target);
+    const OptimizeResult r = optimize_study(parse(two_variable_study(kUncertain, target, 0.1, 0.8)), quick());
+    ASSERT_TRUE(r.feasible) << r.message;
+    const double m = r.best_evaluation().objective;
+    EXPECT_GE(m, previous - 1e-7);
+    previous = m;
+  }
+}
+
+TEST(Optimize, InfeasibleProblemEndsWithTheLeastInfeasibleDesign) {
+  // A reserve of at most 0.05 is below the landing reserve of 0.1: the nominal flight fails
+  // the hydrogen criterion, and only flights that need 5 % less hydrogen than the nominal one
+  // (a fuel cell efficiency above ~0.58) succeed, far fewer than 99 %. The violation -Q(g)
+  // falls as the reserve grows, so the least infeasible design has the largest reserve.
+  const Study s = parse(two_variable_study(kUncertain, 0.99, 0.0, 0.05));
+  const OptimizeResult r = optimize_study(s, quick());
+  EXPECT_FALSE(r.feasible);
+  EXPECT_NE(r.message.find("no feasible design within the bounds"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("p_success_min"), std::string::npos) << r.message;
+  const Evaluation& best = r.best_evaluation();
+  EXPECT_EQ(best.status, CandidateStatus::evaluated);
+  EXPECT_GT(best.total_violation, 0.0);
+  EXPECT_NEAR(best.x[1], 0.05, 1e-3);
+  EXPECT_LT(best.p_success, 0.5);
+  // Still a report and a file, not a crash.
+  const std::string text = optimize_summary_text(s, r);
+  EXPECT_NE(text.find("Least infeasible design"), std::string::npos);
+}
+
+TEST(Optimize, EveryAlgorithmReachesTheSameOptimum) {
+  // Local ones directly (BOBYQA and SBPLX through AUGLAG), global ones with the exact penalty
+  // (ISRES natively) followed by the COBYLA polish.
+  const OptimizeResult ref = optimize_study(parse(two_variable_study(kUncertain, 0.9, 0.1, 0.8)), quick());
+  ASSERT_TRUE(ref.feasible);
+  const double f_ref = ref.best_evaluation().objective;
+  for (const char* algorithm : {"bobyqa", "sbplx", "direct_l", "isres", "esch", "crs2"}) {
+    SCOPED_TRACE(algorithm);
+    const Study s = parse(two_variable_study(kUncertain, 0.9, 0.1, 0.8,
+                                             std::string("algorithm = \"") + algorithm + "\"\n"));
+    const OptimizeResult r = optimize_study(s, quick());
+    ASSERT_TRUE(r.feasible) << r.message;
+    EXPECT_LE(static_cast<int>(r.history.size()), 300);
+    // Within 1 g of COBYLA's optimum (the design-dependent part of the mass is ~50 g).
+    EXPECT_NEAR(r.best_evaluation().objective, f_ref, 1e-3);
+  }
+}
+
+TEST(Optimize, EvaluationBudgetIsRespected) {
+  const Study s = parse(two_variable_study(kUncertain, 0.9, 0.1, 0.8));
+  OptimizeOptions o = quick();
+  o.max_evaluations = 12;
+  const OptimizeResult r = optimize_study(s, o);
+  EXPECT_LE(r.history.size(), 12u);
+  EXPECT_EQ(r.runs.front().termination, "MAXEVAL_REACHED");
+}
+
+TEST(Optimize, OutOfSampleCheckUsesAFreshLargerSample) {
+  const Study s = parse(two_variable_study(kUncertain, 0.9, 0.1, 0.8));
+  OptimizeOptions o = quick();
+  o.check = true;
+  const OptimizeResult r = optimize_study(s, o);
+  ASSERT_TRUE(r.has_check);
+  EXPECT_EQ(r.check.evaluation.trials, 2000u);  // optimize.check_samples
+  EXPECT_NE(r.check_seed, r.seed);
+  EXPECT_EQ(r.check.evaluation.x, r.best_evaluation().x);
+  EXPECT_LE(r.check.wilson.lo, r.check.evaluation.p_success);
+  EXPECT_GE(r.check.wilson.hi, r.check.evaluation.p_success);
+  EXPECT_EQ(r.best_detail.evaluation.successes, r.best_evaluation().successes);
+}
+
+// ---- HDF5 and the command line ------------------------------------------------------------------
+
+template <class T>
+std::vector<T> read_dataset(hid_t file, const std::string& path, hid_t type) {
+  const hid_t d = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+  EXPECT_GE(d, 0) << path;
+  if (d < 0) return {};
+  const hid_t space = H5Dget_space(d);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  std::vector<T> v(static_cast<size_t>(n));
+  H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Sclose(space);
+  H5Dclose(d);
+  return v;
+}
+
+TEST(OptimizeFile, HistoryBestAndCheckAreWritten) {
+  const Study s = parse(two_variable_study(kUncertain, 0.9, 0.1, 0.8));
+  OptimizeOptions o = quick();
+  o.check = true;
+  const OptimizeResult r = optimize_study(s, o);
+  const std::string path = temp_path("file.h5");
+  std::filesystem::remove(path);
+  write_optimize_h5(path, s, r);
+  ASSERT_TRUE(std::filesystem::exists(path));
+  EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const size_t n = r.history.size();
+  const auto v = read_dataset<double>(f, "/optimization/history/variables/mission.cruise_speed_m_s", H5T_NATIVE_DOUBLE);
+  ASSERT_EQ(v.size(), n);
+  for (size_t i = 0; i < n; ++i) EXPECT_EQ(v[i], r.history[i].x[0]);
+  EXPECT_EQ(read_dataset<double>(f, "/optimization/history/objective", H5T_NATIVE_DOUBLE).size(), n);
+  EXPECT_EQ(read_dataset<double>(f, "/optimization/history/constraints/p_success_min", H5T_NATIVE_DOUBLE).size(), n);
+  const auto feasible = read_dataset<uint8_t>(f, "/optimization/history/feasible", H5T_NATIVE_UINT8);
+  ASSERT_EQ(feasible.size(), n);
+  EXPECT_EQ(feasible[static_cast<size_t>(r.best)], 1);
+  EXPECT_EQ(read_dataset<double>(f, "/optimization/best/objective", H5T_NATIVE_DOUBLE),
+            std::vector<double>{r.best_evaluation().objective});
+  EXPECT_EQ(read_dataset<double>(f, "/optimization/check/p_success_ci95", H5T_NATIVE_DOUBLE).size(), 2u);
+  EXPECT_EQ(read_dataset<uint64_t>(f, "/optimization/check/trials", H5T_NATIVE_UINT64),
+            std::vector<uint64_t>{2000});
+  for (const Evaluation& e : r.history) {
+    for (double c : e.violations) EXPECT_TRUE(std::isfinite(c));
+    EXPECT_TRUE(std::isfinite(e.objective));
+  }
+  H5Fclose(f);
+  std::filesystem::remove(path);
+}
+
+struct CliRun {
+  int exit_code;
+  std::string output;
+};
+
+CliRun run_cli(const std::string& args) {
+  const std::string cmd = std::string(H2VTOL_EXE) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t k;
+  while ((k = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, k);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string write_study(const std::string& name, const std::string& text) {
+  const std::string path = temp_path(name);
+  FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+  return path;
+}
+
+TEST(OptimizeCli, ExitCodesFilesAndMessages) {
+  const std::string good = write_study("good.toml", two_variable_study(kUncertain, 0.9, 0.1, 0.8));
+  const std::string out = temp_path("cli.h5");
+  std::filesystem::remove(out);
+  CliRun r = run_cli("optimize " + good + " --out " + out + " --max-evaluations 60 --threads 2");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("eval    1 main"), std::string::npos);  // progress per evaluation
+  EXPECT_NE(r.output.find("out-of-sample"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(out));
+  // Never overwritten without --force.
+  const auto before = std::filesystem::last_write_time(out);
+  r = run_cli("optimize " + good + " --out " + out + " --quiet");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--force"), std::string::npos);
+  EXPECT_EQ(std::filesystem::last_write_time(out), before);
+
+  // Infeasible: exit 3, the least infeasible design reported and written.
+  const std::string infeasible = write_study("infeasible.toml", two_variable_study(kUncertain, 0.99, 0.0, 0.05));
+  const std::string out3 = temp_path("cli3.h5");
+  std::filesystem::remove(out3);
+  r = run_cli("optimize " + infeasible + " --out " + out3 + " --quiet --max-evaluations 80");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("no feasible design within the bounds"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(out3));
+
+  // Bad input: exit 2 with the file and the key named; nothing written.
+  std::string bad_text = two_variable_study(kUncertain, 0.9, 0.1, 0.8);
+  bad_text.replace(bad_text.find("[optimize]\n"), 11, "[optimize]\nalgorithm = \"newton\"\n");
+  const std::string bad = write_study("bad.toml", bad_text);
+  const std::string out2 = temp_path("cli2.h5");
+  std::filesystem::remove(out2);
+  r = run_cli("optimize " + bad + " --out " + out2);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("optimize.algorithm = \"newton\""), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out2));
+  // A study without [optimize].
+  r = run_cli("optimize " + std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline.toml --no-write");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("[optimize]"), std::string::npos) << r.output;
+  for (const std::string& p : {good, infeasible, bad, out, out3}) std::filesystem::remove(p);
+}
+
+TEST(OptimizeCli, RobustDesignStudyLoadsAndRunsAsAReliabilityStudy) {
+  // The shipped study: its start design is an ordinary reliability study for `h2vtol run`.
+  const Study s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/robust_design.toml");
+  ASSERT_TRUE(s.optimize.present);
+  EXPECT_EQ(s.optimize.variables.size(), 4u);
+  EXPECT_EQ(s.optimize.constraints.front().limit, 0.99);
+  const CliRun r = run_cli("run " + std::string(H2VTOL_SOURCE_DIR) +
+                           "/studies/robust_design.toml --samples 2000 --no-write");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+}  // namespace
+}  // namespace h2vtol

@@ -1,0 +1,190 @@
+// The hover-to-cruise transition (seed 6.2): the default aircraft reaches cruise within its
+// limits; the schedules of eq. (39); disturbances; limits that fail say so.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "h2vtol/models/error.hpp"
+#include "h2vtol/models/transition.hpp"
+
+namespace h2vtol {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+AircraftDynamicsParams transition_aircraft(double mass_kg = 9.78) {
+  // The seed's layout and wing (13.2.1) with the elevator the seed lacks (aircraft_dynamics.hpp).
+  AircraftDynamicsParams p;
+  p.body.mass_kg = mass_kg;
+  p.body.inertia_kg_m2 = Eigen::Vector3d(1.56, 1.20, 2.44).asDiagonal();
+  p.geometry = seed_layout(0.6, -0.4, 0.8, 0.25, 0.01);
+  p.aero = {0.8, 2.0, 0.4, 0.0, 2 * kPi / 1.4, 0.025, 0.05, -0.05, -0.5, 0.05};
+  p.aero.max_lift_coefficient = 1.4;
+  p.aero.elevator_pitch_moment_per_rad = -1.0;
+  p.aero.elevator_max_rad = 25.0 * kPi / 180.0;
+  p.density_kg_m3 = 1.225;
+  p.rotor_disk_area_m2 = kPi * 0.25 * 0.25;
+  p.max_thrust_N = 36.0;
+  p.figure_of_merit = 0.75;
+  p.motor_efficiency = 0.85;
+  p.avionics_power_W = 20.0;
+  return p;
+}
+
+struct Recorder : TransitionObserver {
+  std::vector<double> t, V, h, theta, tilt, t45, de, power;
+  bool print = false;
+  void record(const TransitionSample& s) override {
+    t.push_back(s.t_s);
+    V.push_back(s.airspeed_m_s);
+    h.push_back(-s.x[state::z_N]);
+    theta.push_back(s.x[state::theta]);
+    tilt.push_back(s.commands.tilt_rad[0]);
+    t45.push_back(s.thrust_N[3] + s.thrust_N[4]);
+    de.push_back(s.commands.elevator_rad);
+    power.push_back(s.power_W);
+    if (print) {
+      std::printf("t %6.2f V %6.2f h %7.3f th %6.2f tilt %5.1f T123 %5.1f %5.1f %5.1f T45 %5.1f de %6.2f P %6.0f sat %d\n", s.t_s,
+                  s.airspeed_m_s, -s.x[state::z_N], s.x[state::theta] * 180 / kPi,
+                  s.commands.tilt_rad[0] * 180 / kPi, s.thrust_N[0], s.thrust_N[1], s.thrust_N[2],
+                  s.thrust_N[3] + s.thrust_N[4], s.commands.elevator_rad * 180 / kPi, s.power_W,
+                  s.saturated ? 1 : 0);
+    }
+  }
+};
+
+TEST(Transition, DefaultReachesCruiseWithinTheLimits) {
+  TransitionParams tp;
+  Recorder rec;
+  rec.print = std::getenv("H2VTOL_PRINT") != nullptr;
+  const TransitionResult r = simulate_transition(transition_aircraft(), tp, &rec, 250);
+  EXPECT_EQ(r.status, TransitionStatus::reached_cruise);
+  EXPECT_TRUE(r.success());
+  EXPECT_LT(r.altitude_loss_m, tp.max_altitude_loss_m);
+  EXPECT_LT(r.max_pitch_rad, tp.max_pitch_rad);
+  EXPECT_LE(r.saturation_time_s, tp.max_saturation_time_s);
+  // Cruise is reached after the tilt completes, at the target airspeed, on the wing.
+  EXPECT_GE(r.time_to_cruise_s, tp.duration_s);
+  EXPECT_NEAR(r.final_airspeed_m_s, tp.target_airspeed_m_s, tp.speed_tolerance * tp.target_airspeed_m_s);
+  EXPECT_GT(r.energy_J, 0.0);
+  // The pitch reference ends at the full-tilt trim's alpha (eq. 40-42 with the elevator).
+  EXPECT_NEAR(std::abs(r.final_state[state::theta]), r.cruise_pitch_reference_rad, 0.01);
+  // The tilt followed eq. (39): 0 at the start, phi_max from t_trans on.
+  EXPECT_DOUBLE_EQ(rec.tilt.front(), 0.0);
+  EXPECT_NEAR(rec.tilt.back(), kPi / 2, 1e-12);
+}
+
+TEST(Transition, TiltSchedulesOfEq39AndLinear) {
+  // eq. (39): phi = phi_max tau^2 (3 - 2 tau): 0, phi_max / 2 at tau = 1/2, phi_max, and a zero
+  // slope at both ends (d phi / d tau = 6 phi_max tau (1 - tau)).
+  const double T = 8.0, pm = kPi / 2;
+  EXPECT_DOUBLE_EQ(scheduled_tilt_rad(TiltSchedule::smoothstep, pm, T, 0.0), 0.0);
+  EXPECT_NEAR(scheduled_tilt_rad(TiltSchedule::smoothstep, pm, T, T / 2), pm / 2, 1e-15);
+  EXPECT_NEAR(scheduled_tilt_rad(TiltSchedule::smoothstep, pm, T, T), pm, 1e-15);
+  EXPECT_NEAR(scheduled_tilt_rad(TiltSchedule::smoothstep, pm, T, 0.25 * T), pm * 0.0625 * 2.5, 1e-15);
+  const double h = 1e-6;
+  EXPECT_LT(scheduled_tilt_rad(TiltSchedule::smoothstep, pm, T, h) / h, 1e-5);
+  EXPECT_LT((pm - scheduled_tilt_rad(TiltSchedule::smoothstep, pm, T, T - h)) / h, 1e-5);
+  EXPECT_DOUBLE_EQ(scheduled_tilt_rad(TiltSchedule::smoothstep, pm, T, 2 * T), pm);  // held
+  EXPECT_NEAR(scheduled_tilt_rad(TiltSchedule::linear, pm, T, 0.25 * T), 0.25 * pm, 1e-15);
+}
+
+TEST(Transition, EnergyIsTheIntegralOfTheRecordedPower) {
+  // Power is held over each step: E = sum P_k dt up to time_to_cruise.
+  TransitionParams tp;
+  tp.step_s = 5e-3;
+  Recorder rec;
+  const TransitionResult r = simulate_transition(transition_aircraft(), tp, &rec, 1);
+  double e = 0.0;
+  for (size_t k = 0; k < rec.t.size(); ++k) {
+    if (rec.t[k] < r.time_to_cruise_s - 1e-9) e += rec.power[k] * tp.step_s;
+  }
+  EXPECT_NEAR(r.energy_J, e, 1e-9 * e);
+  // and the first power is the hover power of eq. (38) at the hover trim.
+  EXPECT_GT(rec.power.front(), 900.0);
+}
+
+TEST(Transition, StepSizeConvergence) {
+  // RK4 with the controller at 100 Hz: 1 ms and 5 ms steps give the same transition to 1 %.
+  TransitionParams a, b;
+  a.step_s = 1e-3;
+  b.step_s = 5e-3;
+  const TransitionResult ra = simulate_transition(transition_aircraft(), a);
+  const TransitionResult rb = simulate_transition(transition_aircraft(), b);
+  EXPECT_NEAR(rb.energy_J, ra.energy_J, 0.01 * ra.energy_J);
+  EXPECT_NEAR(rb.time_to_cruise_s, ra.time_to_cruise_s, 0.05);
+  EXPECT_NEAR(rb.max_pitch_rad, ra.max_pitch_rad, 0.01 * ra.max_pitch_rad);
+}
+
+TEST(Transition, TooFastATiltOrTooHeavyAnAircraftFailsAndSaysSo) {
+  TransitionParams fast;
+  fast.step_s = 5e-3;
+  fast.duration_s = 1.0;  // rotors horizontal before the wing can lift: the allocator saturates
+  const TransitionResult r = simulate_transition(transition_aircraft(), fast);
+  EXPECT_FALSE(r.success());
+  EXPECT_TRUE(r.failures & kTransitionSaturation);
+  EXPECT_GT(r.saturation_time_s, fast.max_saturation_time_s);
+  TransitionParams tp;
+  tp.step_s = 5e-3;
+  const TransitionResult heavy = simulate_transition(transition_aircraft(14.0), tp);
+  EXPECT_FALSE(heavy.success());
+  EXPECT_NE(heavy.status, TransitionStatus::reached_cruise);
+}
+
+TEST(Transition, GustsAndWindActOnTheAircraft) {
+  TransitionParams calm;
+  calm.step_s = 5e-3;
+  const TransitionResult c = simulate_transition(transition_aircraft(), calm);
+  // A 3 m/s downdraft at t = 4 s pushes the aircraft down: more altitude lost than in calm air.
+  TransitionParams down = calm;
+  down.gust.amplitude_m_s = -3.0;
+  down.gust.start_s = 4.0;
+  const TransitionResult d = simulate_transition(transition_aircraft(), down);
+  EXPECT_GT(d.altitude_loss_m, c.altitude_loss_m + 0.05);
+  // An updraft carries part of the weight while it lasts (the altitude hold throttles back):
+  // less energy than in calm air, and more in the downdraft.
+  TransitionParams up = down;
+  up.gust.amplitude_m_s = 3.0;
+  EXPECT_LT(simulate_transition(transition_aircraft(), up).energy_J, c.energy_J);
+  EXPECT_GT(d.energy_J, c.energy_J);
+  // A 5 m/s headwind gives airspeed before ground speed: cruise airspeed is reached sooner.
+  TransitionParams head = calm;
+  head.wind = steady_wind_from(5.0, 0.0);  // heading north, wind from the north
+  EXPECT_LT(simulate_transition(transition_aircraft(), head).time_to_cruise_s, c.time_to_cruise_s);
+}
+
+TEST(Transition, TurbulenceIsSeededAndChangesTheFlight) {
+  TransitionParams tp;
+  tp.step_s = 5e-3;
+  tp.turbulence = true;
+  tp.dryden = dryden_low_altitude(30.0, 7.7);
+  tp.turbulence_seed = 7;
+  const TransitionResult a = simulate_transition(transition_aircraft(), tp);
+  const TransitionResult b = simulate_transition(transition_aircraft(), tp);
+  EXPECT_EQ(a.energy_J, b.energy_J);  // bit for bit
+  EXPECT_EQ(a.altitude_gain_m, b.altitude_gain_m);
+  tp.turbulence_seed = 8;
+  const TransitionResult c = simulate_transition(transition_aircraft(), tp);
+  EXPECT_NE(a.energy_J, c.energy_J);
+}
+
+TEST(Transition, BadParametersNameTheField) {
+  TransitionParams tp;
+  tp.duration_s = 0.0;
+  try {
+    simulate_transition(transition_aircraft(), tp);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("transition.duration_s"), std::string::npos) << e.what();
+  }
+  TransitionParams slow;
+  slow.gains.control_rate_Hz = 2000.0;  // faster than the 1 ms step
+  EXPECT_THROW(simulate_transition(transition_aircraft(), slow), InputError);
+}
+
+}  // namespace
+}  // namespace h2vtol
