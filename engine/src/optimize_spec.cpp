@@ -30,7 +30,10 @@ std::string number_text(double v) {
 
 std::string output_list() {
   std::string list;
-  for (int k = 0; k < kOutputCount; ++k) list += (k ? ", " : "") + std::string(output_name(k));
+  for (int k = 0; k < kOutputCount; ++k) {
+    if (k) list += ", ";
+    list.append(output_name(k));  // (operator+ here trips GCC 12's -Wstringop-overflow under LTO)
+  }
   return list;
 }
 
@@ -54,7 +57,10 @@ class TableReader {
     for (const auto& [k, v] : table_) {
       if (std::find(allowed.begin(), allowed.end(), k.str()) == allowed.end()) {
         std::string list;
-        for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        for (std::string_view a : allowed) {
+          if (!list.empty()) list += ", ";
+          list.append(a);
+        }
         throw InputError(where(source_, line_of(v)) + prefix_ + "." + std::string(k.str()) +
                          ": unknown key (allowed: " + list + ")");
       }
