@@ -207,3 +207,15 @@ TEST(MissionSwitch, SimulatedTransitionSetsSegmentTwo) {
 
 }  // namespace
 }  // namespace h2vtol
+
+namespace h2vtol {
+namespace {
+
+TEST(FlightCli, ADesignThatDoesNotSizeExitsThree) {
+  const CliRun r = cli("trim " + kSeed + " --set sizing.max_iterations=1");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_TRUE(has(r.output, "does not size")) << r.output;
+}
+
+}  // namespace
+}  // namespace h2vtol

@@ -188,3 +188,23 @@ TEST(Transition, BadParametersNameTheField) {
 
 }  // namespace
 }  // namespace h2vtol
+
+namespace h2vtol {
+namespace {
+
+TEST(Transition, AnAircraftThatCannotHoldItsHeightStopsAtTheGround) {
+  // 21 kg on rotors of 5 x 36 N = 180 N < 206 N: it sinks (about 20 m before the wing takes
+  // over); started 10 m up, the flight ends at h = 0.
+  TransitionParams tp;
+  tp.step_s = 5e-3;
+  tp.altitude_m = 10.0;
+  const TransitionResult r = simulate_transition(transition_aircraft(21.0), tp);
+  EXPECT_TRUE(r.hit_ground) << transition_status_name(r.status);
+  EXPECT_TRUE(r.failures & kTransitionAltitude);
+  EXPECT_EQ(r.status, TransitionStatus::altitude_loss_exceeded);
+  EXPECT_NEAR(r.altitude_loss_m, tp.altitude_m, 1.0);  // stopped within a step of the ground
+  EXPECT_LT(r.simulated_s, tp.max_time_s);
+}
+
+}  // namespace
+}  // namespace h2vtol

@@ -308,6 +308,9 @@ int main(int argc, char** argv) {
     if (*simulate) return run_simulate(study_path, sets, json, sim_out, sim_force, sim_every);
     if (*fields) return run_fields(json);
     if (*audit) return run_audit(json);
+  } catch (const h2vtol::DesignNotSized& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitNotConverged;
   } catch (const h2vtol::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitInput;

@@ -162,7 +162,7 @@ FlightDesign size_for_flight(const Study& study) {
     fd.sized = size_study(study);
   }
   if (fd.sized.result.status != SizingStatus::converged) {
-    throw InputError(study.source_path + ": the design does not size (status " +
+    throw DesignNotSized(study.source_path + ": the design does not size (status " +
                      std::string(sizing_status_name(fd.sized.result.status)) +
                      "); `h2vtol size` shows why");
   }
@@ -205,6 +205,8 @@ std::string trim_report(const FlightDesign& d, bool json, int* exit_code) {
     j.key("cruise").begin_object();
     j.field("status", trim_status_name(cruise.status));
     j.field("airspeed_m_s", v);
+    j.field("lift_coefficient_needed",
+            mass * kGravity_m_s2 / (0.5 * air.density_kg_m3 * v * v * m.aero.area_m2));
     j.field("angle_of_attack_deg", cruise.angle_of_attack_rad / kDeg);
     j.field("thrust_N", cruise.thrust_N);
     j.field("lift_N", cruise.lift_N);
@@ -238,10 +240,17 @@ std::string trim_report(const FlightDesign& d, bool json, int* exit_code) {
   o += "hover (eq. 35-37, yaw balance): " + std::string(trim_status_name(hover.status)) + "\n  thrusts";
   for (double t : hover.thrust_N) o += fmt(" %.2f", t);
   o += " N, residual " + fmt("%.2e", hover.residual_norm) + ", power " + fmt("%.0f", hover_power) + " W\n";
-  o += "cruise (eq. 40-42) at " + fmt("%.1f", v) + " m/s: " + trim_status_name(cruise.status) +
-       "\n  alpha " + fmt("%.2f", cruise.angle_of_attack_rad / kDeg) + " deg, T " + fmt("%.2f", cruise.thrust_N) +
-       " N, L " + fmt("%.1f", cruise.lift_N) + " N, D " + fmt("%.2f", cruise.drag_N) + " N, C_L " +
-       fmt("%.3f", cruise.lift_coefficient) + "\n";
+  o += "cruise (eq. 40-42) at " + fmt("%.1f", v) + " m/s: " + trim_status_name(cruise.status);
+  if (cruise.status == TrimStatus::trimmed) {
+    o += "\n  alpha " + fmt("%.2f", cruise.angle_of_attack_rad / kDeg) + " deg, T " + fmt("%.2f", cruise.thrust_N) +
+         " N, L " + fmt("%.1f", cruise.lift_N) + " N, D " + fmt("%.2f", cruise.drag_N) + " N, C_L " +
+         fmt("%.3f", cruise.lift_coefficient) + "\n";
+  } else {
+    // L = W (eq. 41) needs C_L = m g / (q S) (eq. 14).
+    const double cl_needed = mass * kGravity_m_s2 / (0.5 * air.density_kg_m3 * v * v * m.aero.area_m2);
+    o += "\n  level flight needs C_L = " + fmt("%.3f", cl_needed) + " (C_L,max " +
+         fmt("%.3f", m.aero.max_lift_coefficient) + ")\n";
+  }
   o += "full tilt with moments and the elevator: " + std::string(trim_status_name(full.status)) +
        "\n  alpha " + fmt("%.2f", full.angle_of_attack_rad / kDeg) + " deg, elevator " +
        fmt("%.2f", full.elevator_rad / kDeg) + " deg, thrusts";
@@ -613,6 +622,7 @@ std::string transition_report(const FlightDesign& d, const TransitionResult& r, 
     j.field("max_pitch_deg", r.max_pitch_rad / kDeg);
     j.field("saturation_time_s", r.saturation_time_s);
     j.field("final_airspeed_m_s", r.final_airspeed_m_s);
+    j.field("hit_ground", r.hit_ground);
     j.field("cruise_pitch_reference_deg", r.cruise_pitch_reference_rad / kDeg);
     j.field("steps", static_cast<double>(r.steps));
     j.key("limits").begin_object();
@@ -638,6 +648,7 @@ std::string transition_report(const FlightDesign& d, const TransitionResult& r, 
        "; cruise reference " + fmt("%.2f", r.cruise_pitch_reference_rad / kDeg) + ")\n";
   o += "  time saturated    " + fmt("%.2f", r.saturation_time_s) + " s (limit " + fmt("%g", t.max_saturation_time_s) + ")\n";
   o += "  final airspeed    " + fmt("%.2f", r.final_airspeed_m_s) + " m/s\n";
+  if (r.hit_ground) o += "  the aircraft reached the ground (" + fmt("%g", t.altitude_m) + " m below the start)\n";
   return o;
 }
 

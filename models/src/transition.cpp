@@ -224,6 +224,10 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
       diverged = true;
       break;
     }
+    if (h <= 0.0) {  // the ground: the flight ends there
+      res.hit_ground = true;
+      break;
+    }
     const bool cruising = t >= tp.duration_s &&
                           std::abs(airspeed - tp.target_airspeed_m_s) <= tp.speed_tolerance * tp.target_airspeed_m_s &&
                           a.thrust_N[3] + a.thrust_N[4] < tp.wing_rotor_fraction * weight;
@@ -272,7 +276,7 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
   res.energy_J = reached ? energy_at_hold : energy;
   if (diverged) res.failures |= kTransitionDiverged;
   if (!reached) res.failures |= kTransitionNotReached;
-  if (res.altitude_loss_m > tp.max_altitude_loss_m) res.failures |= kTransitionAltitude;
+  if (res.altitude_loss_m > tp.max_altitude_loss_m || res.hit_ground) res.failures |= kTransitionAltitude;
   if (res.max_pitch_rad > tp.max_pitch_rad) res.failures |= kTransitionPitch;
   if (res.saturation_time_s > tp.max_saturation_time_s) res.failures |= kTransitionSaturation;
   res.status = diverged ? TransitionStatus::diverged

@@ -7,6 +7,7 @@
 #include "h2vtol/engine/report.hpp"
 #include "h2vtol/engine/study.hpp"
 #include "h2vtol/models/aircraft_dynamics.hpp"
+#include "h2vtol/models/error.hpp"
 #include "h2vtol/models/transition.hpp"
 
 namespace h2vtol {
@@ -31,6 +32,11 @@ struct FlightDesign {
   bool transition_simulated = false;  // the mission used the simulated transition
   TransitionResult transition_result;  // of the last pass, when simulated
   int transition_passes = 0;
+};
+// Throws DesignNotSized (an InputError) when the sizing does not converge.
+class DesignNotSized : public InputError {
+ public:
+  using InputError::InputError;
 };
 FlightDesign size_for_flight(const Study& study);
 

@@ -81,7 +81,7 @@ void validate(const TransitionParams& params);
 
 enum class TransitionStatus {
   reached_cruise,
-  altitude_loss_exceeded,  // reached or not, the altitude loss passed the limit
+  altitude_loss_exceeded,  // reached or not, the altitude loss passed the limit (or the ground)
   pitch_exceeded,
   saturation_exceeded,
   not_reached,             // cruise not reached within max_time_s
@@ -109,6 +109,7 @@ struct TransitionResult {
   double max_pitch_rad = 0.0;      // max |theta|
   double saturation_time_s = 0.0;  // time with an actuator at a limit or a command not met
   double final_airspeed_m_s = 0.0;
+  bool hit_ground = false;         // the altitude reached 0 (the start is altitude_m above it)
   double cruise_pitch_reference_rad = 0.0;  // theta_cruise
   double simulated_s = 0.0;
   long steps = 0;
