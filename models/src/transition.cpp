@@ -247,7 +247,9 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
     if (k == max_steps) break;
 
     // Step: RK4 with the commands held, the wind at the step's start (turbulence per step).
+    const bool still_air_N = wind_N.isZero(0.0);
     auto f = [&](double, const State12& xs) -> State12 {
+      if (still_air_N) return aircraft_derivative(p, xs, a.commands, turb_B);
       const Eigen::Matrix3d Rs = rotation_ned_from_body(xs[state::phi], xs[state::theta], xs[state::psi]);
       return aircraft_derivative(p, xs, a.commands, (Rs.transpose() * wind_N + turb_B).eval());
     };
