@@ -14,6 +14,7 @@
 #include "h2vtol/engine/audit.hpp"
 #include "h2vtol/engine/fields.hpp"
 #include "h2vtol/engine/flight.hpp"
+#include "h2vtol/engine/h5file.hpp"
 #include "h2vtol/engine/json.hpp"
 #include "h2vtol/engine/report.hpp"
 #include "h2vtol/engine/run.hpp"
@@ -75,15 +76,7 @@ int run_run(const std::string& path, const std::vector<std::string>& sets, const
   options.progress = isatty(fileno(stderr)) != 0;
   if (!flags.no_write) {
     options.out_path = flags.out.empty() ? "results/" + study.name + ".h5" : flags.out;
-    if (!flags.force && std::filesystem::exists(options.out_path)) {
-      throw h2vtol::InputError(options.out_path +
-                               ": exists; use --force to overwrite or --out for another file");
-    }
-    const std::filesystem::path parent = std::filesystem::path(options.out_path).parent_path();
-    if (!parent.empty() && !std::filesystem::is_directory(parent)) {
-      throw h2vtol::InputError(options.out_path + ": the folder " + parent.string() +
-                               " does not exist");
-    }
+    h2vtol::check_output_path(options.out_path, flags.force);
   }
   const h2vtol::RunResult result = h2vtol::run_study(study, options);
   std::cout << h2vtol::run_summary_text(study, result);
@@ -169,15 +162,7 @@ int run_stability(const std::string& path, const std::vector<std::string>& sets,
 int run_simulate(const std::string& path, const std::vector<std::string>& sets, bool json,
                  const std::string& out, bool force, int record_every) {
   const h2vtol::Study study = h2vtol::load_study(path, overrides_of(sets));
-  if (!out.empty()) {
-    if (!force && std::filesystem::exists(out)) {
-      throw h2vtol::InputError(out + ": exists; use --force to overwrite or --out for another file");
-    }
-    const std::filesystem::path parent = std::filesystem::path(out).parent_path();
-    if (!parent.empty() && !std::filesystem::is_directory(parent)) {
-      throw h2vtol::InputError(out + ": the folder " + parent.string() + " does not exist");
-    }
-  }
+  if (!out.empty()) h2vtol::check_output_path(out, force);
   const h2vtol::FlightDesign d = h2vtol::size_for_flight(study);
   const h2vtol::TransitionResult r = h2vtol::simulate_design(d, out, record_every);
   std::cout << h2vtol::transition_report(d, r, json);

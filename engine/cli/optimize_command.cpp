@@ -3,9 +3,9 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 
+#include "h2vtol/engine/h5file.hpp"
 #include "h2vtol/engine/optimize.hpp"
 #include "h2vtol/engine/study.hpp"
 #include "h2vtol/models/error.hpp"
@@ -49,13 +49,7 @@ int run_optimize_command(const OptimizeCommand& c) {
   std::string out_path;
   if (!c.no_write) {
     out_path = c.out.empty() ? "results/" + study.name + "_optimize.h5" : c.out;
-    if (!c.force && std::filesystem::exists(out_path)) {
-      throw InputError(out_path + ": exists; use --force to overwrite or --out for another file");
-    }
-    const std::filesystem::path parent = std::filesystem::path(out_path).parent_path();
-    if (!parent.empty() && !std::filesystem::is_directory(parent)) {
-      throw InputError(out_path + ": the folder " + parent.string() + " does not exist");
-    }
+    check_output_path(out_path, c.force);
   }
   OptimizeOptions options;
   options.inner_samples = c.samples;

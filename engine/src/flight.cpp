@@ -1,15 +1,11 @@
 #include "h2vtol/engine/flight.hpp"
 
-#include <hdf5.h>
-
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <cstdio>
-#include <filesystem>
-#include <stdexcept>
 #include <vector>
 
+#include "h2vtol/engine/h5file.hpp"
 #include "h2vtol/engine/json.hpp"
 #include "h2vtol/models/authority.hpp"
 #include "h2vtol/models/constants.hpp"
@@ -23,12 +19,6 @@ namespace h2vtol {
 namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
 
 const char* trim_status_name(TrimStatus s) {
   switch (s) {
@@ -116,12 +106,12 @@ TransitionParams transition_params(const ModelParams& p, uint64_t turbulence_see
   t.turbulence_seed = turbulence_seed;
   t.gains.control_rate_Hz = f.control_rate_Hz;
   if (t.max_time_s < t.duration_s) {
-    throw InputError("transition.max_time_s = " + fmt("%g", t.max_time_s) +
-                     ": must be at least transition.duration_s = " + fmt("%g", t.duration_s));
+    throw InputError("transition.max_time_s = " + format_printf("%g", t.max_time_s) +
+                     ": must be at least transition.duration_s = " + format_printf("%g", t.duration_s));
   }
   if (t.gains.control_rate_Hz * t.step_s > 1.0 + 1e-12) {
-    throw InputError("transition.control_rate_Hz = " + fmt("%g", t.gains.control_rate_Hz) +
-                     ": must be at most 1 / transition.step_s = " + fmt("%g", 1.0 / t.step_s));
+    throw InputError("transition.control_rate_Hz = " + format_printf("%g", t.gains.control_rate_Hz) +
+                     ": must be at most 1 / transition.step_s = " + format_printf("%g", 1.0 / t.step_s));
   }
   validate(t);
   return t;
@@ -236,34 +226,34 @@ std::string trim_report(const FlightDesign& d, bool json, int* exit_code) {
     return j.str() + "\n";
   }
   std::string o;
-  o += "h2vtol trim: " + d.sized.study.name + " at " + fmt("%.3f", mass) + " kg\n\n";
+  o += "h2vtol trim: " + d.sized.study.name + " at " + format_printf("%.3f", mass) + " kg\n\n";
   o += "hover (eq. 35-37, yaw balance): " + std::string(trim_status_name(hover.status)) + "\n  thrusts";
-  for (double t : hover.thrust_N) o += fmt(" %.2f", t);
-  o += " N, residual " + fmt("%.2e", hover.residual_norm) + ", power " + fmt("%.0f", hover_power) + " W\n";
-  o += "cruise (eq. 40-42) at " + fmt("%.1f", v) + " m/s: " + trim_status_name(cruise.status);
+  for (double t : hover.thrust_N) o += format_printf(" %.2f", t);
+  o += " N, residual " + format_printf("%.2e", hover.residual_norm) + ", power " + format_printf("%.0f", hover_power) + " W\n";
+  o += "cruise (eq. 40-42) at " + format_printf("%.1f", v) + " m/s: " + trim_status_name(cruise.status);
   if (cruise.status == TrimStatus::trimmed) {
-    o += "\n  alpha " + fmt("%.2f", cruise.angle_of_attack_rad / kDeg) + " deg, T " + fmt("%.2f", cruise.thrust_N) +
-         " N, L " + fmt("%.1f", cruise.lift_N) + " N, D " + fmt("%.2f", cruise.drag_N) + " N, C_L " +
-         fmt("%.3f", cruise.lift_coefficient) + "\n";
+    o += "\n  alpha " + format_printf("%.2f", cruise.angle_of_attack_rad / kDeg) + " deg, T " + format_printf("%.2f", cruise.thrust_N) +
+         " N, L " + format_printf("%.1f", cruise.lift_N) + " N, D " + format_printf("%.2f", cruise.drag_N) + " N, C_L " +
+         format_printf("%.3f", cruise.lift_coefficient) + "\n";
   } else {
     // L = W (eq. 41) needs C_L = m g / (q S) (eq. 14).
     const double cl_needed = mass * kGravity_m_s2 / (0.5 * air.density_kg_m3 * v * v * m.aero.area_m2);
-    o += "\n  level flight needs C_L = " + fmt("%.3f", cl_needed) + " (C_L,max " +
-         fmt("%.3f", m.aero.max_lift_coefficient) + ")\n";
+    o += "\n  level flight needs C_L = " + format_printf("%.3f", cl_needed) + " (C_L,max " +
+         format_printf("%.3f", m.aero.max_lift_coefficient) + ")\n";
   }
   o += "full tilt with moments and the elevator: " + std::string(trim_status_name(full.status)) +
-       "\n  alpha " + fmt("%.2f", full.angle_of_attack_rad / kDeg) + " deg, elevator " +
-       fmt("%.2f", full.elevator_rad / kDeg) + " deg, thrusts";
-  for (double t : full.thrust_N) o += fmt(" %.2f", t);
-  o += " N, power " + fmt("%.0f", full.power_W) + " W\n\n";
+       "\n  alpha " + format_printf("%.2f", full.angle_of_attack_rad / kDeg) + " deg, elevator " +
+       format_printf("%.2f", full.elevator_rad / kDeg) + " deg, thrusts";
+  for (double t : full.thrust_N) o += format_printf(" %.2f", t);
+  o += " N, power " + format_printf("%.0f", full.power_W) + " W\n\n";
   o += "transition corridor: electrical power (W) of the least-power trim; -- none\n  V \\ tilt";
-  for (double phi : tilts) o += fmt(" %7.0f", phi / kDeg);
+  for (double phi : tilts) o += format_printf(" %7.0f", phi / kDeg);
   o += "\n";
   for (size_t a = 0; a < speeds.size(); ++a) {
-    o += fmt("  %7.1f", speeds[a]);
+    o += format_printf("  %7.1f", speeds[a]);
     for (size_t b = 0; b < tilts.size(); ++b) {
       const TransitionTrim& t = grid[a * tilts.size() + b];
-      o += t.status == TrimStatus::trimmed ? fmt(" %7.0f", t.power_W) : std::string("      --");
+      o += t.status == TrimStatus::trimmed ? format_printf(" %7.0f", t.power_W) : std::string("      --");
     }
     o += "\n";
   }
@@ -430,13 +420,13 @@ std::string stability_report(const FlightDesign& d, bool json) {
     std::string o;
     for (const Mode& x : ms) {
       if (x.im < 0.0) continue;  // one of each conjugate pair
-      o += "    " + fmt("%+10.4f", x.re) + (x.im > 0 ? " +- " + fmt("%.4f", x.im) + "i" : std::string());
+      o += "    " + format_printf("%+10.4f", x.re) + (x.im > 0 ? " +- " + format_printf("%.4f", x.im) + "i" : std::string());
       if (x.im > 0) {
         const double wn = std::hypot(x.re, x.im);
-        o += "  (omega_n " + fmt("%.3f", wn) + " rad/s, zeta " + fmt("%.3f", -x.re / wn) + ")";
+        o += "  (omega_n " + format_printf("%.3f", wn) + " rad/s, zeta " + format_printf("%.3f", -x.re / wn) + ")";
       } else if (x.re != 0.0) {
-        o += x.re < 0 ? "  (time to half " + fmt("%.2f", std::log(2.0) / -x.re) + " s)"
-                      : "  (UNSTABLE, time to double " + fmt("%.2f", std::log(2.0) / x.re) + " s)";
+        o += x.re < 0 ? "  (time to half " + format_printf("%.2f", std::log(2.0) / -x.re) + " s)"
+                      : "  (UNSTABLE, time to double " + format_printf("%.2f", std::log(2.0) / x.re) + " s)";
       } else {
         o += "  (neutral)";
       }
@@ -444,32 +434,32 @@ std::string stability_report(const FlightDesign& d, bool json) {
     }
     return o;
   };
-  std::string o = "h2vtol stability: " + d.sized.study.name + " at " + fmt("%.3f", mass) + " kg\n\n";
+  std::string o = "h2vtol stability: " + d.sized.study.name + " at " + format_printf("%.3f", mass) + " kg\n\n";
   o += "hover trim: " + std::string(trim_status_name(hover.status)) + "; eigenvalues of A (1/s), " +
        (stable(hover_modes) ? "no unstable mode" : "UNSTABLE") + ":\n" + modes_text(hover_modes);
-  o += "stability derivatives (eq. 73-75): Z_w " + fmt("%.3f", Z_w) + " N s/m, M_q " + fmt("%.3f", M_q) +
-       " N m s, L_p " + fmt("%.3f", L_p) + " N m s" +
+  o += "stability derivatives (eq. 73-75): Z_w " + format_printf("%.3f", Z_w) + " N s/m, M_q " + format_printf("%.3f", M_q) +
+       " N m s, L_p " + format_printf("%.3f", L_p) + " N m s" +
        (Z_w < 0 && M_q < 0 && L_p < 0 ? " (all negative: damped)\n" : " (NOT all negative)\n");
-  o += "control authority at hover: eq. (76) M_x,max " + fmt("%.2f", auth.seed_roll_moment_Nm) +
-       " N m, eq. (77) p_dot,max " + fmt("%.2f", auth.seed_roll_acceleration_rad_s2) + " rad/s2, eq. (78) M_y " +
-       fmt("%.2f", auth.seed_pitch_moment_Nm) + " N m\n  with the allocator, holding the weight: M " +
-       fmt("%.2f", auth.max_moment_Nm[0]) + " / " + fmt("%.2f", auth.max_moment_Nm[1]) + " / " +
-       fmt("%.2f", auth.max_moment_Nm[2]) + " N m, angular acceleration " +
-       fmt("%.2f", auth.max_angular_acceleration_rad_s2[0]) + " / " +
-       fmt("%.2f", auth.max_angular_acceleration_rad_s2[1]) + " / " +
-       fmt("%.2f", auth.max_angular_acceleration_rad_s2[2]) + " rad/s2 (roll / pitch / yaw)\n\n";
+  o += "control authority at hover: eq. (76) M_x,max " + format_printf("%.2f", auth.seed_roll_moment_Nm) +
+       " N m, eq. (77) p_dot,max " + format_printf("%.2f", auth.seed_roll_acceleration_rad_s2) + " rad/s2, eq. (78) M_y " +
+       format_printf("%.2f", auth.seed_pitch_moment_Nm) + " N m\n  with the allocator, holding the weight: M " +
+       format_printf("%.2f", auth.max_moment_Nm[0]) + " / " + format_printf("%.2f", auth.max_moment_Nm[1]) + " / " +
+       format_printf("%.2f", auth.max_moment_Nm[2]) + " N m, angular acceleration " +
+       format_printf("%.2f", auth.max_angular_acceleration_rad_s2[0]) + " / " +
+       format_printf("%.2f", auth.max_angular_acceleration_rad_s2[1]) + " / " +
+       format_printf("%.2f", auth.max_angular_acceleration_rad_s2[2]) + " rad/s2 (roll / pitch / yaw)\n\n";
   o += "one motor failed (hover, bounds [0, 0]):\n";
   for (int i = 0; i < kRotorCount; ++i) {
     const MotorOut& mo = out[static_cast<size_t>(i)];
     o += "  rotor " + std::to_string(i + 1) + ": " +
          (mo.trim.status == TrimStatus::trimmed
               ? std::string("trims") + (stable(mo.modes) ? ", no unstable mode" : ", UNSTABLE")
-              : "no hover trim (residual " + fmt("%.2f", mo.trim.residual_norm) + ")");
+              : "no hover trim (residual " + format_printf("%.2f", mo.trim.residual_norm) + ")");
     o += "; thrusts";
-    for (double t : mo.trim.thrust_N) o += fmt(" %.1f", t);
+    for (double t : mo.trim.thrust_N) o += format_printf(" %.1f", t);
     o += " N\n";
   }
-  o += "\ncruise trim at " + fmt("%.1f", v) + " m/s, full tilt: " + trim_status_name(cruise.status);
+  o += "\ncruise trim at " + format_printf("%.1f", v) + " m/s, full tilt: " + trim_status_name(cruise.status);
   if (cruise.status == TrimStatus::trimmed) {
     o += std::string("; eigenvalues (1/s), ") + (stable(cruise_modes) ? "no unstable mode" : "UNSTABLE") +
          ":\n" + modes_text(cruise_modes);
@@ -487,7 +477,7 @@ struct History : TransitionObserver {
   std::vector<double> t;
   std::array<std::vector<double>, 12> x;
   std::vector<double> thrust, command, tilt, elevator, power, airspeed;
-  std::vector<uint8_t> saturated;
+  std::vector<double> saturated;  // 0 or 1 (float64, as results/README.md documents)
   void record(const TransitionSample& s) override {
     t.push_back(s.t_s);
     for (int k = 0; k < 12; ++k) x[static_cast<size_t>(k)].push_back(s.x[k]);
@@ -499,100 +489,44 @@ struct History : TransitionObserver {
     elevator.push_back(s.commands.elevator_rad);
     power.push_back(s.power_W);
     airspeed.push_back(s.airspeed_m_s);
-    saturated.push_back(s.saturated ? 1 : 0);
+    saturated.push_back(s.saturated ? 1.0 : 0.0);
   }
 };
 
-void h5check(herr_t status, const std::string& what) {
-  if (status < 0) throw std::runtime_error("HDF5: " + what + " failed");
-}
-hid_t h5checked(hid_t id, const std::string& what) {
-  if (id < 0) throw std::runtime_error("HDF5: " + what + " failed");
-  return id;
-}
-
-void h5_string_attr(hid_t obj, const std::string& name, const std::string& value) {
-  const hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, H5T_VARIABLE);
-  H5Tset_cset(type, H5T_CSET_UTF8);
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = h5checked(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), name);
-  const char* text = value.c_str();
-  h5check(H5Awrite(attr, type, &text), name);
-  H5Aclose(attr);
-  H5Sclose(space);
-  H5Tclose(type);
-}
-
-void h5_double_attr(hid_t obj, const std::string& name, double value) {
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = h5checked(H5Acreate2(obj, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT), name);
-  h5check(H5Awrite(attr, H5T_NATIVE_DOUBLE, &value), name);
-  H5Aclose(attr);
-  H5Sclose(space);
-}
-
-void h5_dataset(hid_t file, const std::string& path, const std::vector<double>& v, hsize_t cols,
-                const std::string& units, const std::string& description) {
-  const hsize_t dims[2] = {cols ? v.size() / cols : v.size(), cols};
-  const hid_t space = H5Screate_simple(cols ? 2 : 1, dims, nullptr);
-  const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
-  H5Pset_create_intermediate_group(lcpl, 1);
-  const hid_t ds = h5checked(H5Dcreate2(file, path.c_str(), H5T_IEEE_F64LE, space, lcpl, H5P_DEFAULT, H5P_DEFAULT), path);
-  h5check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), path);
-  h5_string_attr(ds, "units", units);
-  if (!description.empty()) h5_string_attr(ds, "description", description);
-  H5Dclose(ds);
-  H5Pclose(lcpl);
-  H5Sclose(space);
-}
-
 void write_history(const std::string& path, const FlightDesign& d, const TransitionResult& r, const History& h) {
-  const std::string temp = path + ".partial";
-  std::filesystem::remove(temp);
-  const hid_t file = H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw InputError(path + ": cannot create the file");
-  try {
-    h5_string_attr(file, "format", "h2vtol-transition");
-    h5_string_attr(file, "format_version", "1");
-    h5_string_attr(file, "study_name", d.sized.study.name);
-    h5_string_attr(file, "status", transition_status_name(r.status));
-    h5_double_attr(file, "mass_kg", d.model.body.mass_kg);
-    h5_double_attr(file, "step_s", d.transition.step_s);
-    h5_double_attr(file, "time_to_cruise_s", r.time_to_cruise_s);
-    h5_double_attr(file, "energy_J", r.energy_J);
-    h5_double_attr(file, "altitude_loss_m", r.altitude_loss_m);
-    h5_double_attr(file, "max_pitch_rad", r.max_pitch_rad);
-    h5_double_attr(file, "saturation_time_s", r.saturation_time_s);
-    h5_double_attr(file, "success", r.success() ? 1.0 : 0.0);
-    h5_dataset(file, "/time_s", h.t, 0, "s", "simulation time");
-    static const char* kNames[12] = {"u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "x_N", "y_N", "z_N"};
-    static const char* kUnits[12] = {"m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "rad", "rad", "rad", "m", "m", "m"};
-    static const char* kMeaning[12] = {"body-axis velocity x", "body-axis velocity y", "body-axis velocity z",
-                                       "roll rate", "pitch rate", "yaw rate", "roll angle", "pitch angle",
-                                       "yaw angle", "north position", "east position", "down position"};
-    for (int k = 0; k < 12; ++k) {
-      h5_dataset(file, std::string("/state/") + kNames[k], h.x[static_cast<size_t>(k)], 0, kUnits[k], kMeaning[k]);
-    }
-    h5_dataset(file, "/thrust_N", h.thrust, kRotorCount, "N", "allocated thrust of rotors 1-5 [n x 5]");
-    h5_dataset(file, "/command_N", h.command, kRotorCount, "N",
-               "thrust commands as still-air thrust (power setting) [n x 5]");
-    h5_dataset(file, "/tilt_rad", h.tilt, 3, "rad", "tilt of rotors 1-3 [n x 3]");
-    h5_dataset(file, "/elevator_rad", h.elevator, 0, "rad", "elevator deflection");
-    h5_dataset(file, "/power_W", h.power, 0, "W", "electrical power (eq. 38 at the commands, avionics included)");
-    h5_dataset(file, "/airspeed_m_s", h.airspeed, 0, "m/s", "airspeed");
-    std::vector<double> sat(h.saturated.begin(), h.saturated.end());
-    h5_dataset(file, "/saturated", sat, 0, "-", "1 when an actuator was at a limit holding altitude and attitude");
-  } catch (...) {
-    H5Fclose(file);
-    std::filesystem::remove(temp);
-    throw;
+  H5FileWriter f(path);  // FILE.partial, renamed by commit(), removed on an error
+  f.attr("/", "format", std::string("h2vtol-transition"));
+  f.attr("/", "format_version", std::string("1"));
+  f.attr("/", "study_name", d.sized.study.name);
+  f.attr("/", "status", std::string(transition_status_name(r.status)));
+  f.attr("/", "mass_kg", d.model.body.mass_kg);
+  f.attr("/", "step_s", d.transition.step_s);
+  f.attr("/", "time_to_cruise_s", r.time_to_cruise_s);
+  f.attr("/", "energy_J", r.energy_J);
+  f.attr("/", "altitude_loss_m", r.altitude_loss_m);
+  f.attr("/", "max_pitch_rad", r.max_pitch_rad);
+  f.attr("/", "saturation_time_s", r.saturation_time_s);
+  f.attr("/", "success", r.success() ? 1.0 : 0.0);
+  f.f64("/time_s", h.t, {"units", "s", "description", "simulation time"});
+  static const char* kNames[12] = {"u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "x_N", "y_N", "z_N"};
+  static const char* kUnits[12] = {"m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "rad", "rad", "rad", "m", "m", "m"};
+  static const char* kMeaning[12] = {"body-axis velocity x", "body-axis velocity y", "body-axis velocity z",
+                                     "roll rate", "pitch rate", "yaw rate", "roll angle", "pitch angle",
+                                     "yaw angle", "north position", "east position", "down position"};
+  for (size_t k = 0; k < 12; ++k) {
+    f.f64(std::string("/state/") + kNames[k], h.x[k], {"units", kUnits[k], "description", kMeaning[k]});
   }
-  if (H5Fclose(file) < 0) {
-    std::filesystem::remove(temp);
-    throw std::runtime_error("HDF5: closing " + temp + " failed");
-  }
-  std::filesystem::rename(temp, path);
+  f.f64_matrix("/thrust_N", h.thrust, kRotorCount, {"units", "N", "description", "allocated thrust of rotors 1-5 [n x 5]"});
+  f.f64_matrix("/command_N", h.command, kRotorCount,
+               {"units", "N", "description", "thrust commands as still-air thrust (power setting) [n x 5]"});
+  f.f64_matrix("/tilt_rad", h.tilt, 3, {"units", "rad", "description", "tilt of rotors 1-3 [n x 3]"});
+  f.f64("/elevator_rad", h.elevator, {"units", "rad", "description", "elevator deflection"});
+  f.f64("/power_W", h.power,
+        {"units", "W", "description", "electrical power (eq. 38 at the commands, avionics included)"});
+  f.f64("/airspeed_m_s", h.airspeed, {"units", "m/s", "description", "airspeed"});
+  f.f64("/saturated", h.saturated,
+        {"units", "-", "description", "1 when an actuator was at a limit holding altitude and attitude"});
+  f.commit();
 }
 
 }  // namespace
@@ -634,21 +568,21 @@ std::string transition_report(const FlightDesign& d, const TransitionResult& r, 
     j.end_object();
     return j.str() + "\n";
   }
-  std::string o = "h2vtol simulate: " + d.sized.study.name + " at " + fmt("%.3f", d.model.body.mass_kg) +
+  std::string o = "h2vtol simulate: " + d.sized.study.name + " at " + format_printf("%.3f", d.model.body.mass_kg) +
                   " kg, " + (t.schedule == TiltSchedule::linear ? "linear" : "eq. (39)") + " tilt over " +
-                  fmt("%.1f", t.duration_s) + " s to " + fmt("%.1f", t.target_airspeed_m_s) + " m/s, step " +
-                  fmt("%g", t.step_s * 1000) + " ms\n";
+                  format_printf("%.1f", t.duration_s) + " s to " + format_printf("%.1f", t.target_airspeed_m_s) + " m/s, step " +
+                  format_printf("%g", t.step_s * 1000) + " ms\n";
   o += "  status            " + std::string(transition_status_name(r.status)) + (r.success() ? " (success)" : " (FAILED)") + "\n";
-  o += "  time to cruise    " + fmt("%.2f", r.time_to_cruise_s) + " s\n";
-  o += "  energy            " + fmt("%.2f", r.energy_J / 3600.0) + " Wh (mean " +
-       fmt("%.0f", r.time_to_cruise_s > 0 ? r.energy_J / r.time_to_cruise_s : 0.0) + " W)\n";
-  o += "  altitude loss     " + fmt("%.3f", r.altitude_loss_m) + " m (limit " + fmt("%g", t.max_altitude_loss_m) +
-       "), gain " + fmt("%.3f", r.altitude_gain_m) + " m\n";
-  o += "  max |pitch|       " + fmt("%.2f", r.max_pitch_rad / kDeg) + " deg (limit " + fmt("%g", t.max_pitch_rad / kDeg) +
-       "; cruise reference " + fmt("%.2f", r.cruise_pitch_reference_rad / kDeg) + ")\n";
-  o += "  time saturated    " + fmt("%.2f", r.saturation_time_s) + " s (limit " + fmt("%g", t.max_saturation_time_s) + ")\n";
-  o += "  final airspeed    " + fmt("%.2f", r.final_airspeed_m_s) + " m/s\n";
-  if (r.hit_ground) o += "  the aircraft reached the ground (" + fmt("%g", t.altitude_m) + " m below the start)\n";
+  o += "  time to cruise    " + format_printf("%.2f", r.time_to_cruise_s) + " s\n";
+  o += "  energy            " + format_printf("%.2f", r.energy_J / 3600.0) + " Wh (mean " +
+       format_printf("%.0f", r.time_to_cruise_s > 0 ? r.energy_J / r.time_to_cruise_s : 0.0) + " W)\n";
+  o += "  altitude loss     " + format_printf("%.3f", r.altitude_loss_m) + " m (limit " + format_printf("%g", t.max_altitude_loss_m) +
+       "), gain " + format_printf("%.3f", r.altitude_gain_m) + " m\n";
+  o += "  max |pitch|       " + format_printf("%.2f", r.max_pitch_rad / kDeg) + " deg (limit " + format_printf("%g", t.max_pitch_rad / kDeg) +
+       "; cruise reference " + format_printf("%.2f", r.cruise_pitch_reference_rad / kDeg) + ")\n";
+  o += "  time saturated    " + format_printf("%.2f", r.saturation_time_s) + " s (limit " + format_printf("%g", t.max_saturation_time_s) + ")\n";
+  o += "  final airspeed    " + format_printf("%.2f", r.final_airspeed_m_s) + " m/s\n";
+  if (r.hit_ground) o += "  the aircraft reached the ground (" + format_printf("%g", t.altitude_m) + " m below the start)\n";
   return o;
 }
 

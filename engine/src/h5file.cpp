@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -296,6 +297,158 @@ void H5ResultWriter::commit() {
                              ec.message());
   }
   impl_->committed = true;
+}
+
+// ---- H5FileWriter ----------------------------------------------------------------------------
+
+struct H5FileWriter::Impl {
+  std::string final_path;
+  std::string temp_path;
+  hid_t file = -1;
+  hid_t lcpl = -1;  // creates intermediate groups
+  bool committed = false;
+
+  template <class T>
+  void data(const std::string& path, hid_t file_type, hid_t mem_type, const std::vector<T>& values,
+            int rank, const hsize_t* dims, const std::vector<std::string>& attrs) {
+    const hid_t space = rank == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(rank, dims, nullptr);
+    const hid_t d = checked(H5Dcreate2(file, path.c_str(), file_type, space, lcpl, H5P_DEFAULT, H5P_DEFAULT),
+                            "dataset " + path);
+    if (!values.empty()) check(H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), path);
+    for (size_t k = 0; k + 1 < attrs.size(); k += 2) string_attribute(d, attrs[k], attrs[k + 1]);
+    H5Dclose(d);
+    H5Sclose(space);
+  }
+  template <class T>
+  void vector(const std::string& path, hid_t file_type, hid_t mem_type, const std::vector<T>& values,
+              const std::vector<std::string>& attrs) {
+    const hsize_t n = values.size();
+    data(path, file_type, mem_type, values, 1, &n, attrs);
+  }
+  template <class T>
+  void scalar(const std::string& path, hid_t file_type, hid_t mem_type, T value,
+              const std::vector<std::string>& attrs) {
+    data(path, file_type, mem_type, std::vector<T>{value}, 0, nullptr, attrs);
+  }
+  void number_attr(const std::string& object, const std::string& name, hid_t file_type,
+                   hid_t mem_type, const void* value) {
+    const hid_t o = checked(H5Oopen(file, object.c_str(), H5P_DEFAULT), "open " + object);
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t a = checked(H5Acreate2(o, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT), name);
+    check(H5Awrite(a, mem_type, value), "attribute " + name);
+    H5Aclose(a);
+    H5Sclose(space);
+    H5Oclose(o);
+  }
+  void close() {
+    if (lcpl >= 0) H5Pclose(lcpl);
+    lcpl = -1;
+    const hid_t f = file;
+    file = -1;
+    if (f >= 0) check(H5Fclose(f), "close " + temp_path);
+  }
+};
+
+H5FileWriter::H5FileWriter(const std::string& path) : impl_(new Impl) {
+  impl_->final_path = path;
+  impl_->temp_path = path + ".partial";
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  impl_->file = H5Fcreate(impl_->temp_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (impl_->file < 0) {
+    delete impl_;
+    throw InputError(path + ": cannot create the file");
+  }
+  impl_->lcpl = H5Pcreate(H5P_LINK_CREATE);
+  H5Pset_create_intermediate_group(impl_->lcpl, 1);
+}
+
+H5FileWriter::~H5FileWriter() {
+  if (!impl_->committed) {
+    if (impl_->lcpl >= 0) H5Pclose(impl_->lcpl);
+    if (impl_->file >= 0) H5Fclose(impl_->file);
+    std::remove(impl_->temp_path.c_str());
+  }
+  delete impl_;
+}
+
+void H5FileWriter::group(const std::string& path) {
+  H5Gclose(checked(H5Gcreate2(impl_->file, path.c_str(), impl_->lcpl, H5P_DEFAULT, H5P_DEFAULT),
+                   "group " + path));
+}
+void H5FileWriter::f64(const std::string& path, const std::vector<double>& v, const std::vector<std::string>& attrs) {
+  impl_->vector(path, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v, attrs);
+}
+void H5FileWriter::f64(const std::string& path, double v, const std::vector<std::string>& attrs) {
+  impl_->scalar(path, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v, attrs);
+}
+void H5FileWriter::f64_matrix(const std::string& path, const std::vector<double>& v, uint64_t cols,
+                              const std::vector<std::string>& attrs) {
+  const hsize_t dims[2] = {cols ? v.size() / cols : 0, cols};
+  impl_->data(path, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v, 2, dims, attrs);
+}
+void H5FileWriter::u64(const std::string& path, const std::vector<uint64_t>& v, const std::vector<std::string>& attrs) {
+  impl_->vector(path, H5T_STD_U64LE, H5T_NATIVE_UINT64, v, attrs);
+}
+void H5FileWriter::u64(const std::string& path, uint64_t v) {
+  impl_->scalar(path, H5T_STD_U64LE, H5T_NATIVE_UINT64, v, {});
+}
+void H5FileWriter::u8(const std::string& path, const std::vector<uint8_t>& v, const std::vector<std::string>& attrs) {
+  impl_->vector(path, H5T_STD_U8LE, H5T_NATIVE_UINT8, v, attrs);
+}
+void H5FileWriter::u8(const std::string& path, uint8_t v) {
+  impl_->scalar(path, H5T_STD_U8LE, H5T_NATIVE_UINT8, v, {});
+}
+void H5FileWriter::i32(const std::string& path, const std::vector<int32_t>& v) {
+  impl_->vector(path, H5T_STD_I32LE, H5T_NATIVE_INT32, v, {});
+}
+
+void H5FileWriter::attr(const std::string& object, const std::string& name, const std::string& value) {
+  const hid_t o = checked(H5Oopen(impl_->file, object.c_str(), H5P_DEFAULT), "open " + object);
+  string_attribute(o, name, value);
+  H5Oclose(o);
+}
+void H5FileWriter::attr(const std::string& object, const std::string& name,
+                        const std::vector<std::string>& values) {
+  const hid_t o = checked(H5Oopen(impl_->file, object.c_str(), H5P_DEFAULT), "open " + object);
+  string_array_attribute(o, name, values);
+  H5Oclose(o);
+}
+void H5FileWriter::attr(const std::string& object, const std::string& name, double value) {
+  impl_->number_attr(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
+}
+void H5FileWriter::attr_u64(const std::string& object, const std::string& name, uint64_t value) {
+  impl_->number_attr(object, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, &value);
+}
+
+void H5FileWriter::commit() {
+  impl_->close();
+  std::error_code ec;
+  std::filesystem::rename(impl_->temp_path, impl_->final_path, ec);
+  impl_->committed = true;
+  if (ec) {
+    std::remove(impl_->temp_path.c_str());
+    throw std::runtime_error(impl_->final_path + ": cannot move the finished file into place: " +
+                             ec.message());
+  }
+}
+
+void check_output_path(const std::string& path, bool force) {
+  if (!force && std::filesystem::exists(path)) {
+    throw InputError(path + ": exists; use --force to overwrite or --out for another file");
+  }
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent)) {
+    throw InputError(path + ": the folder " + parent.string() + " does not exist");
+  }
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
 }
 
 }  // namespace h2vtol

@@ -13,15 +13,6 @@
 namespace h2vtol {
 namespace {
 
-std::string fmt(const char* format, ...) __attribute__((format(printf, 1, 2)));
-std::string fmt(const char* format, ...) {
-  char buf[512];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(buf, sizeof buf, format, args);
-  va_end(args);
-  return buf;
-}
 
 constexpr double kRadToDeg = 180.0 / kPi;
 
@@ -58,7 +49,7 @@ std::string sizing_report_text(const SizedDesign& d) {
   const Metrics& x = r.metrics;
   std::string out;
   out += "h2vtol size: " + d.study.name + (d.study.source_path.empty() ? "" : " (" + d.study.source_path + ")") + "\n";
-  out += fmt("status: %s after %d iteration%s",
+  out += format_printf("status: %s after %d iteration%s",
              std::string(sizing_status_name(r.status)).c_str(), r.iterations,
              r.iterations == 1 ? "" : "s");
   if (r.status == SizingStatus::infeasible) {
@@ -66,7 +57,7 @@ std::string sizing_report_text(const SizedDesign& d) {
   }
   out += "\n\nMass breakdown (eq. 1, 66)\n";
   auto mass_row = [&](const char* name, double kg) {
-    out += fmt("  %-28s %10.4f kg  %5.1f %%\n", name, kg, 100.0 * kg / m.total_kg);
+    out += format_printf("  %-28s %10.4f kg  %5.1f %%\n", name, kg, 100.0 * kg / m.total_kg);
   };
   mass_row("airframe", m.airframe_kg);
   mass_row("fuel cell stack", m.fuel_cell_kg);
@@ -76,65 +67,65 @@ std::string sizing_report_text(const SizedDesign& d) {
   mass_row("battery", m.battery_kg);
   mass_row("avionics", m.avionics_kg);
   mass_row("payload", m.payload_kg);
-  out += fmt("  %-28s %10.4f kg\n", "takeoff mass", m.total_kg);
+  out += format_printf("  %-28s %10.4f kg\n", "takeoff mass", m.total_kg);
   const Eigen::Matrix3d inertia = diagonal_inertia_tensor(m.total_kg, d.study.aircraft.inertia);
-  out += fmt("  inertia (eq. 2, principal)  I_xx %.4f, I_yy %.4f, I_zz %.4f kg m2\n",
+  out += format_printf("  inertia (eq. 2, principal)  I_xx %.4f, I_yy %.4f, I_zz %.4f kg m2\n",
              inertia(0, 0), inertia(1, 1), inertia(2, 2));
 
   if (mi.status == MissionStatus::ok) {
     out += "\nMission segments (eq. 60, 55)\n";
-    out += fmt("  %-20s %9s %9s %9s %9s %9s %9s %6s %9s\n", "segment", "time min", "V air", "V gnd",
+    out += format_printf("  %-20s %9s %9s %9s %9s %9s %9s %6s %9s\n", "segment", "time min", "V air", "V gnd",
                "power W", "energy Wh", "FC W", "eta", "H2 g");
     for (int i = 0; i < kSegmentCount; ++i) {
       const SegmentResult& s = mi.segments[i];
-      out += fmt("  %-20s %9.2f %9.2f %9.2f %9.1f %9.2f %9.1f %6.3f %9.3f\n",
+      out += format_printf("  %-20s %9.2f %9.2f %9.2f %9.1f %9.2f %9.1f %6.3f %9.3f\n",
                  std::string(segment_name(static_cast<Segment>(i))).c_str(), s.duration_s / 60.0,
                  s.airspeed_m_s, s.ground_speed_m_s, s.power_W, s.energy_J / kJoulePerWh,
                  s.fuel_cell_power_W, s.fuel_cell_efficiency, s.hydrogen_kg * 1000.0);
     }
-    out += fmt("  %-20s %9.2f %49.2f %26.3f\n", "total", mi.duration_s / 60.0,
+    out += format_printf("  %-20s %9.2f %49.2f %26.3f\n", "total", mi.duration_s / 60.0,
                mi.energy_J / kJoulePerWh, mi.hydrogen_kg * 1000.0);
     out += "\nPowers\n";
-    out += fmt("  hover (eq. 38)            %10.1f W\n", mi.hover_power_W);
-    out += fmt("  climb/transition          %10.1f W\n", mi.transition_power_W);
-    out += fmt("  cruise (eq. 43)           %10.1f W\n", mi.cruise_power_W);
-    out += fmt("  loiter                    %10.1f W%s\n", mi.loiter_power_W,
+    out += format_printf("  hover (eq. 38)            %10.1f W\n", mi.hover_power_W);
+    out += format_printf("  climb/transition          %10.1f W\n", mi.transition_power_W);
+    out += format_printf("  cruise (eq. 43)           %10.1f W\n", mi.cruise_power_W);
+    out += format_printf("  loiter                    %10.1f W%s\n", mi.loiter_power_W,
                d.study.mission.loiter_mode == LoiterMode::hover ? " (hover)" : "");
     const WingFlight& w = mi.cruise_wing;
     out += "\nCruise wing (eq. 14-17, 40-42)\n";
-    out += fmt("  C_L used %.4f, C_L required %.4f, alpha %.2f deg, L/W %.3f, C_D %.5f, D %.3f N%s\n",
+    out += format_printf("  C_L used %.4f, C_L required %.4f, alpha %.2f deg, L/W %.3f, C_D %.5f, D %.3f N%s\n",
                w.lift_coefficient, w.required_lift_coefficient, w.angle_of_attack_rad * kRadToDeg,
                w.lift_to_weight, w.drag_coefficient, w.drag_N, w.stalled ? " STALLED" : "");
   }
   out += "\nHydrogen\n";
-  out += fmt("  mission (eq. 57)          %10.5f kg\n", mi.hydrogen_kg);
-  out += fmt("  with reserve (eq. 58)     %10.5f kg (f_reserve %.2f)\n", mi.hydrogen_with_reserve_kg,
+  out += format_printf("  mission (eq. 57)          %10.5f kg\n", mi.hydrogen_kg);
+  out += format_printf("  with reserve (eq. 58)     %10.5f kg (f_reserve %.2f)\n", mi.hydrogen_with_reserve_kg,
              d.study.mission.reserve_fraction);
-  out += fmt("  loaded (eq. 65 / usable)  %10.5f kg (design %.5f kg)\n", r.hydrogen_required_kg,
+  out += format_printf("  loaded (eq. 65 / usable)  %10.5f kg (design %.5f kg)\n", r.hydrogen_required_kg,
              m.hydrogen_kg);
-  out += fmt("  battery energy above FC rating %.2f Wh of %.2f Wh capacity\n",
+  out += format_printf("  battery energy above FC rating %.2f Wh of %.2f Wh capacity\n",
              mi.battery_energy_J / kJoulePerWh, mi.battery_capacity_J / kJoulePerWh);
 
   out += "\nMetrics (section 12, 9.3, 13.3)\n";
-  out += fmt("  disk loading (eq. 79)     %10.2f N/m2\n", x.disk_loading_N_m2);
-  out += fmt("  power loading (eq. 80)    %10.4f N/W = %.2f g/W\n", x.power_loading_N_W,
+  out += format_printf("  disk loading (eq. 79)     %10.2f N/m2\n", x.disk_loading_N_m2);
+  out += format_printf("  power loading (eq. 80)    %10.4f N/W = %.2f g/W\n", x.power_loading_N_W,
              x.power_loading_g_W);
-  out += fmt("  wing loading (eq. 81)     %10.2f N/m2\n", x.wing_loading_N_m2);
-  out += fmt("  thrust-to-weight (eq. 82) %10.3f (required >= %.2f)\n", x.thrust_to_weight,
+  out += format_printf("  wing loading (eq. 81)     %10.2f N/m2\n", x.wing_loading_N_m2);
+  out += format_printf("  thrust-to-weight (eq. 82) %10.3f (required >= %.2f)\n", x.thrust_to_weight,
              d.study.requirements.min_thrust_to_weight);
-  out += fmt("  energy density (eq. 83)   %10.2f Wh/kg\n", x.energy_density_Wh_kg);
-  out += fmt("  (L/D)max (eq. 61)         %10.3f\n", x.max_lift_to_drag);
-  out += fmt("  max range (eq. 62)        %10.2f km\n", x.max_range_m / 1000.0);
-  out += fmt("  min-power speed V_Pmin    %10.2f m/s (min-drag %.2f m/s; eq. 44 as printed %.2f m/s)\n",
+  out += format_printf("  energy density (eq. 83)   %10.2f Wh/kg\n", x.energy_density_Wh_kg);
+  out += format_printf("  (L/D)max (eq. 61)         %10.3f\n", x.max_lift_to_drag);
+  out += format_printf("  max range (eq. 62)        %10.2f km\n", x.max_range_m / 1000.0);
+  out += format_printf("  min-power speed V_Pmin    %10.2f m/s (min-drag %.2f m/s; eq. 44 as printed %.2f m/s)\n",
              x.min_power_speed_m_s, x.min_drag_speed_m_s, x.seed_eq44_speed_m_s);
-  out += fmt("  max endurance (eq. 63)    %10.2f h\n", x.max_endurance_s / 3600.0);
-  out += fmt("  stall speed               %10.2f m/s\n", x.stall_speed_m_s);
-  out += fmt("  hover endurance (13.3)    %10.2f min\n", x.hover_endurance_s / 60.0);
-  out += fmt("  cruise range (13.3)       %10.2f km\n", x.cruise_range_m / 1000.0);
+  out += format_printf("  max endurance (eq. 63)    %10.2f h\n", x.max_endurance_s / 3600.0);
+  out += format_printf("  stall speed               %10.2f m/s\n", x.stall_speed_m_s);
+  out += format_printf("  hover endurance (13.3)    %10.2f min\n", x.hover_endurance_s / 60.0);
+  out += format_printf("  cruise range (13.3)       %10.2f km\n", x.cruise_range_m / 1000.0);
 
   const DesignChecks& c = d.checks;
   out += "\nChecks\n";
-  out += fmt("  thrust-to-weight %s, cruise stall %s, loiter stall %s, battery energy %s, "
+  out += format_printf("  thrust-to-weight %s, cruise stall %s, loiter stall %s, battery energy %s, "
              "peak power %s, fuel cell curve %s\n",
              yes_no(c.thrust_to_weight_ok), yes_no(c.cruise_stall_ok), yes_no(c.loiter_stall_ok),
              yes_no(c.battery_ok), yes_no(c.power_ok), yes_no(c.fuel_cell_curve_ok));
@@ -143,8 +134,8 @@ std::string sizing_report_text(const SizedDesign& d) {
   out += "\nIteration history (eq. 64-68)\n";
   for (int k = 0; k <= r.iterations; ++k) {
     const double mk = r.mass_history_kg.x[k];
-    out += fmt("  m_total^(%d) = %.5f kg", k, mk);
-    if (k > 0) out += fmt("   change %+.5f kg", mk - r.mass_history_kg.x[k - 1]);
+    out += format_printf("  m_total^(%d) = %.5f kg", k, mk);
+    if (k > 0) out += format_printf("   change %+.5f kg", mk - r.mass_history_kg.x[k - 1]);
     out += "\n";
   }
   return out;
@@ -238,6 +229,15 @@ std::string sizing_report_json(const SizedDesign& d) {
   j.end_array();
   j.end_object();
   return j.str();
+}
+
+std::string format_printf(const char* format, ...) {
+  char buf[1024];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buf, sizeof buf, format, args);
+  va_end(args);
+  return buf;
 }
 
 }  // namespace h2vtol

@@ -51,4 +51,49 @@ class H5ResultWriter {
   Impl* impl_;
 };
 
+// A small HDF5 file written whole (h2vtol optimize, h2vtol simulate): created as
+// "<path>.partial", renamed onto <path> by commit(); destroyed before that, it removes the
+// temporary file. Paths are absolute ("/optimization/history/x"); groups are created as needed.
+// `attrs` are string attributes {name, value, ...}. Plain types: little-endian float64, uint64,
+// uint8, int32; variable-length UTF-8 strings.
+class H5FileWriter {
+ public:
+  explicit H5FileWriter(const std::string& path);  // throws InputError when it cannot create it
+  ~H5FileWriter();
+  H5FileWriter(const H5FileWriter&) = delete;
+  H5FileWriter& operator=(const H5FileWriter&) = delete;
+
+  void group(const std::string& path);
+  void f64(const std::string& path, const std::vector<double>& v, const std::vector<std::string>& attrs = {});
+  void f64(const std::string& path, double v, const std::vector<std::string>& attrs = {});  // scalar
+  // Row-major [v.size() / cols x cols].
+  void f64_matrix(const std::string& path, const std::vector<double>& v, uint64_t cols,
+                  const std::vector<std::string>& attrs = {});
+  void u64(const std::string& path, const std::vector<uint64_t>& v, const std::vector<std::string>& attrs = {});
+  void u64(const std::string& path, uint64_t v);
+  void u8(const std::string& path, const std::vector<uint8_t>& v, const std::vector<std::string>& attrs = {});
+  void u8(const std::string& path, uint8_t v);
+  void i32(const std::string& path, const std::vector<int32_t>& v);
+
+  // Attributes of an existing object ("/" for the root).
+  void attr(const std::string& object, const std::string& name, const std::string& value);
+  void attr(const std::string& object, const std::string& name, const std::vector<std::string>& values);
+  void attr(const std::string& object, const std::string& name, double value);
+  void attr_u64(const std::string& object, const std::string& name, uint64_t value);
+
+  // Closes the file and renames it onto the final path. Throws on failure.
+  void commit();
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
+// Checks an output path before a run: InputError when it exists and `force` is false ("use
+// --force") or when its folder does not exist.
+void check_output_path(const std::string& path, bool force);
+
+// The current time, "2026-12-14T05:05:00Z" (the created_utc attribute).
+std::string utc_now();
+
 }  // namespace h2vtol

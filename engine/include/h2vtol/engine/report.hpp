@@ -36,4 +36,7 @@ SizedDesign size_study(const Study& study);
 std::string sizing_report_text(const SizedDesign& design);
 std::string sizing_report_json(const SizedDesign& design);
 
+// printf into a std::string (the reports' number formatting; at most 1023 characters).
+std::string format_printf(const char* format, ...) __attribute__((format(printf, 1, 2)));
+
 }  // namespace h2vtol
