@@ -1,28 +1,16 @@
 // The h2vtol executable: exit codes, JSON keys, and messages for bad input.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <fstream>
 #include <string>
 
+#include "test_support.hpp"
+
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string output;  // stdout and stderr together
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(H2VTOL_EXE) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using h2vtol::test::CliRun;
+using h2vtol::test::run_cli;
 
 const std::string kSeed = std::string(H2VTOL_SOURCE_DIR) + "/studies/seed_example.toml";
 
@@ -31,7 +19,7 @@ bool has(const std::string& text, const std::string& part) {
 }
 
 TEST(Cli, SizeJsonHasEveryRequiredKeyAndNoNonFinite) {
-  const CliRun r = run("size " + kSeed + " --json");
+  const CliRun r = run_cli("size " + kSeed + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* key :
        {"status", "iterations", "takeoff_mass_kg", "hydrogen_mass_kg", "tank_mass_kg",
@@ -49,7 +37,7 @@ TEST(Cli, SizeJsonHasEveryRequiredKeyAndNoNonFinite) {
 }
 
 TEST(Cli, SizeTextReportHasItsSections) {
-  const CliRun r = run("size " + kSeed);
+  const CliRun r = run_cli("size " + kSeed);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* section : {"Mass breakdown", "Mission segments", "Hydrogen", "Metrics",
                               "Iteration history", "m_total^(0) = 21.80000 kg"}) {
@@ -58,14 +46,14 @@ TEST(Cli, SizeTextReportHasItsSections) {
 }
 
 TEST(Cli, SetOverridesAField) {
-  const CliRun a = run("size " + kSeed + " --json --set payload.mass_kg=3");
-  const CliRun b = run("size " + kSeed + " --json");
+  const CliRun a = run_cli("size " + kSeed + " --json --set payload.mass_kg=3");
+  const CliRun b = run_cli("size " + kSeed + " --json");
   ASSERT_EQ(a.exit_code, 0) << a.output;
   EXPECT_NE(a.output, b.output);
 }
 
 TEST(Cli, BadSetValueExitsNonZeroNamingTheField) {
-  const CliRun r = run("size " + kSeed + " --set wing.area_m2=-1");
+  const CliRun r = run_cli("size " + kSeed + " --set wing.area_m2=-1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(has(r.output, "wing.area_m2 = -1: must be in (0, 1000] m2")) << r.output;
 }
@@ -73,26 +61,26 @@ TEST(Cli, BadSetValueExitsNonZeroNamingTheField) {
 TEST(Cli, UnknownKeyInAFileExitsNonZeroWithFileAndLine) {
   const std::string path = ::testing::TempDir() + "h2vtol_bad_study.toml";
   std::ofstream(path) << "[wing]\narea_m2 = 0.8\nspan = 2.0\n";
-  const CliRun r = run("size " + path);
+  const CliRun r = run_cli("size " + path);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(has(r.output, path + ":3: unknown field 'wing.span'")) << r.output;
 }
 
 TEST(Cli, MissingFileExitsNonZero) {
-  const CliRun r = run("size /nonexistent.toml");
+  const CliRun r = run_cli("size /nonexistent.toml");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(has(r.output, "/nonexistent.toml: cannot open")) << r.output;
 }
 
 TEST(Cli, UnknownFlagExitsNonZero) {
-  EXPECT_NE(run("size " + kSeed + " --frobnicate").exit_code, 0);
-  EXPECT_NE(run("").exit_code, 0);
+  EXPECT_NE(run_cli("size " + kSeed + " --frobnicate").exit_code, 0);
+  EXPECT_NE(run_cli("").exit_code, 0);
 }
 
 TEST(Cli, RunawayDesignReportsDivergedWithExit3AndFiniteNumbers) {
   // GD = 0.0005: every kg of hydrogen brings 2 kg of tank; with a stack rated high enough that
   // the battery does not cap the hydrogen, the mass grows without bound.
-  const CliRun r = run("size " + kSeed +
+  const CliRun r = run_cli("size " + kSeed +
                     " --json --set storage.preset=custom --set storage.gravimetric_density=0.0005"
                     " --set fuel_cell.rated_power_W=1e6");
   EXPECT_EQ(r.exit_code, 3) << r.output;
@@ -102,7 +90,7 @@ TEST(Cli, RunawayDesignReportsDivergedWithExit3AndFiniteNumbers) {
 }
 
 TEST(Cli, HeadwindAboveAirspeedIsInfeasibleNotACrash) {
-  const CliRun r = run("size " + kSeed + " --json --set wind.speed_m_s=25");
+  const CliRun r = run_cli("size " + kSeed + " --json --set wind.speed_m_s=25");
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_TRUE(has(r.output, "\"status\":\"infeasible\"")) << r.output;
   EXPECT_TRUE(has(r.output, "headwind_out_at_or_above_airspeed")) << r.output;
@@ -113,7 +101,7 @@ TEST(Cli, HeadwindAboveAirspeedIsInfeasibleNotACrash) {
 TEST(Cli, FailedDesignCheckExits4) {
   // GD = 0.0005 with the 2 kW stack: the sizing converges (the stack's rating caps the hydrogen,
   // the battery takes the rest) at a mass whose hover power the battery cannot cover.
-  const CliRun r = run("size " + kSeed +
+  const CliRun r = run_cli("size " + kSeed +
                        " --json --set storage.preset=custom --set storage.gravimetric_density=0.0005");
   EXPECT_EQ(r.exit_code, 4) << r.output;
   EXPECT_TRUE(has(r.output, "\"status\":\"converged\"")) << r.output;
@@ -126,20 +114,20 @@ const std::string kBaseline = std::string(H2VTOL_SOURCE_DIR) + "/studies/baselin
 TEST(CliRun, WritesNeverOverwritesWithoutForce) {
   const std::string out = ::testing::TempDir() + "h2vtol_cli_run.h5";
   std::remove(out.c_str());
-  const CliRun a = run("run " + kBaseline + " --samples 2000 --out " + out);
+  const CliRun a = run_cli("run " + kBaseline + " --samples 2000 --out " + out);
   ASSERT_EQ(a.exit_code, 0) << a.output;
   EXPECT_TRUE(has(a.output, "P(success) = ")) << a.output;
   EXPECT_TRUE(has(a.output, "expectations of")) << a.output;
-  const CliRun b = run("run " + kBaseline + " --samples 2000 --out " + out);
+  const CliRun b = run_cli("run " + kBaseline + " --samples 2000 --out " + out);
   EXPECT_EQ(b.exit_code, 2);
   EXPECT_TRUE(has(b.output, out + ": exists; use --force")) << b.output;
-  EXPECT_EQ(run("run " + kBaseline + " --samples 2000 --force --out " + out).exit_code, 0);
+  EXPECT_EQ(run_cli("run " + kBaseline + " --samples 2000 --force --out " + out).exit_code, 0);
   std::remove(out.c_str());
 }
 
 TEST(CliRun, FailedExpectationExits5) {
   // With no design reserve the landing reserve cannot be met: P(success) ~ 0 < 0.95.
-  const CliRun r = run("run " + kBaseline + " --samples 2000 --no-write --set mission.reserve_fraction=0");
+  const CliRun r = run_cli("run " + kBaseline + " --samples 2000 --no-write --set mission.reserve_fraction=0");
   EXPECT_EQ(r.exit_code, 5) << r.output;
   EXPECT_TRUE(has(r.output, "expect.p_success_min = 0.95 not demonstrated")) << r.output;
 }
@@ -150,7 +138,7 @@ TEST(CliRun, BadStudyWritesNothing) {
   std::remove(out.c_str());
   std::ofstream(study) << "[study]\nkind = \"reliability\"\n[fuel_cell]\n"
                           "efficiency = { dist = \"uniform\", min = 0.6, max = 0.5 }\n";
-  const CliRun r = run("run " + study + " --out " + out);
+  const CliRun r = run_cli("run " + study + " --out " + out);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_TRUE(has(r.output, "fuel_cell.efficiency")) << r.output;
   std::ifstream check(out);
@@ -158,17 +146,17 @@ TEST(CliRun, BadStudyWritesNothing) {
 }
 
 TEST(CliRun, BadFlagsAreRejected) {
-  EXPECT_NE(run("run " + kBaseline + " --threads 0 --no-write").exit_code, 0);
-  EXPECT_NE(run("run " + kBaseline + " --samples -5 --no-write").exit_code, 0);
-  EXPECT_NE(run("run " + kBaseline + " --out /nonexistent/dir/x.h5").exit_code, 0);
+  EXPECT_NE(run_cli("run " + kBaseline + " --threads 0 --no-write").exit_code, 0);
+  EXPECT_NE(run_cli("run " + kBaseline + " --samples -5 --no-write").exit_code, 0);
+  EXPECT_NE(run_cli("run " + kBaseline + " --out /nonexistent/dir/x.h5").exit_code, 0);
 }
 
 TEST(CliRun, NestedAndDesignSpaceStudiesRun) {
-  const CliRun n = run("run " + std::string(H2VTOL_SOURCE_DIR) +
+  const CliRun n = run_cli("run " + std::string(H2VTOL_SOURCE_DIR) +
                        "/studies/nested.toml --samples 4 --set study.inner_samples=50 --no-write");
   EXPECT_EQ(n.exit_code, 0) << n.output;
   EXPECT_TRUE(has(n.output, "p_success")) << n.output;
-  const CliRun d = run("run " + std::string(H2VTOL_SOURCE_DIR) +
+  const CliRun d = run_cli("run " + std::string(H2VTOL_SOURCE_DIR) +
                        "/studies/design_space.toml --samples 500 --no-write");
   EXPECT_EQ(d.exit_code, 0) << d.output;
 }
@@ -176,7 +164,7 @@ TEST(CliRun, NestedAndDesignSpaceStudiesRun) {
 TEST(Cli, PeakPowerAboveStackPlusBatteryFailsThePowerCheck) {
   // Hover needs 970 W; a 500 W stack plus a battery limited to 100 W gives 600 W. The battery's
   // energy (470 W x 300 s = 39 Wh) is within its 75 Wh: only the power check fails.
-  const CliRun r = run("size " + kSeed +
+  const CliRun r = run_cli("size " + kSeed +
                        " --json --set fuel_cell.rated_power_W=500 --set battery.max_power_W=100");
   EXPECT_EQ(r.exit_code, 4) << r.output;
   EXPECT_TRUE(has(r.output, "\"power\":false")) << r.output;
@@ -184,26 +172,27 @@ TEST(Cli, PeakPowerAboveStackPlusBatteryFailsThePowerCheck) {
 }
 
 TEST(Cli, FieldsPrintsTheTable) {
-  const CliRun r = run("fields");
+  const CliRun r = run_cli("fields");
   ASSERT_EQ(r.exit_code, 0);
   for (const char* p : {"wing.area_m2", "storage.gravimetric_density", "sizing.relaxation",
                         "fuel_cell.polarization.preset"}) {
     EXPECT_TRUE(has(r.output, p)) << p;
   }
-  const CliRun j = run("fields --json");
+  const CliRun j = run_cli("fields --json");
   ASSERT_EQ(j.exit_code, 0);
   EXPECT_TRUE(has(j.output, "\"path\":\"wing.area_m2\""));
 }
 
 TEST(Cli, AuditPrintsTheTableAndJson) {
-  const CliRun r = run("audit");
+  const CliRun r = run_cli("audit");
   ASSERT_EQ(r.exit_code, 0);
   EXPECT_TRUE(has(r.output, "DIFFERS"));
   EXPECT_TRUE(has(r.output, "eq. 86") || has(r.output, "eq. 85-86"));
-  const CliRun j = run("audit --json");
+  const CliRun j = run_cli("audit --json");
   ASSERT_EQ(j.exit_code, 0);
   EXPECT_TRUE(has(j.output, "\"rows\":["));
   EXPECT_TRUE(has(j.output, "\"flagged\":true"));
 }
 
 }  // namespace
+#include "test_support.hpp"

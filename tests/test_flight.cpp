@@ -3,7 +3,6 @@
 // Carlo kind, and the mission's simulated-transition switch.
 #include <gtest/gtest.h>
 #include <hdf5.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
@@ -15,25 +14,13 @@
 #include "h2vtol/engine/run.hpp"
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/mass.hpp"
+#include "test_support.hpp"
 
 namespace h2vtol {
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string output;
-};
-
-CliRun cli(const std::string& args) {
-  const std::string cmd = std::string(H2VTOL_EXE) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using test::CliRun;
+using test::run_cli;
 
 const std::string kSeed = std::string(H2VTOL_SOURCE_DIR) + "/studies/seed_example.toml";
 const std::string kTransition = std::string(H2VTOL_SOURCE_DIR) + "/studies/transition.toml";
@@ -64,26 +51,26 @@ TEST(FlightModel, BuiltFromTheStudyFields) {
 }
 
 TEST(FlightCli, TrimReportsHoverCruiseAndTheCorridor) {
-  const CliRun r = cli("trim " + kSeed + " --json");
+  const CliRun r = run_cli("trim " + kSeed + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* key : {"\"hover\"", "\"cruise\"", "\"full_tilt\"", "\"corridor\"", "\"elevator_deg\""}) {
     EXPECT_TRUE(has(r.output, key)) << key;
   }
   EXPECT_FALSE(has(r.output, "nan"));
   // Without the elevator the pitch-stable wing cannot trim at full tilt (the seed's model).
-  const CliRun no_tail = cli("trim " + kSeed + " --set aero.elevator_pitch_moment_per_rad=0");
+  const CliRun no_tail = run_cli("trim " + kSeed + " --set aero.elevator_pitch_moment_per_rad=0");
   EXPECT_EQ(no_tail.exit_code, 4) << no_tail.output;
   EXPECT_TRUE(has(no_tail.output, "full tilt with moments and the elevator: infeasible")) << no_tail.output;
 }
 
 TEST(FlightCli, StabilityHasNegativeHoverDampingAndTheMotorOutCases) {
-  const CliRun r = cli("stability " + kSeed + " --json");
+  const CliRun r = run_cli("stability " + kSeed + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(has(r.output, "\"Z_w_N_s_m\":-")) << r.output;
   EXPECT_TRUE(has(r.output, "\"M_q_N_m_s\":-"));
   EXPECT_TRUE(has(r.output, "\"L_p_N_m_s\":-"));
   EXPECT_TRUE(has(r.output, "\"failed_rotor\":5"));
-  const CliRun text = cli("stability " + kSeed);
+  const CliRun text = run_cli("stability " + kSeed);
   EXPECT_TRUE(has(text.output, "all negative: damped")) << text.output;
   EXPECT_TRUE(has(text.output, "rotor 1: no hover trim")) << text.output;
 }
@@ -110,7 +97,7 @@ std::vector<hsize_t> dims_of(hid_t f, const char* path) {
 TEST(FlightCli, SimulateWritesTheTimeHistory) {
   const std::string out = (std::filesystem::temp_directory_path() / "h2vtol_test_simulate.h5").string();
   std::filesystem::remove(out);
-  const CliRun r = cli("simulate " + kSeed + " --out " + out + " --every 20 --set transition.step_s=0.005");
+  const CliRun r = run_cli("simulate " + kSeed + " --out " + out + " --every 20 --set transition.step_s=0.005");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(has(r.output, "reached_cruise (success)")) << r.output;
   const hid_t f = H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -128,18 +115,18 @@ TEST(FlightCli, SimulateWritesTheTimeHistory) {
   H5Fclose(f);
   // No overwrite without --force; the file is left as it was.
   const auto size = std::filesystem::file_size(out);
-  const CliRun again = cli("simulate " + kSeed + " --out " + out);
+  const CliRun again = run_cli("simulate " + kSeed + " --out " + out);
   EXPECT_EQ(again.exit_code, 2);
   EXPECT_TRUE(has(again.output, "--force")) << again.output;
   EXPECT_EQ(std::filesystem::file_size(out), size);
   // Bad input names the field and writes nothing.
   const std::string bad = out + ".bad.h5";
-  const CliRun b = cli("simulate " + kSeed + " --out " + bad + " --set transition.duration_s=-1");
+  const CliRun b = run_cli("simulate " + kSeed + " --out " + bad + " --set transition.duration_s=-1");
   EXPECT_EQ(b.exit_code, 2);
   EXPECT_TRUE(has(b.output, "transition.duration_s")) << b.output;
   EXPECT_FALSE(std::filesystem::exists(bad));
   EXPECT_FALSE(std::filesystem::exists(bad + ".partial"));
-  const CliRun late = cli("simulate " + kSeed + " --set transition.max_time_s=4");
+  const CliRun late = run_cli("simulate " + kSeed + " --set transition.max_time_s=4");
   EXPECT_EQ(late.exit_code, 2);
   EXPECT_TRUE(has(late.output, "transition.max_time_s")) << late.output;
   std::filesystem::remove(out);
@@ -212,7 +199,7 @@ namespace h2vtol {
 namespace {
 
 TEST(FlightCli, ADesignThatDoesNotSizeExitsThree) {
-  const CliRun r = cli("trim " + kSeed + " --set sizing.max_iterations=1");
+  const CliRun r = run_cli("trim " + kSeed + " --set sizing.max_iterations=1");
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_TRUE(has(r.output, "does not size")) << r.output;
 }

@@ -3,7 +3,6 @@
 // input, the HDF5 file and the command line.
 #include <gtest/gtest.h>
 #include <hdf5.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -465,21 +464,8 @@ TEST(OptimizeFile, HistoryBestAndCheckAreWritten) {
   std::filesystem::remove(path);
 }
 
-struct CliRun {
-  int exit_code;
-  std::string output;
-};
-
-CliRun run_cli(const std::string& args) {
-  const std::string cmd = std::string(H2VTOL_EXE) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t k;
-  while ((k = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, k);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using test::CliRun;
+using test::run_cli;
 
 std::string write_study(const std::string& name, const std::string& text) {
   const std::string path = temp_path(name);
