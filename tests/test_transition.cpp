@@ -3,8 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -36,31 +34,17 @@ AircraftDynamicsParams transition_aircraft(double mass_kg = 9.78) {
 }
 
 struct Recorder : TransitionObserver {
-  std::vector<double> t, V, h, theta, tilt, t45, de, power;
-  bool print = false;
+  std::vector<double> t, tilt, power;
   void record(const TransitionSample& s) override {
     t.push_back(s.t_s);
-    V.push_back(s.airspeed_m_s);
-    h.push_back(-s.x[state::z_N]);
-    theta.push_back(s.x[state::theta]);
     tilt.push_back(s.commands.tilt_rad[0]);
-    t45.push_back(s.thrust_N[3] + s.thrust_N[4]);
-    de.push_back(s.commands.elevator_rad);
     power.push_back(s.power_W);
-    if (print) {
-      std::printf("t %6.2f V %6.2f h %7.3f th %6.2f tilt %5.1f T123 %5.1f %5.1f %5.1f T45 %5.1f de %6.2f P %6.0f sat %d\n", s.t_s,
-                  s.airspeed_m_s, -s.x[state::z_N], s.x[state::theta] * 180 / kPi,
-                  s.commands.tilt_rad[0] * 180 / kPi, s.thrust_N[0], s.thrust_N[1], s.thrust_N[2],
-                  s.thrust_N[3] + s.thrust_N[4], s.commands.elevator_rad * 180 / kPi, s.power_W,
-                  s.saturated ? 1 : 0);
-    }
   }
 };
 
 TEST(Transition, DefaultReachesCruiseWithinTheLimits) {
   TransitionParams tp;
   Recorder rec;
-  rec.print = std::getenv("H2VTOL_PRINT") != nullptr;
   const TransitionResult r = simulate_transition(transition_aircraft(), tp, &rec, 250);
   EXPECT_EQ(r.status, TransitionStatus::reached_cruise);
   EXPECT_TRUE(r.success());

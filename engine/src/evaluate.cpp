@@ -1,11 +1,10 @@
 #include "h2vtol/engine/evaluate.hpp"
 
-#include "h2vtol/engine/flight.hpp"
-#include "h2vtol/models/error.hpp"
-
 #include <algorithm>
 
+#include "h2vtol/engine/flight.hpp"
 #include "h2vtol/models/constants.hpp"
+#include "h2vtol/models/error.hpp"
 #include "h2vtol/models/mission.hpp"
 #include "h2vtol/models/storage.hpp"
 
@@ -153,7 +152,9 @@ SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, u
   try {
     t = simulate_transition(flight_model(p, mass), transition_params(p, seed));
   } catch (const InputError&) {
-    return out_of_range_sample();  // a sampled combination the transition cannot take
+    // Sampled values each within their field's range can still break a relation between fields
+    // (transition.max_time_s < a sampled duration_s): recorded like a value out of range.
+    return out_of_range_sample();
   }
   auto set_t = [&](TransitionOutput o, double v) { r.outputs[static_cast<int>(o)] = v; };
   set_t(TransitionOutput::takeoff_mass_kg, mass);

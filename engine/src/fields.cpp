@@ -205,7 +205,6 @@ const std::vector<FieldSpec>& table() {
       H2_REAL("wind.headwind_return_m_s", mission.wind.headwind_return_m_s, "m/s", -100, false,
               100, false, 0.0, "headwind on the return leg, < 0 tailwind (per_leg)"),
 
-
       H2_REAL("geometry.front_rotor_x_m", flight.front_rotor_x_m, "m", 0, true, 10, false, 0.6,
               "x_f of rotor 1 ahead of the reference point (seed 2.3)"),
       H2_REAL("geometry.rear_rotor_x_m", flight.rear_rotor_x_m, "m", -10, false, 0, true, -0.4,

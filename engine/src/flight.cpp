@@ -105,14 +105,6 @@ TransitionParams transition_params(const ModelParams& p, uint64_t turbulence_see
   if (t.turbulence) t.dryden = dryden_low_altitude(f.altitude_m, f.turbulence_wind_at_20ft_m_s);
   t.turbulence_seed = turbulence_seed;
   t.gains.control_rate_Hz = f.control_rate_Hz;
-  if (t.max_time_s < t.duration_s) {
-    throw InputError("transition.max_time_s = " + format_printf("%g", t.max_time_s) +
-                     ": must be at least transition.duration_s = " + format_printf("%g", t.duration_s));
-  }
-  if (t.gains.control_rate_Hz * t.step_s > 1.0 + 1e-12) {
-    throw InputError("transition.control_rate_Hz = " + format_printf("%g", t.gains.control_rate_Hz) +
-                     ": must be at most 1 / transition.step_s = " + format_printf("%g", 1.0 / t.step_s));
-  }
   validate(t);
   return t;
 }
@@ -126,8 +118,9 @@ SizedDesign size_with_simulated_transition(const Study& study, TransitionResult*
   for (; n < 10 && d.result.status == SizingStatus::converged; ++n) {
     const AircraftDynamicsParams model = flight_model(s, d.result.masses.total_kg);
     tr = simulate_transition(model, transition_params(s, static_cast<uint64_t>(s.run.seed)));
-    const double t = std::max(tr.time_to_cruise_s, 1e-3);
+    const double t = tr.time_to_cruise_s;  // >= transition.duration_s > 0
     s.mission.climb_transition_s = t;
+    // E / t > 0 (hover power at least); the floor only keeps it from reading as "not set" (0).
     s.mission.transition_power_W = std::max(tr.energy_J / t, 1e-6);
     s.mission.climb_rate_m_s = 0.0;
     const double before = d.result.masses.total_kg;

@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <string>
 
 #include "h2vtol/models/allocation.hpp"
 #include "h2vtol/models/constants.hpp"
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/integrators.hpp"
 #include "h2vtol/models/trim.hpp"
+#include "check.hpp"
 
 namespace h2vtol {
 
@@ -18,38 +18,28 @@ double scheduled_tilt_rad(TiltSchedule schedule, double max_tilt, double duratio
   return max_tilt * tau * tau * (3.0 - 2.0 * tau);  // eq. (39)
 }
 
-namespace {
-
-void require(bool ok, const char* field, double value, const char* range) {
-  if (!ok) {
-    throw InputError(std::string(field) + " = " + std::to_string(value) + ": must be in " + range);
-  }
-}
-
-}  // namespace
-
 void validate(const TransitionParams& p) {
-  require(p.duration_s > 0.0 && p.duration_s <= 120.0, "transition.duration_s", p.duration_s, "(0, 120]");
-  require(p.max_tilt_rad > 0.0 && p.max_tilt_rad <= 1.5707963267948966 + 1e-12, "transition.max_tilt_deg",
-          p.max_tilt_rad * 57.29577951308232, "(0, 90]");
-  require(p.target_airspeed_m_s > 0.0 && p.target_airspeed_m_s <= 100.0, "transition.target_airspeed_m_s",
-          p.target_airspeed_m_s, "(0, 100]");
-  require(p.step_s > 0.0 && p.step_s <= 0.05, "transition.step_s", p.step_s, "(0, 0.05]");
-  require(p.max_time_s >= p.duration_s && p.max_time_s <= 600.0, "transition.max_time_s", p.max_time_s,
-          "[transition.duration_s, 600]");
-  require(p.max_time_s / p.step_s <= 1e8, "transition.step_s", p.step_s, "steps of at least max_time_s / 1e8");
-  require(p.altitude_m > 0.0, "transition.altitude_m", p.altitude_m, "(0, inf)");
-  require(p.speed_tolerance > 0.0 && p.speed_tolerance < 1.0, "transition.speed_tolerance", p.speed_tolerance, "(0, 1)");
-  require(p.wing_rotor_fraction > 0.0 && p.wing_rotor_fraction <= 1.0, "transition.wing_rotor_fraction",
-          p.wing_rotor_fraction, "(0, 1]");
-  require(p.hold_s >= 0.0 && p.hold_s < p.max_time_s, "transition.hold_s", p.hold_s, "[0, max_time_s)");
-  require(p.max_altitude_loss_m > 0.0, "transition.max_altitude_loss_m", p.max_altitude_loss_m, "(0, inf)");
-  require(p.max_pitch_rad > 0.0 && p.max_pitch_rad < 1.4, "transition.max_pitch_deg", p.max_pitch_rad * 57.29577951308232,
-          "(0, 80)");
-  require(p.max_saturation_time_s >= 0.0, "transition.max_saturation_time_s", p.max_saturation_time_s, "[0, inf)");
-  require(p.gains.control_rate_Hz > 0.0 && p.gains.control_rate_Hz * p.step_s <= 1.0 + 1e-12,
-          "transition.control_rate_Hz", p.gains.control_rate_Hz, "(0, 1 / transition.step_s]");
-  require(p.wind.velocity_ned_m_s.allFinite(), "wind.speed_m_s", p.wind.velocity_ned_m_s.norm(), "finite values");
+  using detail::require_range;
+  constexpr double kDeg = 57.29577951308232;  // rad -> deg: the study fields are in degrees
+  require_range("transition.duration_s", p.duration_s, 0.0, true, 120.0, false);
+  require_range("transition.max_tilt_deg", p.max_tilt_rad * kDeg, 0.0, true, 90.0 + 1e-9, false);
+  require_range("transition.target_airspeed_m_s", p.target_airspeed_m_s, 0.0, true, 100.0, false);
+  require_range("transition.step_s", p.step_s, 0.0, true, 0.05, false);
+  // The relations between fields: max_time_s >= duration_s, at most 1e8 steps, hold_s <
+  // max_time_s, the controller at most once per step.
+  require_range("transition.max_time_s", p.max_time_s, p.duration_s, false, 600.0, false);
+  require_range("transition.step_s", p.step_s, p.max_time_s / 1e8, false, 0.05, false);
+  require_range("transition.hold_s", p.hold_s, 0.0, false, p.max_time_s, true);
+  require_range("transition.control_rate_Hz", p.gains.control_rate_Hz, 0.0, true, 1.0 / p.step_s + 1e-9, false);
+  require_range("transition.altitude_m", p.altitude_m, 0.0, true, INFINITY, true);
+  require_range("transition.speed_tolerance", p.speed_tolerance, 0.0, true, 1.0, true);
+  require_range("transition.wing_rotor_fraction", p.wing_rotor_fraction, 0.0, true, 1.0, false);
+  require_range("transition.max_altitude_loss_m", p.max_altitude_loss_m, 0.0, true, INFINITY, true);
+  require_range("transition.max_pitch_deg", p.max_pitch_rad * kDeg, 0.0, true, 80.0, true);
+  detail::require_non_negative("transition.max_saturation_time_s", p.max_saturation_time_s);
+  for (int k = 0; k < 3; ++k) {
+    require_range("transition.wind_speed_m_s", p.wind.velocity_ned_m_s[k], -INFINITY, true, INFINITY, true);
+  }
   if (p.gust.amplitude_m_s != 0.0) validate(p.gust);
   if (p.turbulence) validate(p.dryden);
 }
@@ -164,6 +154,8 @@ Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, d
     out.thrust_N[si] = r.a[i];
     out.commands.thrust_N[si] =
         p.rotor_inflow ? command_for_thrust_N(r.a[i], v_c[si], p.density_kg_m3, p.rotor_disk_area_m2) : r.a[i];
+    // The allocated thrust is at most what T_max gives at this inflow, so the command is at most
+    // T_max but for round-off in command_for_thrust_N; the min only removes that.
     out.commands.thrust_N[si] = std::min(out.commands.thrust_N[si], p.max_thrust_N);
   }
   return out;
@@ -181,7 +173,8 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
   const double h0 = tp.altitude_m;
 
   const TransitionTrim cruise = trim_transition(p, tp.target_airspeed_m_s, tp.max_tilt_rad);
-  const double theta_cruise = std::isfinite(cruise.angle_of_attack_rad) ? cruise.angle_of_attack_rad : 0.0;
+  // Without a full-tilt trim this is the alpha of the least residual: the best the aircraft can do.
+  const double theta_cruise = cruise.angle_of_attack_rad;
   res.cruise_pitch_reference_rad = theta_cruise;
 
   State12 x = State12::Zero();

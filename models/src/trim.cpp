@@ -101,13 +101,13 @@ TransitionTrim trim_transition(const AircraftDynamicsParams& p, double v, double
   Eigen::Matrix<double, N, 1> lo = Eigen::Matrix<double, N, 1>::Zero(), hi;
   lo[kRotorCount] = -a.elevator_max_rad;
   hi[kRotorCount] = a.elevator_max_rad;
-  TransitionTrim best{TrimStatus::infeasible, v, tilt, 0.0, {}, {}, 0.0, INFINITY, INFINITY, INFINITY};
+  TransitionTrim best{TrimStatus::infeasible, v, tilt, 0.0, {}, {}, 0.0, 0.0, 0.0, INFINITY};
   for (int k = 0; k < steps; ++k) {
     const double alpha = alpha_min + (alpha_max - alpha_min) * k / std::max(1, steps - 1);
     const double ca = std::cos(alpha), sa = std::sin(alpha);
     const Eigen::Vector3d v_air(v * ca, 0.0, v * sa);
     const double cl = a.zero_lift_coefficient + a.lift_slope_per_rad * alpha;  // eq. (15)
-    if (v > 0.0 && cl > a.max_lift_coefficient) continue;                     // stalled
+    const bool stalled = v > 0.0 && cl > a.max_lift_coefficient;  // never a trim, but a residual
     const BodyWrench wing = wing_wrench(a, rho, v_air, Eigen::Vector3d::Zero(), 0.0);
     // Wing (eq. 21, 33) and gravity at theta = alpha (eq. 22), in [F_x, F_z, M_x, M_y, M_z].
     Eigen::Matrix<double, 5, 1> external;
@@ -122,7 +122,7 @@ TransitionTrim trim_transition(const AircraftDynamicsParams& p, double v, double
     }
     const Eigen::Matrix<double, N, 1> nominal = Eigen::Matrix<double, N, 1>::Zero();
     const auto r = bounded_allocate(B, (-external).eval(), lo, hi, nominal);
-    const bool attained = r.status == AllocationStatus::achieved;
+    const bool attained = r.status == AllocationStatus::achieved && !stalled;
     RotorControls c{{}, {tilt, tilt, tilt}, r.a[kRotorCount]};
     for (int i = 0; i < kRotorCount; ++i) {
       c.thrust_N[static_cast<size_t>(i)] =
