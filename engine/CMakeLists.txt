@@ -1,29 +1,53 @@
-# h2vtol::engine -- studies and the field table, reports, the audit, distributions and samplers,
-# TBB runs, HDF5 results (and later NLopt).
-add_library(h2vtol_engine
-  src/fields.cpp
-  src/study.cpp
-  src/report.cpp
-  src/audit.cpp
-  src/json.cpp
-  src/statistics.cpp
-  src/distributions.cpp
-  src/sampling.cpp
-  src/evaluate.cpp
-  src/h5file.cpp
-  src/run.cpp
-  src/flight.cpp
-  src/optimize_spec.cpp
-  src/optimize.cpp
-  src/optimize_report.cpp
-)
+# h2vtol::engine -- the engine in layers, one target per folder, each depending only on those
+# below it (tests/tools/check_layers.py checks the includes):
+#   uq (distributions, samplers, copula, statistics)
+#   -> study (study files, the field table, [optimize], output names)
+#   -> evaluation (sized designs, criteria, per-kind sample kernels, the 6-DOF analyses, audit)
+#   -> exec (the sample loop, run, optimize)
+#   -> io (HDF5 files, JSON writer) -> report (text and JSON reports) -> cli (the h2vtol tool).
+# h2vtol::engine is all of them.
+
+# h2vtol_engine_layer(name sources...): one layer's library, h2vtol::<name>.
+function(h2vtol_engine_layer name)
+  add_library(h2vtol_${name} ${ARGN})
+  add_library(h2vtol::${name} ALIAS h2vtol_${name})
+  set_target_properties(h2vtol_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME h2vtol_${name})
+  target_include_directories(h2vtol_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${name}/include> $<INSTALL_INTERFACE:include>)
+  target_compile_features(h2vtol_${name} PUBLIC cxx_std_20)
+  target_link_libraries(h2vtol_${name} PRIVATE $<BUILD_INTERFACE:h2vtol_warnings>)
+endfunction()
+
+h2vtol_engine_layer(uq uq/src/distributions.cpp uq/src/statistics.cpp uq/src/sampler.cpp
+                    uq/src/copula.cpp)
+target_link_libraries(h2vtol_uq PUBLIC h2vtol::models h2vtol::numerics TBB::tbb Boost::headers)
+
+h2vtol_engine_layer(study study/src/study.cpp study/src/fields.cpp study/src/optimize_spec.cpp
+                    study/src/outputs.cpp)
+target_link_libraries(h2vtol_study PUBLIC h2vtol::uq PRIVATE $<BUILD_INTERFACE:tomlplusplus::tomlplusplus>)
+target_compile_definitions(h2vtol_study PUBLIC H2VTOL_VERSION="${PROJECT_VERSION}")
+
+h2vtol_engine_layer(evaluation evaluation/src/criteria.cpp evaluation/src/design.cpp
+                    evaluation/src/sample.cpp evaluation/src/study_sampler.cpp
+                    evaluation/src/kernels.cpp evaluation/src/analyses.cpp evaluation/src/audit.cpp)
+target_link_libraries(h2vtol_evaluation PUBLIC h2vtol::study)
+
+h2vtol_engine_layer(exec exec/src/sample_loop.cpp exec/src/run.cpp exec/src/optimize.cpp)
+target_link_libraries(h2vtol_exec PUBLIC h2vtol::evaluation PRIVATE ${H2VTOL_NLOPT})
+
+h2vtol_engine_layer(io io/src/h5file.cpp io/src/json.cpp io/src/results_file.cpp
+                    io/src/optimize_file.cpp io/src/history_file.cpp)
+target_link_libraries(h2vtol_io PUBLIC h2vtol::exec PRIVATE HDF5::HDF5)
+
+h2vtol_engine_layer(report report/src/format.cpp report/src/sizing_report.cpp
+                    report/src/flight_report.cpp report/src/run_report.cpp
+                    report/src/optimize_report.cpp report/src/audit_report.cpp)
+target_link_libraries(h2vtol_report PUBLIC h2vtol::io)
+
+add_library(h2vtol_engine INTERFACE)
 add_library(h2vtol::engine ALIAS h2vtol_engine)
-target_include_directories(h2vtol_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_features(h2vtol_engine PUBLIC cxx_std_20)
-target_compile_definitions(h2vtol_engine PUBLIC H2VTOL_VERSION="${PROJECT_VERSION}")
-target_link_libraries(h2vtol_engine
-  PUBLIC h2vtol::models tomlplusplus::tomlplusplus TBB::tbb Boost::headers
-  PRIVATE h2vtol_warnings HDF5::HDF5 ${H2VTOL_NLOPT})
+set_target_properties(h2vtol_engine PROPERTIES EXPORT_NAME engine)
+target_link_libraries(h2vtol_engine INTERFACE h2vtol::report)
 
 add_executable(h2vtol cli/main.cpp cli/optimize_command.cpp)
 target_link_libraries(h2vtol PRIVATE h2vtol::engine CLI11::CLI11 h2vtol_warnings)

@@ -1,4 +1,6 @@
 # h2vtol::models -- pure physics of the seed document. No I/O, no threads, no TOML.
+add_subdirectory(numerics)
+
 add_library(h2vtol_models
   src/atmosphere.cpp
   src/rotor.cpp
@@ -19,6 +21,8 @@ add_library(h2vtol_models
   src/wind.cpp
 )
 add_library(h2vtol::models ALIAS h2vtol_models)
-target_include_directories(h2vtol_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set_target_properties(h2vtol_models PROPERTIES EXPORT_NAME models)
+target_include_directories(h2vtol_models PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_features(h2vtol_models PUBLIC cxx_std_20)
-target_link_libraries(h2vtol_models PUBLIC Eigen3::Eigen PRIVATE h2vtol_warnings)
+target_link_libraries(h2vtol_models PUBLIC h2vtol::numerics Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:h2vtol_warnings>)

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "h2vtol/models/aircraft_dynamics.hpp"
-#include "h2vtol/models/linearize.hpp"
+#include "h2vtol/numerics/linearize.hpp"
 #include "h2vtol/models/trim.hpp"
 
 namespace h2vtol {

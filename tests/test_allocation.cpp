@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "h2vtol/models/allocation.hpp"
+#include "h2vtol/numerics/allocation.hpp"
 #include "h2vtol/models/effectiveness.hpp"
 
 namespace h2vtol {

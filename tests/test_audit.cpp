@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "h2vtol/engine/audit.hpp"
+#include "h2vtol/engine/evaluation/audit.hpp"
 
 namespace h2vtol {
 namespace {

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "h2vtol/engine/distributions.hpp"
+#include "h2vtol/engine/uq/distributions.hpp"
 #include "h2vtol/models/error.hpp"
 
 namespace h2vtol {

@@ -6,7 +6,7 @@
 
 #include "h2vtol/models/constants.hpp"
 #include "h2vtol/models/error.hpp"
-#include "h2vtol/models/integrators.hpp"
+#include "h2vtol/numerics/integrators.hpp"
 #include "h2vtol/models/rigid_body.hpp"
 
 namespace h2vtol {

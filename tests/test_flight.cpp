@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <string>
 
-#include "h2vtol/engine/audit.hpp"
-#include "h2vtol/engine/flight.hpp"
-#include "h2vtol/engine/run.hpp"
+#include "h2vtol/engine/evaluation/audit.hpp"
+#include "h2vtol/engine/evaluation/design.hpp"
+#include "h2vtol/engine/exec/run.hpp"
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/mass.hpp"
 #include "test_support.hpp"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <complex>
 
-#include "h2vtol/models/linearize.hpp"
+#include "h2vtol/numerics/linearize.hpp"
 #include "h2vtol/models/rigid_body.hpp"
 
 namespace h2vtol {

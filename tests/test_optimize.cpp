@@ -11,9 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "h2vtol/engine/optimize.hpp"
-#include "h2vtol/engine/report.hpp"
-#include "h2vtol/engine/study.hpp"
+#include "h2vtol/engine/exec/optimize.hpp"
+#include "h2vtol/engine/io/optimize_file.hpp"
+#include "h2vtol/engine/report/optimize_report.hpp"
+#include "h2vtol/engine/report/sizing_report.hpp"
+#include "h2vtol/engine/study/study.hpp"
 #include "test_support.hpp"
 
 namespace h2vtol {

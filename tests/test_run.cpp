@@ -8,10 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "h2vtol/engine/evaluate.hpp"
-#include "h2vtol/engine/run.hpp"
-#include "h2vtol/engine/sampling.hpp"
-#include "h2vtol/engine/study.hpp"
+#include "h2vtol/engine/evaluation/sample.hpp"
+#include "h2vtol/engine/exec/run.hpp"
+#include "h2vtol/engine/io/results_file.hpp"
+#include "h2vtol/engine/uq/sampler.hpp"
+#include "h2vtol/engine/study/study.hpp"
 #include "h2vtol/models/constants.hpp"
 #include "h2vtol/models/error.hpp"
 
@@ -77,13 +78,11 @@ TEST(Run, SameSeedIsBitIdenticalAtAnyThreadCountAndChunk) {
   o1.samples = 5000;
   o1.threads = 1;
   o1.chunk = 1000;
-  o1.out_path = a;
   RunOptions o2 = o1;
   o2.threads = 2;
   o2.chunk = 777;
-  o2.out_path = b;
-  run_study(s, o1);
-  run_study(s, o2);
+  run_study_to_file(s, o1, a);
+  run_study_to_file(s, o2, b);
   for (const SampledField& sf : s.sampled) {
     EXPECT_EQ(read_dataset<double>(a, "/inputs/" + sf.path, H5T_NATIVE_DOUBLE),
               read_dataset<double>(b, "/inputs/" + sf.path, H5T_NATIVE_DOUBLE))
@@ -252,9 +251,7 @@ TEST(Run, FileHasEveryDatasetWithUnits) {
   const Study s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline.toml");
   RunOptions o;
   o.samples = 3000;
-  o.out_path = path;
-  o.compress = true;
-  const RunResult r = run_study(s, o);
+  const RunResult r = run_study_to_file(s, o, path, /*compress=*/true);
   for (const char* a : {"h2vtol_version", "format_version", "study_toml", "study_kind", "seed",
                         "sampler", "samples", "created_utc"}) {
     EXPECT_TRUE(has_string_attribute(path, "/", a)) << a;
@@ -404,9 +401,7 @@ TEST(RunBadInput, SizingKindCannotRunAndNothingIsWritten) {
   const std::string path = temp_path("sizing_kind.h5");
   std::filesystem::remove(path);
   const Study s = load_study(kSeed);
-  RunOptions o;
-  o.out_path = path;
-  EXPECT_THROW(run_study(s, o), InputError);
+  EXPECT_THROW(run_study_to_file(s, {}, path), InputError);
   EXPECT_FALSE(std::filesystem::exists(path));
   EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
 }

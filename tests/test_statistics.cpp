@@ -13,7 +13,7 @@
 #include <random>
 #include <vector>
 
-#include "h2vtol/engine/statistics.hpp"
+#include "h2vtol/engine/uq/statistics.hpp"
 #include "h2vtol/models/error.hpp"
 
 namespace h2vtol {

@@ -4,9 +4,9 @@
 #include <set>
 #include <string>
 
-#include "h2vtol/engine/audit.hpp"
-#include "h2vtol/engine/fields.hpp"
-#include "h2vtol/engine/study.hpp"
+#include "h2vtol/engine/evaluation/audit.hpp"
+#include "h2vtol/engine/study/fields.hpp"
+#include "h2vtol/engine/study/study.hpp"
 #include "h2vtol/models/error.hpp"
 
 namespace h2vtol {

@@ -11,14 +11,20 @@
 #include <string>
 #include <vector>
 
-#include "h2vtol/engine/audit.hpp"
-#include "h2vtol/engine/fields.hpp"
-#include "h2vtol/engine/flight.hpp"
-#include "h2vtol/engine/h5file.hpp"
-#include "h2vtol/engine/json.hpp"
-#include "h2vtol/engine/report.hpp"
-#include "h2vtol/engine/run.hpp"
-#include "h2vtol/engine/study.hpp"
+#include "h2vtol/engine/evaluation/analyses.hpp"
+#include "h2vtol/engine/evaluation/audit.hpp"
+#include "h2vtol/engine/evaluation/design.hpp"
+#include "h2vtol/engine/exec/run.hpp"
+#include "h2vtol/engine/io/h5file.hpp"
+#include "h2vtol/engine/io/history_file.hpp"
+#include "h2vtol/engine/io/json.hpp"
+#include "h2vtol/engine/io/results_file.hpp"
+#include "h2vtol/engine/report/audit_report.hpp"
+#include "h2vtol/engine/report/flight_report.hpp"
+#include "h2vtol/engine/report/run_report.hpp"
+#include "h2vtol/engine/report/sizing_report.hpp"
+#include "h2vtol/engine/study/fields.hpp"
+#include "h2vtol/engine/study/study.hpp"
 #include "h2vtol/models/error.hpp"
 #include "optimize_command.hpp"
 
@@ -72,15 +78,16 @@ int run_run(const std::string& path, const std::vector<std::string>& sets, const
   }
   options.threads = flags.threads;
   options.chunk = flags.chunk;
-  options.compress = flags.compress;
   options.progress = isatty(fileno(stderr)) != 0;
+  std::string out_path;
   if (!flags.no_write) {
-    options.out_path = flags.out.empty() ? "results/" + study.name + ".h5" : flags.out;
-    h2vtol::check_output_path(options.out_path, flags.force);
+    out_path = flags.out.empty() ? "results/" + study.name + ".h5" : flags.out;
+    h2vtol::check_output_path(out_path, flags.force);
   }
-  const h2vtol::RunResult result = h2vtol::run_study(study, options);
+  const h2vtol::RunResult result =
+      h2vtol::run_study_to_file(study, options, out_path, flags.compress);
   std::cout << h2vtol::run_summary_text(study, result);
-  if (!options.out_path.empty()) std::cout << "wrote " << options.out_path << "\n";
+  if (!out_path.empty()) std::cout << "wrote " << out_path << "\n";
   if (!options.progress) {
     std::fprintf(stderr, "h2vtol run: %llu samples in %.2f s (%.3g samples/s, %d threads)\n",
                  static_cast<unsigned long long>(result.samples), result.seconds,
@@ -125,9 +132,9 @@ int run_bench(const std::string& path, const std::vector<std::string>& sets, uin
         h2vtol::RunOptions options;
         options.samples = samples;
         options.threads = threads;
-        if (write) options.out_path = tmp;
         std::filesystem::remove(tmp);
-        const h2vtol::RunResult result = h2vtol::run_study(study, options);
+        const h2vtol::RunResult result =
+            h2vtol::run_study_to_file(study, options, write ? tmp : std::string());
         rates.push_back(static_cast<double>(result.samples) / result.seconds);
       }
       std::filesystem::remove(tmp);
@@ -148,14 +155,14 @@ int run_bench(const std::string& path, const std::vector<std::string>& sets, uin
 // h2vtol trim / stability / simulate: the sized design's 6-DOF model (seed 5, 6.2, 7, 11).
 int run_trim(const std::string& path, const std::vector<std::string>& sets, bool json) {
   const h2vtol::FlightDesign d = h2vtol::size_for_flight(h2vtol::load_study(path, overrides_of(sets)));
-  int code = 0;
-  std::cout << h2vtol::trim_report(d, json, &code);
-  return code == 0 ? 0 : kExitCheckFailed;
+  const h2vtol::TrimAnalysis trim = h2vtol::analyze_trim(d);
+  std::cout << h2vtol::trim_report(d, trim, json);
+  return trim.trimmed() ? 0 : kExitCheckFailed;
 }
 
 int run_stability(const std::string& path, const std::vector<std::string>& sets, bool json) {
   const h2vtol::FlightDesign d = h2vtol::size_for_flight(h2vtol::load_study(path, overrides_of(sets)));
-  std::cout << h2vtol::stability_report(d, json);
+  std::cout << h2vtol::stability_report(d, h2vtol::analyze_stability(d), json);
   return 0;
 }
 
@@ -164,7 +171,10 @@ int run_simulate(const std::string& path, const std::vector<std::string>& sets, 
   const h2vtol::Study study = h2vtol::load_study(path, overrides_of(sets));
   if (!out.empty()) h2vtol::check_output_path(out, force);
   const h2vtol::FlightDesign d = h2vtol::size_for_flight(study);
-  const h2vtol::TransitionResult r = h2vtol::simulate_design(d, out, record_every);
+  h2vtol::TransitionHistory history;
+  const h2vtol::TransitionResult r =
+      h2vtol::simulate_design(d, out.empty() ? nullptr : &history, record_every);
+  if (!out.empty()) h2vtol::write_transition_history(out, d, r, history);
   std::cout << h2vtol::transition_report(d, r, json);
   if (!out.empty() && !json) std::cout << "wrote " << out << "\n";
   return r.success() ? 0 : kExitCheckFailed;

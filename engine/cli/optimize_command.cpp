@@ -5,9 +5,11 @@
 #include <cstdio>
 #include <iostream>
 
-#include "h2vtol/engine/h5file.hpp"
-#include "h2vtol/engine/optimize.hpp"
-#include "h2vtol/engine/study.hpp"
+#include "h2vtol/engine/io/h5file.hpp"
+#include "h2vtol/engine/io/optimize_file.hpp"
+#include "h2vtol/engine/report/optimize_report.hpp"
+#include "h2vtol/engine/exec/optimize.hpp"
+#include "h2vtol/engine/study/study.hpp"
 #include "h2vtol/models/error.hpp"
 
 namespace h2vtol::cli {

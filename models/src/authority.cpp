@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "h2vtol/models/allocation.hpp"
+#include "h2vtol/numerics/allocation.hpp"
 #include "h2vtol/models/constants.hpp"
 
 namespace h2vtol {

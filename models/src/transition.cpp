@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "h2vtol/models/allocation.hpp"
+#include "h2vtol/numerics/allocation.hpp"
 #include "h2vtol/models/constants.hpp"
 #include "h2vtol/models/error.hpp"
-#include "h2vtol/models/integrators.hpp"
+#include "h2vtol/numerics/integrators.hpp"
 #include "h2vtol/models/trim.hpp"
 #include "check.hpp"
 

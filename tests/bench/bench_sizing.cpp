@@ -3,7 +3,7 @@
 // Run: ./build/tests/bench/h2vtol_bench_sizing --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
-#include "h2vtol/engine/audit.hpp"
+#include "h2vtol/engine/evaluation/audit.hpp"
 #include "h2vtol/models/mission.hpp"
 #include "h2vtol/models/sizing.hpp"
 

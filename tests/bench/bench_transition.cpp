@@ -4,8 +4,8 @@
 // Run: ./build/tests/bench/h2vtol_bench_transition --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
-#include "h2vtol/engine/audit.hpp"
-#include "h2vtol/engine/flight.hpp"
+#include "h2vtol/engine/evaluation/audit.hpp"
+#include "h2vtol/engine/evaluation/design.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "h2vtol/models/aircraft_dynamics.hpp"
-#include "h2vtol/models/allocation.hpp"
+#include "h2vtol/numerics/allocation.hpp"
 #include "h2vtol/models/atmosphere.hpp"
 #include "h2vtol/models/effectiveness.hpp"
 #include "h2vtol/models/wing.hpp"

@@ -1,0 +1,77 @@
+#pragma once
+// The success criteria, once: for a design flown on its mission, one signed relative margin per
+// criterion and the failure bits, a criterion failing exactly when its margin is < 0 (the bits
+// are computed from the margins). `h2vtol run` stores the bits, `h2vtol size` prints them as
+// design checks, and `h2vtol optimize` takes the smallest margin as the limit state of its
+// chance constraint.
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+#include "h2vtol/engine/study/outputs.hpp"
+#include "h2vtol/engine/study/study.hpp"
+#include "h2vtol/models/mission.hpp"
+#include "h2vtol/models/sizing.hpp"
+
+namespace h2vtol {
+
+enum class Criterion : int {
+  hydrogen,          // (usable hydrogen - used x (1 + landing reserve)) / usable hydrogen
+  power,             // (P_FC,rated + P_batt,max - P_peak) / (P_FC,rated + P_batt,max)
+  battery_energy,    // (capacity - energy above the stack rating) / capacity, in Wh
+  thrust_to_weight,  // (T_max n / W - min) / min (eq. 82; none when the minimum is 0)
+  cruise_stall,      // (C_L,max - max(C_L flown, C_L required)) / C_L,max at cruise
+  loiter_stall,      // (C_L,max - C_L required) / C_L,max at the loiter speed (loiter on the wing)
+  ground_speed,      // (V - headwind) / V on the worst leg flown (0: the leg cannot be flown)
+  fuel_cell_curve,   // no continuous margin: -kMarginlessFailure when a segment is above the
+                     // polarization curve's maximum power
+};
+inline constexpr int kCriterionCount = 8;
+std::string_view criterion_name(int criterion);
+// The /failure_modes bit a criterion sets (both stall criteria set kFailStall, ground_speed
+// kFailWind).
+uint32_t criterion_failure_bit(Criterion criterion);
+
+// The margin of a failure that has no continuous margin (the fuel cell curve, a leg flown at a
+// ground speed of exactly 0).
+inline constexpr double kMarginlessFailure = 1e-6;
+
+struct CriteriaResult {
+  // Per criterion; +infinity where it does not apply (the mission was not flown, no loiter on
+  // the wing, no thrust-to-weight minimum).
+  std::array<double, kCriterionCount> margin{};
+  uint32_t failures = 0;      // FailureBit mask of the criteria with margin < 0
+  bool mission_flown = true;  // false when a leg's ground speed is not positive
+  bool ok(Criterion c) const { return !(margin[static_cast<int>(c)] < 0.0); }
+  bool all_ok() const { return failures == 0; }
+  // The limit state g: the smallest margin, 1 when no criterion applies; g < 0 exactly when a
+  // criterion fails.
+  double limit_state() const;
+};
+
+// The criteria of an aircraft with the parameters `p` (requirements, rotors, wing, fuel cell,
+// battery, storage, mission) carrying `hydrogen_loaded_kg` that flew `mission` at a
+// thrust-to-weight ratio of `thrust_to_weight` (eq. 82).
+CriteriaResult evaluate_criteria(const ModelParams& p, double hydrogen_loaded_kg,
+                                 double thrust_to_weight, const MissionResult& mission);
+
+// The design checks of `h2vtol size` (seed 12.4, the peak-power and battery checks): the criteria
+// of the sized design.
+struct DesignChecks {
+  CriteriaResult criteria;
+  bool thrust_to_weight_ok;  // T_max / W >= requirements.min_thrust_to_weight (seed 12.4)
+  bool cruise_stall_ok;      // cruise C_L (fixed or required) <= C_L,max
+  bool loiter_stall_ok;
+  bool battery_ok;           // battery capacity covers the energy above the fuel cell rating
+  bool power_ok;             // peak power <= fuel cell rating + battery.max_power_W
+  bool fuel_cell_curve_ok;   // every segment under the polarization curve's maximum
+
+  bool all_ok() const {
+    return thrust_to_weight_ok && cruise_stall_ok && loiter_stall_ok && battery_ok && power_ok &&
+           fuel_cell_curve_ok;
+  }
+};
+
+DesignChecks check_design(const Study& study, const SizingResult& result);
+
+}  // namespace h2vtol

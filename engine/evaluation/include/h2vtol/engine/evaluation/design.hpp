@@ -1,0 +1,67 @@
+#pragma once
+// Sized designs of a study: the sizing loop's design with its checks, the nominal design of a
+// reliability study, and the 6-DOF flight model of a sized design (seed sections 5, 6.2, 7, 11)
+// with the transition it flies.
+#include <cstdint>
+#include <string>
+
+#include "h2vtol/engine/evaluation/criteria.hpp"
+#include "h2vtol/engine/study/study.hpp"
+#include "h2vtol/models/aircraft_dynamics.hpp"
+#include "h2vtol/models/error.hpp"
+#include "h2vtol/models/transition.hpp"
+
+namespace h2vtol {
+
+struct SizedDesign {
+  Study study;
+  SizingResult result;
+  DesignChecks checks;
+};
+
+// Sizes the study's aircraft (size_aircraft) and checks the design; with
+// mission.transition_model = "simulated", through size_with_simulated_transition.
+SizedDesign size_study(const Study& study);
+
+// The nominal design of a reliability study: sized once with the nominal values.
+struct NominalDesign {
+  ModelParams params;
+  SizingResult sizing;
+  double hydrogen_loaded_kg;  // what the tank is filled with
+};
+NominalDesign size_nominal(const ModelParams& params);
+
+// The flight model of a study's aircraft at takeoff mass `mass_kg`: geometry with the CG offset
+// applied (every r_i shifted), inertia of eq. (2) times inertia.scale, the wing of the sizing
+// model (C_L0, C_La of eq. 15 from the aspect ratio, C_D0, K of eq. 17, C_L,max) and the aero.*
+// derivatives, the rotors' radius, disk area, T_max, FM and motor efficiency, air of the study.
+AircraftDynamicsParams flight_model(const ModelParams& params, double mass_kg);
+
+// The transition of the study's transition.* fields (degrees converted; target airspeed 0 ->
+// mission.cruise_speed_m_s); turbulence seeded with `turbulence_seed`.
+TransitionParams transition_params(const ModelParams& params, uint64_t turbulence_seed);
+
+// The sized design with its flight model. With mission.transition_model = "simulated" the
+// sizing is repeated with segment 2 flown at the simulated transition's mean power and time
+// until the takeoff mass changes by less than sizing.tolerance_kg (at most 10 passes).
+struct FlightDesign {
+  SizedDesign sized;
+  AircraftDynamicsParams model;
+  TransitionParams transition;
+  bool transition_simulated = false;  // the mission used the simulated transition
+  TransitionResult transition_result;  // of the last pass, when simulated
+  int transition_passes = 0;
+};
+// Throws DesignNotSized (an InputError) when the sizing does not converge.
+class DesignNotSized : public InputError {
+ public:
+  using InputError::InputError;
+};
+FlightDesign size_for_flight(const Study& study);
+
+// The sizing with the simulated transition in segment 2 (called by size_study for
+// mission.transition_model = "simulated").
+SizedDesign size_with_simulated_transition(const Study& study, TransitionResult* last = nullptr,
+                                           int* passes = nullptr);
+
+}  // namespace h2vtol

@@ -1,0 +1,91 @@
+#pragma once
+// Per-kind sample kernels: what one sample index of a study is. A kernel draws the sample's
+// inputs from (seed, index) and evaluates it into its outputs, status, failure bits and limit
+// state; it holds no mutable state, so any thread may evaluate any index. engine/exec runs
+// kernels over index ranges (run) and over a fixed inner sample (optimize).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "h2vtol/engine/evaluation/design.hpp"
+#include "h2vtol/engine/evaluation/sample.hpp"
+#include "h2vtol/engine/evaluation/study_sampler.hpp"
+#include "h2vtol/engine/study/study.hpp"
+
+namespace h2vtol {
+
+struct OutputColumn {
+  std::string name;
+  std::string unit;
+};
+
+// One sample's result as a kernel reports it.
+struct SampleOutcome {
+  SampleStatus status = SampleStatus::success;
+  uint32_t failures = 0;
+  double limit_state = 1.0;  // SampleResult::limit_state
+  uint64_t trials = 1;       // flights judged (a nested design: its inner flights)
+  uint64_t successes = 0;    // of them, successes
+};
+
+inline bool flown(SampleStatus s) {
+  return s == SampleStatus::success || s == SampleStatus::criteria_failed;
+}
+
+class SampleKernel {
+ public:
+  virtual ~SampleKernel() = default;
+
+  // The sampled fields drawn per sample (indices into study.sampled) and the outputs.
+  virtual const std::vector<int>& input_fields() const = 0;
+  virtual const std::vector<OutputColumn>& outputs() const = 0;
+  // Outputs [0, flown_outputs()) are summarised over flown samples only (status success or
+  // criteria_failed), the others (a nested design's p_success) over every sample.
+  virtual int flown_outputs() const = 0;
+  // Samples per block of a run for the requested chunk (a nested design is `inner_samples`
+  // flights; a transition is tens of milliseconds).
+  virtual uint64_t block_size(uint64_t chunk) const { return chunk; }
+  // The nominal design the samples fly (reliability, transition), else null.
+  virtual const NominalDesign* nominal() const { return nullptr; }
+
+  // Sample `index`: inputs[k] for input_fields()[k] (a choice: its index), outputs[k] for
+  // outputs()[k] (0 where not computed).
+  virtual SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const = 0;
+};
+
+// The kernel of a study's kind for a run of `samples` samples from `seed`. Throws InputError for
+// a study that cannot run (kind sizing, a simulated transition in a design-space or nested study,
+// a nominal design that does not size).
+std::unique_ptr<SampleKernel> make_kernel(const Study& study, uint64_t samples, uint64_t seed);
+
+// A reliability kernel flying `design` with the sampled values that `sampler` draws from every
+// sampled field of `study` (optimize: the same common random numbers for every candidate). With
+// `points` non-empty ([sample][field], drawn by the same sampler) the values are read instead of
+// drawn.
+class ReliabilityKernel final : public SampleKernel {
+ public:
+  ReliabilityKernel(const Study& study, NominalDesign design,
+                    std::shared_ptr<const StudySampler> sampler,
+                    const std::vector<double>* points = nullptr);
+  const std::vector<int>& input_fields() const override { return sampler_->fields(); }
+  const std::vector<OutputColumn>& outputs() const override { return outputs_; }
+  int flown_outputs() const override { return kOutputCount; }
+  const NominalDesign* nominal() const override { return &design_; }
+  SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override;
+
+ private:
+  std::vector<OutputColumn> outputs_;
+  NominalDesign design_;
+  std::shared_ptr<const StudySampler> sampler_;
+  const std::vector<double>* points_;
+  bool atmosphere_sampled_ = false;
+  Air air_{};
+};
+
+// Every sampled field of `study` (in file order) for the reliability kind.
+std::vector<int> all_sampled_fields(const Study& study);
+// Whether any sampled field is an atmosphere field (the air then varies per sample).
+bool atmosphere_sampled(const Study& study);
+
+}  // namespace h2vtol

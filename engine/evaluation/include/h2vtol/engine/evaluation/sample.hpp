@@ -1,0 +1,49 @@
+#pragma once
+// One sample of a study: a design sized (design_space), or the nominal design flown with
+// as-built and as-flown values (reliability). Pure functions of the parameters: no I/O, no
+// exceptions for physics failures -- a failure is a status and a bit mask.
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+#include "h2vtol/engine/evaluation/design.hpp"
+#include "h2vtol/engine/study/outputs.hpp"
+#include "h2vtol/engine/study/study.hpp"
+#include "h2vtol/models/sizing.hpp"
+
+namespace h2vtol {
+
+struct SampleResult {
+  std::array<double, kOutputCount> outputs{};
+  SampleStatus status = SampleStatus::success;
+  uint32_t failures = 0;
+  // The smallest margin of the success criteria (criteria.hpp), < 0 exactly when the sample
+  // fails: -1 for inputs out of range; reliability and design-space samples only.
+  double limit_state = 1.0;
+};
+
+// reliability: `flown` is the design's parameters with the as-built/as-flown values applied.
+// The hydrogen loaded is the design's; the tank's mass follows the flown gravimetric density.
+// `air` is study_air(flown), passed in so that a run whose atmosphere is not sampled computes
+// it once.
+SampleResult fly_design(const ModelParams& flown, const NominalDesign& design, const Air& air);
+inline SampleResult fly_design(const ModelParams& flown, const NominalDesign& design) {
+  return fly_design(flown, design, study_air(flown));
+}
+
+// design_space: the sample's parameters are sized by the loop of section 10.
+SampleResult size_design(const ModelParams& params, const Air& air);
+inline SampleResult size_design(const ModelParams& params) {
+  return size_design(params, study_air(params));
+}
+
+// transition: the nominal design with the as-built / as-flown values of `flown` (mass as in
+// fly_design, CG, inertia, wind, gust, turbulence) flies the 6-DOF transition; turbulence is
+// seeded with `turbulence_seed` (from the study seed and the sample index).
+SampleResult fly_transition(const ModelParams& flown, const NominalDesign& design,
+                            uint64_t turbulence_seed);
+
+// A sample whose inputs fell outside their range.
+SampleResult out_of_range_sample();
+
+}  // namespace h2vtol

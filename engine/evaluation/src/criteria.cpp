@@ -1,0 +1,112 @@
+#include "h2vtol/engine/evaluation/criteria.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "h2vtol/models/constants.hpp"
+
+namespace h2vtol {
+
+std::string_view criterion_name(int c) {
+  static constexpr std::string_view kNames[kCriterionCount] = {
+      "hydrogen",     "power",        "battery_energy", "thrust_to_weight",
+      "cruise_stall", "loiter_stall", "ground_speed",   "fuel_cell_curve"};
+  return kNames[c];
+}
+
+uint32_t criterion_failure_bit(Criterion c) {
+  switch (c) {
+    case Criterion::hydrogen: return kFailHydrogen;
+    case Criterion::power: return kFailPower;
+    case Criterion::battery_energy: return kFailBatteryEnergy;
+    case Criterion::thrust_to_weight: return kFailThrustToWeight;
+    case Criterion::cruise_stall:
+    case Criterion::loiter_stall: return kFailStall;
+    case Criterion::ground_speed: return kFailWind;
+    case Criterion::fuel_cell_curve: return kFailFuelCellCurve;
+  }
+  return 0;
+}
+
+double CriteriaResult::limit_state() const {
+  double g = std::numeric_limits<double>::infinity();
+  for (double m : margin) g = std::min(g, m);
+  return std::isfinite(g) ? g : 1.0;  // no criterion applies
+}
+
+CriteriaResult evaluate_criteria(const ModelParams& p, double hydrogen_loaded_kg,
+                                 double thrust_to_weight, const MissionResult& mission) {
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  CriteriaResult c;
+  c.margin.fill(kNone);
+  auto set = [&c](Criterion k, double m) { c.margin[static_cast<int>(k)] = m; };
+
+  // Ground speed on each leg flown (mission.cpp): (V - headwind) / V; a leg needs V > headwind.
+  const double v = p.mission.cruise_speed_m_s;
+  double head_out = p.mission.wind.speed_m_s;
+  double head_ret = -p.mission.wind.speed_m_s;
+  if (p.mission.wind.mode == WindMode::per_leg) {
+    head_out = p.mission.wind.headwind_out_m_s;
+    head_ret = p.mission.wind.headwind_return_m_s;
+  }
+  double ground = kNone;
+  if (p.mission.cruise_out_m > 0.0) ground = std::min(ground, (v - head_out) / v);
+  if (p.mission.cruise_return_m > 0.0) ground = std::min(ground, (v - head_ret) / v);
+  if (ground == 0.0) ground = -kMarginlessFailure;
+  set(Criterion::ground_speed, ground);
+
+  // Thrust-to-weight (eq. 82).
+  const double tw_min = p.requirements.min_thrust_to_weight;
+  if (tw_min > 0.0) set(Criterion::thrust_to_weight, (thrust_to_weight - tw_min) / tw_min);
+
+  c.mission_flown = mission.status == MissionStatus::ok;
+  if (c.mission_flown) {
+    // Hydrogen: the margin as a share of the usable hydrogen.
+    const double usable = hydrogen_loaded_kg * p.aircraft.storage.usable_fraction;
+    const double margin_kg =
+        usable - mission.hydrogen_kg * (1.0 + p.requirements.landing_reserve_fraction);
+    set(Criterion::hydrogen, usable > 0.0 ? margin_kg / usable : (margin_kg < 0.0 ? -1.0 : 0.0));
+    // Peak power against fuel cell rating + battery.
+    const double available = p.aircraft.fuel_cell.rated_power_W + p.aircraft.battery.max_power_W;
+    set(Criterion::power, (available - mission.peak_power_W) / available);
+    // Battery energy above the rating against its capacity.
+    const double capacity_Wh = p.aircraft.battery.mass_kg * p.aircraft.battery.specific_energy_Wh_kg;
+    const double used_Wh = mission.battery_energy_J / kJoulePerWh;
+    if (capacity_Wh > 0.0) {
+      set(Criterion::battery_energy, (capacity_Wh - used_Wh) / capacity_Wh);
+    } else if (used_Wh > 0.0) {
+      set(Criterion::battery_energy, -1.0);
+    }
+    // Stall: the C_L flown and the C_L required against C_L,max at cruise, and at the loiter
+    // speed when the loiter is flown on the wing.
+    const double cl_max = p.aircraft.wing.max_lift_coefficient;
+    const WingFlight& cruise = mission.cruise_wing;
+    set(Criterion::cruise_stall,
+        (cl_max - std::max(cruise.lift_coefficient, cruise.required_lift_coefficient)) / cl_max);
+    if (p.mission.loiter_mode == LoiterMode::cruise_min_power && p.mission.loiter_s > 0.0) {
+      set(Criterion::loiter_stall,
+          (cl_max - mission.loiter_wing.required_lift_coefficient) / cl_max);
+    }
+    if (!mission.fuel_cell_curve_sufficient) set(Criterion::fuel_cell_curve, -kMarginlessFailure);
+  }
+  for (int k = 0; k < kCriterionCount; ++k) {
+    if (c.margin[k] < 0.0) c.failures |= criterion_failure_bit(static_cast<Criterion>(k));
+  }
+  return c;
+}
+
+DesignChecks check_design(const Study& study, const SizingResult& r) {
+  DesignChecks d{};
+  d.criteria = evaluate_criteria(study, r.masses.hydrogen_kg, r.metrics.thrust_to_weight, r.mission);
+  const CriteriaResult& c = d.criteria;
+  d.thrust_to_weight_ok = c.ok(Criterion::thrust_to_weight);
+  d.cruise_stall_ok = c.ok(Criterion::cruise_stall);
+  d.loiter_stall_ok = c.ok(Criterion::loiter_stall);
+  d.battery_ok = c.ok(Criterion::battery_energy);
+  d.power_ok = c.ok(Criterion::power);
+  d.fuel_cell_curve_ok = c.ok(Criterion::fuel_cell_curve);
+  return d;
+}
+
+}  // namespace h2vtol

@@ -1,0 +1,165 @@
+#include "h2vtol/engine/evaluation/design.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <vector>
+
+#include "h2vtol/engine/evaluation/criteria.hpp"
+#include "h2vtol/models/constants.hpp"
+#include "h2vtol/models/error.hpp"
+#include "h2vtol/models/mass.hpp"
+#include "h2vtol/models/wing.hpp"
+
+namespace h2vtol {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+}  // namespace
+
+AircraftDynamicsParams flight_model(const ModelParams& p, double mass_kg) {
+  if (p.aircraft.rotor.count != kRotorCount) {
+    throw InputError("rotor.count = " + std::to_string(p.aircraft.rotor.count) +
+                     ": the 6-DOF model has the seed's five rotors (rotor.count = 5)");
+  }
+  const FlightStudyParams& f = p.flight;
+  AircraftDynamicsParams m;
+  m.body.mass_kg = mass_kg;
+  m.body.inertia_kg_m2 = diagonal_inertia_tensor(mass_kg, p.aircraft.inertia) * f.inertia_scale;  // eq. (2)
+  m.geometry = seed_layout(f.front_rotor_x_m, f.rear_rotor_x_m, f.wing_rotor_y_m,
+                           p.aircraft.rotor.radius_m, f.torque_coefficient);
+  for (RotorGeometry& r : m.geometry.rotors) {
+    r.position_m -= Eigen::Vector3d(f.cg_offset_x_m, f.cg_offset_y_m, 0.0);  // r_i from the CG
+  }
+  const WingParams& w = p.aircraft.wing;
+  m.aero = {w.area_m2,
+            w.span_m,
+            f.mean_chord_m > 0.0 ? f.mean_chord_m : w.area_m2 / w.span_m,
+            w.zero_lift_coefficient,
+            lift_curve_slope_per_rad(aspect_ratio(w.span_m, w.area_m2)),  // eq. (15)
+            w.zero_lift_drag_coefficient,
+            induced_drag_factor(w),  // eq. (17)
+            f.roll_moment_beta,
+            f.pitch_moment_alpha,
+            f.yaw_moment_beta};
+  m.aero.max_lift_coefficient = w.max_lift_coefficient;
+  m.aero.pitch_moment_zero = f.pitch_moment_zero;
+  m.aero.elevator_pitch_moment_per_rad = f.elevator_pitch_moment_per_rad;
+  m.aero.elevator_max_rad = f.elevator_pitch_moment_per_rad != 0.0 ? f.elevator_max_deg * kDeg : 0.0;
+  m.aero.roll_damping = f.roll_damping;
+  m.aero.pitch_damping = f.pitch_damping;
+  m.aero.yaw_damping = f.yaw_damping;
+  m.density_kg_m3 = study_air(p).density_kg_m3;
+  m.rotor_disk_area_m2 = 3.14159265358979323846 * p.aircraft.rotor.radius_m * p.aircraft.rotor.radius_m;
+  m.max_thrust_N = p.aircraft.rotor.max_thrust_N;
+  m.figure_of_merit = p.aircraft.rotor.figure_of_merit;
+  m.motor_efficiency = p.aircraft.rotor.motor_efficiency;
+  m.avionics_power_W = p.aircraft.avionics_power_W;
+  return m;
+}
+
+TransitionParams transition_params(const ModelParams& p, uint64_t turbulence_seed) {
+  const FlightStudyParams& f = p.flight;
+  TransitionParams t;
+  t.schedule = f.schedule == TiltScheduleChoice::linear ? TiltSchedule::linear : TiltSchedule::smoothstep;
+  t.duration_s = f.duration_s;
+  t.max_tilt_rad = f.max_tilt_deg * kDeg;
+  t.target_airspeed_m_s = f.target_airspeed_m_s > 0.0 ? f.target_airspeed_m_s : p.mission.cruise_speed_m_s;
+  t.step_s = f.step_s;
+  t.max_time_s = f.max_time_s;
+  t.altitude_m = f.altitude_m;
+  t.speed_tolerance = f.speed_tolerance;
+  t.hold_s = f.hold_s;
+  t.max_altitude_loss_m = f.max_altitude_loss_m;
+  t.max_pitch_rad = f.max_pitch_deg * kDeg;
+  t.max_saturation_time_s = f.max_saturation_time_s;
+  // The aircraft heads north: a wind from the relative bearing b comes from heading b.
+  t.wind = steady_wind_from(f.wind_speed_m_s, f.wind_from_deg * kDeg);
+  t.gust.amplitude_m_s = f.gust_amplitude_m_s;
+  t.gust.start_s = f.gust_start_s;
+  t.gust.duration_s = f.gust_duration_s;
+  t.gust.direction_ned = f.gust_axis == GustAxis::vertical       ? Eigen::Vector3d(0, 0, -1)  // up
+                         : f.gust_axis == GustAxis::longitudinal ? Eigen::Vector3d(-1, 0, 0)  // head-on
+                                                                 : Eigen::Vector3d(0, 1, 0);  // from the left
+  t.turbulence = f.turbulence_wind_at_20ft_m_s > 0.0;
+  if (t.turbulence) t.dryden = dryden_low_altitude(f.altitude_m, f.turbulence_wind_at_20ft_m_s);
+  t.turbulence_seed = turbulence_seed;
+  t.gains.control_rate_Hz = f.control_rate_Hz;
+  validate(t);
+  return t;
+}
+
+SizedDesign size_with_simulated_transition(const Study& study, TransitionResult* last, int* passes) {
+  Study s = study;
+  s.flight.transition_model = TransitionModel::hover_power;
+  SizedDesign d = size_study(s);
+  TransitionResult tr;
+  int n = 0;
+  for (; n < 10 && d.result.status == SizingStatus::converged; ++n) {
+    const AircraftDynamicsParams model = flight_model(s, d.result.masses.total_kg);
+    tr = simulate_transition(model, transition_params(s, static_cast<uint64_t>(s.run.seed)));
+    const double t = tr.time_to_cruise_s;  // >= transition.duration_s > 0
+    s.mission.climb_transition_s = t;
+    // E / t > 0 (hover power at least); the floor only keeps it from reading as "not set" (0).
+    s.mission.transition_power_W = std::max(tr.energy_J / t, 1e-6);
+    s.mission.climb_rate_m_s = 0.0;
+    const double before = d.result.masses.total_kg;
+    d = size_study(s);
+    if (std::abs(d.result.masses.total_kg - before) < s.sizing.tolerance_kg) {
+      ++n;
+      break;
+    }
+  }
+  d.study.flight.transition_model = TransitionModel::simulated;
+  if (last) *last = tr;
+  if (passes) *passes = n;
+  return d;
+}
+
+FlightDesign size_for_flight(const Study& study) {
+  FlightDesign fd;
+  if (study.flight.transition_model == TransitionModel::simulated) {
+    fd.sized = size_with_simulated_transition(study, &fd.transition_result, &fd.transition_passes);
+    fd.transition_simulated = true;
+  } else {
+    fd.sized = size_study(study);
+  }
+  if (fd.sized.result.status != SizingStatus::converged) {
+    throw DesignNotSized(study.source_path + ": the design does not size (status " +
+                     std::string(sizing_status_name(fd.sized.result.status)) +
+                     "); `h2vtol size` shows why");
+  }
+  fd.model = flight_model(fd.sized.study, fd.sized.result.masses.total_kg);
+  fd.transition = transition_params(fd.sized.study, static_cast<uint64_t>(study.run.seed));
+  return fd;
+}
+
+SizedDesign size_study(const Study& study) {
+  if (study.flight.transition_model == TransitionModel::simulated) {
+    return size_with_simulated_transition(study);
+  }
+  SizedDesign d{study, size_aircraft(study.aircraft, study.mission, study.sizing, study_air(study)),
+                {}};
+  d.checks = check_design(study, d.result);
+  return d;
+}
+
+NominalDesign size_nominal(const ModelParams& params) {
+  if (params.flight.transition_model == TransitionModel::simulated) {
+    // Segment 2 at the simulated transition of the nominal design; the flights keep that power.
+    Study s;
+    static_cast<ModelParams&>(s) = params;
+    const SizedDesign sized = size_with_simulated_transition(s);
+    NominalDesign d{sized.study, sized.result, sized.result.masses.hydrogen_kg};
+    d.params.flight.transition_model = TransitionModel::hover_power;  // power now fixed in mission
+    return d;
+  }
+  NominalDesign d{params, size_aircraft(params.aircraft, params.mission, params.sizing,
+                                        study_air(params)),
+                  0.0};
+  d.hydrogen_loaded_kg = d.sizing.masses.hydrogen_kg;
+  return d;
+}
+
+}  // namespace h2vtol

@@ -1,0 +1,248 @@
+#include "h2vtol/engine/evaluation/kernels.hpp"
+
+#include <algorithm>
+
+#include "h2vtol/engine/uq/statistics.hpp"
+#include "h2vtol/models/error.hpp"
+#include "h2vtol/numerics/random.hpp"
+
+namespace h2vtol {
+namespace {
+
+constexpr uint64_t kStreamInner = 4;
+constexpr uint64_t kStreamTurbulence = 5;  // transition: the Dryden seed of sample i
+
+std::vector<OutputColumn> mission_outputs() {
+  std::vector<OutputColumn> o;
+  for (int k = 0; k < kOutputCount; ++k) {
+    o.push_back({std::string(output_name(k)), std::string(output_unit(k))});
+  }
+  return o;
+}
+
+void copy_outputs(const SampleResult& r, int n, double* outputs) {
+  for (int k = 0; k < n; ++k) outputs[k] = r.outputs[k];
+}
+
+SampleOutcome outcome_of(const SampleResult& r) {
+  SampleOutcome o;
+  o.status = r.status;
+  o.failures = r.failures;
+  o.limit_state = r.limit_state;
+  o.successes = r.status == SampleStatus::success ? 1 : 0;
+  return o;
+}
+
+// The nominal design of a reliability or transition study, sized once with the nominal values.
+NominalDesign nominal_of(const Study& study) {
+  NominalDesign d = size_nominal(study);
+  if (d.sizing.status != SizingStatus::converged) {
+    throw InputError(study.source_path + ": the nominal design does not size (status " +
+                     std::string(sizing_status_name(d.sizing.status)) +
+                     "); `h2vtol size` shows why");
+  }
+  return d;
+}
+
+// design_space: every sampled field is a design value; each sample is sized.
+class DesignSpaceKernel final : public SampleKernel {
+ public:
+  DesignSpaceKernel(const Study& study, uint64_t samples, uint64_t seed)
+      : study_(study),
+        sampler_(study, all_sampled_fields(study), samples, seed),
+        outputs_(mission_outputs()),
+        atmosphere_sampled_(atmosphere_sampled(study)),
+        air_(study_air(study)) {}
+  const std::vector<int>& input_fields() const override { return sampler_.fields(); }
+  const std::vector<OutputColumn>& outputs() const override { return outputs_; }
+  int flown_outputs() const override { return kOutputCount; }
+  SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override {
+    sampler_.draw(index, inputs);
+    ModelParams p = study_;
+    const SampleResult r = sampler_.apply(inputs, p)
+                               ? size_design(p, atmosphere_sampled_ ? study_air(p) : air_)
+                               : out_of_range_sample();
+    copy_outputs(r, kOutputCount, outputs);
+    return outcome_of(r);
+  }
+
+ private:
+  const Study& study_;
+  StudySampler sampler_;
+  std::vector<OutputColumn> outputs_;
+  bool atmosphere_sampled_;
+  Air air_;
+};
+
+// transition: the nominal design flies its 6-DOF transition with the sampled values.
+class TransitionKernel final : public SampleKernel {
+ public:
+  TransitionKernel(const Study& study, uint64_t samples, uint64_t seed)
+      : seed_(seed), design_(nominal_of(study)), sampler_(study, all_sampled_fields(study), samples, seed) {
+    for (int k = 0; k < kTransitionOutputCount; ++k) {
+      outputs_.push_back({std::string(transition_output_name(k)),
+                          std::string(transition_output_unit(k))});
+    }
+  }
+  const std::vector<int>& input_fields() const override { return sampler_.fields(); }
+  const std::vector<OutputColumn>& outputs() const override { return outputs_; }
+  int flown_outputs() const override { return kTransitionOutputCount; }
+  const NominalDesign* nominal() const override { return &design_; }
+  uint64_t block_size(uint64_t chunk) const override {
+    // A transition is ~10^4 RK4 steps (tens of milliseconds, 3x longer when it never reaches
+    // cruise): one sample per block at the default chunk (chunk / 4096) keeps the threads
+    // balanced; 8 per block measured 67 % parallel efficiency on 2 cores, 1 per block 98 %.
+    return std::max<uint64_t>(1, chunk / 4096);
+  }
+  SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override {
+    sampler_.draw(index, inputs);
+    ModelParams p = design_.params;
+    const SampleResult r =
+        sampler_.apply(inputs, p)
+            ? fly_transition(p, design_, stream_key(seed_, kStreamTurbulence, index))
+            : out_of_range_sample();
+    copy_outputs(r, kTransitionOutputCount, outputs);
+    return outcome_of(r);
+  }
+
+ private:
+  uint64_t seed_;
+  NominalDesign design_;
+  StudySampler sampler_;
+  std::vector<OutputColumn> outputs_;
+};
+
+// nested: the design-stage fields drawn and sized, then flown by the design's own inner
+// reliability sample of the flight-stage fields; its p_success and Wilson interval are outputs.
+class NestedKernel final : public SampleKernel {
+ public:
+  static constexpr int kExtraOutputs = 3;  // p_success, p_success_ci95_lo, p_success_ci95_hi
+
+  NestedKernel(const Study& study, uint64_t samples, uint64_t seed)
+      : study_(study), seed_(seed), outputs_(mission_outputs()),
+        atmosphere_sampled_(atmosphere_sampled(study)), air_(study_air(study)) {
+    std::vector<int> design;
+    for (size_t k = 0; k < study.sampled.size(); ++k) {
+      (study.sampled[k].stage == Stage::design ? design : flight_fields_).push_back(static_cast<int>(k));
+    }
+    outer_ = std::make_unique<StudySampler>(study, design, samples, seed);
+    for (const char* name : {"p_success", "p_success_ci95_lo", "p_success_ci95_hi"}) {
+      outputs_.push_back({name, "-"});
+    }
+  }
+  const std::vector<int>& input_fields() const override { return outer_->fields(); }
+  const std::vector<OutputColumn>& outputs() const override { return outputs_; }
+  int flown_outputs() const override { return kOutputCount; }
+  uint64_t block_size(uint64_t chunk) const override {
+    return std::max<uint64_t>(1, chunk / static_cast<uint64_t>(study_.run.inner_samples));
+  }
+  SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override {
+    outer_->draw(index, inputs);
+    ModelParams p = study_;
+    const SampleResult r = outer_->apply(inputs, p) ? size_design(p, air_of(p)) : out_of_range_sample();
+    copy_outputs(r, kOutputCount, outputs);
+    SampleOutcome o = outcome_of(r);
+    const uint64_t inner = static_cast<uint64_t>(study_.run.inner_samples);
+    uint64_t ok = 0;
+    if (flown(r.status)) {
+      NominalDesign design{p, {}, r.outputs[static_cast<int>(Output::hydrogen_loaded_kg)]};
+      const StudySampler sampler(study_, flight_fields_, inner,
+                                 stream_key(seed_, kStreamInner, index));
+      ScratchValues scratch(sampler.dimensions());
+      double* v = scratch.data();
+      for (uint64_t i = 0; i < inner; ++i) {
+        sampler.draw(i, v);
+        ModelParams q = p;
+        const SampleResult f =
+            sampler.apply(v, q) ? fly_design(q, design, air_of(q)) : out_of_range_sample();
+        if (f.status == SampleStatus::success) ++ok;
+      }
+    }
+    o.trials = inner;
+    o.successes = ok;
+    const Interval ci = wilson_interval(ok, inner);
+    outputs[kOutputCount] = static_cast<double>(ok) / static_cast<double>(inner);
+    outputs[kOutputCount + 1] = ci.lo;
+    outputs[kOutputCount + 2] = ci.hi;
+    return o;
+  }
+
+ private:
+  Air air_of(const ModelParams& p) const { return atmosphere_sampled_ ? study_air(p) : air_; }
+
+  const Study& study_;
+  uint64_t seed_;
+  std::vector<OutputColumn> outputs_;
+  bool atmosphere_sampled_;
+  Air air_;
+  std::unique_ptr<StudySampler> outer_;
+  std::vector<int> flight_fields_;
+};
+
+}  // namespace
+
+std::vector<int> all_sampled_fields(const Study& study) {
+  std::vector<int> fields;
+  for (size_t k = 0; k < study.sampled.size(); ++k) fields.push_back(static_cast<int>(k));
+  return fields;
+}
+
+bool atmosphere_sampled(const Study& study) {
+  for (const SampledField& sf : study.sampled) {
+    if (sf.path.starts_with("atmosphere.")) return true;
+  }
+  return false;
+}
+
+ReliabilityKernel::ReliabilityKernel(const Study& study, NominalDesign design,
+                                     std::shared_ptr<const StudySampler> sampler,
+                                     const std::vector<double>* points)
+    : outputs_(mission_outputs()),
+      design_(std::move(design)),
+      sampler_(std::move(sampler)),
+      points_(points),
+      atmosphere_sampled_(atmosphere_sampled(study)),
+      air_(study_air(study)) {}
+
+SampleOutcome ReliabilityKernel::evaluate(uint64_t index, double* inputs, double* outputs) const {
+  const int d = sampler_->dimensions();
+  if (points_ != nullptr && !points_->empty()) {
+    const double* point = points_->data() + index * static_cast<uint64_t>(d);
+    std::copy(point, point + d, inputs);
+  } else {
+    sampler_->draw(index, inputs);
+  }
+  ModelParams p = design_.params;
+  const SampleResult r =
+      sampler_->apply(inputs, p)
+          ? fly_design(p, design_, atmosphere_sampled_ ? study_air(p) : air_)
+          : out_of_range_sample();
+  copy_outputs(r, kOutputCount, outputs);
+  return outcome_of(r);
+}
+
+std::unique_ptr<SampleKernel> make_kernel(const Study& study, uint64_t samples, uint64_t seed) {
+  if (study.run.kind == StudyKind::sizing) {
+    throw InputError(study.source_path + ": study.kind = \"sizing\" has nothing to sample: " +
+                     "use `h2vtol size`, or set study.kind to design_space, reliability or nested");
+  }
+  if (study.flight.transition_model == TransitionModel::simulated &&
+      (study.run.kind == StudyKind::design_space || study.run.kind == StudyKind::nested)) {
+    throw InputError(study.source_path + ": mission.transition_model = \"simulated\" sizes each "
+                     "design with repeated 6-DOF transitions; it is available for sizing, "
+                     "reliability and transition studies, not " + std::string(study_kind_name(study.run.kind)));
+  }
+  switch (study.run.kind) {
+    case StudyKind::design_space: return std::make_unique<DesignSpaceKernel>(study, samples, seed);
+    case StudyKind::reliability:
+      return std::make_unique<ReliabilityKernel>(
+          study, nominal_of(study),
+          std::make_shared<const StudySampler>(study, all_sampled_fields(study), samples, seed));
+    case StudyKind::transition: return std::make_unique<TransitionKernel>(study, samples, seed);
+    case StudyKind::nested: return std::make_unique<NestedKernel>(study, samples, seed);
+    case StudyKind::sizing: break;
+  }
+  throw InputError(study.source_path + ": unknown study.kind");
+}
+
+}  // namespace h2vtol

@@ -1,0 +1,122 @@
+#include "h2vtol/engine/evaluation/sample.hpp"
+
+#include <algorithm>
+
+#include "h2vtol/engine/evaluation/criteria.hpp"
+#include "h2vtol/engine/evaluation/design.hpp"
+#include "h2vtol/models/constants.hpp"
+#include "h2vtol/models/error.hpp"
+#include "h2vtol/models/mission.hpp"
+#include "h2vtol/models/storage.hpp"
+
+namespace h2vtol {
+
+namespace {
+
+void set(SampleResult& r, Output o, double v) { r.outputs[static_cast<int>(o)] = v; }
+
+// Outputs and success criteria (criteria.hpp) of an aircraft of takeoff mass `mass_kg` carrying
+// `hydrogen_loaded_kg` that flew `mission`.
+void judge(const ModelParams& p, double mass_kg, double hydrogen_loaded_kg, double tank_kg,
+           const MissionResult& mission, SampleResult& r) {
+  const double weight_N = mass_kg * kGravity_m_s2;
+  const double used = mission.hydrogen_kg;
+  const double usable = hydrogen_loaded_kg * p.aircraft.storage.usable_fraction;
+  const double margin = usable - used * (1.0 + p.requirements.landing_reserve_fraction);
+  const double t_w = p.aircraft.rotor.count * p.aircraft.rotor.max_thrust_N / weight_N;  // eq. 82
+  const CriteriaResult criteria = evaluate_criteria(p, hydrogen_loaded_kg, t_w, mission);
+  r.failures = criteria.failures;
+  r.limit_state = criteria.limit_state();
+  set(r, Output::takeoff_mass_kg, mass_kg);
+  set(r, Output::hydrogen_loaded_kg, hydrogen_loaded_kg);
+  set(r, Output::tank_mass_kg, tank_kg);
+  set(r, Output::thrust_to_weight, t_w);
+  if (!criteria.mission_flown) {
+    r.status = SampleStatus::mission_infeasible;
+    return;
+  }
+  set(r, Output::hydrogen_used_kg, used);
+  set(r, Output::hydrogen_margin_kg, margin);
+  set(r, Output::mission_energy_Wh, mission.energy_J / kJoulePerWh);
+  set(r, Output::hover_power_W, mission.hover_power_W);
+  set(r, Output::cruise_power_W, mission.cruise_power_W);
+  set(r, Output::peak_power_W, mission.peak_power_W);
+  set(r, Output::battery_energy_used_Wh, mission.battery_energy_J / kJoulePerWh);
+  set(r, Output::mission_time_min, mission.duration_s / 60.0);
+  if (r.failures != 0) r.status = SampleStatus::criteria_failed;
+}
+
+}  // namespace
+
+SampleResult fly_design(const ModelParams& p, const NominalDesign& design, const Air& air) {
+  SampleResult r;
+  const double tank_kg =
+      tank_system_mass_kg(design.hydrogen_loaded_kg, p.aircraft.storage.gravimetric_density);
+  const double mass = fixed_mass_kg(p.aircraft) + tank_kg;  // eq. (66) with the as-built values
+  const MissionResult mission = fly_mission(p.aircraft, p.mission, mass, air);
+  judge(p, mass, design.hydrogen_loaded_kg, tank_kg, mission, r);
+  return r;
+}
+
+SampleResult size_design(const ModelParams& p, const Air& air) {
+  SampleResult r;
+  const SizingResult s = size_aircraft(p.aircraft, p.mission, p.sizing, air, false);
+  judge(p, s.masses.total_kg, s.masses.hydrogen_kg, s.masses.tank_system_kg, s.mission, r);
+  switch (s.status) {
+    case SizingStatus::converged: break;
+    case SizingStatus::infeasible: r.status = SampleStatus::mission_infeasible; break;
+    case SizingStatus::max_iterations:
+      r.failures |= kFailSizing;
+      r.status = SampleStatus::sizing_max_iterations;
+      break;
+    case SizingStatus::diverged:
+      r.failures |= kFailSizing;
+      r.status = SampleStatus::sizing_diverged;
+      break;
+  }
+  if (r.failures & kFailSizing) r.limit_state = std::min(r.limit_state, -kMarginlessFailure);
+  return r;
+}
+
+SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, uint64_t seed) {
+  SampleResult r;
+  const double tank_kg =
+      tank_system_mass_kg(design.hydrogen_loaded_kg, p.aircraft.storage.gravimetric_density);
+  const double mass = fixed_mass_kg(p.aircraft) + tank_kg;  // eq. (66) with the as-built values
+  TransitionResult t;
+  try {
+    t = simulate_transition(flight_model(p, mass), transition_params(p, seed));
+  } catch (const InputError&) {
+    // Sampled values each within their field's range can still break a relation between fields
+    // (transition.max_time_s < a sampled duration_s): recorded like a value out of range.
+    return out_of_range_sample();
+  }
+  auto set_t = [&](TransitionOutput o, double v) { r.outputs[static_cast<int>(o)] = v; };
+  set_t(TransitionOutput::takeoff_mass_kg, mass);
+  set_t(TransitionOutput::time_to_cruise_s, t.time_to_cruise_s);
+  set_t(TransitionOutput::transition_energy_Wh, t.energy_J / kJoulePerWh);
+  set_t(TransitionOutput::altitude_loss_m, t.altitude_loss_m);
+  set_t(TransitionOutput::altitude_gain_m, t.altitude_gain_m);
+  set_t(TransitionOutput::max_pitch_deg, t.max_pitch_rad * 180.0 / 3.14159265358979323846);
+  set_t(TransitionOutput::saturation_time_s, t.saturation_time_s);
+  set_t(TransitionOutput::final_airspeed_m_s, t.final_airspeed_m_s);
+  if (t.failures & kTransitionAltitude) r.failures |= kFailTransitionAltitude;
+  if (t.failures & kTransitionPitch) r.failures |= kFailTransitionPitch;
+  if (t.failures & kTransitionSaturation) r.failures |= kFailTransitionSaturation;
+  if (t.failures & kTransitionNotReached) r.failures |= kFailTransitionNotReached;
+  if (t.failures & kTransitionDiverged) r.failures |= kFailTransitionDiverged;
+  if (r.failures != 0) r.status = SampleStatus::criteria_failed;
+  // The transition's limits (models/transition.hpp) have no margins here yet.
+  r.limit_state = r.failures != 0 ? -kMarginlessFailure : 1.0;
+  return r;
+}
+
+SampleResult out_of_range_sample() {
+  SampleResult r;
+  r.status = SampleStatus::input_out_of_range;
+  r.failures = kFailInput;
+  r.limit_state = -1.0;
+  return r;
+}
+
+}  // namespace h2vtol

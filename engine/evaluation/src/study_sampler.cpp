@@ -1,0 +1,82 @@
+#include "h2vtol/engine/evaluation/study_sampler.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "h2vtol/engine/study/fields.hpp"
+#include "h2vtol/engine/uq/distributions.hpp"
+#include "h2vtol/models/storage.hpp"
+
+namespace h2vtol {
+
+StudySampler::StudySampler(const Study& study, std::vector<int> fields, uint64_t samples,
+                           uint64_t seed)
+    : study_(study),
+      fields_(std::move(fields)),
+      sampler_(study.run.sampler, seed, samples, static_cast<int>(fields_.size())) {
+  // Correlated fields among those drawn here.
+  std::vector<std::string> names;
+  for (const RankCorrelation& c : study.correlations) {
+    for (const std::string& n : {c.a, c.b}) {
+      if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+    }
+  }
+  auto local_index = [&](const std::string& path) {
+    for (size_t k = 0; k < fields_.size(); ++k) {
+      if (study.sampled[fields_[k]].path == path) return static_cast<int>(k);
+    }
+    return -1;
+  };
+  std::vector<int> correlated;
+  for (const std::string& n : names) {
+    const int k = local_index(n);
+    if (k >= 0) correlated.push_back(k);
+  }
+  const int m = static_cast<int>(correlated.size());
+  if (m > 1) {
+    Eigen::MatrixXd r = Eigen::MatrixXd::Identity(m, m);
+    for (const RankCorrelation& c : study.correlations) {
+      const int ka = local_index(c.a);
+      const int kb = local_index(c.b);
+      if (ka < 0 || kb < 0) continue;  // pair split across stages: drawn independently
+      const int ia = static_cast<int>(std::find(correlated.begin(), correlated.end(), ka) -
+                                      correlated.begin());
+      const int ib = static_cast<int>(std::find(correlated.begin(), correlated.end(), kb) -
+                                      correlated.begin());
+      r(ia, ib) = r(ib, ia) = spearman_to_pearson(c.rank);
+    }
+    copula_ = GaussianCopula(std::move(correlated), r);  // positive definite: the loader checks
+  }
+  for (size_t k = 0; k < fields_.size(); ++k) {
+    if (study.sampled[fields_[k]].path == "storage.preset") preset_field_ = static_cast<int>(k);
+  }
+}
+
+void StudySampler::draw(uint64_t index, double* values) const {
+  const int d = dimensions();
+  ScratchValues scratch(d);
+  double* point = scratch.data();
+  sampler_.uniforms(index, point);
+  copula_.apply(point);
+  for (int k = 0; k < d; ++k) values[k] = quantile(study_.sampled[fields_[k]].distribution, point[k]);
+}
+
+bool StudySampler::apply(const double* values, ModelParams& params) const {
+  bool in_range = true;
+  for (size_t k = 0; k < fields_.size(); ++k) {
+    const FieldSpec& f = *study_.sampled[fields_[k]].field;
+    if (f.type == FieldType::real) {
+      in_range = in_range && f.in_range(values[k]);
+      f.set_real(params, values[k]);
+    } else {  // choice index, or an integer from a choice of integers
+      f.set_choice(params, static_cast<int>(values[k]));
+    }
+  }
+  if (preset_field_ >= 0 && study_.gravimetric_density_from_preset) {
+    params.aircraft.storage.gravimetric_density =
+        storage_preset_info(params.aircraft.storage.preset).nominal_gravimetric_density;
+  }
+  return in_range;
+}
+
+}  // namespace h2vtol

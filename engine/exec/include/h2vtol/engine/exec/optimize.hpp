@@ -1,0 +1,174 @@
+#pragma once
+// Robust design optimisation (h2vtol optimize): NLopt searches the design variables of a
+// study's [optimize] section for the best robust statistic of an output subject to a chance
+// constraint on the probability of success and to quantile, mean and deterministic constraints.
+//
+// One evaluation of a candidate x: the design variables are set on the study's parameters, the
+// nominal design is sized (size_nominal, as a reliability study does, with the loop's tolerance
+// tightened to optimize.sizing_tolerance_kg so that the objective is a smooth function of x
+// rather than one with steps of the study's 0.01 kg) and flown by the same N inner samples of
+// the study's sampled fields for every candidate (common random numbers: the sample points are
+// drawn once from (seed, index)), in parallel on TBB, each sample's result stored at its index
+// and reduced in index order: an evaluation does not depend on the thread count.
+//
+// Estimators (sample-average approximation over the N samples):
+//  - objective: mean, interpolated quantile (Hyndman-Fan type 7) or mean + k std of an output
+//    over the samples that flew (status success or criteria_failed, as `h2vtol run` summarises);
+//  - probability of success: the plain indicator estimate successes / N (reported with its
+//    Wilson interval) and, for the optimiser (chance_form = "quantile"), the (1 - target)
+//    quantile of the per-sample limit state g >= 0; g is the smallest of the relative margins of
+//    the success criteria (hydrogen margin / usable hydrogen, power, battery energy,
+//    thrust-to-weight, cruise and loiter stall, ground speed), negative exactly when the sample
+//    fails (a failure without a continuous margin, the fuel cell curve, counts as g = -1e-6).
+//    Under common random numbers g is continuous in x, so the constraint is too;
+//  - deterministic constraints on the nominal sized design's metrics.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "h2vtol/engine/evaluation/sample.hpp"
+#include "h2vtol/engine/study/outputs.hpp"
+#include "h2vtol/engine/study/optimize_spec.hpp"
+#include "h2vtol/engine/uq/statistics.hpp"
+#include "h2vtol/engine/study/study.hpp"
+
+namespace h2vtol {
+
+// Which part of a run an evaluation belongs to.
+enum class OptimizePhase : uint8_t { main = 0, multistart = 1, polish = 2, check = 3 };
+inline constexpr int kOptimizePhaseCount = 4;
+std::string_view optimize_phase_name(int phase);
+
+// Whether a candidate could be evaluated.
+enum class CandidateStatus : uint8_t {
+  evaluated = 0,
+  sizing_max_iterations = 1,  // the nominal sizing did not converge ...
+  sizing_diverged = 2,
+  sizing_infeasible = 3,      // ... or the mission cannot be flown at the nominal values
+  invalid = 4,                // the models' validators reject the combination of values
+  nothing_flew = 5,           // no inner sample flew: the objective has no value
+};
+inline constexpr int kCandidateStatusCount = 6;
+std::string_view candidate_status_name(int status);
+
+struct Evaluation {
+  int index = 0;                 // 1, 2, ... in the order evaluated
+  OptimizePhase phase = OptimizePhase::main;
+  std::vector<double> x;         // design variable values, field units
+  CandidateStatus status = CandidateStatus::evaluated;
+  std::string message;           // why not evaluated
+  double objective = 0.0;        // the statistic, in the output's unit (0 when not evaluated)
+  // Per constraint of the spec: its value in its unit (p_success: the in-sample indicator
+  // estimate; 0 when not evaluated) and its normalised violation c (> 0 violated; <= 0 holds):
+  //   p_success, chance_form quantile: c = -Q_{1-target}(g);  indicator: c = target - p;
+  //   output bounds: c = (value - limit) / |limit| for a max, (limit - value) / |limit| for a
+  //   min (divided by 1 when the limit is 0); deterministic: the same divided by the limit.
+  std::vector<double> constraint_values;
+  std::vector<double> violations;
+  double total_violation = 0.0;  // sum of max(0, c); a design not evaluated: 1e6
+  bool feasible = false;         // evaluated and every c <= kFeasibilityTolerance
+  uint64_t successes = 0;
+  uint64_t trials = 0;
+  double p_success = 0.0;              // successes / trials
+  double limit_state_quantile = 0.0;   // Q_{1-target}(g) (target 0.99 when no p_success constraint)
+  double nominal_takeoff_mass_kg = 0.0;
+  double hydrogen_loaded_kg = 0.0;
+  double seconds = 0.0;                // wall time of the evaluation
+};
+
+inline constexpr double kFeasibilityTolerance = 1e-6;
+
+// Summary statistics of one output over the flown samples of an evaluation.
+struct OutputSummary {
+  std::string name;
+  std::string unit;
+  uint64_t count = 0;
+  double mean = 0.0, std = 0.0, min = 0.0, max = 0.0;
+  std::array<double, 4> quantiles{};  // at kSummaryQuantiles (outputs.hpp): 0.05, 0.5, 0.95, 0.99
+};
+
+// An evaluation with the detail a report needs (the best design, the out-of-sample check).
+struct DetailedEvaluation {
+  Evaluation evaluation;
+  Interval wilson{0, 1};
+  Interval clopper_pearson{0, 1};
+  std::array<uint64_t, kStatusCount> status_counts{};
+  std::array<uint64_t, kFailureBitCount> failure_counts{};
+  std::vector<OutputSummary> outputs;  // every output, flown samples
+};
+
+// The objective and constraints of a study's [optimize] section over a fixed sample set.
+class RobustEvaluator {
+ public:
+  // `samples` inner samples drawn from `seed` (the common random numbers); `threads` 0: all.
+  RobustEvaluator(const Study& study, uint64_t samples, uint64_t seed, int threads = 0);
+  ~RobustEvaluator();
+  RobustEvaluator(const RobustEvaluator&) = delete;
+  RobustEvaluator& operator=(const RobustEvaluator&) = delete;
+
+  // The candidate x (field units, one per variable). Never throws for physics: a design that
+  // cannot be sized comes back with its status and a violation of 1e6.
+  Evaluation evaluate(std::span<const double> x) const;
+  DetailedEvaluation evaluate_detailed(std::span<const double> x) const;
+
+  uint64_t samples() const;
+  uint64_t seed() const;
+  int threads() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+struct OptimizeOptions {
+  uint64_t inner_samples = 0;   // 0: optimize.inner_samples
+  bool has_seed = false;        // override optimize.seed
+  uint64_t seed = 0;
+  int threads = 0;              // 0: all cores
+  int max_evaluations = 0;      // 0: optimize.max_evaluations
+  uint64_t check_samples = 0;   // 0: optimize.check_samples
+  bool check = true;            // run the out-of-sample check
+  // Called after each new evaluation (progress).
+  std::function<void(const Evaluation&)> on_evaluation;
+};
+
+// One NLopt run (the main search, a multistart run, the polish).
+struct OptimizeRunRecord {
+  OptimizePhase phase = OptimizePhase::main;
+  std::string algorithm;        // e.g. "cobyla", "auglag(bobyqa)", "direct_l+penalty"
+  int nlopt_result = 0;         // nlopt_result code
+  std::string termination;      // its name, e.g. "XTOL_REACHED", "MAXEVAL_REACHED"
+  int evaluations = 0;
+  std::vector<double> start;    // field units
+};
+
+struct OptimizeResult {
+  std::vector<Evaluation> history;       // every evaluation in order
+  std::vector<OptimizeRunRecord> runs;
+  int best = -1;                         // index into history
+  bool feasible = false;                 // the best design satisfies every constraint
+  std::string message;                   // a sentence for the report
+  std::string constraint_handling;       // "native", "auglag", "penalty" or "none"
+  uint64_t inner_samples = 0;
+  uint64_t seed = 0;
+  int threads = 1;
+  double seconds = 0.0;                  // the search (without the check)
+  DetailedEvaluation best_detail;        // the best design, in-sample
+  bool has_check = false;
+  uint64_t check_seed = 0;
+  DetailedEvaluation check;              // the best design on a fresh, independent sample
+  double check_seconds = 0.0;
+  Study best_study;                      // the study with the best design's values
+  const Evaluation& best_evaluation() const { return history.at(static_cast<size_t>(best)); }
+};
+
+// Runs the search of the study's [optimize] section. Throws InputError when the study has no
+// [optimize] section or the options are bad; never for an infeasible problem (the result then
+// has feasible = false, the least infeasible design as best and a message saying so).
+OptimizeResult optimize_study(const Study& study, const OptimizeOptions& options);
+
+}  // namespace h2vtol

@@ -1,0 +1,42 @@
+#pragma once
+// The one sample loop: sample indices [0, samples) in consecutive blocks, each block computed on
+// any TBB thread and then consumed on one thread in index order. Memory is bounded (at most
+// slots() blocks in flight; the caller's per-slot storage is reused) and every reduction that
+// consume() does is deterministic: the same at any thread count. `h2vtol run` (every study kind)
+// and `h2vtol optimize`'s inner evaluation use it.
+#include <cstdint>
+#include <functional>
+#include <memory>
+
+namespace h2vtol {
+
+class SampleLoop {
+ public:
+  // `threads` 0: all cores.
+  explicit SampleLoop(int threads = 0);
+  ~SampleLoop();
+  SampleLoop(const SampleLoop&) = delete;
+  SampleLoop& operator=(const SampleLoop&) = delete;
+
+  int threads() const { return threads_; }
+  // Blocks in flight at most: the number of per-slot buffers a caller needs.
+  int slots() const { return 2 * threads_ + 1; }
+
+  // compute(slot, first, n) for the block [first, first + n) in parallel, then
+  // consume(slot, first, n) serially in increasing `first`; `slot` in [0, slots()) names the
+  // storage the block may use until its consume returns. Blocks have `block` indices (the last
+  // one fewer). An exception from either stops the loop and is rethrown.
+  using BlockFunction = std::function<void(int slot, uint64_t first, uint64_t n)>;
+  void run(uint64_t samples, uint64_t block, const BlockFunction& compute,
+           const BlockFunction& consume) const;
+
+  // Runs `f` inside this loop's arena (its thread count), e.g. a parallel pre-draw.
+  void execute(const std::function<void()>& f) const;
+
+ private:
+  struct Arena;  // the TBB task arena of `threads_` threads
+  int threads_;
+  std::unique_ptr<Arena> arena_;
+};
+
+}  // namespace h2vtol

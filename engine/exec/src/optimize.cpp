@@ -1,0 +1,800 @@
+// Robust design optimisation: the evaluator of a candidate design over common random numbers,
+// and the NLopt driver (main search, multistart, polish) around it. See optimize.hpp.
+#include "h2vtol/engine/exec/optimize.hpp"
+
+#include <nlopt.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "h2vtol/engine/evaluation/kernels.hpp"
+#include "h2vtol/engine/exec/sample_loop.hpp"
+#include "h2vtol/engine/study/fields.hpp"
+#include "h2vtol/models/error.hpp"
+
+namespace h2vtol {
+
+std::string_view optimize_phase_name(int phase) {
+  static constexpr std::string_view kNames[kOptimizePhaseCount] = {"main", "multistart", "polish",
+                                                                   "check"};
+  return kNames[phase];
+}
+
+std::string_view candidate_status_name(int status) {
+  static constexpr std::string_view kNames[kCandidateStatusCount] = {
+      "evaluated", "sizing_max_iterations", "sizing_diverged", "sizing_infeasible", "invalid",
+      "nothing_flew"};
+  return kNames[status];
+}
+
+namespace {
+
+// A design that cannot be evaluated: its total violation (ranks it below every evaluated one)
+// and, for the optimiser, its scaled objective and each constraint's violation.
+constexpr double kUnevaluatedViolation = 1e6;
+constexpr double kUnevaluatedObjective = 10.0;  // 10 x the start's |objective|
+constexpr double kUnevaluatedConstraint = 1.0;
+constexpr uint64_t kBlock = 1024;                   // samples per block of the sample loop
+constexpr uint64_t kMaxPredrawnValues = 1u << 22;   // 32 MB of sample points
+
+// Hyndman-Fan type 7 quantile of v (reordered): h = (n - 1) q, linear between the order
+// statistics around h. A continuous function of the values, so of the design under CRN.
+double interpolated_quantile(std::vector<double>& v, double q) {
+  if (v.empty()) return 0.0;
+  const double h = (static_cast<double>(v.size()) - 1.0) * q;
+  const size_t lo = static_cast<size_t>(std::floor(h));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(lo), v.end());
+  const double a = v[lo];
+  if (lo + 1 >= v.size()) return a;
+  const double b = *std::min_element(v.begin() + static_cast<std::ptrdiff_t>(lo + 1), v.end());
+  return a + (h - static_cast<double>(lo)) * (b - a);
+}
+
+struct MeanStd {
+  double mean = 0.0;
+  double std = 0.0;
+};
+MeanStd mean_std(const std::vector<double>& v) {
+  MeanStd m;
+  if (v.empty()) return m;
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  m.mean = sum / static_cast<double>(v.size());
+  if (v.size() < 2) return m;
+  double ss = 0.0;
+  for (double x : v) ss += (x - m.mean) * (x - m.mean);
+  m.std = std::sqrt(ss / static_cast<double>(v.size() - 1));
+  return m;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Evaluator
+
+struct RobustEvaluator::Impl {
+  Study study;  // owned: the sampler refers to it
+  OptimizeSpec spec;
+  ModelParams base;
+  uint64_t samples = 0;
+  uint64_t seed = 0;
+  int threads = 1;
+  std::shared_ptr<const StudySampler> sampler;
+  std::vector<double> points;   // predrawn sample values [sample][dimension], when small
+  double target = 0.99;         // the p_success constraint's target (0.99 without one)
+  std::vector<int> needed;      // outputs the objective and the constraints read
+  std::unique_ptr<SampleLoop> loop;
+
+  Impl(const Study& s, uint64_t n, uint64_t sd, int t) : study(s), spec(s.optimize), samples(n), seed(sd) {
+    if (!spec.present) {
+      throw InputError((study.source_path.empty() ? std::string("study") : study.source_path) +
+                       ": has no [optimize] section; `h2vtol optimize` needs one (see "
+                       "studies/robust_design.toml)");
+    }
+    if (samples < 1) throw InputError("--samples (inner samples) must be >= 1");
+    loop = std::make_unique<SampleLoop>(t);
+    threads = loop->threads();
+    base = study;
+    // Every candidate is sized to a tight tolerance: the loop's default (0.01 kg) would make the
+    // objective a staircase of the design variables.
+    base.sizing.tolerance_kg = std::min(study.sizing.tolerance_kg, spec.sizing_tolerance_kg);
+    base.sizing.max_iterations = kMaxSizingIterations;
+    sampler = std::make_shared<const StudySampler>(study, all_sampled_fields(study), samples, seed);
+    target = p_success_target(spec);
+    for (const OptimizeConstraint& c : spec.constraints) {
+      if (c.output >= 0) needed.push_back(c.output);
+    }
+    needed.push_back(spec.objective.output);
+    std::sort(needed.begin(), needed.end());
+    needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
+    const uint64_t d = static_cast<uint64_t>(sampler->dimensions());
+    if (d > 0 && samples * d <= kMaxPredrawnValues) {
+      points.resize(samples * d);
+      loop->execute([&] {
+        tbb::parallel_for(tbb::blocked_range<uint64_t>(0, samples, 1024),
+                          [&](const tbb::blocked_range<uint64_t>& range) {
+                            for (uint64_t i = range.begin(); i != range.end(); ++i) {
+                              sampler->draw(i, points.data() + i * d);
+                            }
+                          });
+      });
+    }
+  }
+
+  int needed_slot(int output) const {
+    return static_cast<int>(std::find(needed.begin(), needed.end(), output) - needed.begin());
+  }
+
+  ModelParams params_of(std::span<const double> x) const {
+    ModelParams p = base;
+    for (size_t k = 0; k < spec.variables.size(); ++k) spec.variables[k].field->set_real(p, x[k]);
+    return p;
+  }
+
+  DetailedEvaluation run(std::span<const double> x, bool detailed) const {
+    const auto start = std::chrono::steady_clock::now();
+    DetailedEvaluation out;
+    Evaluation& e = out.evaluation;
+    if (x.size() != spec.variables.size()) {
+      throw InputError("optimize: " + std::to_string(x.size()) + " values for " +
+                       std::to_string(spec.variables.size()) + " design variables");
+    }
+    e.x.assign(x.begin(), x.end());
+    const size_t n_con = spec.constraints.size();
+    e.constraint_values.assign(n_con, 0.0);
+    e.violations.assign(n_con, kUnevaluatedConstraint);
+    e.total_violation = kUnevaluatedViolation;
+    auto finish = [&]() -> DetailedEvaluation {
+      e.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return out;
+    };
+
+    const ModelParams p = params_of(x);
+    try {
+      validate(p.aircraft);
+      validate(p.mission);
+      validate(p.sizing);
+      validate(p.atmosphere);
+    } catch (const InputError& error) {
+      e.status = CandidateStatus::invalid;
+      e.message = error.what();
+      return finish();
+    }
+    const NominalDesign design = size_nominal(p);
+    e.nominal_takeoff_mass_kg = design.sizing.masses.total_kg;
+    e.hydrogen_loaded_kg = design.hydrogen_loaded_kg;
+    switch (design.sizing.status) {
+      case SizingStatus::converged: break;
+      case SizingStatus::max_iterations: e.status = CandidateStatus::sizing_max_iterations; break;
+      case SizingStatus::diverged: e.status = CandidateStatus::sizing_diverged; break;
+      case SizingStatus::infeasible: e.status = CandidateStatus::sizing_infeasible; break;
+    }
+    if (e.status != CandidateStatus::evaluated) {
+      e.message = "the nominal sizing ended " +
+                  std::string(sizing_status_name(design.sizing.status));
+      e.nominal_takeoff_mass_kg = 0.0;
+      e.hydrogen_loaded_kg = 0.0;
+      return finish();
+    }
+
+    // The inner sample through the sample loop: per-sample status, limit state and the outputs
+    // that are needed, at their index, and the detailed statistics added in index order
+    // (deterministic whatever the thread count).
+    const uint64_t n = samples;
+    const ReliabilityKernel kernel(study, design, sampler, &points);
+    const int d = sampler->dimensions();
+    std::vector<uint8_t> status(n);
+    std::vector<double> g(n);
+    std::vector<std::vector<double>> values(needed.size(), std::vector<double>(n));
+    std::vector<Moments> moments(detailed ? kOutputCount : 0);
+    std::vector<QuantileSketch> sketches(detailed ? kOutputCount : 0);
+    struct Slot {
+      std::vector<double> outputs;    // [output][row], detailed only
+      std::vector<uint32_t> failures;
+    };
+    std::vector<Slot> slots(static_cast<size_t>(loop->slots()));
+    loop->run(
+        n, kBlock,
+        [&](int slot, uint64_t first, uint64_t rows) {
+          Slot& b = slots[static_cast<size_t>(slot)];
+          if (detailed) {
+            b.outputs.assign(static_cast<size_t>(kOutputCount) * rows, 0.0);
+            b.failures.assign(rows, 0);
+          }
+          ScratchValues in(d);
+          double out_values[kOutputCount];
+          for (uint64_t i = first; i != first + rows; ++i) {
+            std::fill(out_values, out_values + kOutputCount, 0.0);
+            const SampleOutcome r = kernel.evaluate(i, in.data(), out_values);
+            status[i] = static_cast<uint8_t>(r.status);
+            g[i] = r.limit_state;
+            for (size_t k = 0; k < needed.size(); ++k) values[k][i] = out_values[needed[k]];
+            if (detailed) {
+              for (int k = 0; k < kOutputCount; ++k) {
+                b.outputs[static_cast<size_t>(k) * rows + (i - first)] = out_values[k];
+              }
+              b.failures[i - first] = r.failures;
+            }
+          }
+        },
+        [&](int slot, uint64_t first, uint64_t rows) {
+          if (!detailed) return;
+          const Slot& b = slots[static_cast<size_t>(slot)];
+          for (uint64_t j = 0; j < rows; ++j) {  // statistics in index order
+            const int st = status[first + j];
+            ++out.status_counts[st];
+            for (int bit = 0; bit < kFailureBitCount; ++bit) {
+              if (b.failures[j] & (1u << bit)) ++out.failure_counts[bit];
+            }
+            if (!flown(static_cast<SampleStatus>(st))) continue;
+            for (int k = 0; k < kOutputCount; ++k) {
+              const double y = b.outputs[static_cast<size_t>(k) * rows + j];
+              moments[k].add(y);
+              sketches[k].add(y);
+            }
+          }
+        });
+
+    for (uint64_t i = 0; i < n; ++i) {
+      if (status[i] == static_cast<uint8_t>(SampleStatus::success)) ++e.successes;
+    }
+    e.trials = n;
+    e.p_success = static_cast<double>(e.successes) / static_cast<double>(n);
+    {
+      std::vector<double> gs = g;
+      e.limit_state_quantile = interpolated_quantile(gs, 1.0 - target);
+    }
+    // Flown values of an output (the objective and output constraints read these).
+    auto flown_values = [&](int output) {
+      const std::vector<double>& all = values[static_cast<size_t>(needed_slot(output))];
+      std::vector<double> f;
+      f.reserve(n);
+      for (uint64_t i = 0; i < n; ++i) {
+        if (flown(static_cast<SampleStatus>(status[i]))) f.push_back(all[i]);
+      }
+      return f;
+    };
+
+    if (detailed) {
+      out.wilson = wilson_interval(e.successes, e.trials);
+      out.clopper_pearson = clopper_pearson_interval(e.successes, e.trials);
+      for (int k = 0; k < kOutputCount; ++k) {
+        OutputSummary s;
+        s.name = output_name(k);
+        s.unit = output_unit(k);
+        s.count = moments[k].count;
+        s.mean = moments[k].mean;
+        s.std = moments[k].std();
+        s.min = moments[k].min;
+        s.max = moments[k].max;
+        for (size_t j = 0; j < kSummaryQuantiles.size(); ++j) {
+          s.quantiles[j] = sketches[k].quantile(kSummaryQuantiles[j]);
+        }
+        out.outputs.push_back(std::move(s));
+      }
+    }
+
+    std::vector<double> objective_values = flown_values(spec.objective.output);
+    if (objective_values.empty()) {
+      e.status = CandidateStatus::nothing_flew;
+      e.message = "no inner sample flew (every one failed before the mission)";
+      return finish();
+    }
+    const OptimizeObjective& o = spec.objective;
+    switch (o.statistic) {
+      case ObjectiveStatistic::mean: e.objective = mean_std(objective_values).mean; break;
+      case ObjectiveStatistic::quantile:
+        e.objective = interpolated_quantile(objective_values, o.probability);
+        break;
+      case ObjectiveStatistic::mean_plus_k_std: {
+        const MeanStd m = mean_std(objective_values);
+        e.objective = m.mean + o.k * m.std;
+        break;
+      }
+    }
+
+    const Metrics& metrics = design.sizing.metrics;
+    e.total_violation = 0.0;
+    for (size_t j = 0; j < n_con; ++j) {
+      const OptimizeConstraint& c = spec.constraints[j];
+      double value = 0.0;
+      double violation = 0.0;
+      // (value - limit) / scale for an upper bound, (limit - value) / scale for a lower one.
+      auto bound = [&](double scale) {
+        return (c.is_max ? value - c.limit : c.limit - value) / scale;
+      };
+      switch (c.kind) {
+        case ConstraintKind::p_success:
+          value = e.p_success;
+          violation = spec.chance_form == ChanceForm::quantile ? -e.limit_state_quantile
+                                                               : c.limit - e.p_success;
+          break;
+        case ConstraintKind::quantile:
+        case ConstraintKind::mean: {
+          std::vector<double> f = flown_values(c.output);
+          value = c.kind == ConstraintKind::mean ? mean_std(f).mean
+                                                 : interpolated_quantile(f, c.probability);
+          violation = bound(std::abs(c.limit) > 0.0 ? std::abs(c.limit) : 1.0);
+          break;
+        }
+        case ConstraintKind::thrust_to_weight:
+          value = metrics.thrust_to_weight;
+          violation = bound(c.limit);
+          break;
+        case ConstraintKind::wing_loading:
+          value = metrics.wing_loading_N_m2;
+          violation = bound(c.limit);
+          break;
+        case ConstraintKind::stall_speed:
+          value = metrics.stall_speed_m_s;
+          violation = bound(c.limit);
+          break;
+        case ConstraintKind::disk_loading:
+          value = metrics.disk_loading_N_m2;
+          violation = bound(c.limit);
+          break;
+      }
+      e.constraint_values[j] = value;
+      e.violations[j] = violation;
+      e.total_violation += std::max(0.0, violation);
+    }
+    e.feasible = std::all_of(e.violations.begin(), e.violations.end(),
+                             [](double c) { return c <= kFeasibilityTolerance; });
+    return finish();
+  }
+};
+
+RobustEvaluator::RobustEvaluator(const Study& study, uint64_t samples, uint64_t seed, int threads)
+    : impl_(std::make_unique<Impl>(study, samples, seed, threads)) {}
+RobustEvaluator::~RobustEvaluator() = default;
+
+Evaluation RobustEvaluator::evaluate(std::span<const double> x) const {
+  return impl_->run(x, false).evaluation;
+}
+DetailedEvaluation RobustEvaluator::evaluate_detailed(std::span<const double> x) const {
+  return impl_->run(x, true);
+}
+uint64_t RobustEvaluator::samples() const { return impl_->samples; }
+uint64_t RobustEvaluator::seed() const { return impl_->seed; }
+int RobustEvaluator::threads() const { return impl_->threads; }
+
+// ---------------------------------------------------------------------------------------------
+// The NLopt driver
+
+namespace {
+
+nlopt_algorithm nlopt_code(OptimizeAlgorithm a) {
+  switch (a) {
+    case OptimizeAlgorithm::cobyla: return NLOPT_LN_COBYLA;
+    case OptimizeAlgorithm::bobyqa: return NLOPT_LN_BOBYQA;
+    case OptimizeAlgorithm::sbplx: return NLOPT_LN_SBPLX;
+    case OptimizeAlgorithm::direct_l: return NLOPT_GN_DIRECT_L;
+    case OptimizeAlgorithm::isres: return NLOPT_GN_ISRES;
+    case OptimizeAlgorithm::esch: return NLOPT_GN_ESCH;
+    case OptimizeAlgorithm::crs2: return NLOPT_GN_CRS2_LM;
+    case OptimizeAlgorithm::none: break;
+  }
+  return NLOPT_LN_COBYLA;
+}
+
+bool native_constraints(OptimizeAlgorithm a) {
+  return a == OptimizeAlgorithm::cobyla || a == OptimizeAlgorithm::isres;
+}
+
+// How a run treats the constraints.
+enum class Handling { none, native, auglag, penalty };
+
+Handling handling_of(OptimizeAlgorithm a, bool has_constraints) {
+  if (!has_constraints) return Handling::none;
+  if (native_constraints(a)) return Handling::native;
+  return is_global_algorithm(a) ? Handling::penalty : Handling::auglag;
+}
+
+std::string nlopt_result_text(nlopt_result r) {
+  switch (r) {
+    case NLOPT_SUCCESS: return "SUCCESS";
+    case NLOPT_STOPVAL_REACHED: return "STOPVAL_REACHED";
+    case NLOPT_FTOL_REACHED: return "FTOL_REACHED";
+    case NLOPT_XTOL_REACHED: return "XTOL_REACHED";
+    case NLOPT_MAXEVAL_REACHED: return "MAXEVAL_REACHED";
+    case NLOPT_MAXTIME_REACHED: return "MAXTIME_REACHED";
+    case NLOPT_FAILURE: return "FAILURE";
+    case NLOPT_INVALID_ARGS: return "INVALID_ARGS";
+    case NLOPT_OUT_OF_MEMORY: return "OUT_OF_MEMORY";
+    case NLOPT_ROUNDOFF_LIMITED: return "ROUNDOFF_LIMITED";
+    case NLOPT_FORCED_STOP: return "FORCED_STOP";
+    default: return "UNKNOWN";
+  }
+}
+
+// Radical inverse of `index` in base `base` (Halton points for the multistart).
+double radical_inverse(uint64_t index, uint64_t base) {
+  double result = 0.0;
+  double f = 1.0 / static_cast<double>(base);
+  while (index > 0) {
+    result += f * static_cast<double>(index % base);
+    index /= base;
+    f /= static_cast<double>(base);
+  }
+  return result;
+}
+
+uint64_t nth_prime(size_t k) {
+  uint64_t p = 1;
+  for (size_t found = 0; found <= k;) {
+    ++p;
+    bool prime = true;
+    for (uint64_t q = 2; q * q <= p; ++q) {
+      if (p % q == 0) {
+        prime = false;
+        break;
+      }
+    }
+    if (prime) ++found;
+  }
+  return p;
+}
+
+class Driver {
+ public:
+  Driver(const Study& study, const OptimizeOptions& options, OptimizeResult& result)
+      : spec_(study.optimize), options_(options), result_(result),
+        evaluator_(study,
+                   options.inner_samples ? options.inner_samples
+                                         : static_cast<uint64_t>(study.optimize.inner_samples),
+                   options.has_seed ? options.seed
+                                    : static_cast<uint64_t>(study.optimize.has_seed ? study.optimize.seed
+                                                                                    : study.run.seed),
+                   options.threads) {
+    budget_ = options.max_evaluations > 0 ? options.max_evaluations : spec_.max_evaluations;
+    sense_ = spec_.objective.sense == OptimizeSense::minimize ? 1.0 : -1.0;
+    result_.inner_samples = evaluator_.samples();
+    result_.seed = evaluator_.seed();
+    result_.threads = evaluator_.threads();
+    start_time_ = std::chrono::steady_clock::now();
+  }
+
+  void run() {
+    const size_t n = spec_.variables.size();
+    std::vector<double> start_scaled(n);
+    for (size_t k = 0; k < n; ++k) start_scaled[k] = scale(k, spec_.variables[k].start);
+    // The start design first: it sets the objective's scale and is the report's reference.
+    phase_ = OptimizePhase::main;
+    phase_budget_ = 1;
+    evaluate_scaled(start_scaled);
+    const Evaluation& first = result_.history.front();
+    objective_scale_ = first.status == CandidateStatus::evaluated && std::abs(first.objective) > 1e-12
+                           ? std::abs(first.objective)
+                           : 1.0;
+
+    const bool global = is_global_algorithm(spec_.algorithm);
+    // Multistart runs use the main algorithm when it is local, else the local algorithm.
+    const OptimizeAlgorithm local = global ? spec_.local_algorithm : spec_.algorithm;
+    const int starts = local == OptimizeAlgorithm::none ? 0 : spec_.multistart;
+    const bool polish = spec_.local_algorithm != OptimizeAlgorithm::none && spec_.polish_runs > 0;
+    int phases_left = 1 + starts + (polish ? 1 : 0);
+
+    // Main search (a global one gets half of the budget when more phases follow).
+    {
+      const int remaining = budget_ - evaluations();
+      const int share = global && phases_left > 1 ? remaining / 2 : remaining / phases_left;
+      run_nlopt(OptimizePhase::main, spec_.algorithm, start_scaled, spec_.initial_step, share);
+      --phases_left;
+    }
+    // Multistart: local runs from Halton points of the box.
+    for (int m = 0; m < starts && !out_of_time() && evaluations() < budget_; ++m) {
+      std::vector<double> x0(n);
+      for (size_t k = 0; k < n; ++k) x0[k] = radical_inverse(static_cast<uint64_t>(m) + 1, nth_prime(k));
+      const int share = (budget_ - evaluations()) / phases_left;
+      run_nlopt(OptimizePhase::multistart, local, x0, spec_.initial_step, share);
+      --phases_left;
+    }
+    // Polish: the local algorithm restarted from the best design (a fresh trust region or
+    // simplex), until a run no longer improves it, polish_runs times at most.
+    for (int round = 0; polish && round < spec_.polish_runs && !out_of_time() &&
+                        evaluations() < budget_;
+         ++round) {
+      const int best = best_index();
+      std::vector<double> x0(n);
+      for (size_t k = 0; k < n; ++k) x0[k] = scale(k, result_.history[static_cast<size_t>(best)].x[k]);
+      run_nlopt(OptimizePhase::polish, spec_.local_algorithm, x0, spec_.initial_step / 2.0,
+                budget_ - evaluations());
+      if (best_index() == best) break;
+    }
+    result_.best = best_index();
+    result_.seconds = elapsed();
+  }
+
+  int best_index() const {
+    // Feasible: the best objective; else the least total violation (then the best objective).
+    int best = -1;
+    for (size_t i = 0; i < result_.history.size(); ++i) {
+      const Evaluation& e = result_.history[i];
+      if (best < 0) {
+        best = static_cast<int>(i);
+        continue;
+      }
+      const Evaluation& b = result_.history[static_cast<size_t>(best)];
+      bool better = false;
+      if (e.feasible != b.feasible) {
+        better = e.feasible;
+      } else if (e.feasible) {
+        better = sense_ * e.objective < sense_ * b.objective;
+      } else if (e.total_violation != b.total_violation) {
+        better = e.total_violation < b.total_violation;
+      } else {
+        better = e.status == CandidateStatus::evaluated && sense_ * e.objective < sense_ * b.objective;
+      }
+      if (better) best = static_cast<int>(i);
+    }
+    return best;
+  }
+
+  std::string handling_name() const {
+    if (spec_.constraints.empty()) return "none";
+    std::string names;
+    auto add = [&](OptimizeAlgorithm a) {
+      static constexpr const char* kNames[] = {"none", "native", "auglag", "penalty"};
+      const std::string h = kNames[static_cast<int>(handling_of(a, true))];
+      if (names.find(h) == std::string::npos) names += (names.empty() ? "" : "+") + h;
+    };
+    add(spec_.algorithm);
+    if (spec_.local_algorithm != OptimizeAlgorithm::none) add(spec_.local_algorithm);
+    return names;
+  }
+
+  std::vector<double> unscaled(const std::vector<double>& scaled) const {
+    std::vector<double> x(scaled.size());
+    for (size_t k = 0; k < scaled.size(); ++k) x[k] = unscale(k, scaled[k]);
+    return x;
+  }
+
+ private:
+  struct Cached {
+    std::vector<double> x;         // scaled
+    double f = 0.0;                // scaled, minimised
+    std::vector<double> c;         // normalised violations
+  };
+
+  double scale(size_t k, double x) const {
+    const DesignVariable& v = spec_.variables[k];
+    return (x - v.min) / (v.max - v.min);
+  }
+  double unscale(size_t k, double u) const {
+    const DesignVariable& v = spec_.variables[k];
+    const double x = v.min + std::clamp(u, 0.0, 1.0) * (v.max - v.min);
+    return std::clamp(x, v.min, v.max);
+  }
+
+  double elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
+  }
+  bool out_of_time() const { return spec_.max_time_s > 0.0 && elapsed() >= spec_.max_time_s; }
+  int evaluations() const { return static_cast<int>(result_.history.size()); }
+
+  // The optimiser's view of an evaluation: scaled objective (minimised) and violations.
+  Cached view(const std::vector<double>& u, const Evaluation& e) const {
+    Cached c;
+    c.x = u;
+    if (e.status == CandidateStatus::evaluated) {
+      c.f = sense_ * e.objective / objective_scale_;
+      c.c = e.violations;
+    } else {
+      c.f = kUnevaluatedObjective;
+      c.c.assign(spec_.constraints.size(), kUnevaluatedConstraint);
+    }
+    return c;
+  }
+
+  // The optimiser's values at u: from the history when this design was evaluated before
+  // (NLopt asks for the objective and the constraints at the same point, restarts at the best
+  // point, ...), else a new evaluation.
+  Cached evaluate_scaled(const double* u_raw, size_t n) {
+    std::vector<double> u(u_raw, u_raw + n);
+    for (double& v : u) v = std::clamp(v, 0.0, 1.0);
+    const std::vector<double> x = unscaled(u);
+    for (auto it = result_.history.rbegin(); it != result_.history.rend(); ++it) {
+      if (it->x == x) return view(u, *it);
+    }
+    if (evaluations() >= budget_ || phase_evaluations_ >= phase_budget_ || out_of_time()) {
+      // Over the budget or the time: NLopt is being stopped; answer without evaluating.
+      stop_requested_ = true;
+      if (current_ != nullptr) nlopt_force_stop(current_);
+      Evaluation none;
+      none.status = CandidateStatus::invalid;
+      return view(u, none);
+    }
+    Evaluation e = evaluator_.evaluate(x);
+    e.index = evaluations() + 1;
+    e.phase = phase_;
+    result_.history.push_back(std::move(e));
+    ++phase_evaluations_;
+    if (options_.on_evaluation) options_.on_evaluation(result_.history.back());
+    if (phase_evaluations_ >= phase_budget_ && current_ != nullptr) {
+      stop_requested_ = true;
+      nlopt_force_stop(current_);
+    }
+    return view(u, result_.history.back());
+  }
+  Cached evaluate_scaled(const std::vector<double>& u) { return evaluate_scaled(u.data(), u.size()); }
+
+  static double objective_cb(unsigned n, const double* x, double* grad, void* data) {
+    (void)grad;  // derivative-free algorithms only
+    Driver* d = static_cast<Driver*>(data);
+    const Cached c = d->evaluate_scaled(x, n);
+    if (d->handling_ == Handling::penalty) {
+      double p = 0.0;
+      for (double v : c.c) p += std::max(0.0, v);
+      return c.f + d->spec_.penalty_weight * p;
+    }
+    return c.f;
+  }
+
+  static void constraints_cb(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                             void* data) {
+    (void)grad;
+    Driver* d = static_cast<Driver*>(data);
+    const Cached c = d->evaluate_scaled(x, n);
+    for (unsigned j = 0; j < m; ++j) result[j] = c.c[j];
+  }
+
+  void run_nlopt(OptimizePhase phase, OptimizeAlgorithm algorithm, std::vector<double> x0,
+                 double step, int budget) {
+    const unsigned n = static_cast<unsigned>(spec_.variables.size());
+    const unsigned m = static_cast<unsigned>(spec_.constraints.size());
+    OptimizeRunRecord record;
+    record.phase = phase;
+    record.start = unscaled(x0);
+    handling_ = handling_of(algorithm, m > 0);
+    record.algorithm = std::string(optimize_algorithm_name(algorithm));
+    if (handling_ == Handling::auglag) record.algorithm = "auglag(" + record.algorithm + ")";
+    if (handling_ == Handling::penalty) record.algorithm += "+penalty";
+    if (budget < 1) {
+      record.termination = "NO_BUDGET";
+      result_.runs.push_back(record);
+      return;
+    }
+    phase_ = phase;
+    phase_budget_ = budget;
+    phase_evaluations_ = 0;
+    stop_requested_ = false;
+    nlopt_srand(static_cast<unsigned long>(evaluator_.seed()) + 7919u * static_cast<unsigned long>(result_.runs.size()));
+
+    const std::vector<double> lo(n, 0.0), hi(n, 1.0);
+    auto configure = [&](nlopt_opt o, bool local) {
+      nlopt_set_lower_bounds(o, lo.data());
+      nlopt_set_upper_bounds(o, hi.data());
+      // On the scaled variables, xtol_abs is a share of each variable's range.
+      nlopt_set_xtol_abs1(o, spec_.relative_tolerance);
+      nlopt_set_ftol_rel(o, spec_.objective_tolerance);
+      nlopt_set_maxeval(o, budget);
+      if (spec_.max_time_s > 0.0) nlopt_set_maxtime(o, std::max(1e-3, spec_.max_time_s - elapsed()));
+      if (local) nlopt_set_initial_step1(o, step);
+    };
+    nlopt_opt opt = nullptr;
+    if (handling_ == Handling::auglag) {
+      opt = nlopt_create(NLOPT_AUGLAG, n);
+      nlopt_opt sub = nlopt_create(nlopt_code(algorithm), n);
+      configure(sub, true);
+      nlopt_set_local_optimizer(opt, sub);
+      nlopt_destroy(sub);
+      configure(opt, false);
+    } else {
+      opt = nlopt_create(nlopt_code(algorithm), n);
+      configure(opt, !is_global_algorithm(algorithm));
+    }
+    if (opt == nullptr) throw std::runtime_error("NLopt: cannot create the optimiser");
+    current_ = opt;
+    nlopt_set_min_objective(opt, &Driver::objective_cb, this);
+    if (handling_ == Handling::native || handling_ == Handling::auglag) {
+      const std::vector<double> tol(m, 0.0);
+      nlopt_add_inequality_mconstraint(opt, m, &Driver::constraints_cb, this, tol.data());
+    }
+    double f = 0.0;
+    const nlopt_result r = nlopt_optimize(opt, x0.data(), &f);
+    current_ = nullptr;
+    nlopt_destroy(opt);
+    record.nlopt_result = static_cast<int>(r);
+    record.termination = nlopt_result_text(r);
+    if (r == NLOPT_FORCED_STOP && stop_requested_) {
+      record.termination = out_of_time() ? "MAXTIME_REACHED" : "MAXEVAL_REACHED";
+    }
+    record.evaluations = phase_evaluations_;
+    result_.runs.push_back(record);
+  }
+
+  const OptimizeSpec& spec_;
+  const OptimizeOptions& options_;
+  OptimizeResult& result_;
+  RobustEvaluator evaluator_;
+  int budget_ = 0;
+  double sense_ = 1.0;
+  double objective_scale_ = 1.0;
+  OptimizePhase phase_ = OptimizePhase::main;
+  int phase_budget_ = 0;
+  int phase_evaluations_ = 0;
+  bool stop_requested_ = false;
+  Handling handling_ = Handling::none;
+  nlopt_opt current_ = nullptr;
+  std::chrono::steady_clock::time_point start_time_;
+};
+
+std::string number_text(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+}  // namespace
+
+OptimizeResult optimize_study(const Study& study, const OptimizeOptions& options) {
+  if (!study.optimize.present) {
+    throw InputError((study.source_path.empty() ? std::string("study") : study.source_path) +
+                     ": has no [optimize] section; `h2vtol optimize` needs one (see "
+                     "studies/robust_design.toml)");
+  }
+  if (options.max_evaluations < 0) throw InputError("--max-evaluations must be >= 1");
+  const OptimizeSpec& spec = study.optimize;
+  OptimizeResult result;
+  Driver driver(study, options, result);
+  result.constraint_handling = driver.handling_name();
+  driver.run();
+  const Evaluation& best = result.best_evaluation();
+  result.feasible = best.feasible;
+
+  // The best design's study (its values set; the next optimize starts there).
+  result.best_study = study;
+  for (size_t k = 0; k < spec.variables.size(); ++k) {
+    spec.variables[k].field->set_real(result.best_study, best.x[k]);
+    result.best_study.optimize.variables[k].start = best.x[k];
+  }
+  if (result.feasible) {
+    result.message = "best design feasible (evaluation " + std::to_string(best.index) + " of " +
+                     std::to_string(result.history.size()) + ")";
+  } else {
+    std::string violated;
+    if (best.status != CandidateStatus::evaluated) {
+      violated = "no candidate could be evaluated (" + best.message + ")";
+    } else {
+      for (size_t j = 0; j < spec.constraints.size(); ++j) {
+        if (best.violations[j] > kFeasibilityTolerance) {
+          violated += (violated.empty() ? "" : ", ") + spec.constraints[j].name + " (limit " +
+                      number_text(spec.constraints[j].limit) + ", value " +
+                      number_text(best.constraint_values[j]) + ")";
+        }
+      }
+    }
+    result.message = "no feasible design within the bounds after " +
+                     std::to_string(result.history.size()) +
+                     " evaluations: the least infeasible design is reported; violated: " + violated;
+  }
+
+  // In-sample detail of the best design, and the honest answer on a fresh sample.
+  {
+    const RobustEvaluator in_sample(study, result.inner_samples, result.seed, options.threads);
+    result.best_detail = in_sample.evaluate_detailed(best.x);
+    result.best_detail.evaluation.index = best.index;
+    result.best_detail.evaluation.phase = best.phase;
+  }
+  if (options.check) {
+    const auto t0 = std::chrono::steady_clock::now();
+    result.check_seed = spec.has_check_seed ? static_cast<uint64_t>(spec.check_seed)
+                                            : (result.seed + 1) % 2147483648ull;
+    const uint64_t n = options.check_samples ? options.check_samples
+                                             : static_cast<uint64_t>(spec.check_samples);
+    const RobustEvaluator fresh(study, n, result.check_seed, options.threads);
+    result.check = fresh.evaluate_detailed(best.x);
+    result.check.evaluation.phase = OptimizePhase::check;
+    result.has_check = true;
+    result.check_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return result;
+}
+
+}  // namespace h2vtol

@@ -1,0 +1,188 @@
+#include "h2vtol/engine/exec/run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "h2vtol/engine/exec/sample_loop.hpp"
+#include "h2vtol/models/error.hpp"
+
+namespace h2vtol {
+namespace {
+
+// Results of a block of consecutive samples, with the block's own statistics.
+struct Block {
+  std::vector<double> inputs;    // [input][row]
+  std::vector<double> outputs;   // [output][row]
+  std::vector<uint8_t> status;
+  std::vector<uint32_t> failures;
+  std::vector<Moments> moments;
+  std::vector<QuantileSketch> sketches;
+  uint64_t successes = 0;
+  uint64_t trials = 0;
+  std::array<uint64_t, kStatusCount> status_counts{};
+  std::array<uint64_t, kFailureBitCount> failure_counts{};
+
+  void reset(uint64_t rows, int n_inputs, int n_outputs) {
+    inputs.assign(static_cast<size_t>(n_inputs) * rows, 0.0);
+    outputs.assign(static_cast<size_t>(n_outputs) * rows, 0.0);
+    status.assign(rows, 0);
+    failures.assign(rows, 0);
+    moments.assign(static_cast<size_t>(n_outputs), Moments{});
+    sketches.resize(static_cast<size_t>(n_outputs));
+    for (QuantileSketch& sk : sketches) sk.clear();
+    successes = trials = 0;
+    status_counts.fill(0);
+    failure_counts.fill(0);
+  }
+};
+
+// The kernel over the block's rows: values into the columns, statistics into the block's own.
+void compute_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block& b) {
+  const int d = static_cast<int>(kernel.input_fields().size());
+  const int k_out = static_cast<int>(kernel.outputs().size());
+  const int k_flown = kernel.flown_outputs();
+  b.reset(n, d, k_out);
+  ScratchValues in_scratch(d);
+  ScratchValues out_scratch(k_out);
+  double* in = in_scratch.data();
+  double* out = out_scratch.data();
+  for (uint64_t j = 0; j < n; ++j) {
+    std::fill(out, out + k_out, 0.0);
+    const SampleOutcome r = kernel.evaluate(first + j, in, out);
+    for (int k = 0; k < d; ++k) b.inputs[static_cast<size_t>(k) * n + j] = in[k];
+    for (int k = 0; k < k_out; ++k) b.outputs[static_cast<size_t>(k) * n + j] = out[k];
+    b.trials += r.trials;
+    b.successes += r.successes;
+    b.status[j] = static_cast<uint8_t>(r.status);
+    b.failures[j] = r.failures;
+    ++b.status_counts[static_cast<int>(r.status)];
+    for (int bit = 0; bit < kFailureBitCount; ++bit) {
+      if (r.failures & (1u << bit)) ++b.failure_counts[bit];
+    }
+    if (flown(r.status)) {
+      for (int k = 0; k < k_flown; ++k) {
+        b.moments[k].add(out[k]);
+        b.sketches[k].add(out[k]);
+      }
+    }
+    for (int k = k_flown; k < k_out; ++k) {  // nested: every design's p_success
+      b.moments[k].add(out[k]);
+      b.sketches[k].add(out[k]);
+    }
+  }
+}
+
+void print_progress(uint64_t done, uint64_t total, double seconds, bool final_line) {
+  const double rate = seconds > 0 ? static_cast<double>(done) / seconds : 0.0;
+  const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
+  const int width = 30;
+  const int filled = total ? static_cast<int>(width * static_cast<double>(done) / static_cast<double>(total)) : width;
+  std::string bar(static_cast<size_t>(filled), '#');
+  bar.resize(width, ' ');
+  std::fprintf(stderr, "\r[%s] %5.1f%% %llu/%llu  %.3g samples/s  ETA %.0f s%s", bar.c_str(),
+               total ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0,
+               static_cast<unsigned long long>(done), static_cast<unsigned long long>(total), rate,
+               eta, final_line ? "\n" : "");
+  std::fflush(stderr);
+}
+
+}  // namespace
+
+RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink) {
+  RunResult result;
+  result.kind = study.run.kind;
+  result.samples = options.samples ? options.samples : static_cast<uint64_t>(study.run.samples);
+  result.seed = options.has_seed ? options.seed : static_cast<uint64_t>(study.run.seed);
+  if (options.chunk < 1) throw InputError("--chunk must be >= 1");
+
+  const std::unique_ptr<SampleKernel> kernel = make_kernel(study, result.samples, result.seed);
+  if (const NominalDesign* nominal = kernel->nominal()) {
+    result.has_nominal = true;
+    result.nominal = nominal->sizing;
+  }
+  RunLayout layout;
+  layout.samples = result.samples;
+  layout.input_fields = kernel->input_fields();
+  layout.outputs = kernel->outputs();
+  for (const OutputColumn& c : layout.outputs) {
+    OutputStatistics o;
+    o.name = c.name;
+    o.unit = c.unit;
+    result.outputs.push_back(std::move(o));
+  }
+  const int n_out = static_cast<int>(layout.outputs.size());
+  const uint64_t block = kernel->block_size(options.chunk);
+
+  const SampleLoop loop(options.threads);
+  result.threads = loop.threads();
+  if (sink) sink->begin(study, layout, result);
+
+  // One block per slot of the loop, reused: memory does not grow with N.
+  std::vector<Block> blocks(static_cast<size_t>(loop.slots()));
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  double last_progress = -1.0;
+  uint64_t done = 0;
+  loop.run(
+      result.samples, block,
+      [&](int slot, uint64_t first, uint64_t n) {
+        compute_block(*kernel, first, n, blocks[static_cast<size_t>(slot)]);
+      },
+      [&](int slot, uint64_t first, uint64_t n) {
+        const Block& b = blocks[static_cast<size_t>(slot)];
+        if (sink) {
+          sink->block(first, n, b.inputs.data(), b.outputs.data(), b.status.data(),
+                      b.failures.data());
+        }
+        for (int k = 0; k < n_out; ++k) {
+          result.outputs[k].moments.merge(b.moments[k]);
+          result.outputs[k].sketch.merge(b.sketches[k]);
+        }
+        result.successes += b.successes;
+        result.trials += b.trials;
+        for (int s = 0; s < kStatusCount; ++s) result.status_counts[s] += b.status_counts[s];
+        for (int f = 0; f < kFailureBitCount; ++f) result.failure_counts[f] += b.failure_counts[f];
+        done += n;
+        if (options.progress) {
+          const double t = elapsed();
+          if (t - last_progress > 0.2) {
+            print_progress(done, result.samples, t, false);
+            last_progress = t;
+          }
+        }
+      });
+  result.seconds = elapsed();
+  if (options.progress) print_progress(done, result.samples, result.seconds, true);
+  result.wilson = wilson_interval(result.successes, result.trials);
+  result.clopper_pearson = clopper_pearson_interval(result.successes, result.trials);
+  if (sink) sink->finish(study, result);
+  return result;
+}
+
+bool check_expectations(const Study& study, const RunResult& r, std::string* message) {
+  bool ok = true;
+  char buf[256];
+  if (study.expect.has_p_success_min && r.wilson.lo < study.expect.p_success_min) {
+    std::snprintf(buf, sizeof buf,
+                  "expect.p_success_min = %g not demonstrated: p_success = %.5f, 95 %% interval "
+                  "[%.5f, %.5f]\n",
+                  study.expect.p_success_min, r.p_success(), r.wilson.lo, r.wilson.hi);
+    *message += buf;
+    ok = false;
+  }
+  if (study.expect.has_p_success_max && r.wilson.hi > study.expect.p_success_max) {
+    std::snprintf(buf, sizeof buf,
+                  "expect.p_success_max = %g not demonstrated: p_success = %.5f, 95 %% interval "
+                  "[%.5f, %.5f]\n",
+                  study.expect.p_success_max, r.p_success(), r.wilson.lo, r.wilson.hi);
+    *message += buf;
+    ok = false;
+  }
+  return ok;
+}
+
+}  // namespace h2vtol

@@ -1,0 +1,71 @@
+#include "h2vtol/engine/exec/sample_loop.hpp"
+
+#include <tbb/concurrent_queue.h>
+#include <tbb/info.h>
+#include <tbb/parallel_pipeline.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <vector>
+
+namespace h2vtol {
+
+struct SampleLoop::Arena {
+  explicit Arena(int threads) : arena(threads) {}
+  tbb::task_arena arena;
+};
+
+SampleLoop::SampleLoop(int threads)
+    : threads_(threads > 0 ? threads : tbb::info::default_concurrency()),
+      arena_(std::make_unique<Arena>(threads_)) {}
+
+SampleLoop::~SampleLoop() = default;
+
+void SampleLoop::execute(const std::function<void()>& f) const { arena_->arena.execute(f); }
+
+void SampleLoop::run(uint64_t samples, uint64_t block, const BlockFunction& compute,
+                     const BlockFunction& consume) const {
+  struct Token {
+    int slot;
+    uint64_t first;
+    uint64_t n;
+  };
+  block = std::max<uint64_t>(block, 1);
+  const int tokens = slots();
+  // Free slots: a block takes one when it starts and gives it back after its consume.
+  tbb::concurrent_queue<int> free_slots;
+  for (int s = 0; s < tokens; ++s) free_slots.push(s);
+  std::vector<Token> storage(static_cast<size_t>(tokens));
+  uint64_t next = 0;
+  arena_->arena.execute([&] {
+    tbb::parallel_pipeline(
+        static_cast<size_t>(tokens),
+        tbb::make_filter<void, Token*>(
+            tbb::filter_mode::serial_in_order,
+            [&](tbb::flow_control& fc) -> Token* {
+              if (next >= samples) {
+                fc.stop();
+                return nullptr;
+              }
+              int slot = 0;
+              // Never empty: the pipeline has as many tokens as slots.
+              while (!free_slots.try_pop(slot)) {
+              }
+              Token* t = &storage[static_cast<size_t>(slot)];
+              *t = {slot, next, std::min(block, samples - next)};
+              next += t->n;
+              return t;
+            }) &
+            tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel,
+                                             [&](Token* t) {
+                                               compute(t->slot, t->first, t->n);
+                                               return t;
+                                             }) &
+            tbb::make_filter<Token*, void>(tbb::filter_mode::serial_in_order, [&](Token* t) {
+              consume(t->slot, t->first, t->n);
+              free_slots.push(t->slot);
+            }));
+  });
+}
+
+}  // namespace h2vtol

@@ -1,0 +1,25 @@
+#pragma once
+// The transition time history of h2vtol simulate (format "h2vtol-transition", layout in
+// results/README.md): recorded by an observer of the simulation, written as HDF5.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "h2vtol/engine/evaluation/design.hpp"
+#include "h2vtol/models/transition.hpp"
+
+namespace h2vtol {
+
+struct TransitionHistory : TransitionObserver {
+  std::vector<double> t;
+  std::array<std::vector<double>, 12> x;
+  std::vector<double> thrust, command, tilt, elevator, power, airspeed;
+  std::vector<double> saturated;  // 0 or 1 (float64, as results/README.md documents)
+  void record(const TransitionSample& s) override;
+};
+
+// Writes the history to `path` through "<path>.partial", renamed only when complete.
+void write_transition_history(const std::string& path, const FlightDesign& design,
+                              const TransitionResult& result, const TransitionHistory& history);
+
+}  // namespace h2vtol

@@ -1,0 +1,96 @@
+#include "h2vtol/engine/io/results_file.hpp"
+
+#include "h2vtol/engine/study/fields.hpp"
+
+namespace h2vtol {
+
+ResultsFile::ResultsFile(std::string path, bool compress)
+    : path_(std::move(path)), compress_(compress) {
+  // The names of /status codes and /failure_modes bits (index = code, bit).
+  for (int s = 0; s < kStatusCount; ++s) status_names_.emplace_back(status_name(s));
+  for (int b = 0; b < kFailureBitCount; ++b) bit_names_.emplace_back(failure_bit_name(b));
+}
+
+ResultsFile::~ResultsFile() = default;
+
+void ResultsFile::begin(const Study& study, const RunLayout& layout, const RunResult& result) {
+  std::vector<H5Column> inputs, outputs;
+  for (int k : layout.input_fields) {
+    const SampledField& sf = study.sampled[k];
+    H5Column c{sf.path, std::string(sf.field->unit), {}};
+    c.extra_string_attrs = {"distribution", distribution_kind_name(sf.distribution.kind)};
+    if (sf.field->type == FieldType::choice) {
+      std::string names;
+      for (size_t i = 0; i < sf.field->choices.size(); ++i) {
+        names += (i ? "," : "") + std::string(sf.field->choices[i]);
+      }
+      c.extra_string_attrs.push_back("choices");
+      c.extra_string_attrs.push_back(names);
+    }
+    inputs.push_back(std::move(c));
+  }
+  for (const OutputStatistics& o : result.outputs) outputs.push_back({o.name, o.unit, {}});
+  // HDF5 chunks of 65536 rows (512 KiB of float64), whatever the block size.
+  writer_ = std::make_unique<H5ResultWriter>(path_, layout.samples, uint64_t{1} << 16, compress_,
+                                             inputs, outputs, status_names_, bit_names_);
+}
+
+void ResultsFile::block(uint64_t first, uint64_t n, const double* inputs, const double* outputs,
+                        const uint8_t* status, const uint32_t* failures) {
+  writer_->write_block(first, n, inputs, outputs, status, failures);
+}
+
+void ResultsFile::finish(const Study& study, const RunResult& result) {
+  const std::vector<std::string>& status_names = status_names_;
+  const std::vector<std::string>& bit_names = bit_names_;
+  writer_->root_string_attribute("h2vtol_version", H2VTOL_VERSION);
+  writer_->root_string_attribute("format_version", "1.0");
+  writer_->root_string_attribute("study_toml", study_to_toml(study));
+  writer_->root_string_attribute("study_name", study.name);
+  writer_->root_string_attribute("study_kind", study_kind_name(study.run.kind));
+  writer_->root_uint64_attribute("seed", result.seed);
+  writer_->root_string_attribute("sampler", sampler_kind_name(study.run.sampler));
+  writer_->root_uint64_attribute("samples", result.samples);
+  if (study.run.kind == StudyKind::nested) {
+    writer_->root_uint64_attribute("inner_samples", static_cast<uint64_t>(study.run.inner_samples));
+  }
+  writer_->root_string_attribute("created_utc", utc_now());
+  writer_->dataset("/summary/p_success", {result.p_success()},
+                  {"units", "-", "meaning",
+                   study.run.kind == StudyKind::nested
+                       ? "share of all inner flights (every design) that succeeded"
+                       : "share of samples with status success"});
+  writer_->dataset("/summary/p_success_ci95", {result.wilson.lo, result.wilson.hi},
+                  {"units", "-", "method", "Wilson score, 95 %"});
+  writer_->dataset("/summary/p_success_ci95_clopper_pearson",
+                  {result.clopper_pearson.lo, result.clopper_pearson.hi},
+                  {"units", "-", "method", "Clopper-Pearson exact, 95 %"});
+  writer_->dataset_u64("/summary/trials", {result.trials});
+  writer_->dataset_u64("/summary/successes", {result.successes});
+  std::vector<uint64_t> status_counts(result.status_counts.begin(), result.status_counts.end());
+  std::vector<uint64_t> failure_counts(result.failure_counts.begin(), result.failure_counts.end());
+  writer_->dataset_u64("/summary/status_counts", status_counts, status_names);
+  writer_->dataset_u64("/summary/failure_mode_counts", failure_counts, bit_names);
+  const std::vector<double> probs(kSummaryQuantiles.begin(), kSummaryQuantiles.end());
+  for (const OutputStatistics& o : result.outputs) {
+    const std::string g = "/summary/outputs/" + o.name + "/";
+    writer_->dataset(g + "count", {static_cast<double>(o.moments.count)}, {"units", "-"});
+    writer_->dataset(g + "mean", {o.moments.mean}, {"units", o.unit});
+    writer_->dataset(g + "std", {o.moments.std()}, {"units", o.unit});
+    writer_->dataset(g + "min", {o.moments.count ? o.moments.min : 0.0}, {"units", o.unit});
+    writer_->dataset(g + "max", {o.moments.count ? o.moments.max : 0.0}, {"units", o.unit});
+    std::vector<double> q;
+    for (double p : probs) q.push_back(o.sketch.quantile(p));
+    writer_->dataset(g + "quantiles", q, {"units", o.unit}, "probabilities", probs);
+  }
+  writer_->commit();
+}
+
+RunResult run_study_to_file(const Study& study, const RunOptions& options, const std::string& path,
+                            bool compress) {
+  if (path.empty()) return run_study(study, options);
+  ResultsFile file(path, compress);
+  return run_study(study, options, &file);
+}
+
+}  // namespace h2vtol

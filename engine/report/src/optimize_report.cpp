@@ -1,0 +1,154 @@
+#include "h2vtol/engine/report/optimize_report.hpp"
+
+#include "h2vtol/engine/report/format.hpp"
+#include "h2vtol/engine/study/fields.hpp"
+
+namespace h2vtol {
+namespace {
+
+std::string unit_suffix(std::string_view unit) {
+  return unit == "-" ? std::string() : " " + std::string(unit);
+}
+
+std::string bound_text(const OptimizeConstraint& c) {
+  return format_printf("%s %.6g", c.is_max ? "<=" : ">=", c.limit);
+}
+
+std::string p_line(const char* label, const DetailedEvaluation& d, uint64_t seed, bool with_cp) {
+  const Evaluation& e = d.evaluation;
+  std::string s = format_printf("  %-14s N = %-9llu seed %-11llu P(success) = %.5f  95%% CI [%.5f, %.5f] (Wilson)",
+                      label, static_cast<unsigned long long>(e.trials),
+                      static_cast<unsigned long long>(seed), e.p_success, d.wilson.lo, d.wilson.hi);
+  if (with_cp) s += format_printf(", [%.5f, %.5f] (Clopper-Pearson)", d.clopper_pearson.lo, d.clopper_pearson.hi);
+  return s + format_printf(", %llu of %llu\n", static_cast<unsigned long long>(e.successes),
+                 static_cast<unsigned long long>(e.trials));
+}
+
+}  // namespace
+
+std::string optimize_evaluation_line(const Study& study, const Evaluation& e) {
+  const OptimizeSpec& spec = study.optimize;
+  std::string s = format_printf("eval %4d %-10s x = [", e.index, std::string(optimize_phase_name(static_cast<int>(e.phase))).c_str());
+  for (size_t k = 0; k < e.x.size(); ++k) s += format_printf("%s%.6g", k ? ", " : "", e.x[k]);
+  s += "]";
+  if (e.status != CandidateStatus::evaluated) {
+    return s + "  " + std::string(candidate_status_name(static_cast<int>(e.status))) + ": " + e.message + "\n";
+  }
+  s += format_printf("  %s = %.6g%s  p = %.5f", objective_description(spec.objective).c_str(), e.objective,
+           unit_suffix(output_unit(spec.objective.output)).c_str(), e.p_success);
+  s += format_printf("  Q_g = %+.4g", e.limit_state_quantile);
+  s += e.feasible ? "  feasible" : format_printf("  violation %.3g", e.total_violation);
+  return s + format_printf("  (%.0f ms)\n", e.seconds * 1e3);
+}
+
+std::string optimize_summary_text(const Study& study, const OptimizeResult& r) {
+  const OptimizeSpec& spec = study.optimize;
+  std::string out;
+  out += "h2vtol optimize: " + study.name +
+         (study.source_path.empty() ? "" : " (" + study.source_path + ")") + "\n";
+  out += format_printf("objective: %s %s; %zu variable%s, %zu constraint%s\n",
+             spec.objective.sense == OptimizeSense::minimize ? "minimize" : "maximize",
+             objective_description(spec.objective).c_str(), spec.variables.size(),
+             spec.variables.size() == 1 ? "" : "s", spec.constraints.size(),
+             spec.constraints.size() == 1 ? "" : "s");
+  out += format_printf("algorithm: %s", std::string(optimize_algorithm_name(spec.algorithm)).c_str());
+  if (spec.local_algorithm != OptimizeAlgorithm::none && spec.polish_runs > 0) {
+    out += format_printf(", polish %s (%d restarts at most)",
+               std::string(optimize_algorithm_name(spec.local_algorithm)).c_str(), spec.polish_runs);
+  }
+  if (spec.multistart > 0) out += format_printf(", multistart %d", spec.multistart);
+  out += format_printf("; constraints: %s; chance form: %s\n", r.constraint_handling.c_str(),
+             std::string(chance_form_name(spec.chance_form)).c_str());
+  out += format_printf("estimator: sample average over N = %llu inner samples, seed %llu, the same (common "
+             "random numbers) for every candidate; %d thread%s\n",
+             static_cast<unsigned long long>(r.inner_samples), static_cast<unsigned long long>(r.seed),
+             r.threads, r.threads == 1 ? "" : "s");
+  for (const OptimizeRunRecord& run : r.runs) {
+    out += format_printf("run %-10s %-22s %-16s %d evaluations\n",
+               std::string(optimize_phase_name(static_cast<int>(run.phase))).c_str(),
+               run.algorithm.c_str(), run.termination.c_str(), run.evaluations);
+  }
+  out += format_printf("%zu evaluations in %.2f s (%.1f ms each)\n", r.history.size(), r.seconds,
+             r.history.empty() ? 0.0 : 1e3 * r.seconds / static_cast<double>(r.history.size()));
+  out += r.message + "\n";
+
+  const Evaluation& b = r.best_evaluation();
+  const Evaluation& s0 = r.history.front();
+  out += format_printf("\n%s design (evaluation %d, %s)\n", r.feasible ? "Best" : "Least infeasible", b.index,
+             std::string(optimize_phase_name(static_cast<int>(b.phase))).c_str());
+  out += format_printf("  %-34s %12s %12s %12s %12s  %s\n", "variable", "start", "best", "min", "max", "unit");
+  for (size_t k = 0; k < spec.variables.size(); ++k) {
+    const DesignVariable& v = spec.variables[k];
+    out += format_printf("  %-34s %12.6g %12.6g %12.6g %12.6g  %s\n", v.path.c_str(), s0.x[k], b.x[k], v.min,
+               v.max, std::string(v.field->unit).c_str());
+  }
+  const std::string unit = unit_suffix(output_unit(spec.objective.output));
+  if (s0.status == CandidateStatus::evaluated) {
+    out += format_printf("  %s: start %.6g%s -> best %.6g%s\n", objective_description(spec.objective).c_str(),
+               s0.objective, unit.c_str(), b.objective, unit.c_str());
+  } else {
+    out += format_printf("  %s: best %.6g%s (the start could not be evaluated: %s)\n",
+               objective_description(spec.objective).c_str(), b.objective, unit.c_str(),
+               s0.message.c_str());
+  }
+  if (b.status == CandidateStatus::evaluated) {
+    out += format_printf("  nominal design: %.5f kg takeoff, %.6f kg hydrogen loaded\n",
+               b.nominal_takeoff_mass_kg, b.hydrogen_loaded_kg);
+  }
+  if (!spec.constraints.empty()) {
+    out += format_printf("  %-34s %12s %14s %12s\n", "constraint (in-sample)", "value", "bound", "violation");
+    for (size_t j = 0; j < spec.constraints.size(); ++j) {
+      const OptimizeConstraint& c = spec.constraints[j];
+      out += format_printf("  %-34s %12.6g %14s %12.3g  %s\n", c.name.c_str(), b.constraint_values[j],
+                 bound_text(c).c_str(), b.violations[j],
+                 b.violations[j] <= kFeasibilityTolerance ? "ok" : "VIOLATED");
+      if (c.kind == ConstraintKind::p_success) {
+        out += format_printf("    the optimiser's form (%s): %s\n", std::string(chance_form_name(spec.chance_form)).c_str(),
+                   spec.chance_form == ChanceForm::quantile
+                       ? format_printf("Q_%.4g(limit state) = %+.5g >= 0", 1.0 - c.limit, b.limit_state_quantile).c_str()
+                       : format_printf("successes / N = %.5f >= %.4g", b.p_success, c.limit).c_str());
+      }
+    }
+  }
+
+  out += "\nProbability of success of the best design\n";
+  out += p_line("in-sample", r.best_detail, r.seed, false);
+  if (r.has_check) {
+    out += p_line("out-of-sample", r.check, r.check_seed, true);
+    out += format_printf("  (in-sample: the optimiser's own sample, which the search can flatter; out-of-sample: "
+               "a fresh independent sample, %.2f s)\n", r.check_seconds);
+    const double target = p_success_target(spec);
+    bool has_target = false;
+    for (const OptimizeConstraint& c : spec.constraints) has_target |= c.kind == ConstraintKind::p_success;
+    if (has_target) {
+      out += format_printf("  target %.4g: out-of-sample estimate %s the target; its 95 %% interval %s it\n", target,
+                 r.check.evaluation.p_success >= target ? "meets" : "falls short of",
+                 r.check.wilson.lo >= target  ? "lies above"
+                 : r.check.wilson.hi < target ? "lies below"
+                                              : "contains");
+    }
+    const DetailedEvaluation& c = r.check;
+    out += "  failure modes (out-of-sample):";
+    bool any = false;
+    for (int f = 0; f < kFailureBitCount; ++f) {
+      if (c.failure_counts[f]) {
+        out += format_printf(" %s %.3f %%;", std::string(failure_bit_name(f)).c_str(),
+                   100.0 * static_cast<double>(c.failure_counts[f]) / static_cast<double>(c.evaluation.trials));
+        any = true;
+      }
+    }
+    out += any ? "\n" : " none\n";
+  }
+  const DetailedEvaluation& stats = r.has_check ? r.check : r.best_detail;
+  out += format_printf("\nOutputs of the best design (%s, flown samples)\n", r.has_check ? "out-of-sample" : "in-sample");
+  out += format_printf("  %-24s %6s %12s %12s %12s %12s %12s %12s\n", "output", "unit", "mean", "std", "q05",
+             "q50", "q95", "q99");
+  for (const OutputSummary& o : stats.outputs) {
+    out += format_printf("  %-24s %6s %12.6g %12.6g %12.6g %12.6g %12.6g %12.6g\n", o.name.c_str(),
+               o.unit.c_str(), o.mean, o.std, o.quantiles[0], o.quantiles[1], o.quantiles[2],
+               o.quantiles[3]);
+  }
+  return out;
+}
+
+}  // namespace h2vtol

@@ -1,0 +1,81 @@
+#pragma once
+// What a study's samples store: the outputs of each study kind with their units, the /status
+// codes and the /failure_modes bits (HDF5 layout in results/README.md), and the quantiles every
+// summary reports. Names only: the criteria and kernels that set them are in engine/evaluation.
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+namespace h2vtol {
+
+// Outputs stored per sample (HDF5 /outputs/<name>).
+enum class Output : int {
+  takeoff_mass_kg,
+  hydrogen_loaded_kg,
+  hydrogen_used_kg,
+  hydrogen_margin_kg,
+  mission_energy_Wh,
+  hover_power_W,
+  cruise_power_W,
+  peak_power_W,
+  battery_energy_used_Wh,
+  thrust_to_weight,
+  tank_mass_kg,
+  mission_time_min,
+};
+inline constexpr int kOutputCount = 12;
+std::string_view output_name(int output);
+std::string_view output_unit(int output);
+
+// /status codes.
+enum class SampleStatus : uint8_t {
+  success = 0,
+  criteria_failed = 1,       // flown (or sized), but a success criterion failed
+  sizing_max_iterations = 2,
+  sizing_diverged = 3,
+  mission_infeasible = 4,    // a headwind at or above the airspeed
+  input_out_of_range = 5,    // a sampled value outside its field's allowed range
+};
+inline constexpr int kStatusCount = 6;
+std::string_view status_name(int status);
+
+// /failure_modes bits.
+enum FailureBit : uint32_t {
+  kFailHydrogen = 1u << 0,        // hydrogen carried < used + landing reserve
+  kFailPower = 1u << 1,           // peak power > fuel cell rating + battery.max_power_W
+  kFailBatteryEnergy = 1u << 2,   // battery energy above the rating > its capacity
+  kFailThrustToWeight = 1u << 3,  // T_max / W < requirements.min_thrust_to_weight
+  kFailStall = 1u << 4,           // cruise (or loiter) C_L above C_L,max
+  kFailWind = 1u << 5,            // ground speed <= 0 on a leg
+  kFailSizing = 1u << 6,          // design_space: the sizing loop did not converge
+  kFailInput = 1u << 7,           // a sampled value outside its field's range
+  kFailFuelCellCurve = 1u << 8,   // a segment above the polarization curve's maximum power
+  // study.kind = "transition" (seed 6.2.2 limits):
+  kFailTransitionAltitude = 1u << 9,    // altitude loss > transition.max_altitude_loss_m
+  kFailTransitionPitch = 1u << 10,      // |theta| > transition.max_pitch_deg
+  kFailTransitionSaturation = 1u << 11, // saturated longer than transition.max_saturation_time_s
+  kFailTransitionNotReached = 1u << 12, // cruise not reached within transition.max_time_s
+  kFailTransitionDiverged = 1u << 13,   // the state left the envelope
+};
+inline constexpr int kFailureBitCount = 14;
+std::string_view failure_bit_name(int bit);
+
+// study.kind = "transition": outputs (HDF5 /outputs/<name>) of one simulated transition.
+enum class TransitionOutput : int {
+  takeoff_mass_kg,
+  time_to_cruise_s,
+  transition_energy_Wh,
+  altitude_loss_m,
+  altitude_gain_m,
+  max_pitch_deg,
+  saturation_time_s,
+  final_airspeed_m_s,
+};
+inline constexpr int kTransitionOutputCount = 8;
+std::string_view transition_output_name(int output);
+std::string_view transition_output_unit(int output);
+
+// The quantiles of every output summary (run, optimize): 5, 50, 95 and 99 %.
+inline constexpr std::array<double, 4> kSummaryQuantiles = {0.05, 0.50, 0.95, 0.99};
+
+}  // namespace h2vtol

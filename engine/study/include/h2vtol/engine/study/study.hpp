@@ -1,0 +1,178 @@
+#pragma once
+// A study: what a study file says, after defaults and overrides, as the models' parameter structs.
+#include <string>
+#include <vector>
+
+#include "h2vtol/engine/uq/distributions.hpp"
+#include "h2vtol/engine/uq/sampler.hpp"
+#include "h2vtol/engine/study/optimize_spec.hpp"
+
+#include "h2vtol/models/aircraft.hpp"
+#include "h2vtol/models/atmosphere.hpp"
+#include "h2vtol/models/mission.hpp"
+#include "h2vtol/models/sizing.hpp"
+
+namespace h2vtol {
+
+struct Requirements {
+  double min_thrust_to_weight = 1.5;     // seed 12.4
+  double landing_reserve_fraction = 0.1;  // hydrogen left at landing, share of the hydrogen used
+};
+
+// What a study does (study.kind): size one design; sample designs and size each
+// (design_space); size the nominal design once and fly it with sampled as-built and as-flown
+// values (reliability); or both, an inner reliability sample per sampled design (nested).
+// transition: size the nominal design once and fly its hover-to-cruise transition (6-DOF) with
+// sampled mass, CG, inertia, wind and gust values.
+enum class StudyKind { sizing, design_space, reliability, nested, transition };
+
+struct RunParams {
+  StudyKind kind = StudyKind::sizing;
+  int samples = 1000;        // samples (nested: outer designs)
+  int seed = 1;
+  SamplerKind sampler = SamplerKind::monte_carlo;
+  int inner_samples = 1000;  // nested: reliability samples per design
+};
+
+// Coefficients of eq. (52): the published AeroStak fit, or the fuel_cell.polarization.* fields.
+enum class PolarizationPreset { aerostak_200w, custom };
+
+// The 6-DOF model's fields beyond the sizing model (geometry of seed 2.3, aerodynamic
+// derivatives of eq. 32-34 and the elevator, the transition of section 6.2 and its limits).
+// Angles are in degrees here (as a study file gives them) and converted where the model is built.
+enum class TransitionModel { hover_power, simulated };  // segment 2 of the mission
+enum class GustAxis { vertical, longitudinal, lateral };
+enum class TiltScheduleChoice { smoothstep, linear };
+
+struct FlightStudyParams {
+  double front_rotor_x_m = 0.6;   // x_f (seed 2.3)
+  double rear_rotor_x_m = -0.4;   // x_r
+  double wing_rotor_y_m = 0.8;    // y_w
+  double cg_offset_x_m = 0.0;     // CG ahead of the reference point
+  double cg_offset_y_m = 0.0;     // CG to the right
+  double torque_coefficient = 0.01;  // C_Q (eq. 31)
+  double mean_chord_m = 0.0;      // 0: S / b
+  double roll_moment_beta = -0.05;
+  double pitch_moment_alpha = -0.5;
+  double yaw_moment_beta = 0.05;
+  double pitch_moment_zero = 0.0;
+  double elevator_pitch_moment_per_rad = -1.0;
+  double elevator_max_deg = 25.0;
+  double roll_damping = 0.0;
+  double pitch_damping = 0.0;
+  double yaw_damping = 0.0;
+  double inertia_scale = 1.0;     // multiplies the eq. (2) tensor
+  TiltScheduleChoice schedule = TiltScheduleChoice::smoothstep;
+  double duration_s = 8.0;
+  double max_tilt_deg = 90.0;
+  double target_airspeed_m_s = 0.0;  // 0: mission.cruise_speed_m_s
+  double step_s = 1e-3;
+  double control_rate_Hz = 100.0;
+  double max_time_s = 30.0;
+  double altitude_m = 30.0;
+  double speed_tolerance = 0.05;
+  double hold_s = 1.0;
+  double max_altitude_loss_m = 5.0;
+  double max_pitch_deg = 20.0;
+  double max_saturation_time_s = 2.0;
+  double wind_speed_m_s = 0.0;
+  double wind_from_deg = 0.0;        // relative to the heading: 0 head-on, 90 from the right
+  double gust_amplitude_m_s = 0.0;
+  double gust_start_s = 4.0;
+  double gust_duration_s = 1.0;
+  GustAxis gust_axis = GustAxis::vertical;
+  double turbulence_wind_at_20ft_m_s = 0.0;  // 0: no turbulence
+  TransitionModel transition_model = TransitionModel::hover_power;
+};
+
+// Every numeric and choice field of a study: what one sample copies and varies. Plain data
+// (no strings, no heap), so a per-sample copy is a memcpy.
+struct ModelParams {
+  AircraftParams aircraft{};
+  MissionParams mission{};
+  SizingParams sizing{};
+  AtmosphereParams atmosphere{};
+  Requirements requirements{};
+  FlightStudyParams flight{};
+  PolarizationPreset polarization_preset = PolarizationPreset::aerostak_200w;
+  RunParams run{};
+};
+
+struct FieldSpec;
+
+// Which values a sampled field stands for in a nested study: the design (outer sample) or the
+// aircraft as built and flown (inner sample). design_space uses every sampled field as design,
+// reliability every one as flight.
+enum class Stage { design, flight };
+
+struct SampledField {
+  std::string path;
+  const FieldSpec* field = nullptr;
+  Distribution distribution;
+  double nominal = 0.0;  // the value the nominal design is sized with (for a choice: its index)
+  Stage stage = Stage::flight;
+  int line = 0;
+};
+
+// A Spearman rank correlation between two sampled fields (Gaussian copula).
+struct RankCorrelation {
+  std::string a;
+  std::string b;
+  double rank = 0.0;
+  int line = 0;
+};
+
+// [expect]: checks `h2vtol run` makes against the 95 % interval of the probability of success.
+struct Expectations {
+  bool has_p_success_min = false;
+  double p_success_min = 0.0;  // passes when the interval's lower end is >= this
+  bool has_p_success_max = false;
+  double p_success_max = 1.0;  // passes when the interval's upper end is <= this
+};
+
+struct Study : ModelParams {
+  std::string name;
+  std::string description;
+  std::vector<SampledField> sampled;        // in file order
+  std::vector<RankCorrelation> correlations;
+  Expectations expect;
+  OptimizeSpec optimize;                    // [optimize] (h2vtol optimize)
+  // storage.gravimetric_density was not given: it follows the (possibly sampled) preset.
+  bool gravimetric_density_from_preset = true;
+
+  std::string source_path;              // the file it came from ("" when built in code)
+  std::vector<std::string> fields_set;  // dotted paths given in the file or by --set
+};
+
+// "path=value" overrides, as given to --set.
+struct Override {
+  std::string path;
+  std::string value;
+};
+
+// A study with every field at its default (the seed's section 13 values where it gives them).
+Study default_study();
+
+// Reads a TOML study file, applies the overrides, validates every field against the field table
+// and the models' validators. Throws InputError whose message names the file, the line where
+// known, the field, its value and the allowed range.
+Study load_study(const std::string& path, const std::vector<Override>& overrides = {});
+
+// The same from TOML text (source_name is used in messages).
+Study parse_study(const std::string& toml_text, const std::string& source_name,
+                  const std::vector<Override>& overrides = {});
+
+// Parses "path=value" (the --set syntax). Throws InputError.
+Override parse_override(const std::string& text);
+
+// The air of the study's atmosphere.
+Air study_air(const ModelParams& params);
+
+// The effective study as TOML text (every field, sampled ones as distribution tables,
+// correlations and expectations): parse_study of it gives the same study.
+std::string study_to_toml(const Study& study);
+
+const char* study_kind_name(StudyKind kind);
+const char* sampler_kind_name(SamplerKind kind);
+
+}  // namespace h2vtol

@@ -1,0 +1,411 @@
+#include "h2vtol/engine/study/fields.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace h2vtol {
+namespace {
+
+constexpr double kInf = INFINITY;
+
+// Field builders. Captureless lambdas become the accessor function pointers.
+#define H2_REAL(PATH, MEMBER, UNIT, LO, LO_OPEN, HI, HI_OPEN, DEF, MEANING)                 \
+  FieldSpec {                                                                              \
+    PATH, FieldType::real, UNIT, LO, LO_OPEN, HI, HI_OPEN, DEF, "", {}, MEANING,           \
+        [](const ModelParams& s) -> double { return s.MEMBER; },                           \
+        [](ModelParams& s, double v) { s.MEMBER = v; }, nullptr, nullptr, nullptr, nullptr \
+  }
+
+#define H2_INT(PATH, MEMBER, LO, HI, DEF, MEANING)                                          \
+  FieldSpec {                                                                              \
+    PATH, FieldType::integer, "-", LO, false, HI, false, DEF, "", {}, MEANING, nullptr,    \
+        nullptr, [](const ModelParams& s) -> int { return s.MEMBER; },                     \
+        [](ModelParams& s, int v) { s.MEMBER = v; }, nullptr, nullptr                      \
+  }
+
+#define H2_CHOICE(PATH, MEMBER, ENUM, DEF, CHOICES, MEANING)                                \
+  FieldSpec {                                                                              \
+    PATH, FieldType::choice, "-", 0, false, 0, false, 0, DEF, CHOICES, MEANING, nullptr,   \
+        nullptr, [](const ModelParams& s) -> int { return static_cast<int>(s.MEMBER); },   \
+        [](ModelParams& s, int v) { s.MEMBER = static_cast<ENUM>(v); }, nullptr, nullptr   \
+  }
+
+#define H2_TEXT(PATH, MEMBER, DEF, MEANING)                                                 \
+  FieldSpec {                                                                              \
+    PATH, FieldType::text, "-", 0, false, 0, false, 0, DEF, {}, MEANING, nullptr, nullptr,  \
+        nullptr, nullptr, [](const Study& s) -> const std::string& { return s.MEMBER; },   \
+        [](Study& s, std::string v) { s.MEMBER = std::move(v); }                           \
+  }
+
+using SV = std::vector<std::string_view>;
+
+// The table. Choice lists are in the order of their enums. Defaults: the seed's section 13
+// example where it gives a value; otherwise the value stated in the meaning.
+const std::vector<FieldSpec>& table() {
+  static const std::vector<FieldSpec> kFields = {
+      H2_TEXT("study.name", name, "unnamed", "name of the study (results/<name>.h5)"),
+      H2_TEXT("study.description", description, "", "free text"),
+      H2_CHOICE("study.kind", run.kind, StudyKind, "sizing",
+                (SV{"sizing", "design_space", "reliability", "nested", "transition"}),
+                "sizing: one design; design_space: sample and size designs; reliability: size "
+                "the nominal design, fly sampled as-built/as-flown values; nested: both; "
+                "transition: size the nominal design, fly its 6-DOF transition per sample"),
+      H2_INT("study.samples", run.samples, 1, 2000000000, 1000,
+             "samples of a run (nested: outer designs); --samples overrides"),
+      H2_INT("study.seed", run.seed, 0, 2147483647, 1,
+             "study seed: sample i's random numbers depend only on (seed, i)"),
+      H2_CHOICE("study.sampler", run.sampler, SamplerKind, "monte_carlo",
+                (SV{"monte_carlo", "latin_hypercube", "sobol"}),
+                "plain Monte Carlo (Boost.Random), Latin hypercube, or scrambled Sobol"),
+      H2_INT("study.inner_samples", run.inner_samples, 1, 100000000, 1000,
+             "nested: reliability samples flown per sampled design"),
+
+      H2_REAL("airframe.mass_kg", aircraft.mass.airframe_kg, "kg", 0, true, 10000, false, 5.0,
+              "m_airframe: structure, wings, fuselage, motors, ESCs (eq. 1; seed 13.2.1: 5.0)"),
+      H2_REAL("payload.mass_kg", aircraft.mass.payload_kg, "kg", 0, false, 10000, false, 2.0,
+              "m_payload (eq. 1; seed 13.1: 2.0)"),
+      H2_REAL("avionics.mass_kg", aircraft.mass.avionics_kg, "kg", 0, false, 1000, false, 0.3,
+              "m_avionics (eq. 1; seed 13.2.1: 0.3)"),
+      H2_REAL("avionics.power_W", aircraft.avionics_power_W, "W", 0, false, 100000, false, 20.0,
+              "P_av added to every segment's power (eq. 38, 43; seed 13.2.2: 20)"),
+
+      H2_REAL("battery.mass_kg", aircraft.battery.mass_kg, "kg", 0, false, 10000, false, 0.5,
+              "m_battery, backup battery (eq. 1; seed 13.2.1: 0.5)"),
+      H2_REAL("battery.specific_energy_Wh_kg", aircraft.battery.specific_energy_Wh_kg, "Wh/kg", 0,
+              true, 1000, false, 150.0,
+              "battery capacity per kg for the peak-power check (seed 12.5: Li-Po 150-250)"),
+      H2_REAL("battery.max_power_W", aircraft.battery.max_power_W, "W", 0, false, 1e7, false,
+              1500.0, "most the battery adds to the fuel cell (seed silent; assumed 75 Wh at 20 C)"),
+
+      H2_CHOICE("fuel_cell.model", aircraft.fuel_cell.model, FuelCellModel, "constant",
+                (SV{"constant", "polarization"}),
+                "constant efficiency (eq. 53) or the polarization curve (eq. 51-52)"),
+      H2_REAL("fuel_cell.efficiency", aircraft.fuel_cell.efficiency, "-", 0, true, 1, false, 0.55,
+              "eta_FC of the constant model (eq. 53; seed 13.2.1: 0.55)"),
+      H2_REAL("fuel_cell.rated_power_W", aircraft.fuel_cell.rated_power_W, "W", 0, true, 1e7,
+              false, 2000.0,
+              "stack rating; power above it comes from the battery (seed 13.2.1: 2 kW stack)"),
+      H2_REAL("fuel_cell.mass_kg", aircraft.fuel_cell.mass_kg, "kg", 0, false, 10000, false, 1.5,
+              "m_FC when fuel_cell.specific_power_W_kg = 0 (seed 13.2.1: 1.5)"),
+      H2_REAL("fuel_cell.specific_power_W_kg", aircraft.fuel_cell.specific_power_W_kg, "W/kg", 0,
+              false, 100000, false, 0.0,
+              "> 0: m_FC = rated_power_W / specific_power_W_kg; 0: use fuel_cell.mass_kg"),
+      H2_CHOICE("fuel_cell.basis", aircraft.fuel_cell.basis, HeatingValueBasis, "lhv",
+                (SV{"lhv", "hhv"}),
+                "eq. 51 V_ideal: lhv 1.25 V (with LHV 33.33 kWh/kg) or hhv 1.48 V (HHV 39.41)"),
+      H2_INT("fuel_cell.cell_count", aircraft.fuel_cell.cell_count, 1, 10000, 40,
+             "cells in series (polarization model; assumed 40)"),
+      H2_REAL("fuel_cell.cell_area_cm2", aircraft.fuel_cell.cell_area_cm2, "cm2", 0, true, 100000,
+              false, 120.0, "active area per cell (polarization model; assumed 120)"),
+      H2_CHOICE("fuel_cell.polarization.preset", polarization_preset, PolarizationPreset,
+                "aerostak_200w", (SV{"aerostak_200w", "custom"}),
+                "eq. 52 coefficients: AeroStak 200 W fit (Hoogendoorn 2018) or custom"),
+      H2_REAL("fuel_cell.polarization.open_circuit_V", aircraft.fuel_cell.curve.open_circuit_V,
+              "V", 0, true, 2, false, 0.83, "V_oc of eq. 52, per cell (custom preset)"),
+      H2_REAL("fuel_cell.polarization.tafel_V", aircraft.fuel_cell.curve.tafel_V, "V", 0, false, 1,
+              false, 0.014, "b of eq. 52, natural log, per cell (custom preset)"),
+      H2_REAL("fuel_cell.polarization.resistance_ohm_cm2",
+              aircraft.fuel_cell.curve.resistance_ohm_cm2, "ohm cm2", 0, false, 10, false, 0.24,
+              "R_int of eq. 52 (custom preset)"),
+      H2_REAL("fuel_cell.polarization.mass_transport_V", aircraft.fuel_cell.curve.mass_transport_V,
+              "V", 0, false, 1, false, 5.63e-6, "m of eq. 52 (custom preset)"),
+      H2_REAL("fuel_cell.polarization.mass_transport_cm2_A",
+              aircraft.fuel_cell.curve.mass_transport_cm2_A, "cm2/A", 0, false, 100, false, 11.42,
+              "n of eq. 52 (custom preset)"),
+
+      H2_CHOICE("storage.preset", aircraft.storage.preset, StoragePreset, "compressed_350bar",
+                (SV{"compressed_350bar", "compressed_700bar", "liquid", "metal_hydride", "custom"}),
+                "hydrogen storage; sets the default and allowed range of GD (seed 8.3)"),
+      H2_REAL("storage.gravimetric_density", aircraft.storage.gravimetric_density, "-", 0, true, 1,
+              true, 0.04,
+              "GD = m_H2 / m_tank system (eq. 59); default: the preset's (350 bar: 0.04)"),
+      H2_REAL("storage.usable_fraction", aircraft.storage.usable_fraction, "-", 0, true, 1, false,
+              1.0, "share of the loaded hydrogen that can be drawn"),
+
+      H2_INT("rotor.count", aircraft.rotor.count, 1, 64, 5,
+             "identical lifting rotors sharing the hover thrust (seed: 3 tilt + 2 wing)"),
+      H2_REAL("rotor.radius_m", aircraft.rotor.radius_m, "m", 0, true, 10, false, 0.25,
+              "R_i (seed 13.2.2: 0.25)"),
+      H2_REAL("rotor.figure_of_merit", aircraft.rotor.figure_of_merit, "-", 0, true, 1, false, 0.75,
+              "FM (eq. 10; seed 13.2.2: 0.75)"),
+      H2_REAL("rotor.motor_efficiency", aircraft.rotor.motor_efficiency, "-", 0, true, 1, false,
+              0.85, "eta_motor, motor and ESC (eq. 11; seed 13.2.2: 0.85)"),
+      H2_REAL("rotor.propulsive_efficiency", aircraft.rotor.propulsive_efficiency, "-", 0, true, 1,
+              false, 0.75, "eta_prop in forward flight (eq. 43, 62; seed 13.2.1: 0.75)"),
+      H2_REAL("rotor.max_thrust_N", aircraft.rotor.max_thrust_N, "N", 0, true, 1e6, false, 36.0,
+              "T_i,max per rotor for T/W (eq. 82); seed silent: 36 N gives its T/W 1.8 at 10.2 kg"),
+      H2_REAL("rotor.torque_coefficient", flight.torque_coefficient, "-", 0, false, 0.1, false,
+              0.01, "C_Q of eq. (31): reaction torque C_Q T R"),
+
+      H2_REAL("wing.area_m2", aircraft.wing.area_m2, "m2", 0, true, 1000, false, 0.8,
+              "S (seed 13.2.1: 0.8)"),
+      H2_REAL("wing.span_m", aircraft.wing.span_m, "m", 0, true, 100, false, 2.0,
+              "b (seed 13.2.1: 2.0)"),
+      H2_REAL("wing.zero_lift_drag_coefficient", aircraft.wing.zero_lift_drag_coefficient, "-", 0,
+              true, 1, false, 0.025, "C_D,0 (eq. 17; seed 13.2.1: 0.025)"),
+      H2_CHOICE("wing.induced_drag_model", aircraft.wing.induced_drag_model, InducedDragModel,
+                "given", (SV{"given", "oswald"}),
+                "K given (wing.induced_drag_factor) or 1/(pi e AR) (eq. 17)"),
+      H2_REAL("wing.induced_drag_factor", aircraft.wing.induced_drag_factor, "-", 0, true, 1,
+              false, 0.05, "K (eq. 17; seed 13.2.1: 0.05)"),
+      H2_REAL("wing.oswald_efficiency", aircraft.wing.oswald_efficiency, "-", 0, true, 1, false,
+              0.85, "e (eq. 17; seed 4.1.2: 0.8-0.9)"),
+      H2_REAL("wing.max_lift_coefficient", aircraft.wing.max_lift_coefficient, "-", 0, true, 5,
+              false, 1.4, "C_L,max for the stall check (seed silent; assumed 1.4)"),
+      H2_REAL("wing.zero_lift_coefficient", aircraft.wing.zero_lift_coefficient, "-", -1, false, 2,
+              false, 0.0, "C_L,0 of eq. 15"),
+      H2_CHOICE("wing.lift_coefficient_mode", aircraft.wing.lift_coefficient_mode,
+                LiftCoefficientMode, "fixed", (SV{"fixed", "required"}),
+                "cruise C_L fixed (seed 13) or required for L = m g (eq. 41-42)"),
+      H2_REAL("wing.cruise_lift_coefficient", aircraft.wing.cruise_lift_coefficient, "-", 0, true,
+              5, false, 0.6, "C_L,cruise when fixed (seed 13.2.1: 0.6)"),
+
+      H2_REAL("inertia.radius_of_gyration_x_m", aircraft.inertia.radius_of_gyration_x_m, "m", 0,
+              true, 50, false, 0.4, "k_x, I_xx = m k_x^2 (eq. 2; seed silent, assumed)"),
+      H2_REAL("inertia.radius_of_gyration_y_m", aircraft.inertia.radius_of_gyration_y_m, "m", 0,
+              true, 50, false, 0.35, "k_y, I_yy = m k_y^2 (eq. 2; seed silent, assumed)"),
+      H2_REAL("inertia.radius_of_gyration_z_m", aircraft.inertia.radius_of_gyration_z_m, "m", 0,
+              true, 50, false, 0.5, "k_z, I_zz = m k_z^2 (eq. 2; seed silent, assumed)"),
+      H2_REAL("inertia.scale", flight.inertia_scale, "-", 0, true, 10, false, 1.0,
+              "multiplies the eq. (2) inertia tensor (as-built uncertainty)"),
+
+      H2_REAL("mission.takeoff_hover_s", mission.takeoff_hover_s, "s", 0, false, 1e6, false, 300.0,
+              "segment 1, t_1 at P_hover (seed 13.1: 5 min)"),
+      H2_REAL("mission.climb_transition_s", mission.climb_transition_s, "s", 0, false, 1e6, false,
+              0.0, "segment 2, t_2 at P_trans (= hover power plus climb)"),
+      H2_REAL("mission.climb_rate_m_s", mission.climb_rate_m_s, "m/s", 0, false, 50, false, 0.0,
+              "V_climb in segment 2: m g V_climb added to the ideal power"),
+      H2_REAL("mission.cruise_out_m", mission.cruise_out_m, "m", 0, false, 1e8, false, 25000.0,
+              "segment 3, d_out (seed 13.1: 50 km in all)"),
+      H2_REAL("mission.cruise_speed_m_s", mission.cruise_speed_m_s, "m/s", 0, true, 200, false,
+              20.0, "V_cruise, airspeed (seed 13.1: 20)"),
+      H2_REAL("mission.loiter_s", mission.loiter_s, "s", 0, false, 1e6, false, 0.0,
+              "segment 4, t_loiter"),
+      H2_CHOICE("mission.loiter_mode", mission.loiter_mode, LoiterMode, "hover",
+                (SV{"hover", "cruise_min_power"}), "loiter hovering, or cruising at V_Pmin"),
+      H2_REAL("mission.cruise_return_m", mission.cruise_return_m, "m", 0, false, 1e8, false,
+              25000.0, "segment 5, d_ret (seed 13.1: 50 km in all)"),
+      H2_REAL("mission.transition_landing_s", mission.transition_landing_s, "s", 0, false, 1e6,
+              false, 0.0, "segment 6, t_3 at hover power"),
+      H2_REAL("mission.reserve_fraction", mission.reserve_fraction, "-", 0, false, 10, false, 0.4,
+              "f_reserve (eq. 58, 65; seed 13.2.2: 40 %)"),
+      H2_CHOICE("mission.transition_model", flight.transition_model, TransitionModel, "hover_power",
+                (SV{"hover_power", "simulated"}),
+                "segment 2 at hover (+ climb) power, or at the energy and time of the simulated "
+                "6-DOF transition (h2vtol simulate) of the sized design"),
+
+      H2_CHOICE("wind.mode", mission.wind.mode, WindMode, "head_out_tail_back",
+                (SV{"head_out_tail_back", "per_leg"}),
+                "wind.speed_m_s head out and tail back, or a headwind per leg"),
+      H2_REAL("wind.speed_m_s", mission.wind.speed_m_s, "m/s", 0, false, 100, false, 0.0,
+              "along-track wind speed (head_out_tail_back)"),
+      H2_REAL("wind.headwind_out_m_s", mission.wind.headwind_out_m_s, "m/s", -100, false, 100,
+              false, 0.0, "headwind on the outbound leg, < 0 tailwind (per_leg)"),
+      H2_REAL("wind.headwind_return_m_s", mission.wind.headwind_return_m_s, "m/s", -100, false,
+              100, false, 0.0, "headwind on the return leg, < 0 tailwind (per_leg)"),
+
+      H2_REAL("geometry.front_rotor_x_m", flight.front_rotor_x_m, "m", 0, true, 10, false, 0.6,
+              "x_f of rotor 1 ahead of the reference point (seed 2.3)"),
+      H2_REAL("geometry.rear_rotor_x_m", flight.rear_rotor_x_m, "m", -10, false, 0, true, -0.4,
+              "x_r of rotors 2-3 (< 0: aft)"),
+      H2_REAL("geometry.wing_rotor_y_m", flight.wing_rotor_y_m, "m", 0, true, 50, false, 0.8,
+              "y_w of rotors 2-5 (semi-span station)"),
+      H2_REAL("geometry.cg_offset_x_m", flight.cg_offset_x_m, "m", -1, false, 1, false, 0.0,
+              "CG ahead of the reference point (shifts every r_i)"),
+      H2_REAL("geometry.cg_offset_y_m", flight.cg_offset_y_m, "m", -1, false, 1, false, 0.0,
+              "CG to the right of the centre line"),
+      H2_REAL("aero.mean_chord_m", flight.mean_chord_m, "m", 0, false, 100, false, 0.0,
+              "c-bar of eq. (33); 0: S / b"),
+      H2_REAL("aero.roll_moment_beta", flight.roll_moment_beta, "1/rad", -5, false, 5, false, -0.05,
+              "C_l,beta of eq. (32) (the seed gives none; < 0 is dihedral-stable)"),
+      H2_REAL("aero.pitch_moment_alpha", flight.pitch_moment_alpha, "1/rad", -10, false, 10, false,
+              -0.5, "C_m,alpha of eq. (33) (the seed gives none; < 0 is stable)"),
+      H2_REAL("aero.yaw_moment_beta", flight.yaw_moment_beta, "1/rad", -5, false, 5, false, 0.05,
+              "C_n,beta of eq. (34) (> 0 is weathercock-stable)"),
+      H2_REAL("aero.pitch_moment_zero", flight.pitch_moment_zero, "-", -1, false, 1, false, 0.0,
+              "C_m0 added to eq. (33) (beyond the seed)"),
+      H2_REAL("aero.elevator_pitch_moment_per_rad", flight.elevator_pitch_moment_per_rad, "1/rad",
+              -10, false, 0, false, -1.0,
+              "C_m,de added to eq. (33): the tail the seed's model lacks (0: no elevator)"),
+      H2_REAL("aero.elevator_max_deg", flight.elevator_max_deg, "deg", 0, false, 45, false, 25.0,
+              "elevator deflection limit"),
+      H2_REAL("aero.roll_damping", flight.roll_damping, "-", -10, false, 0, false, 0.0,
+              "C_l,p per p b / (2 V) (beyond the seed; 0: none)"),
+      H2_REAL("aero.pitch_damping", flight.pitch_damping, "-", -100, false, 0, false, 0.0,
+              "C_m,q per q c / (2 V) (beyond the seed; 0: none)"),
+      H2_REAL("aero.yaw_damping", flight.yaw_damping, "-", -10, false, 0, false, 0.0,
+              "C_n,r per r b / (2 V) (beyond the seed; 0: none)"),
+
+      H2_CHOICE("transition.schedule", flight.schedule, TiltScheduleChoice, "smoothstep",
+                (SV{"smoothstep", "linear"}), "tilt schedule: eq. (39) or phi_max t / t_trans"),
+      H2_REAL("transition.duration_s", flight.duration_s, "s", 0, true, 120, false, 8.0,
+              "t_trans of eq. (39)"),
+      H2_REAL("transition.max_tilt_deg", flight.max_tilt_deg, "deg", 0, true, 90, false, 90.0,
+              "phi_max of eq. (39)"),
+      H2_REAL("transition.target_airspeed_m_s", flight.target_airspeed_m_s, "m/s", 0, false, 100,
+              false, 0.0, "airspeed to reach; 0: mission.cruise_speed_m_s"),
+      H2_REAL("transition.step_s", flight.step_s, "s", 0, true, 0.05, false, 0.001,
+              "fixed RK4 step"),
+      H2_REAL("transition.control_rate_Hz", flight.control_rate_Hz, "Hz", 0, true, 10000, false,
+              100.0, "controller and allocator update rate (<= 1 / step_s)"),
+      H2_REAL("transition.max_time_s", flight.max_time_s, "s", 0, true, 600, false, 30.0,
+              "simulated time at most (>= duration_s)"),
+      H2_REAL("transition.altitude_m", flight.altitude_m, "m", 3.048, false, 304.8, false, 30.0,
+              "height above ground at the start (Dryden scale lengths, MIL-F-8785C)"),
+      H2_REAL("transition.speed_tolerance", flight.speed_tolerance, "-", 0, true, 1, true, 0.05,
+              "cruise reached within this share of the target airspeed"),
+      H2_REAL("transition.hold_s", flight.hold_s, "s", 0, false, 60, false, 1.0,
+              "the cruise condition must hold this long"),
+      H2_REAL("transition.max_altitude_loss_m", flight.max_altitude_loss_m, "m", 0, true, 1000,
+              false, 5.0, "limit: altitude lost below the start (seed 6.2.2)"),
+      H2_REAL("transition.max_pitch_deg", flight.max_pitch_deg, "deg", 0, true, 80, true, 20.0,
+              "limit: |theta| < theta_max (seed 6.2.2)"),
+      H2_REAL("transition.max_saturation_time_s", flight.max_saturation_time_s, "s", 0, false, 600,
+              false, 2.0, "limit: time an actuator is at its limit to hold altitude and attitude"),
+      H2_REAL("transition.wind_speed_m_s", flight.wind_speed_m_s, "m/s", 0, false, 50, false, 0.0,
+              "steady wind during the transition"),
+      H2_REAL("transition.wind_from_deg", flight.wind_from_deg, "deg", -360, false, 360, false,
+              0.0, "where the wind comes from relative to the heading: 0 head-on, 90 right"),
+      H2_REAL("transition.gust_amplitude_m_s", flight.gust_amplitude_m_s, "m/s", -30, false, 30,
+              false, 0.0, "1-cosine gust peak (0: none; vertical > 0: updraft)"),
+      H2_REAL("transition.gust_start_s", flight.gust_start_s, "s", 0, false, 600, false, 4.0,
+              "gust start time"),
+      H2_REAL("transition.gust_duration_s", flight.gust_duration_s, "s", 0, true, 60, false, 1.0,
+              "whole 1-cosine wave"),
+      H2_CHOICE("transition.gust_axis", flight.gust_axis, GustAxis, "vertical",
+                (SV{"vertical", "longitudinal", "lateral"}),
+                "gust direction: up, against the heading, or from the left"),
+      H2_REAL("transition.turbulence_wind_at_20ft_m_s", flight.turbulence_wind_at_20ft_m_s, "m/s",
+              0, false, 40, false, 0.0,
+              "Dryden turbulence (MIL-F-8785C low altitude) for this W20 wind; 0: none"),
+
+      H2_REAL("atmosphere.altitude_m", atmosphere.altitude_m, "m", 0, false, 11000, false, 0.0,
+              "ISA troposphere altitude (0: rho = 1.225, seed 1.1.1)"),
+      H2_REAL("atmosphere.isa_offset_K", atmosphere.isa_offset_K, "K", -60, false, 60, false, 0.0,
+              "ISA temperature offset"),
+
+      H2_REAL("sizing.initial_hydrogen_kg", sizing.initial_hydrogen_kg, "kg", 0, false, 10000,
+              false, 0.5, "m_H2^(0), the guess (seed 13.2.2: 0.5)"),
+      H2_REAL("sizing.tolerance_kg", sizing.tolerance_kg, "kg", 0, true, 1000, false, 0.01,
+              "epsilon of eq. 67 (seed 10.2: 0.01)"),
+      H2_INT("sizing.max_iterations", sizing.max_iterations, 1, kMaxSizingIterations, 50,
+             "iteration cap"),
+      H2_REAL("sizing.relaxation", sizing.relaxation, "-", 0, true, 1, false, 1.0,
+              "lambda of eq. 68; 1 = none (seed 10.3: 0.5-0.7 if oscillating)"),
+      H2_REAL("sizing.max_takeoff_mass_kg", sizing.max_takeoff_mass_kg, "kg", 0, true, 1e6, false,
+              1000.0, "runaway guard: a mass above it ends the loop as diverged"),
+
+      H2_REAL("requirements.min_thrust_to_weight", requirements.min_thrust_to_weight, "-", 0,
+              true, 10, false, 1.5, "T_max/W required (seed 12.4: > 1.5)"),
+      H2_REAL("requirements.landing_reserve_fraction", requirements.landing_reserve_fraction, "-",
+              0, false, 10, false, 0.1,
+              "hydrogen that must remain at landing, as a share of the hydrogen used"),
+  };
+  return kFields;
+}
+
+#undef H2_REAL
+#undef H2_INT
+#undef H2_CHOICE
+#undef H2_TEXT
+
+std::string number_text(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream out;
+  out.precision(10);
+  out << v;
+  return out.str();
+}
+
+size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+bool FieldSpec::can_vary() const {
+  if (type == FieldType::text) return false;
+  return !path.starts_with("study.") && !path.starts_with("sizing.") &&
+         !path.starts_with("fuel_cell.polarization.preset");
+}
+
+bool FieldSpec::in_range(double v) const {
+  if (!std::isfinite(v)) return false;
+  const bool lo_ok = min_open ? v > min : v >= min;
+  const bool hi_ok = max_open ? v < max : v <= max;
+  return lo_ok && hi_ok;
+}
+
+std::string FieldSpec::range_text() const {
+  switch (type) {
+    case FieldType::real:
+    case FieldType::integer:
+      return std::string(min_open ? "(" : "[") + number_text(min) + ", " + number_text(max) +
+             (max_open ? ")" : "]");
+    case FieldType::choice: {
+      std::string out = "one of ";
+      for (size_t i = 0; i < choices.size(); ++i) {
+        out += (i ? ", " : "") + std::string("\"") + std::string(choices[i]) + "\"";
+      }
+      return out;
+    }
+    case FieldType::text: return "text";
+  }
+  return "";
+}
+
+std::string FieldSpec::default_string() const {
+  switch (type) {
+    case FieldType::real: return number_text(default_number);
+    case FieldType::integer: return number_text(default_number);
+    case FieldType::choice:
+    case FieldType::text: return "\"" + std::string(default_text) + "\"";
+  }
+  return "";
+}
+
+std::string FieldSpec::value_string(const Study& s) const {
+  switch (type) {
+    case FieldType::real: return number_text(get_real(s));
+    case FieldType::integer: return std::to_string(get_choice(s));
+    case FieldType::choice: return "\"" + std::string(choices[get_choice(s)]) + "\"";
+    case FieldType::text: return "\"" + get_text(s) + "\"";
+  }
+  return "";
+}
+
+std::span<const FieldSpec> study_fields() { return table(); }
+
+const FieldSpec* find_field(std::string_view path) {
+  for (const FieldSpec& f : table()) {
+    if (f.path == path) return &f;
+  }
+  return nullptr;
+}
+
+std::string closest_field(std::string_view path) {
+  std::string best;
+  size_t best_distance = std::max<size_t>(3, path.size() / 4) + 1;
+  for (const FieldSpec& f : table()) {
+    const size_t d = edit_distance(path, f.path);
+    if (d < best_distance) {
+      best_distance = d;
+      best = std::string(f.path);
+    }
+  }
+  return best;
+}
+
+}  // namespace h2vtol

@@ -1,0 +1,48 @@
+#include "h2vtol/engine/study/outputs.hpp"
+
+namespace h2vtol {
+
+std::string_view output_name(int o) {
+  static constexpr std::string_view kNames[kOutputCount] = {
+      "takeoff_mass_kg", "hydrogen_loaded_kg", "hydrogen_used_kg",       "hydrogen_margin_kg",
+      "mission_energy_Wh", "hover_power_W",    "cruise_power_W",         "peak_power_W",
+      "battery_energy_used_Wh", "thrust_to_weight", "tank_mass_kg",      "mission_time_min"};
+  return kNames[o];
+}
+
+std::string_view output_unit(int o) {
+  static constexpr std::string_view kUnits[kOutputCount] = {"kg", "kg", "kg", "kg", "Wh", "W",
+                                                            "W",  "W",  "Wh", "-",  "kg", "min"};
+  return kUnits[o];
+}
+
+std::string_view status_name(int s) {
+  static constexpr std::string_view kNames[kStatusCount] = {
+      "success", "criteria_failed", "sizing_max_iterations", "sizing_diverged",
+      "mission_infeasible", "input_out_of_range"};
+  return kNames[s];
+}
+
+std::string_view failure_bit_name(int bit) {
+  static constexpr std::string_view kNames[kFailureBitCount] = {
+      "hydrogen", "power", "battery_energy", "thrust_to_weight", "stall",
+      "wind",     "sizing", "input_out_of_range", "fuel_cell_curve",
+      "transition_altitude_loss", "transition_pitch", "transition_saturation",
+      "transition_not_reached", "transition_diverged"};
+  return kNames[bit];
+}
+
+std::string_view transition_output_name(int o) {
+  static constexpr std::string_view kNames[kTransitionOutputCount] = {
+      "takeoff_mass_kg", "time_to_cruise_s", "transition_energy_Wh", "altitude_loss_m",
+      "altitude_gain_m", "max_pitch_deg",    "saturation_time_s",    "final_airspeed_m_s"};
+  return kNames[o];
+}
+
+std::string_view transition_output_unit(int o) {
+  static constexpr std::string_view kUnits[kTransitionOutputCount] = {"kg", "s", "Wh", "m",
+                                                                      "m",  "deg", "s", "m/s"};
+  return kUnits[o];
+}
+
+}  // namespace h2vtol

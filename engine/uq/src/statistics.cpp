@@ -1,0 +1,308 @@
+// Mergeable statistics: Welford / Chan moments, the IEEE-754 bucket quantile sketch, and the
+// Wilson and Clopper-Pearson binomial intervals.
+#include "h2vtol/engine/uq/statistics.hpp"
+
+#include "math_policy.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include <boost/math/distributions/normal.hpp>
+#include <boost/math/special_functions/beta.hpp>
+
+#include "h2vtol/models/error.hpp"
+
+namespace h2vtol {
+
+// ---------------------------------------------------------------------------------------------
+// Moments
+// ---------------------------------------------------------------------------------------------
+
+// Welford (1962): delta = x - mean_{n-1}; mean_n = mean_{n-1} + delta / n;
+// M2_n = M2_{n-1} + delta (x - mean_n).
+void Moments::add(double x) {
+  ++count;
+  if (count == 1) {
+    mean = x;
+    m2 = 0.0;
+    min = x;
+    max = x;
+    return;
+  }
+  const double delta = x - mean;
+  mean += delta / static_cast<double>(count);
+  m2 += delta * (x - mean);
+  min = std::min(min, x);
+  max = std::max(max, x);
+}
+
+// Chan, Golub & LeVeque (1979): n = na + nb, delta = mb - ma, mean = ma + delta nb / n,
+// M2 = M2a + M2b + delta^2 na nb / n. An empty side is a no-op (a copy when this side is empty).
+void Moments::merge(const Moments& other) {
+  if (other.count == 0) return;
+  if (count == 0) {
+    *this = other;
+    return;
+  }
+  const double na = static_cast<double>(count);
+  const double nb = static_cast<double>(other.count);
+  const double n = na + nb;
+  const double delta = other.mean - mean;
+  mean += delta * (nb / n);
+  m2 += other.m2 + delta * delta * (na * nb / n);
+  count += other.count;
+  min = std::min(min, other.min);
+  max = std::max(max, other.max);
+}
+
+double Moments::variance() const {
+  return count < 2 ? 0.0 : m2 / static_cast<double>(count - 1);
+}
+
+double Moments::std() const { return std::sqrt(variance()); }
+
+// ---------------------------------------------------------------------------------------------
+// QuantileSketch
+// ---------------------------------------------------------------------------------------------
+namespace {
+
+// A double's bits: 1 sign, 11 exponent, 52 mantissa. The bucket keeps the exponent and the top
+// kMantissaBits mantissa bits of |x|: mag = (bits & ~sign) >> (52 - kMantissaBits), an integer
+// that increases with |x| (IEEE-754 orders non-negative doubles like their bits). mag = 0 holds
+// +-0 and the subnormals below 2^-1031: the zero bucket.
+constexpr int kDropBits = 52 - QuantileSketch::kMantissaBits;  // 43
+constexpr uint64_t kSignBit = uint64_t{1} << 63;
+constexpr uint64_t kExponentMask = uint64_t{0x7FF} << 52;
+// First allocation: two binades (1024 buckets, 8 KiB) around the first value.
+constexpr int64_t kInitialSpan = int64_t{2} << QuantileSketch::kMantissaBits;
+
+// The midpoint of magnitude bucket `mag`. Within a binade a double's value is linear in its
+// mantissa bits, so the bucket [mag << 43, (mag + 1) << 43) has its midpoint at the bits
+// (mag << 43) | (1 << 42): exact, and finite even for the top bucket.
+inline double bucket_midpoint(int64_t mag) {
+  return std::bit_cast<double>((static_cast<uint64_t>(mag) << kDropBits) |
+                               (uint64_t{1} << (kDropBits - 1)));
+}
+
+}  // namespace
+
+void QuantileSketch::Store::fold_below(int64_t new_lo) {
+  // Counts of magnitudes below new_lo go to the bucket new_lo (the smallest kept), in place.
+  const int64_t size = static_cast<int64_t>(counts.size());
+  if (new_lo <= lo || size == 0) return;
+  const int64_t shift = std::min(new_lo - lo, size);
+  uint64_t folded = 0;
+  for (int64_t k = 0; k < shift; ++k) folded += counts[static_cast<size_t>(k)];
+  for (int64_t k = shift; k < size; ++k) {
+    counts[static_cast<size_t>(k - shift)] = counts[static_cast<size_t>(k)];
+  }
+  counts.resize(static_cast<size_t>(std::max<int64_t>(size - shift, 1)));
+  if (size - shift <= 0) counts[0] = 0;
+  counts[0] += folded;
+  lo = new_lo;
+}
+
+void QuantileSketch::Store::cover(int64_t key_lo, int64_t key_hi) {
+  // Makes the dense range include [key_lo, key_hi] (growing by doubling), keeping at most
+  // kMaxBuckets magnitudes below the largest one seen: smaller ones fold into the lowest bucket.
+  const int64_t size = static_cast<int64_t>(counts.size());
+  int64_t highest = key_hi;
+  for (int64_t k = size - 1; k >= 0; --k) {
+    if (counts[static_cast<size_t>(k)] != 0) {
+      highest = std::max(highest, lo + k);
+      break;
+    }
+  }
+  const int64_t floor = std::max<int64_t>(1, highest - kMaxBuckets + 1);
+  key_lo = std::max(key_lo, floor);
+  if (size > 0 && lo < floor) fold_below(floor);
+  const int64_t cur = static_cast<int64_t>(counts.size());
+  int64_t new_lo = lo, new_hi = lo + cur;  // [new_lo, new_hi)
+  if (cur == 0) {
+    new_lo = key_lo;
+    new_hi = std::max(key_hi + 1, key_lo + kInitialSpan);
+  } else {
+    if (key_lo < new_lo) new_lo = std::max(floor, std::min(key_lo, new_lo - cur));
+    if (key_hi >= new_hi) new_hi = std::max(key_hi + 1, new_hi + cur);
+  }
+  const int64_t top = int64_t{2047} << QuantileSketch::kMantissaBits;  // first non-finite key
+  new_hi = std::min(new_hi, top);
+  if (new_lo != lo || new_hi != lo + cur) {
+    std::vector<uint64_t> grown(static_cast<size_t>(new_hi - new_lo), 0);
+    for (int64_t k = 0; k < cur; ++k) {
+      grown[static_cast<size_t>(lo + k - new_lo)] = counts[static_cast<size_t>(k)];
+    }
+    counts.swap(grown);
+    lo = new_lo;
+  }
+}
+
+void QuantileSketch::Store::add(int64_t mag) {
+  int64_t index = mag - lo;
+  if (static_cast<uint64_t>(index) >= counts.size()) [[unlikely]] {
+    cover(mag, mag);
+    index = std::max<int64_t>(mag, lo) - lo;  // a folded magnitude counts in the lowest bucket
+  }
+  ++counts[static_cast<size_t>(index)];
+}
+
+void QuantileSketch::Store::merge(const Store& other) {
+  // The other store's lowest and highest non-empty buckets.
+  int64_t first = -1, last = -1;
+  for (size_t i = 0; i < other.counts.size(); ++i) {
+    if (other.counts[i] != 0) {
+      if (first < 0) first = static_cast<int64_t>(i);
+      last = static_cast<int64_t>(i);
+    }
+  }
+  if (first < 0) return;
+  cover(other.lo + first, other.lo + last);
+  for (size_t i = 0; i < other.counts.size(); ++i) {
+    if (other.counts[i] == 0) continue;
+    const int64_t key = std::max<int64_t>(other.lo + static_cast<int64_t>(i), lo);
+    counts[static_cast<size_t>(key - lo)] += other.counts[i];
+  }
+}
+
+// Ignores NaN and +-inf (callers never pass them; they would have no bucket and no order).
+void QuantileSketch::add(double x) {
+  const uint64_t bits = std::bit_cast<uint64_t>(x);
+  if ((bits & kExponentMask) == kExponentMask) [[unlikely]]
+    return;
+  const int64_t mag = static_cast<int64_t>((bits & ~kSignBit) >> kDropBits);
+  if (mag == 0) {
+    ++zeros_;
+  } else if (bits & kSignBit) {
+    negative_.add(mag);
+  } else {
+    positive_.add(mag);
+  }
+  if (count_ == 0) {
+    min_ = x;
+    max_ = x;
+  } else {
+    min_ = std::min(min_, x);
+    max_ = std::max(max_, x);
+  }
+  ++count_;
+}
+
+void QuantileSketch::merge(const QuantileSketch& other) {
+  if (other.count_ == 0) return;
+  if (count_ == 0) {
+    *this = other;
+    return;
+  }
+  positive_.merge(other.positive_);
+  negative_.merge(other.negative_);
+  zeros_ += other.zeros_;
+  count_ += other.count_;
+  min_ = std::min(min_, other.min_);
+  max_ = std::max(max_, other.max_);
+}
+
+void QuantileSketch::clear() {
+  positive_.clear();
+  negative_.clear();
+  zeros_ = 0;
+  count_ = 0;
+  min_ = max_ = 0.0;
+}
+
+uint64_t QuantileSketch::count() const { return count_; }
+
+double QuantileSketch::quantile(double q) const {
+  if (!(q >= 0.0 && q <= 1.0)) {
+    std::ostringstream msg;
+    msg << "quantile q = " << q << ": must be in [0, 1]";
+    throw InputError(msg.str());
+  }
+  if (count_ == 0) return 0.0;
+  if (q == 0.0) return min_;
+  if (q == 1.0) return max_;
+  // Rank r = max(1, ceil(q n)), at most n; walk negatives (largest magnitude first), zeros,
+  // then positives. The result depends on the counts only, so merged and concatenated
+  // sketches agree bitwise.
+  const double n = static_cast<double>(count_);
+  const uint64_t rank =
+      std::min(count_, std::max<uint64_t>(1, static_cast<uint64_t>(std::ceil(q * n))));
+  uint64_t cumulative = 0;
+  for (size_t i = negative_.counts.size(); i-- > 0;) {
+    cumulative += negative_.counts[i];
+    if (cumulative >= rank) {
+      return std::clamp(-bucket_midpoint(negative_.lo + static_cast<int64_t>(i)), min_, max_);
+    }
+  }
+  cumulative += zeros_;
+  if (cumulative >= rank) return std::clamp(0.0, min_, max_);
+  for (size_t i = 0; i < positive_.counts.size(); ++i) {
+    cumulative += positive_.counts[i];
+    if (cumulative >= rank) {
+      return std::clamp(bucket_midpoint(positive_.lo + static_cast<int64_t>(i)), min_, max_);
+    }
+  }
+  return max_;  // unreachable: the counts sum to count_ >= rank
+}
+
+// ---------------------------------------------------------------------------------------------
+// Binomial intervals
+// ---------------------------------------------------------------------------------------------
+namespace {
+
+// Clopper-Pearson: Boost.Math's ibeta_inv in double (errors still throw: they would be bugs).
+using DoublePolicy = boost::math::policies::policy<boost::math::policies::promote_double<false>>;
+
+void check_binomial(uint64_t successes, uint64_t n, double confidence, const char* what) {
+  if (successes > n) {
+    std::ostringstream msg;
+    msg << what << ": successes = " << successes << " > n = " << n;
+    throw InputError(msg.str());
+  }
+  if (!(confidence > 0.0 && confidence < 1.0)) {
+    std::ostringstream msg;
+    msg << what << ": confidence = " << confidence << ": must be in (0, 1)";
+    throw InputError(msg.str());
+  }
+}
+
+}  // namespace
+
+// Wilson (1927): with p = k / n and z = Phi^-1(1 - alpha / 2),
+// centre = (p + z^2 / (2n)) / (1 + z^2 / n),
+// half = z / (1 + z^2 / n) sqrt(p (1 - p) / n + z^2 / (4 n^2)).
+// The endpoints lie in [0, 1] analytically; std::clamp only removes rounding (~1e-17).
+Interval wilson_interval(uint64_t successes, uint64_t n, double confidence) {
+  check_binomial(successes, n, confidence, "wilson_interval");
+  if (n == 0) return {0.0, 1.0};
+  const double alpha = 1.0 - confidence;
+  const double z = detail::normal_quantile(1.0 - alpha / 2.0);
+  const double nn = static_cast<double>(n);
+  const double p = static_cast<double>(successes) / nn;
+  const double z2 = z * z;
+  const double denom = 1.0 + z2 / nn;
+  const double centre = (p + z2 / (2.0 * nn)) / denom;
+  const double half = z / denom * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn));
+  return {successes == 0 ? 0.0 : std::clamp(centre - half, 0.0, 1.0),
+          successes == n ? 1.0 : std::clamp(centre + half, 0.0, 1.0)};
+}
+
+// Clopper & Pearson (1934): lo = B^-1(alpha / 2; k, n - k + 1) (0 when k = 0),
+// hi = B^-1(1 - alpha / 2; k + 1, n - k) (1 when k = n), B^-1 the inverse regularised
+// incomplete beta function; equivalently P(X >= k | lo) = P(X <= k | hi) = alpha / 2.
+Interval clopper_pearson_interval(uint64_t successes, uint64_t n, double confidence) {
+  check_binomial(successes, n, confidence, "clopper_pearson_interval");
+  if (n == 0) return {0.0, 1.0};
+  const double alpha = 1.0 - confidence;
+  const double k = static_cast<double>(successes);
+  const double nn = static_cast<double>(n);
+  const double lo = successes == 0 ? 0.0 : boost::math::ibeta_inv(k, nn - k + 1.0, alpha / 2.0, DoublePolicy());
+  const double hi =
+      successes == n ? 1.0 : boost::math::ibeta_inv(k + 1.0, nn - k, 1.0 - alpha / 2.0, DoublePolicy());
+  return {lo, hi};
+}
+
+}  // namespace h2vtol
