@@ -44,6 +44,37 @@ endif()
 add_subdirectory(models)
 add_subdirectory(engine)
 
+# Installation: headers, libraries, the h2vtol tool and a package config, so that another
+# project can `find_package(h2vtol CONFIG)` and link h2vtol::engine (tests/consumer does).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(H2VTOL_ENGINE_LAYERS uq study evaluation exec io report)
+set(H2VTOL_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/h2vtol)
+set(H2VTOL_EXPORTED_LIBRARIES h2vtol_numerics h2vtol_models h2vtol_engine)
+set(H2VTOL_PUBLIC_INCLUDE_DIRS models/numerics/include models/include)
+foreach(layer IN LISTS H2VTOL_ENGINE_LAYERS)
+  list(APPEND H2VTOL_EXPORTED_LIBRARIES h2vtol_${layer})
+  list(APPEND H2VTOL_PUBLIC_INCLUDE_DIRS engine/${layer}/include)
+endforeach()
+install(TARGETS ${H2VTOL_EXPORTED_LIBRARIES} EXPORT h2vtolTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS h2vtol RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(dir IN LISTS H2VTOL_PUBLIC_INCLUDE_DIRS)
+  # Each folder holds include/h2vtol/...: the trailing slash installs its contents.
+  install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endforeach()
+install(EXPORT h2vtolTargets NAMESPACE h2vtol:: FILE h2vtolTargets.cmake
+        DESTINATION ${H2VTOL_INSTALL_CMAKEDIR})
+# The config template needs the NLopt target the libraries were linked with (see above).
+configure_package_config_file(cmake/h2vtolConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/h2vtolConfig.cmake INSTALL_DESTINATION ${H2VTOL_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/h2vtolConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/h2vtolConfig.cmake ${PROJECT_BINARY_DIR}/h2vtolConfigVersion.cmake
+        DESTINATION ${H2VTOL_INSTALL_CMAKEDIR})
+
 if(H2VTOL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

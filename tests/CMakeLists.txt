@@ -13,6 +13,7 @@ function(h2vtol_test name)
 endfunction()
 
 h2vtol_test(test_study)
+h2vtol_test(test_defaults)
 h2vtol_test(test_cli)
 h2vtol_test(test_audit)
 h2vtol_test(test_atmosphere_rotor)
@@ -32,6 +33,8 @@ h2vtol_test(test_flight)
 target_link_libraries(test_flight PRIVATE HDF5::HDF5)
 target_link_libraries(test_run PRIVATE HDF5::HDF5)
 h2vtol_test(test_optimize)
+h2vtol_test(test_criteria)
+h2vtol_test(test_readme_numbers)
 target_link_libraries(test_optimize PRIVATE HDF5::HDF5)
 
 # The results file read by h5py, pandas and h5dump alone (Debian's /usr/bin/python3).
@@ -52,6 +55,11 @@ add_test(NAME optimize_hdf5_readback_h5py_h5dump
           $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/optimize_readback.h5
           ${PROJECT_SOURCE_DIR}/studies/robust_design.toml ${CMAKE_CURRENT_SOURCE_DIR}/read_optimize.py)
 
+# The engine's layers: every include points down (numerics < models < uq < study < evaluation
+# < exec < io < report < cli), and no include cycle.
+add_test(NAME layers_include_downward_only
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
+
 # Designs kept under version control are tests: each study's [expect] must hold (exit 5 if not).
 add_test(NAME study_expectations_baseline
   COMMAND $<TARGET_FILE:h2vtol> run ${PROJECT_SOURCE_DIR}/studies/baseline.toml --no-write)
@@ -59,3 +67,19 @@ add_test(NAME study_expectations_baseline
 # The transition study's [expect] on a 300-sample run (the study's own 2000 are for h2vtol run).
 add_test(NAME study_expectations_transition
   COMMAND $<TARGET_FILE:h2vtol> run ${PROJECT_SOURCE_DIR}/studies/transition.toml --samples 300 --no-write)
+
+# --- install + find_package consumer ------------------------------------------------------
+# Installs this build into a prefix inside the build tree, configures tests/consumer against it
+# with find_package(h2vtol CONFIG), builds it and runs it (it sizes the seed example through
+# h2vtol::engine and checks it against h2vtol::models). Its own folders, so safe with ctest -j.
+add_test(NAME install_find_package_consumer
+  COMMAND ${CMAKE_COMMAND}
+          -DH2VTOL_BINARY_DIR=${PROJECT_BINARY_DIR}
+          -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_find_package_consumer
+          -DCONFIG=$<CONFIG>
+          "-DGENERATOR=${CMAKE_GENERATOR}"
+          -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
+          -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(install_find_package_consumer PROPERTIES TIMEOUT 600)

@@ -49,7 +49,10 @@ TEST(Cli, SetOverridesAField) {
   const CliRun a = run_cli("size " + kSeed + " --json --set payload.mass_kg=3");
   const CliRun b = run_cli("size " + kSeed + " --json");
   ASSERT_EQ(a.exit_code, 0) << a.output;
-  EXPECT_NE(a.output, b.output);
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  // The override reaches the mass breakdown (and nothing else sets the payload).
+  EXPECT_TRUE(has(a.output, "\"payload\":3,")) << a.output;
+  EXPECT_TRUE(has(b.output, "\"payload\":2,")) << b.output;
 }
 
 TEST(Cli, BadSetValueExitsNonZeroNamingTheField) {
@@ -73,8 +76,12 @@ TEST(Cli, MissingFileExitsNonZero) {
 }
 
 TEST(Cli, UnknownFlagExitsNonZero) {
-  EXPECT_NE(run_cli("size " + kSeed + " --frobnicate").exit_code, 0);
-  EXPECT_NE(run_cli("").exit_code, 0);
+  const CliRun flag = run_cli("size " + kSeed + " --frobnicate");
+  EXPECT_EQ(flag.exit_code, 2);
+  EXPECT_TRUE(has(flag.output, "The following argument was not expected: --frobnicate")) << flag.output;
+  const CliRun none = run_cli("");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_TRUE(has(none.output, "A subcommand is required")) << none.output;
 }
 
 TEST(Cli, RunawayDesignReportsDivergedWithExit3AndFiniteNumbers) {
@@ -146,9 +153,16 @@ TEST(CliRun, BadStudyWritesNothing) {
 }
 
 TEST(CliRun, BadFlagsAreRejected) {
-  EXPECT_NE(run_cli("run " + kBaseline + " --threads 0 --no-write").exit_code, 0);
-  EXPECT_NE(run_cli("run " + kBaseline + " --samples -5 --no-write").exit_code, 0);
-  EXPECT_NE(run_cli("run " + kBaseline + " --out /nonexistent/dir/x.h5").exit_code, 0);
+  const CliRun threads = run_cli("run " + kBaseline + " --threads 0 --no-write");
+  EXPECT_EQ(threads.exit_code, 2) << threads.output;
+  EXPECT_TRUE(has(threads.output, "--threads")) << threads.output;
+  const CliRun samples = run_cli("run " + kBaseline + " --samples -5 --no-write");
+  EXPECT_EQ(samples.exit_code, 2) << samples.output;
+  EXPECT_TRUE(has(samples.output, "--samples")) << samples.output;
+  const CliRun out = run_cli("run " + kBaseline + " --out /nonexistent/dir/x.h5");
+  EXPECT_EQ(out.exit_code, 2) << out.output;
+  EXPECT_TRUE(has(out.output, "/nonexistent/dir/x.h5: the folder /nonexistent/dir does not exist"))
+      << out.output;
 }
 
 TEST(CliRun, NestedAndDesignSpaceStudiesRun) {

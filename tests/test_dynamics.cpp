@@ -24,7 +24,7 @@ RigidBodyParams asymmetric_body() {
 }
 
 TEST(RigidBody, FreeFallMatchesHalfGTSquared) {
-  // Level, at rest, only gravity (eq. 22): w(t) = g t, z_N(t) = g t^2 / 2 (NED, z down).
+  // Level, at rest, only gravity (eq. 22): w(t) = g t, z_E(t) = g t^2 / 2 (NED, z down).
   RigidBodyParams b{5.0, Eigen::Matrix3d::Identity()};
   auto f = [&](double, const State12& x) {
     return rigid_body_derivative(b, x, gravity_body_N(b.mass_kg, x[state::phi], x[state::theta]),
@@ -34,14 +34,14 @@ TEST(RigidBody, FreeFallMatchesHalfGTSquared) {
   const double t = 3.0;
   const State12 x = rk4_integrate(f, 0.0, x0, t, 300);
   EXPECT_NEAR(x[state::w], kG * t, 1e-10);
-  EXPECT_NEAR(x[state::z_N], 0.5 * kG * t * t, 1e-9);
+  EXPECT_NEAR(x[state::z_E], 0.5 * kG * t * t, 1e-9);
   EXPECT_NEAR(x[state::u], 0.0, 1e-12);
-  EXPECT_NEAR(x[state::x_N], 0.0, 1e-12);
+  EXPECT_NEAR(x[state::x_E], 0.0, 1e-12);
 }
 
 TEST(RigidBody, FreeFallWhenPitchedFallsStraightDownInNed) {
   // Pitched 30 deg, at rest: the body-axis velocity turns with theta, but NED motion is pure
-  // free fall (x_N stays 0, z_N = g t^2 / 2).
+  // free fall (x_E stays 0, z_E = g t^2 / 2).
   RigidBodyParams b{5.0, Eigen::Matrix3d::Identity()};
   State12 x0 = State12::Zero();
   x0[state::theta] = 30.0 * kPi / 180.0;
@@ -50,9 +50,9 @@ TEST(RigidBody, FreeFallWhenPitchedFallsStraightDownInNed) {
                                  Eigen::Vector3d::Zero());
   };
   const State12 x = rk4_integrate(f, 0.0, x0, 2.0, 200);
-  EXPECT_NEAR(x[state::x_N], 0.0, 1e-9);
-  EXPECT_NEAR(x[state::z_N], 0.5 * kG * 4.0, 1e-9);
-  // v_B = R_NB^T [0, 0, g t]
+  EXPECT_NEAR(x[state::x_E], 0.0, 1e-9);
+  EXPECT_NEAR(x[state::z_E], 0.5 * kG * 4.0, 1e-9);
+  // v_B = R_EB^T [0, 0, g t]
   EXPECT_NEAR(x[state::u], -std::sin(x0[state::theta]) * kG * 2.0, 1e-9);
 }
 
@@ -109,7 +109,7 @@ TEST(RigidBody, RotationIsOrthonormalAndMatchesGravityEq22) {
   const Eigen::Matrix3d R = rotation_ned_from_body(phi, theta, psi);
   EXPECT_LT((R * R.transpose() - Eigen::Matrix3d::Identity()).norm(), 1e-14);
   EXPECT_NEAR(R.determinant(), 1.0, 1e-14);
-  // Gravity in body axes is R_NB^T m g [0, 0, 1] (eq. 22).
+  // Gravity in body axes is R_EB^T m g [0, 0, 1] (eq. 22).
   const Eigen::Vector3d g_B = R.transpose() * Eigen::Vector3d(0, 0, 2.0 * kG);
   EXPECT_LT((g_B - gravity_body_N(2.0, phi, theta)).norm(), 1e-12);
 }

@@ -55,7 +55,7 @@ TEST(Linearize, RigidBodyHoverHasTheKinematicZeroModes) {
   const auto lin = linearize<12, 6>(f, State12::Zero(), Eigen::Matrix<double, 6, 1>::Zero());
   EXPECT_NEAR(lin.B(state::u, 0), 0.1, 1e-9);        // 1/m
   EXPECT_NEAR(lin.B(state::q, 4), 1.0 / 1.2, 1e-9);  // 1/I_yy
-  EXPECT_NEAR(lin.A(state::x_N, state::u), 1.0, 1e-9);
+  EXPECT_NEAR(lin.A(state::x_E, state::u), 1.0, 1e-9);
   EXPECT_NEAR(lin.A(state::theta, state::q), 1.0, 1e-9);
   const auto ev = eigenvalues<12>(lin.A);
   for (int k = 0; k < 12; ++k) EXPECT_LT(std::abs(ev[k]), 1e-6);

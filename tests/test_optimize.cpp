@@ -530,5 +530,61 @@ TEST(OptimizeCli, RobustDesignStudyLoadsAndRunsAsAReliabilityStudy) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
+// Review finding (issue 9): a candidate whose values break a relation between fields that only
+// the simulated transition checks (cruise speed -> transition.target_airspeed_m_s <= 100 m/s)
+// threw through NLopt's C code and aborted the search with exit 2 after 3 evaluations. It is an
+// invalid candidate now, and the search goes on.
+TEST(Optimize, CandidateThatFailsValidationIsInvalidNotAnAbortedSearch) {
+  std::string text = two_variable_study(kUncertain, 0.9, 0.1, 1.0, "algorithm = \"direct_l\"\n");
+  text.replace(text.find("max = 28.0"), 10, "max = 150.0");
+  Study s = parse_study(text, "opt_test.toml", {parse_override("mission.transition_model=\"simulated\""),
+                                                parse_override("transition.step_s=0.01")});
+  // One candidate above the limit: invalid, with the validator's message, and no exception.
+  const RobustEvaluator evaluator(s, 20, 7, 2);
+  const std::vector<double> too_fast{120.0, 0.5};
+  Evaluation e;
+  ASSERT_NO_THROW(e = evaluator.evaluate(too_fast));
+  EXPECT_EQ(e.status, CandidateStatus::invalid);
+  EXPECT_NE(e.message.find("transition.target_airspeed_m_s = 120"), std::string::npos) << e.message;
+  EXPECT_FALSE(e.feasible);
+  // The global search over [12, 150] m/s goes on past such candidates to its budget.
+  OptimizeOptions o = quick();
+  o.inner_samples = 20;
+  o.max_evaluations = 12;
+  const OptimizeResult r = optimize_study(s, o);
+  EXPECT_GE(r.history.size(), 10u);  // the main search's share and the polish (it was 3)
+  for (const OptimizeRunRecord& run : r.runs) EXPECT_NE(run.termination, "FORCED_STOP");
+  const auto invalid = std::count_if(r.history.begin(), r.history.end(), [](const Evaluation& x) {
+    return x.status == CandidateStatus::invalid;
+  });
+  EXPECT_GE(invalid, 1);
+  EXPECT_TRUE(r.best_evaluation().status == CandidateStatus::evaluated);
+}
+
+// An exception inside an NLopt callback (here: the progress callback) never unwinds through C: it
+// stops the run, the NLopt handle is freed, and it reaches the caller after nlopt_optimize.
+TEST(Optimize, ExceptionInsideTheSearchStopsItAndReachesTheCaller) {
+  const Study s = parse(two_variable_study(kUncertain, 0.9, 0.1, 1.0));
+  for (const char* algorithm : {"cobyla", "bobyqa", "direct_l"}) {
+    Study t = s;
+    t.optimize.algorithm = algorithm == std::string("cobyla")   ? OptimizeAlgorithm::cobyla
+                           : algorithm == std::string("bobyqa") ? OptimizeAlgorithm::bobyqa
+                                                                : OptimizeAlgorithm::direct_l;
+    OptimizeOptions o = quick();
+    o.inner_samples = 50;
+    int seen = 0;
+    o.on_evaluation = [&seen](const Evaluation&) {
+      if (++seen == 3) throw std::runtime_error("stop at 3");
+    };
+    try {
+      optimize_study(t, o);
+      ADD_FAILURE() << algorithm << ": no exception";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "stop at 3") << algorithm;
+    }
+    EXPECT_EQ(seen, 3) << algorithm << ": the search went on after the exception";
+  }
+}
+
 }  // namespace
 }  // namespace h2vtol

@@ -179,7 +179,7 @@ TEST(Run, RankCorrelationIsReproduced) {
       "[fuel_cell]\nefficiency = { dist = \"uniform\", min = 0.5, max = 0.6 }\n"
       "[rotor]\nfigure_of_merit = { dist = \"uniform\", min = 0.7, max = 0.8 }\n"
       "[[correlation]]\nfields = [\"fuel_cell.efficiency\", \"rotor.figure_of_merit\"]\nrank = 0.6\n");
-  const uint64_t n = 20000;
+  const uint64_t n = 200000;
   const StudySampler sampler(s, {0, 1}, n, 9);
   // For uniform margins the Spearman correlation is the Pearson correlation of the values.
   double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
@@ -191,8 +191,11 @@ TEST(Run, RankCorrelationIsReproduced) {
   const double dn = static_cast<double>(n);
   const double cov = sxy / dn - sx * sy / (dn * dn);
   const double r = cov / std::sqrt((sxx / dn - sx * sx / (dn * dn)) * (syy / dn - sy * sy / (dn * dn)));
-  // Standard error of a correlation ~ (1 - r^2) / sqrt(n) = 0.0045; 4 of them.
-  EXPECT_NEAR(r, 0.6, 0.02);
+  // Standard error of a correlation ~ (1 - r^2) / sqrt(n) = 0.64 / 447 = 0.0014; 4 of them.
+  EXPECT_NEAR(r, 0.6, 0.0058);
+  // Without the Spearman-to-Pearson conversion (Gaussian correlation 0.6 itself) the rank
+  // correlation would be (6 / pi) asin(0.6 / 2) = 0.5824, 12 standard errors away.
+  EXPECT_GT(std::abs(r - 6.0 / 3.14159265358979323846 * std::asin(0.3)), 0.0116);
 }
 
 TEST(Reliability, NominalSeedDesignWithItsReserveSucceeds) {

@@ -210,5 +210,36 @@ TEST(BadInput, MissingFileIsAnInputError) {
   EXPECT_THROW(load_study("/nonexistent/study.toml"), InputError);
 }
 
+// Review finding (issue 9): TOML tables are visited in key order, so a sampled field of a table
+// sorting before [study] ([airframe] here) took its default stage before study.kind was read:
+// design_space.toml's stored study_toml said stage = "flight" for it.
+TEST(StudyLoad, DefaultStageFollowsTheKindWhateverTheTableOrder) {
+  const char* text = R"(
+[airframe]
+mass_kg = { dist = "uniform", min = 4.5, max = 5.5 }
+[wing]
+area_m2 = { dist = "uniform", min = 0.7, max = 0.9, stage = "flight" }
+[study]
+kind = "design_space"
+)";
+  const Study s = parse_study(text, "stage.toml");
+  ASSERT_EQ(s.sampled.size(), 2u);
+  EXPECT_EQ(s.sampled[0].path, "airframe.mass_kg");
+  EXPECT_EQ(s.sampled[0].stage, Stage::design);  // the kind's default
+  EXPECT_EQ(s.sampled[1].stage, Stage::flight);  // as given
+  const std::string toml = study_to_toml(s);
+  const size_t at = toml.find("mass_kg = { dist = \"uniform\"");
+  ASSERT_NE(at, std::string::npos) << toml;
+  const std::string line = toml.substr(at, toml.find('\n', at) - at);
+  EXPECT_NE(line.find("stage = \"design\""), std::string::npos) << line;
+  // The same through --set study.kind, which is applied after the file.
+  const Study t = parse_study("[airframe]\nmass_kg = { dist = \"uniform\", min = 4.5, max = 5.5 }\n",
+                              "stage.toml", {parse_override("study.kind=\"design_space\"")});
+  EXPECT_EQ(t.sampled[0].stage, Stage::design);
+  const Study r = parse_study("[airframe]\nmass_kg = { dist = \"uniform\", min = 4.5, max = 5.5 }\n"
+                              "[study]\nkind = \"nested\"\n", "stage.toml");
+  EXPECT_EQ(r.sampled[0].stage, Stage::flight);
+}
+
 }  // namespace
 }  // namespace h2vtol

@@ -93,15 +93,19 @@ TEST(Transition, EnergyIsTheIntegralOfTheRecordedPower) {
 }
 
 TEST(Transition, StepSizeConvergence) {
-  // RK4 with the controller at 100 Hz: 1 ms and 5 ms steps give the same transition to 1 %.
-  TransitionParams a, b;
+  // RK4 with the controller at 100 Hz: 1, 2 and 5 ms steps give the same transition to 0.1 % in
+  // energy and time to cruise (README), and the same maximum pitch to 1 %.
+  TransitionParams a;
   a.step_s = 1e-3;
-  b.step_s = 5e-3;
   const TransitionResult ra = simulate_transition(transition_aircraft(), a);
-  const TransitionResult rb = simulate_transition(transition_aircraft(), b);
-  EXPECT_NEAR(rb.energy_J, ra.energy_J, 0.01 * ra.energy_J);
-  EXPECT_NEAR(rb.time_to_cruise_s, ra.time_to_cruise_s, 0.05);
-  EXPECT_NEAR(rb.max_pitch_rad, ra.max_pitch_rad, 0.01 * ra.max_pitch_rad);
+  for (double step : {2e-3, 5e-3}) {
+    TransitionParams b;
+    b.step_s = step;
+    const TransitionResult rb = simulate_transition(transition_aircraft(), b);
+    EXPECT_NEAR(rb.energy_J, ra.energy_J, 1e-3 * ra.energy_J) << step;
+    EXPECT_NEAR(rb.time_to_cruise_s, ra.time_to_cruise_s, 1e-3 * ra.time_to_cruise_s) << step;
+    EXPECT_NEAR(rb.max_pitch_rad, ra.max_pitch_rad, 0.01 * ra.max_pitch_rad) << step;
+  }
 }
 
 TEST(Transition, TooFastATiltOrTooHeavyAnAircraftFailsAndSaysSo) {

@@ -150,12 +150,13 @@ TEST(TransitionTrim, AtZeroSpeedAndTiltItIsTheHoverTrim) {
   double sum_x = 0;
   for (int i = 0; i < kRotorCount; ++i) sum_x += p.geometry.rotors[static_cast<size_t>(i)].position_m.x() * t.thrust_N[static_cast<size_t>(i)];
   EXPECT_NEAR(sum_x, 0.0, 1e-6);  // eq. (36)
-  // In still air the commands are the thrusts, and the power is eq. (38).
-  double power = 0;
+  // In still air the commands are the thrusts, and the power is eq. (38) (avionics included).
+  double power = p.avionics_power_W;
   for (int i = 0; i < kRotorCount; ++i) {
     const double T = t.thrust_N[static_cast<size_t>(i)];
     EXPECT_NEAR(t.command_N[static_cast<size_t>(i)], T, 1e-9);
-    power += std::pow(T, 1.5) / (0.85 * 0.7) / std::sqrt(2 * 1.225 * p.rotor_disk_area_m2);
+    power += std::pow(T, 1.5) / (p.motor_efficiency * p.figure_of_merit) /
+             std::sqrt(2 * 1.225 * p.rotor_disk_area_m2);
   }
   EXPECT_NEAR(t.power_W, power, 1e-9);
 }

@@ -28,7 +28,7 @@ using test::expect_input_error_naming;
 
 TEST(SteadyWind, FromTheNorthBlowsSouthAndMovesWithTheAir) {
   EXPECT_EQ(SteadyWind{}.velocity_ned_m_s, Eigen::Vector3d::Zero());
-  // From the north (heading 0): the air moves south, wind_N = (-V, 0, 0).
+  // From the north (heading 0): the air moves south, wind_E = (-V, 0, 0).
   const SteadyWind north = steady_wind_from(5.0, 0.0);
   EXPECT_EQ(north.velocity_ned_m_s, Eigen::Vector3d(-5.0, 0.0, 0.0));
   // From the east (heading pi/2): the air moves west, (0, -V, 0).
@@ -44,14 +44,14 @@ TEST(SteadyWind, FromTheNorthBlowsSouthAndMovesWithTheAir) {
                               north.velocity_ned_m_s, Eigen::Vector3d::Zero());
   EXPECT_EQ(v_rel, Eigen::Vector3d(25.0, 0.0, 0.0));
 
-  // Drifting with the air at any attitude (v_B = R_NB^T wind_N): zero airspeed; a body-axis gust
+  // Drifting with the air at any attitude (v_B = R_EB^T wind_E): zero airspeed; a body-axis gust
   // then appears with the opposite sign, v_rel = -gust_B.
-  const Eigen::Matrix3d R_NB = rotation_ned_from_body(0.3, -0.4, 2.0);
-  const Eigen::Vector3d wind_N(3.0, -4.0, 1.0);
-  const Eigen::Vector3d v_B = R_NB.transpose() * wind_N;
-  EXPECT_LT(air_relative_velocity_B(v_B, R_NB, wind_N, Eigen::Vector3d::Zero()).norm(), 1e-14);
+  const Eigen::Matrix3d R_EB = rotation_ned_from_body(0.3, -0.4, 2.0);
+  const Eigen::Vector3d wind_E(3.0, -4.0, 1.0);
+  const Eigen::Vector3d v_B = R_EB.transpose() * wind_E;
+  EXPECT_LT(air_relative_velocity_B(v_B, R_EB, wind_E, Eigen::Vector3d::Zero()).norm(), 1e-14);
   const Eigen::Vector3d gust_B(0.5, -0.2, 1.0);
-  EXPECT_LT((air_relative_velocity_B(v_B, R_NB, wind_N, gust_B) + gust_B).norm(), 1e-14);
+  EXPECT_LT((air_relative_velocity_B(v_B, R_EB, wind_E, gust_B) + gust_B).norm(), 1e-14);
 }
 
 OneCosineGust updraft() {

@@ -2,6 +2,9 @@
 # safeguarded Newton, RK4 / Dormand-Prince integrators, linearisation by central differences,
 # control allocation (pseudo-inverse and bounded least squares), random numbers and sample keys.
 add_library(h2vtol_numerics
+  src/allocation_4x5.cpp
+  src/allocation_5x6.cpp
+  src/allocation_4x6.cpp
   src/random.cpp
 )
 add_library(h2vtol::numerics ALIAS h2vtol_numerics)

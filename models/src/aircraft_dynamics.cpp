@@ -3,7 +3,29 @@
 #include <algorithm>
 #include <cmath>
 
+#include "check.hpp"
+
 namespace h2vtol {
+
+void validate(const AircraftDynamicsParams& p) {
+  using detail::require_range;
+  const AeroParams& a = p.aero;
+  require_range("aero.roll_moment_beta", a.roll_moment_beta, kRollMomentBetaRange_per_rad);
+  require_range("aero.pitch_moment_alpha", a.pitch_moment_alpha, kPitchMomentAlphaRange_per_rad);
+  require_range("aero.yaw_moment_beta", a.yaw_moment_beta, kYawMomentBetaRange_per_rad);
+  require_range("aero.pitch_moment_zero", a.pitch_moment_zero, kPitchMomentZeroRange);
+  require_range("aero.elevator_pitch_moment_per_rad", a.elevator_pitch_moment_per_rad,
+                kElevatorPitchMomentRange_per_rad);
+  require_range("aero.roll_damping", a.roll_damping, kRollDampingRange);
+  require_range("aero.pitch_damping", a.pitch_damping, kPitchDampingRange);
+  require_range("aero.yaw_damping", a.yaw_damping, kYawDampingRange);
+  require_range("rotor.torque_coefficient", p.geometry.torque_coefficient,
+                kTorqueCoefficientRange);
+  require_range("rotor.max_thrust_N", p.max_thrust_N, kRotorMaxThrustRange_N);
+  detail::require_efficiency("rotor.figure_of_merit", p.figure_of_merit);
+  detail::require_efficiency("rotor.motor_efficiency", p.motor_efficiency);
+  require_range("avionics.power_W", p.avionics_power_W, kAvionicsPowerRange_W);
+}
 
 double inflow_corrected_thrust_N(double commanded_N, double v_c, double rho, double area) {
   if (commanded_N <= 0.0) return 0.0;

@@ -14,13 +14,11 @@ constexpr double kP0_Pa = 101325.0;
 constexpr double kLapse_K_m = 0.0065;
 constexpr double kR_J_kgK = 287.05287;
 constexpr double kG0_m_s2 = 9.80665;
-constexpr double kTropopause_m = 11000.0;
 }  // namespace
 
 void validate(const AtmosphereParams& params) {
-  detail::require_range("atmosphere.altitude_m", params.altitude_m, 0.0, false, kTropopause_m,
-                        false);
-  detail::require_range("atmosphere.isa_offset_K", params.isa_offset_K, -60.0, false, 60.0, false);
+  detail::require_range("atmosphere.altitude_m", params.altitude_m, kAtmosphereAltitudeRange_m);
+  detail::require_range("atmosphere.isa_offset_K", params.isa_offset_K, kIsaOffsetRange_K);
 }
 
 Air isa_atmosphere(const AtmosphereParams& params) {

@@ -100,30 +100,34 @@ void validate(const FuelCellParams& fc) {
   if (fc.model == FuelCellModel::constant) {
     detail::require_efficiency("fuel_cell.efficiency", fc.efficiency);
   }
-  detail::require_positive("fuel_cell.rated_power_W", fc.rated_power_W);
-  if (fc.specific_power_W_kg > 0.0) {
-    detail::require_positive("fuel_cell.specific_power_W_kg", fc.specific_power_W_kg);
-  } else {
-    detail::require_non_negative("fuel_cell.specific_power_W_kg", fc.specific_power_W_kg);
-    detail::require_non_negative("fuel_cell.mass_kg", fc.mass_kg);
+  detail::require_range("fuel_cell.rated_power_W", fc.rated_power_W, kRatedPowerRange_W);
+  detail::require_range("fuel_cell.specific_power_W_kg", fc.specific_power_W_kg,
+                        kSpecificPowerRange_W_kg);
+  if (!(fc.specific_power_W_kg > 0.0)) {
+    detail::require_range("fuel_cell.mass_kg", fc.mass_kg, kStackMassRange_kg);
   }
   if (fc.model == FuelCellModel::polarization) {
-    detail::require_positive("fuel_cell.polarization.open_circuit_V", fc.curve.open_circuit_V);
-    detail::require_non_negative("fuel_cell.polarization.tafel_V", fc.curve.tafel_V);
-    detail::require_non_negative("fuel_cell.polarization.resistance_ohm_cm2",
-                                 fc.curve.resistance_ohm_cm2);
-    detail::require_non_negative("fuel_cell.polarization.mass_transport_V",
-                                 fc.curve.mass_transport_V);
-    detail::require_non_negative("fuel_cell.polarization.mass_transport_cm2_A",
-                                 fc.curve.mass_transport_cm2_A);
-    if (fc.cell_count < 1) {
-      throw InputError("fuel_cell.cell_count = " + std::to_string(fc.cell_count) +
-                       ": must be >= 1");
+    detail::require_range("fuel_cell.polarization.open_circuit_V", fc.curve.open_circuit_V,
+                          kOpenCircuitVoltageRange_V);
+    detail::require_range("fuel_cell.polarization.tafel_V", fc.curve.tafel_V,
+                          kTafelSlopeRange_V);
+    detail::require_range("fuel_cell.polarization.resistance_ohm_cm2",
+                          fc.curve.resistance_ohm_cm2, kCellResistanceRange_ohm_cm2);
+    detail::require_range("fuel_cell.polarization.mass_transport_V", fc.curve.mass_transport_V,
+                          kMassTransportRange_V);
+    detail::require_range("fuel_cell.polarization.mass_transport_cm2_A",
+                          fc.curve.mass_transport_cm2_A, kMassTransportRange_cm2_A);
+    if (fc.cell_count < kCellCountRange.min) {
+      throw InputError("fuel_cell.cell_count",
+                       "fuel_cell.cell_count = " + std::to_string(fc.cell_count) +
+                           ": must be >= " + detail::format_value(kCellCountRange.min));
     }
-    detail::require_positive("fuel_cell.cell_area_cm2", fc.cell_area_cm2);
+    detail::require_range("fuel_cell.cell_count", fc.cell_count, kCellCountRange);
+    detail::require_range("fuel_cell.cell_area_cm2", fc.cell_area_cm2, kCellAreaRange_cm2);
     const MaxPowerPoint top = polarization_max_power(fc);
     if (!(top.power_W > 0.0) || fc.rated_power_W > top.power_W) {
-      throw InputError("fuel_cell.rated_power_W = " + detail::format_value(fc.rated_power_W) +
+      throw InputError("fuel_cell.rated_power_W",
+                       "fuel_cell.rated_power_W = " + detail::format_value(fc.rated_power_W) +
                        ": must not exceed the polarization curve's maximum stack power " +
                        detail::format_value(top.power_W) + " W (fuel_cell.cell_count x " +
                        "fuel_cell.cell_area_cm2 x the curve's best i V)");

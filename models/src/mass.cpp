@@ -6,9 +6,9 @@
 namespace h2vtol {
 
 void validate(const MassParams& m) {
-  detail::require_positive("airframe.mass_kg", m.airframe_kg);
-  detail::require_non_negative("avionics.mass_kg", m.avionics_kg);
-  detail::require_non_negative("payload.mass_kg", m.payload_kg);
+  detail::require_range("airframe.mass_kg", m.airframe_kg, kAirframeMassRange_kg);
+  detail::require_range("avionics.mass_kg", m.avionics_kg, kAvionicsMassRange_kg);
+  detail::require_range("payload.mass_kg", m.payload_kg, kPayloadMassRange_kg);
 }
 
 MassBreakdown mass_breakdown(const MassParams& m, double fuel_cell_kg, double battery_kg,
@@ -29,9 +29,12 @@ MassBreakdown mass_breakdown(const MassParams& m, double fuel_cell_kg, double ba
 }
 
 void validate(const InertiaParams& p) {
-  detail::require_positive("inertia.radius_of_gyration_x_m", p.radius_of_gyration_x_m);
-  detail::require_positive("inertia.radius_of_gyration_y_m", p.radius_of_gyration_y_m);
-  detail::require_positive("inertia.radius_of_gyration_z_m", p.radius_of_gyration_z_m);
+  detail::require_range("inertia.radius_of_gyration_x_m", p.radius_of_gyration_x_m,
+                        kRadiusOfGyrationRange_m);
+  detail::require_range("inertia.radius_of_gyration_y_m", p.radius_of_gyration_y_m,
+                        kRadiusOfGyrationRange_m);
+  detail::require_range("inertia.radius_of_gyration_z_m", p.radius_of_gyration_z_m,
+                        kRadiusOfGyrationRange_m);
 }
 
 Eigen::Matrix3d diagonal_inertia_tensor(double mass_kg, const InertiaParams& p) {

@@ -10,20 +10,26 @@
 namespace h2vtol {
 
 void validate(const MissionParams& m) {
-  detail::require_non_negative("mission.takeoff_hover_s", m.takeoff_hover_s);
-  detail::require_non_negative("mission.climb_transition_s", m.climb_transition_s);
-  detail::require_non_negative("mission.climb_rate_m_s", m.climb_rate_m_s);
+  detail::require_range("mission.takeoff_hover_s", m.takeoff_hover_s, kSegmentTimeRange_s);
+  detail::require_range("mission.climb_transition_s", m.climb_transition_s, kSegmentTimeRange_s);
+  detail::require_range("mission.climb_rate_m_s", m.climb_rate_m_s, kClimbRateRange_m_s);
+  // Set by the engine from a simulated transition (no study field): any power >= 0.
   detail::require_non_negative("mission.transition_power_W", m.transition_power_W);
-  detail::require_non_negative("mission.cruise_out_m", m.cruise_out_m);
-  detail::require_positive("mission.cruise_speed_m_s", m.cruise_speed_m_s);
-  detail::require_non_negative("mission.loiter_s", m.loiter_s);
-  detail::require_non_negative("mission.cruise_return_m", m.cruise_return_m);
-  detail::require_non_negative("mission.transition_landing_s", m.transition_landing_s);
-  detail::require_non_negative("mission.reserve_fraction", m.reserve_fraction);
+  detail::require_range("mission.cruise_out_m", m.cruise_out_m, kCruiseDistanceRange_m);
+  detail::require_range("mission.cruise_speed_m_s", m.cruise_speed_m_s, kCruiseSpeedRange_m_s);
+  detail::require_range("mission.loiter_s", m.loiter_s, kSegmentTimeRange_s);
+  detail::require_range("mission.cruise_return_m", m.cruise_return_m, kCruiseDistanceRange_m);
+  detail::require_range("mission.transition_landing_s", m.transition_landing_s,
+                        kSegmentTimeRange_s);
+  detail::require_range("mission.reserve_fraction", m.reserve_fraction, kReserveFractionRange);
   if (!std::isfinite(m.wind.speed_m_s) || !std::isfinite(m.wind.headwind_out_m_s) ||
       !std::isfinite(m.wind.headwind_return_m_s)) {
     throw InputError("wind: speeds must be finite");
   }
+  detail::require_range("wind.speed_m_s", m.wind.speed_m_s, kWindSpeedRange_m_s);
+  detail::require_range("wind.headwind_out_m_s", m.wind.headwind_out_m_s, kHeadwindRange_m_s);
+  detail::require_range("wind.headwind_return_m_s", m.wind.headwind_return_m_s,
+                        kHeadwindRange_m_s);
 }
 
 std::string_view segment_name(Segment s) {

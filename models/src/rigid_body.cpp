@@ -12,11 +12,13 @@ void validate(const RigidBodyParams& b) {
   detail::require_positive("rigid_body.mass_kg", b.mass_kg);
   const Eigen::Matrix3d& I = b.inertia_kg_m2;
   if (!I.allFinite() || !I.isApprox(I.transpose(), 1e-12)) {
-    throw InputError("rigid_body.inertia_kg_m2: must be a finite symmetric matrix");
+    throw InputError("rigid_body.inertia_kg_m2",
+                     "rigid_body.inertia_kg_m2: must be a finite symmetric matrix");
   }
   Eigen::LLT<Eigen::Matrix3d> llt(I);
   if (llt.info() != Eigen::Success) {
-    throw InputError("rigid_body.inertia_kg_m2: must be positive definite");
+    throw InputError("rigid_body.inertia_kg_m2",
+                     "rigid_body.inertia_kg_m2: must be positive definite");
   }
 }
 
@@ -57,7 +59,7 @@ State12 rigid_body_derivative(const RigidBodyParams& body, const State12& x,
   dx[state::theta] = q * cf - r * sf;
   dx[state::psi] = (q * sf + r * cf) / ct;
   // NED position
-  dx.segment<3>(state::x_N) = rotation_ned_from_body(phi, theta, psi) * v_B;
+  dx.segment<3>(state::x_E) = rotation_ned_from_body(phi, theta, psi) * v_B;
   return dx;
 }
 

@@ -8,14 +8,12 @@
 namespace h2vtol {
 
 void validate(const RotorParams& p) {
-  if (p.count < 1 || p.count > 64) {
-    throw InputError("rotor.count = " + std::to_string(p.count) + ": must be in [1, 64]");
-  }
-  detail::require_positive("rotor.radius_m", p.radius_m);
+  detail::require_range("rotor.count", p.count, kRotorCountRange);
+  detail::require_range("rotor.radius_m", p.radius_m, kRotorRadiusRange_m);
   detail::require_efficiency("rotor.figure_of_merit", p.figure_of_merit);
   detail::require_efficiency("rotor.motor_efficiency", p.motor_efficiency);
   detail::require_efficiency("rotor.propulsive_efficiency", p.propulsive_efficiency);
-  detail::require_positive("rotor.max_thrust_N", p.max_thrust_N);
+  detail::require_range("rotor.max_thrust_N", p.max_thrust_N, kRotorMaxThrustRange_N);
 }
 
 ThrustComponents thrust_components(double thrust_N, double tilt_rad) {

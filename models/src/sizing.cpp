@@ -6,14 +6,13 @@
 namespace h2vtol {
 
 void validate(const SizingParams& s) {
-  detail::require_non_negative("sizing.initial_hydrogen_kg", s.initial_hydrogen_kg);
-  detail::require_positive("sizing.tolerance_kg", s.tolerance_kg);
-  if (s.max_iterations < 1 || s.max_iterations > kMaxSizingIterations) {
-    throw InputError("sizing.max_iterations = " + std::to_string(s.max_iterations) +
-                     ": must be in [1, " + std::to_string(kMaxSizingIterations) + "]");
-  }
+  detail::require_range("sizing.initial_hydrogen_kg", s.initial_hydrogen_kg,
+                        kInitialHydrogenRange_kg);
+  detail::require_range("sizing.tolerance_kg", s.tolerance_kg, kSizingToleranceRange_kg);
+  detail::require_range("sizing.max_iterations", s.max_iterations, kSizingIterationsRange);
   detail::require_efficiency("sizing.relaxation", s.relaxation);
-  detail::require_positive("sizing.max_takeoff_mass_kg", s.max_takeoff_mass_kg);
+  detail::require_range("sizing.max_takeoff_mass_kg", s.max_takeoff_mass_kg,
+                        kMaxTakeoffMassRange_kg);
 }
 
 std::string_view sizing_status_name(SizingStatus s) {

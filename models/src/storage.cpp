@@ -20,12 +20,13 @@ const StoragePresetInfo& storage_preset_info(StoragePreset preset) {
 void validate(const StorageParams& s) {
   const StoragePresetInfo& info = storage_preset_info(s.preset);
   if (s.preset == StoragePreset::custom) {
-    detail::require_range("storage.gravimetric_density", s.gravimetric_density, 0.0, true, 1.0,
-                          true);
+    detail::require_range("storage.gravimetric_density", s.gravimetric_density,
+                          kGravimetricDensityRange);
   } else {
     const double gd = s.gravimetric_density;
     if (!(gd >= info.min_gravimetric_density && gd <= info.max_gravimetric_density)) {
-      throw InputError("storage.gravimetric_density = " + detail::format_value(gd) +
+      throw InputError("storage.gravimetric_density",
+                       "storage.gravimetric_density = " + detail::format_value(gd) +
                        ": must be in [" + detail::format_value(info.min_gravimetric_density) +
                        ", " + detail::format_value(info.max_gravimetric_density) +
                        "] for storage.preset = " + std::string(info.name) + " (" +

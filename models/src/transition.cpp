@@ -20,23 +20,35 @@ double scheduled_tilt_rad(TiltSchedule schedule, double max_tilt, double duratio
 
 void validate(const TransitionParams& p) {
   using detail::require_range;
-  constexpr double kDeg = 57.29577951308232;  // rad -> deg: the study fields are in degrees
-  require_range("transition.duration_s", p.duration_s, 0.0, true, 120.0, false);
-  require_range("transition.max_tilt_deg", p.max_tilt_rad * kDeg, 0.0, true, 90.0 + 1e-9, false);
-  require_range("transition.target_airspeed_m_s", p.target_airspeed_m_s, 0.0, true, 100.0, false);
-  require_range("transition.step_s", p.step_s, 0.0, true, 0.05, false);
-  // The relations between fields: max_time_s >= duration_s, at most 1e8 steps, hold_s <
-  // max_time_s, the controller at most once per step.
-  require_range("transition.max_time_s", p.max_time_s, p.duration_s, false, 600.0, false);
-  require_range("transition.step_s", p.step_s, p.max_time_s / 1e8, false, 0.05, false);
-  require_range("transition.hold_s", p.hold_s, 0.0, false, p.max_time_s, true);
-  require_range("transition.control_rate_Hz", p.gains.control_rate_Hz, 0.0, true, 1.0 / p.step_s + 1e-9, false);
-  require_range("transition.altitude_m", p.altitude_m, 0.0, true, INFINITY, true);
-  require_range("transition.speed_tolerance", p.speed_tolerance, 0.0, true, 1.0, true);
+  // The angles are checked in degrees, as a study gives them; phi_max up to 90 deg plus the
+  // round-off of 90 deg to radians and back.
+  const FieldRange& tilt = kMaxTiltRange_deg;
+  require_range("transition.duration_s", p.duration_s, kTransitionDurationRange_s);
+  require_range("transition.max_tilt_deg", p.max_tilt_rad * kRadToDeg, tilt.min, tilt.min_open,
+                tilt.max + 1e-9, tilt.max_open);
+  require_range("transition.target_airspeed_m_s", p.target_airspeed_m_s, kTargetAirspeedRange_m_s);
+  require_range("transition.step_s", p.step_s, kTransitionStepRange_s);
+  // Each field's range, then the relations between fields: max_time_s >= duration_s, at most
+  // 1e8 steps, hold_s < max_time_s, the controller at most once per step.
+  const FieldRange& max_time = kTransitionMaxTimeRange_s;
+  require_range("transition.max_time_s", p.max_time_s, max_time);
+  require_range("transition.max_time_s", p.max_time_s, p.duration_s, false, max_time.max,
+                max_time.max_open);
+  require_range("transition.step_s", p.step_s, p.max_time_s / 1e8, false,
+                kTransitionStepRange_s.max, kTransitionStepRange_s.max_open);
+  require_range("transition.hold_s", p.hold_s, kHoldTimeRange_s);
+  require_range("transition.hold_s", p.hold_s, kHoldTimeRange_s.min, kHoldTimeRange_s.min_open,
+                p.max_time_s, true);
+  require_range("transition.control_rate_Hz", p.gains.control_rate_Hz, kControlRateRange_Hz);
+  require_range("transition.control_rate_Hz", p.gains.control_rate_Hz, kControlRateRange_Hz.min,
+                kControlRateRange_Hz.min_open, 1.0 / p.step_s + 1e-9, false);
+  require_range("transition.altitude_m", p.altitude_m, kTransitionAltitudeRange_m);
+  require_range("transition.speed_tolerance", p.speed_tolerance, kSpeedToleranceRange);
   require_range("transition.wing_rotor_fraction", p.wing_rotor_fraction, 0.0, true, 1.0, false);
-  require_range("transition.max_altitude_loss_m", p.max_altitude_loss_m, 0.0, true, INFINITY, true);
-  require_range("transition.max_pitch_deg", p.max_pitch_rad * kDeg, 0.0, true, 80.0, true);
-  detail::require_non_negative("transition.max_saturation_time_s", p.max_saturation_time_s);
+  require_range("transition.max_altitude_loss_m", p.max_altitude_loss_m, kMaxAltitudeLossRange_m);
+  require_range("transition.max_pitch_deg", p.max_pitch_rad * kRadToDeg, kMaxPitchRange_deg);
+  require_range("transition.max_saturation_time_s", p.max_saturation_time_s,
+                kMaxSaturationTimeRange_s);
   for (int k = 0; k < 3; ++k) {
     require_range("transition.wind_speed_m_s", p.wind.velocity_ned_m_s[k], -INFINITY, true, INFINITY, true);
   }
@@ -69,23 +81,23 @@ struct Allocated {
 // One controller update (see the header): reference accelerations, dynamic inversion, bounded
 // allocation on [F_x, F_z, M_x, M_y, M_z], commands at the current inflow.
 Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, double theta_cruise,
-                  double h0, double t, const State12& x, const Eigen::Vector3d& wind_N,
+                  double h0, double t, const State12& x, const Eigen::Vector3d& wind_E,
                   const Eigen::Vector3d& wind_B, const Eigen::Matrix3d& R) {
   const TransitionGains& k = tp.gains;
   const double m = p.body.mass_kg;
   const Eigen::Vector3d v_B = x.segment<3>(state::u);
   const Eigen::Vector3d w_B = x.segment<3>(state::p);
-  const Eigen::Vector3d v_N = R * v_B;
+  const Eigen::Vector3d v_E = R * v_B;
   const Eigen::Vector3d v_air_B = v_B - wind_B;
   const double tilt = scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, tp.duration_s, t);
   const double progress = tilt / tp.max_tilt_rad;
 
-  const double h = -x[state::z_N];
-  const double a_up = k.altitude_stiffness_per_s2 * (h0 - h) - k.altitude_damping_per_s * (-v_N.z());
-  const double v_air_north = v_N.x() - wind_N.x();
+  const double h = -x[state::z_E];
+  const double a_up = k.altitude_stiffness_per_s2 * (h0 - h) - k.altitude_damping_per_s * (-v_E.z());
+  const double v_air_north = v_E.x() - wind_E.x();
   const double a_fwd = std::clamp(k.speed_gain_per_s * (tp.target_airspeed_m_s - v_air_north),
                                   -k.max_acceleration_m_s2, k.max_acceleration_m_s2);
-  const double a_lat = -k.lateral_stiffness_per_s2 * x[state::y_N] - k.lateral_damping_per_s * v_N.y();
+  const double a_lat = -k.lateral_stiffness_per_s2 * x[state::y_E] - k.lateral_damping_per_s * v_E.y();
   const double phi_ref = std::clamp(a_lat / kGravity_m_s2, -k.max_roll_reference_rad, k.max_roll_reference_rad);
   const double theta_ref = theta_cruise * progress;
 
@@ -178,7 +190,7 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
   res.cruise_pitch_reference_rad = theta_cruise;
 
   State12 x = State12::Zero();
-  x[state::z_N] = -h0;
+  x[state::z_E] = -h0;
   const bool gust = tp.gust.amplitude_m_s != 0.0;
   DrydenTurbulence turbulence(tp.turbulence ? tp.dryden : DrydenParams{0, 0, 0, 1, 1, 1, 1.0},
                               0.0, dt, tp.turbulence_seed);
@@ -196,19 +208,19 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
   double t = 0.0;
   for (; k <= max_steps; ++k) {
     t = static_cast<double>(k) * dt;
-    const Eigen::Vector3d wind_N = wind_ned(t);
+    const Eigen::Vector3d wind_E = wind_ned(t);
     const Eigen::Vector3d turb_B = tp.turbulence ? turbulence.current() : Eigen::Vector3d::Zero();
     const Eigen::Matrix3d R = rotation_ned_from_body(x[state::phi], x[state::theta], x[state::psi]);
-    const Eigen::Vector3d wind_B = R.transpose() * wind_N + turb_B;
+    const Eigen::Vector3d wind_B = R.transpose() * wind_E + turb_B;
     if (k % control_every == 0) {
-      a = control(p, tp, theta_cruise, h0, t, x, wind_N, wind_B, R);
+      a = control(p, tp, theta_cruise, h0, t, x, wind_E, wind_B, R);
     }
     a.commands.tilt_rad.fill(scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, tp.duration_s, t));
     const double power = aircraft_power_W(p, a.commands);
     const double airspeed = (x.segment<3>(state::u) - wind_B).norm();
 
     // Metrics at t.
-    const double h = -x[state::z_N];
+    const double h = -x[state::z_E];
     res.altitude_loss_m = std::max(res.altitude_loss_m, h0 - h);
     res.altitude_gain_m = std::max(res.altitude_gain_m, h - h0);
     res.max_pitch_rad = std::max(res.max_pitch_rad, std::abs(x[state::theta]));
@@ -240,11 +252,11 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
     if (k == max_steps) break;
 
     // Step: RK4 with the commands held, the wind at the step's start (turbulence per step).
-    const bool still_air_N = wind_N.isZero(0.0);
+    const bool still_air_E = wind_E.isZero(0.0);
     auto f = [&](double, const State12& xs) -> State12 {
-      if (still_air_N) return aircraft_derivative(p, xs, a.commands, turb_B);
+      if (still_air_E) return aircraft_derivative(p, xs, a.commands, turb_B);
       const Eigen::Matrix3d Rs = rotation_ned_from_body(xs[state::phi], xs[state::theta], xs[state::psi]);
-      return aircraft_derivative(p, xs, a.commands, (Rs.transpose() * wind_N + turb_B).eval());
+      return aircraft_derivative(p, xs, a.commands, (Rs.transpose() * wind_E + turb_B).eval());
     };
     x = rk4_step(f, t, x, dt);
     energy += power * dt;

@@ -4,9 +4,10 @@
 namespace h2vtol {
 
 void validate(const BatteryParams& b) {
-  detail::require_non_negative("battery.mass_kg", b.mass_kg);
-  detail::require_positive("battery.specific_energy_Wh_kg", b.specific_energy_Wh_kg);
-  detail::require_non_negative("battery.max_power_W", b.max_power_W);
+  detail::require_range("battery.mass_kg", b.mass_kg, kBatteryMassRange_kg);
+  detail::require_range("battery.specific_energy_Wh_kg", b.specific_energy_Wh_kg,
+                        kBatterySpecificEnergyRange_Wh_kg);
+  detail::require_range("battery.max_power_W", b.max_power_W, kBatteryMaxPowerRange_W);
 }
 
 void validate(const AircraftParams& a) {
@@ -17,7 +18,7 @@ void validate(const AircraftParams& a) {
   validate(a.fuel_cell);
   validate(a.storage);
   validate(a.battery);
-  detail::require_non_negative("avionics.power_W", a.avionics_power_W);
+  detail::require_range("avionics.power_W", a.avionics_power_W, kAvionicsPowerRange_W);
 }
 
 }  // namespace h2vtol

@@ -39,20 +39,21 @@ SteadyWind steady_wind_from(double speed_m_s, double from_heading_rad) {
                                                  std::sin(from_heading_rad), 0.0)};
 }
 
-Eigen::Vector3d air_relative_velocity_B(const Eigen::Vector3d& v_B, const Eigen::Matrix3d& R_NB,
-                                        const Eigen::Vector3d& wind_N,
+Eigen::Vector3d air_relative_velocity_B(const Eigen::Vector3d& v_B, const Eigen::Matrix3d& R_EB,
+                                        const Eigen::Vector3d& wind_E,
                                         const Eigen::Vector3d& gust_B) {
-  return v_B - R_NB.transpose() * wind_N - gust_B;
+  return v_B - R_EB.transpose() * wind_E - gust_B;
 }
 
 void validate(const OneCosineGust& g) {
-  detail::require_range("gust.amplitude_m_s", g.amplitude_m_s, -INFINITY, true, INFINITY, true);
-  detail::require_range("gust.start_s", g.start_s, -INFINITY, true, INFINITY, true);
-  detail::require_positive("gust.duration_s", g.duration_s);
+  detail::require_range("gust.amplitude_m_s", g.amplitude_m_s, kGustAmplitudeRange_m_s);
+  detail::require_range("gust.start_s", g.start_s, kGustStartRange_s);
+  detail::require_range("gust.duration_s", g.duration_s, kGustDurationRange_s);
   const double norm = g.direction_ned.norm();
   if (!g.direction_ned.allFinite() || !(std::abs(norm - 1.0) <= 1e-9)) {
-    throw InputError("gust.direction_ned: |n| = " + detail::format_value(norm) +
-                     ": must be a unit vector (within 1e-9)");
+    throw InputError("gust.direction_ned", "gust.direction_ned: |n| = " +
+                                               detail::format_value(norm) +
+                                               ": must be a unit vector (within 1e-9)");
   }
 }
 

@@ -8,23 +8,23 @@
 namespace h2vtol {
 
 void validate(const WingParams& w) {
-  detail::require_positive("wing.area_m2", w.area_m2);
-  detail::require_positive("wing.span_m", w.span_m);
-  detail::require_range("wing.zero_lift_drag_coefficient", w.zero_lift_drag_coefficient, 0.0,
-                        true, 1.0, false);
+  detail::require_range("wing.area_m2", w.area_m2, kWingAreaRange_m2);
+  detail::require_range("wing.span_m", w.span_m, kWingSpanRange_m);
+  detail::require_range("wing.zero_lift_drag_coefficient", w.zero_lift_drag_coefficient,
+                        kZeroLiftDragCoefficientRange);
   if (w.induced_drag_model == InducedDragModel::given) {
-    detail::require_range("wing.induced_drag_factor", w.induced_drag_factor, 0.0, true, 1.0,
-                          false);
+    detail::require_range("wing.induced_drag_factor", w.induced_drag_factor,
+                          kInducedDragFactorRange);
   } else {
-    detail::require_range("wing.oswald_efficiency", w.oswald_efficiency, 0.0, true, 1.0, false);
+    detail::require_efficiency("wing.oswald_efficiency", w.oswald_efficiency);
   }
-  detail::require_range("wing.max_lift_coefficient", w.max_lift_coefficient, 0.0, true, 5.0,
-                        false);
-  detail::require_range("wing.zero_lift_coefficient", w.zero_lift_coefficient, -1.0, false, 2.0,
-                        false);
+  detail::require_range("wing.max_lift_coefficient", w.max_lift_coefficient,
+                        kMaxLiftCoefficientRange);
+  detail::require_range("wing.zero_lift_coefficient", w.zero_lift_coefficient,
+                        kZeroLiftCoefficientRange);
   if (w.lift_coefficient_mode == LiftCoefficientMode::fixed) {
-    detail::require_range("wing.cruise_lift_coefficient", w.cruise_lift_coefficient, 0.0, true,
-                          5.0, false);
+    detail::require_range("wing.cruise_lift_coefficient", w.cruise_lift_coefficient,
+                          kCruiseLiftCoefficientRange);
   }
 }
 

@@ -72,9 +72,9 @@ std::vector<AuditRow> seed_audit() {
   const double gd = a.storage.gravimetric_density;
   const double fixed = fixed_mass_kg(a);
   const double reserve = 1.0 + s.mission.reserve_fraction;
-  const double t_hover_h = s.mission.takeoff_hover_s / 3600.0;
-  const double t_cruise_h =
-      (s.mission.cruise_out_m + s.mission.cruise_return_m) / s.mission.cruise_speed_m_s / 3600.0;
+  const double t_hover_h = s.mission.takeoff_hover_s / kSecondsPerHour;
+  const double t_cruise_h = (s.mission.cruise_out_m + s.mission.cruise_return_m) /
+                            s.mission.cruise_speed_m_s / kSecondsPerHour;
 
   std::vector<AuditRow> rows;
   auto add = [&rows](std::string q, std::string eq, std::string unit, double seed, double recomputed,
@@ -147,14 +147,14 @@ std::vector<AuditRow> seed_audit() {
   add("cruise power P_cruise", "13.2.3, eq. 88", "W", 195.0, r.mission.cruise_power_W,
       11.8 * 20.0 / 0.75 + 20.0,
       "with C_L fixed at 0.6 eq. 87-88 do not depend on mass: 195 W follows from no stated input");
-  const double e_conv_printed_Wh = 850.0 * 5.0 / 60.0 + 195.0 * 50000.0 / 20.0 / 3600.0;
+  const double e_conv_printed_Wh = 850.0 * 5.0 / 60.0 + 195.0 * 50000.0 / 20.0 / kJoulePerWh;
   add("mission energy E_mission", "13.2.3, eq. 89", "Wh", 206.0, r.mission.energy_J / kJoulePerWh,
       e_conv_printed_Wh, "eq. 89 on the printed 850 W and 195 W gives 206.2 Wh");
 
   // Performance summary (13.3), on the hydrogen carried.
   const double hover_h_printed = 0.55 * 33.33 * 0.029 / 0.850;
-  add("hover time", "13.3", "h", 0.64, r.metrics.hover_endurance_s / 3600.0, hover_h_printed,
-      "0.55 x 33.33 x 0.029 / 0.850 = 0.625 h");
+  add("hover time", "13.3", "h", 0.64, r.metrics.hover_endurance_s / kSecondsPerHour,
+      hover_h_printed, "0.55 x 33.33 x 0.029 / 0.850 = 0.625 h");
   add("hover time", "13.3", "min", 38.0, r.metrics.hover_endurance_s / 60.0, hover_h_printed * 60.0);
   const double range_printed_km = 0.55 * 33.33 * 0.029 * 20.0 / 0.195 * 3.6;
   add("cruise range", "13.3", "km", 109.0, r.metrics.cruise_range_m / 1000.0, range_printed_km,

@@ -106,6 +106,8 @@ DesignChecks check_design(const Study& study, const SizingResult& r) {
   d.battery_ok = c.ok(Criterion::battery_energy);
   d.power_ok = c.ok(Criterion::power);
   d.fuel_cell_curve_ok = c.ok(Criterion::fuel_cell_curve);
+  d.hydrogen_ok = c.ok(Criterion::hydrogen);
+  d.ground_speed_ok = c.ok(Criterion::ground_speed);
   return d;
 }
 

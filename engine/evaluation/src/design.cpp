@@ -9,14 +9,10 @@
 #include "h2vtol/models/constants.hpp"
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/mass.hpp"
+#include "h2vtol/models/units.hpp"
 #include "h2vtol/models/wing.hpp"
 
 namespace h2vtol {
-namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-}  // namespace
 
 AircraftDynamicsParams flight_model(const ModelParams& p, double mass_kg) {
   if (p.aircraft.rotor.count != kRotorCount) {
@@ -46,16 +42,18 @@ AircraftDynamicsParams flight_model(const ModelParams& p, double mass_kg) {
   m.aero.max_lift_coefficient = w.max_lift_coefficient;
   m.aero.pitch_moment_zero = f.pitch_moment_zero;
   m.aero.elevator_pitch_moment_per_rad = f.elevator_pitch_moment_per_rad;
-  m.aero.elevator_max_rad = f.elevator_pitch_moment_per_rad != 0.0 ? f.elevator_max_deg * kDeg : 0.0;
+  m.aero.elevator_max_rad =
+      f.elevator_pitch_moment_per_rad != 0.0 ? f.elevator_max_deg * kDegToRad : 0.0;
   m.aero.roll_damping = f.roll_damping;
   m.aero.pitch_damping = f.pitch_damping;
   m.aero.yaw_damping = f.yaw_damping;
   m.density_kg_m3 = study_air(p).density_kg_m3;
-  m.rotor_disk_area_m2 = 3.14159265358979323846 * p.aircraft.rotor.radius_m * p.aircraft.rotor.radius_m;
+  m.rotor_disk_area_m2 = kPi * p.aircraft.rotor.radius_m * p.aircraft.rotor.radius_m;
   m.max_thrust_N = p.aircraft.rotor.max_thrust_N;
   m.figure_of_merit = p.aircraft.rotor.figure_of_merit;
   m.motor_efficiency = p.aircraft.rotor.motor_efficiency;
   m.avionics_power_W = p.aircraft.avionics_power_W;
+  validate(m);
   return m;
 }
 
@@ -64,7 +62,7 @@ TransitionParams transition_params(const ModelParams& p, uint64_t turbulence_see
   TransitionParams t;
   t.schedule = f.schedule == TiltScheduleChoice::linear ? TiltSchedule::linear : TiltSchedule::smoothstep;
   t.duration_s = f.duration_s;
-  t.max_tilt_rad = f.max_tilt_deg * kDeg;
+  t.max_tilt_rad = f.max_tilt_deg * kDegToRad;
   t.target_airspeed_m_s = f.target_airspeed_m_s > 0.0 ? f.target_airspeed_m_s : p.mission.cruise_speed_m_s;
   t.step_s = f.step_s;
   t.max_time_s = f.max_time_s;
@@ -72,10 +70,10 @@ TransitionParams transition_params(const ModelParams& p, uint64_t turbulence_see
   t.speed_tolerance = f.speed_tolerance;
   t.hold_s = f.hold_s;
   t.max_altitude_loss_m = f.max_altitude_loss_m;
-  t.max_pitch_rad = f.max_pitch_deg * kDeg;
+  t.max_pitch_rad = f.max_pitch_deg * kDegToRad;
   t.max_saturation_time_s = f.max_saturation_time_s;
   // The aircraft heads north: a wind from the relative bearing b comes from heading b.
-  t.wind = steady_wind_from(f.wind_speed_m_s, f.wind_from_deg * kDeg);
+  t.wind = steady_wind_from(f.wind_speed_m_s, f.wind_from_deg * kDegToRad);
   t.gust.amplitude_m_s = f.gust_amplitude_m_s;
   t.gust.start_s = f.gust_start_s;
   t.gust.duration_s = f.gust_duration_s;

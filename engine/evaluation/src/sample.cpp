@@ -8,6 +8,7 @@
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/mission.hpp"
 #include "h2vtol/models/storage.hpp"
+#include "h2vtol/models/units.hpp"
 
 namespace h2vtol {
 
@@ -97,7 +98,7 @@ SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, u
   set_t(TransitionOutput::transition_energy_Wh, t.energy_J / kJoulePerWh);
   set_t(TransitionOutput::altitude_loss_m, t.altitude_loss_m);
   set_t(TransitionOutput::altitude_gain_m, t.altitude_gain_m);
-  set_t(TransitionOutput::max_pitch_deg, t.max_pitch_rad * 180.0 / 3.14159265358979323846);
+  set_t(TransitionOutput::max_pitch_deg, rad_to_deg(t.max_pitch_rad));
   set_t(TransitionOutput::saturation_time_s, t.saturation_time_s);
   set_t(TransitionOutput::final_airspeed_m_s, t.final_airspeed_m_s);
   if (t.failures & kTransitionAltitude) r.failures |= kFailTransitionAltitude;

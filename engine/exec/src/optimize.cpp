@@ -10,7 +10,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
+#include <memory>
+#include <type_traits>
+#include <utility>
 
 #include "h2vtol/engine/evaluation/kernels.hpp"
 #include "h2vtol/engine/exec/sample_loop.hpp"
@@ -165,7 +169,17 @@ struct RobustEvaluator::Impl {
       e.message = error.what();
       return finish();
     }
-    const NominalDesign design = size_nominal(p);
+    // A candidate whose values break a relation between fields (e.g. a cruise speed above the
+    // transition's airspeed limit, found only when the simulated transition is built) is an
+    // invalid candidate, never an aborted search.
+    NominalDesign design;
+    try {
+      design = size_nominal(p);
+    } catch (const InputError& error) {
+      e.status = CandidateStatus::invalid;
+      e.message = error.what();
+      return finish();
+    }
     e.nominal_takeoff_mass_kg = design.sizing.masses.total_kg;
     e.hydrogen_loaded_kg = design.hydrogen_loaded_kg;
     switch (design.sizing.status) {
@@ -440,6 +454,18 @@ uint64_t nth_prime(size_t k) {
   return p;
 }
 
+// An NLopt optimiser, destroyed whatever happens.
+struct NloptDeleter {
+  void operator()(nlopt_opt o) const { nlopt_destroy(o); }
+};
+using NloptHandle = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, NloptDeleter>;
+
+NloptHandle make_nlopt(nlopt_algorithm algorithm, unsigned n) {
+  NloptHandle o(nlopt_create(algorithm, n));
+  if (!o) throw std::runtime_error("NLopt: cannot create the optimiser");
+  return o;
+}
+
 class Driver {
  public:
   Driver(const Study& study, const OptimizeOptions& options, OptimizeResult& result)
@@ -623,24 +649,42 @@ class Driver {
   }
   Cached evaluate_scaled(const std::vector<double>& u) { return evaluate_scaled(u.data(), u.size()); }
 
-  static double objective_cb(unsigned n, const double* x, double* grad, void* data) {
+  // NLopt calls these from C: nothing may unwind through it. An exception is stored, the run is
+  // stopped (nlopt_force_stop), and run_nlopt rethrows it once nlopt_optimize has returned.
+  static double objective_cb(unsigned n, const double* x, double* grad, void* data) noexcept {
     (void)grad;  // derivative-free algorithms only
     Driver* d = static_cast<Driver*>(data);
-    const Cached c = d->evaluate_scaled(x, n);
-    if (d->handling_ == Handling::penalty) {
-      double p = 0.0;
-      for (double v : c.c) p += std::max(0.0, v);
-      return c.f + d->spec_.penalty_weight * p;
+    try {
+      const Cached c = d->evaluate_scaled(x, n);
+      if (d->handling_ == Handling::penalty) {
+        double p = 0.0;
+        for (double v : c.c) p += std::max(0.0, v);
+        return c.f + d->spec_.penalty_weight * p;
+      }
+      return c.f;
+    } catch (...) {
+      d->fail(std::current_exception());
+      return kUnevaluatedObjective;
     }
-    return c.f;
   }
 
   static void constraints_cb(unsigned m, double* result, unsigned n, const double* x, double* grad,
-                             void* data) {
+                             void* data) noexcept {
     (void)grad;
     Driver* d = static_cast<Driver*>(data);
-    const Cached c = d->evaluate_scaled(x, n);
-    for (unsigned j = 0; j < m; ++j) result[j] = c.c[j];
+    try {
+      const Cached c = d->evaluate_scaled(x, n);
+      for (unsigned j = 0; j < m; ++j) result[j] = c.c[j];
+    } catch (...) {
+      d->fail(std::current_exception());
+      for (unsigned j = 0; j < m; ++j) result[j] = kUnevaluatedConstraint;
+    }
+  }
+
+  void fail(std::exception_ptr error) {
+    if (!error_) error_ = error;
+    stop_requested_ = true;
+    if (current_ != nullptr) nlopt_force_stop(current_);
   }
 
   void run_nlopt(OptimizePhase phase, OptimizeAlgorithm algorithm, std::vector<double> x0,
@@ -676,29 +720,28 @@ class Driver {
       if (spec_.max_time_s > 0.0) nlopt_set_maxtime(o, std::max(1e-3, spec_.max_time_s - elapsed()));
       if (local) nlopt_set_initial_step1(o, step);
     };
-    nlopt_opt opt = nullptr;
+    NloptHandle opt;
     if (handling_ == Handling::auglag) {
-      opt = nlopt_create(NLOPT_AUGLAG, n);
-      nlopt_opt sub = nlopt_create(nlopt_code(algorithm), n);
-      configure(sub, true);
-      nlopt_set_local_optimizer(opt, sub);
-      nlopt_destroy(sub);
-      configure(opt, false);
+      opt = make_nlopt(NLOPT_AUGLAG, n);
+      const NloptHandle sub = make_nlopt(nlopt_code(algorithm), n);
+      configure(sub.get(), true);
+      nlopt_set_local_optimizer(opt.get(), sub.get());  // NLopt keeps its own copy
+      configure(opt.get(), false);
     } else {
-      opt = nlopt_create(nlopt_code(algorithm), n);
-      configure(opt, !is_global_algorithm(algorithm));
+      opt = make_nlopt(nlopt_code(algorithm), n);
+      configure(opt.get(), !is_global_algorithm(algorithm));
     }
-    if (opt == nullptr) throw std::runtime_error("NLopt: cannot create the optimiser");
-    current_ = opt;
-    nlopt_set_min_objective(opt, &Driver::objective_cb, this);
+    current_ = opt.get();
+    nlopt_set_min_objective(opt.get(), &Driver::objective_cb, this);
     if (handling_ == Handling::native || handling_ == Handling::auglag) {
       const std::vector<double> tol(m, 0.0);
-      nlopt_add_inequality_mconstraint(opt, m, &Driver::constraints_cb, this, tol.data());
+      nlopt_add_inequality_mconstraint(opt.get(), m, &Driver::constraints_cb, this, tol.data());
     }
     double f = 0.0;
-    const nlopt_result r = nlopt_optimize(opt, x0.data(), &f);
+    const nlopt_result r = nlopt_optimize(opt.get(), x0.data(), &f);
     current_ = nullptr;
-    nlopt_destroy(opt);
+    opt.reset();
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
     record.nlopt_result = static_cast<int>(r);
     record.termination = nlopt_result_text(r);
     if (r == NLOPT_FORCED_STOP && stop_requested_) {
@@ -720,7 +763,8 @@ class Driver {
   int phase_evaluations_ = 0;
   bool stop_requested_ = false;
   Handling handling_ = Handling::none;
-  nlopt_opt current_ = nullptr;
+  nlopt_opt current_ = nullptr;         // the run in progress (for nlopt_force_stop)
+  std::exception_ptr error_;             // thrown inside a callback, rethrown after the run
   std::chrono::steady_clock::time_point start_time_;
 };
 

@@ -22,7 +22,8 @@ void ResultsFile::begin(const Study& study, const RunLayout& layout, const RunRe
     if (sf.field->type == FieldType::choice) {
       std::string names;
       for (size_t i = 0; i < sf.field->choices.size(); ++i) {
-        names += (i ? "," : "") + std::string(sf.field->choices[i]);
+        if (i > 0) names += ',';  // (operator+ here trips GCC 12's -Wstringop-overflow under LTO)
+        names.append(sf.field->choices[i]);
       }
       c.extra_string_attrs.push_back("choices");
       c.extra_string_attrs.push_back(names);

@@ -5,13 +5,9 @@
 
 #include "h2vtol/engine/io/json.hpp"
 #include "h2vtol/engine/report/format.hpp"
+#include "h2vtol/models/units.hpp"
 
 namespace h2vtol {
-namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-}  // namespace
 
 std::string trim_report(const FlightDesign& d, const TrimAnalysis& t0, bool json) {
   const double mass = t0.mass_kg;
@@ -40,7 +36,7 @@ std::string trim_report(const FlightDesign& d, const TrimAnalysis& t0, bool json
     j.field("status", trim_status_name(cruise.status));
     j.field("airspeed_m_s", v);
     j.field("lift_coefficient_needed", t0.cruise_lift_coefficient_needed);
-    j.field("angle_of_attack_deg", cruise.angle_of_attack_rad / kDeg);
+    j.field("angle_of_attack_deg", cruise.angle_of_attack_rad / kDegToRad);
     j.field("thrust_N", cruise.thrust_N);
     j.field("lift_N", cruise.lift_N);
     j.field("drag_N", cruise.drag_N);
@@ -50,9 +46,9 @@ std::string trim_report(const FlightDesign& d, const TrimAnalysis& t0, bool json
       j.begin_object();
       j.field("status", trim_status_name(t.status));
       j.field("airspeed_m_s", t.airspeed_m_s);
-      j.field("tilt_deg", t.tilt_rad / kDeg);
-      j.field("angle_of_attack_deg", t.angle_of_attack_rad / kDeg);
-      j.field("elevator_deg", t.elevator_rad / kDeg);
+      j.field("tilt_deg", t.tilt_rad / kDegToRad);
+      j.field("angle_of_attack_deg", t.angle_of_attack_rad / kDegToRad);
+      j.field("elevator_deg", t.elevator_rad / kDegToRad);
       j.key("thrust_N").begin_array();
       for (double x : t.thrust_N) j.value(x);
       j.end_array();
@@ -75,7 +71,7 @@ std::string trim_report(const FlightDesign& d, const TrimAnalysis& t0, bool json
   o += " N, residual " + format_printf("%.2e", hover.residual_norm) + ", power " + format_printf("%.0f", hover_power) + " W\n";
   o += "cruise (eq. 40-42) at " + format_printf("%.1f", v) + " m/s: " + trim_status_name(cruise.status);
   if (cruise.status == TrimStatus::trimmed) {
-    o += "\n  alpha " + format_printf("%.2f", cruise.angle_of_attack_rad / kDeg) + " deg, T " + format_printf("%.2f", cruise.thrust_N) +
+    o += "\n  alpha " + format_printf("%.2f", cruise.angle_of_attack_rad / kDegToRad) + " deg, T " + format_printf("%.2f", cruise.thrust_N) +
          " N, L " + format_printf("%.1f", cruise.lift_N) + " N, D " + format_printf("%.2f", cruise.drag_N) + " N, C_L " +
          format_printf("%.3f", cruise.lift_coefficient) + "\n";
   } else {
@@ -84,12 +80,12 @@ std::string trim_report(const FlightDesign& d, const TrimAnalysis& t0, bool json
          format_printf("%.3f", t0.max_lift_coefficient) + ")\n";
   }
   o += "full tilt with moments and the elevator: " + std::string(trim_status_name(full.status)) +
-       "\n  alpha " + format_printf("%.2f", full.angle_of_attack_rad / kDeg) + " deg, elevator " +
-       format_printf("%.2f", full.elevator_rad / kDeg) + " deg, thrusts";
+       "\n  alpha " + format_printf("%.2f", full.angle_of_attack_rad / kDegToRad) + " deg, elevator " +
+       format_printf("%.2f", full.elevator_rad / kDegToRad) + " deg, thrusts";
   for (double t : full.thrust_N) o += format_printf(" %.2f", t);
   o += " N, power " + format_printf("%.0f", full.power_W) + " W\n\n";
   o += "transition corridor: electrical power (W) of the least-power trim; -- none\n  V \\ tilt";
-  for (double phi : tilts) o += format_printf(" %7.0f", phi / kDeg);
+  for (double phi : tilts) o += format_printf(" %7.0f", phi / kDegToRad);
   o += "\n";
   for (size_t a = 0; a < speeds.size(); ++a) {
     o += format_printf("  %7.1f", speeds[a]);
@@ -242,19 +238,19 @@ std::string transition_report(const FlightDesign& d, const TransitionResult& r, 
     j.field("status", transition_status_name(r.status));
     j.field("success", r.success());
     j.field("time_to_cruise_s", r.time_to_cruise_s);
-    j.field("energy_Wh", r.energy_J / 3600.0);
+    j.field("energy_Wh", r.energy_J / kJoulePerWh);
     j.field("mean_power_W", r.time_to_cruise_s > 0 ? r.energy_J / r.time_to_cruise_s : 0.0);
     j.field("altitude_loss_m", r.altitude_loss_m);
     j.field("altitude_gain_m", r.altitude_gain_m);
-    j.field("max_pitch_deg", r.max_pitch_rad / kDeg);
+    j.field("max_pitch_deg", r.max_pitch_rad / kDegToRad);
     j.field("saturation_time_s", r.saturation_time_s);
     j.field("final_airspeed_m_s", r.final_airspeed_m_s);
     j.field("hit_ground", r.hit_ground);
-    j.field("cruise_pitch_reference_deg", r.cruise_pitch_reference_rad / kDeg);
+    j.field("cruise_pitch_reference_deg", r.cruise_pitch_reference_rad / kDegToRad);
     j.field("steps", static_cast<double>(r.steps));
     j.key("limits").begin_object();
     j.field("max_altitude_loss_m", t.max_altitude_loss_m);
-    j.field("max_pitch_deg", t.max_pitch_rad / kDeg);
+    j.field("max_pitch_deg", t.max_pitch_rad / kDegToRad);
     j.field("max_saturation_time_s", t.max_saturation_time_s);
     j.field("max_time_s", t.max_time_s);
     j.end_object();
@@ -267,12 +263,12 @@ std::string transition_report(const FlightDesign& d, const TransitionResult& r, 
                   format_printf("%g", t.step_s * 1000) + " ms\n";
   o += "  status            " + std::string(transition_status_name(r.status)) + (r.success() ? " (success)" : " (FAILED)") + "\n";
   o += "  time to cruise    " + format_printf("%.2f", r.time_to_cruise_s) + " s\n";
-  o += "  energy            " + format_printf("%.2f", r.energy_J / 3600.0) + " Wh (mean " +
+  o += "  energy            " + format_printf("%.2f", r.energy_J / kJoulePerWh) + " Wh (mean " +
        format_printf("%.0f", r.time_to_cruise_s > 0 ? r.energy_J / r.time_to_cruise_s : 0.0) + " W)\n";
   o += "  altitude loss     " + format_printf("%.3f", r.altitude_loss_m) + " m (limit " + format_printf("%g", t.max_altitude_loss_m) +
        "), gain " + format_printf("%.3f", r.altitude_gain_m) + " m\n";
-  o += "  max |pitch|       " + format_printf("%.2f", r.max_pitch_rad / kDeg) + " deg (limit " + format_printf("%g", t.max_pitch_rad / kDeg) +
-       "; cruise reference " + format_printf("%.2f", r.cruise_pitch_reference_rad / kDeg) + ")\n";
+  o += "  max |pitch|       " + format_printf("%.2f", r.max_pitch_rad / kDegToRad) + " deg (limit " + format_printf("%g", t.max_pitch_rad / kDegToRad) +
+       "; cruise reference " + format_printf("%.2f", r.cruise_pitch_reference_rad / kDegToRad) + ")\n";
   o += "  time saturated    " + format_printf("%.2f", r.saturation_time_s) + " s (limit " + format_printf("%g", t.max_saturation_time_s) + ")\n";
   o += "  final airspeed    " + format_printf("%.2f", r.final_airspeed_m_s) + " m/s\n";
   if (r.hit_ground) o += "  the aircraft reached the ground (" + format_printf("%g", t.altitude_m) + " m below the start)\n";

@@ -11,9 +11,6 @@
 namespace h2vtol {
 namespace {
 
-
-constexpr double kRadToDeg = 180.0 / kPi;
-
 const char* yes_no(bool ok) { return ok ? "ok" : "FAIL"; }
 
 }  // namespace
@@ -94,7 +91,7 @@ std::string sizing_report_text(const SizedDesign& d) {
   out += format_printf("  max range (eq. 62)        %10.2f km\n", x.max_range_m / 1000.0);
   out += format_printf("  min-power speed V_Pmin    %10.2f m/s (min-drag %.2f m/s; eq. 44 as printed %.2f m/s)\n",
              x.min_power_speed_m_s, x.min_drag_speed_m_s, x.seed_eq44_speed_m_s);
-  out += format_printf("  max endurance (eq. 63)    %10.2f h\n", x.max_endurance_s / 3600.0);
+  out += format_printf("  max endurance (eq. 63)    %10.2f h\n", x.max_endurance_s / kSecondsPerHour);
   out += format_printf("  stall speed               %10.2f m/s\n", x.stall_speed_m_s);
   out += format_printf("  hover endurance (13.3)    %10.2f min\n", x.hover_endurance_s / 60.0);
   out += format_printf("  cruise range (13.3)       %10.2f km\n", x.cruise_range_m / 1000.0);
@@ -102,9 +99,10 @@ std::string sizing_report_text(const SizedDesign& d) {
   const DesignChecks& c = d.checks;
   out += "\nChecks\n";
   out += format_printf("  thrust-to-weight %s, cruise stall %s, loiter stall %s, battery energy %s, "
-             "peak power %s, fuel cell curve %s\n",
+             "peak power %s, fuel cell curve %s, landing hydrogen %s, ground speed %s\n",
              yes_no(c.thrust_to_weight_ok), yes_no(c.cruise_stall_ok), yes_no(c.loiter_stall_ok),
-             yes_no(c.battery_ok), yes_no(c.power_ok), yes_no(c.fuel_cell_curve_ok));
+             yes_no(c.battery_ok), yes_no(c.power_ok), yes_no(c.fuel_cell_curve_ok),
+             yes_no(c.hydrogen_ok), yes_no(c.ground_speed_ok));
   out += c.all_ok() ? "  design meets every check\n" : "  DESIGN FAILS A CHECK\n";
 
   out += "\nIteration history (eq. 64-68)\n";
@@ -187,7 +185,7 @@ std::string sizing_report_json(const SizedDesign& d) {
   j.field("min_power_speed_m_s", x.min_power_speed_m_s);
   j.field("min_drag_speed_m_s", x.min_drag_speed_m_s);
   j.field("seed_eq44_speed_m_s", x.seed_eq44_speed_m_s);
-  j.field("max_endurance_h", x.max_endurance_s / 3600.0);
+  j.field("max_endurance_h", x.max_endurance_s / kSecondsPerHour);
   j.field("stall_speed_m_s", x.stall_speed_m_s);
   j.field("hover_endurance_min", x.hover_endurance_s / 60.0);
   j.field("cruise_range_km", x.cruise_range_m / 1000.0);
@@ -198,6 +196,8 @@ std::string sizing_report_json(const SizedDesign& d) {
   j.field("battery", d.checks.battery_ok);
   j.field("power", d.checks.power_ok);
   j.field("fuel_cell_curve", d.checks.fuel_cell_curve_ok);
+  j.field("hydrogen", d.checks.hydrogen_ok);
+  j.field("ground_speed", d.checks.ground_speed_ok);
   j.field("all", d.checks.all_ok());
   j.end_object();
   j.key("mass_history_kg").begin_array();

@@ -239,7 +239,6 @@ struct Loader {
     sf.path = path;
     sf.field = &f;
     sf.line = line;
-    sf.stage = study.run.kind == StudyKind::design_space ? Stage::design : Stage::flight;
     const toml::node* dist_node = t.get("dist");
     if (!dist_node || !dist_node->as_string()) {
       throw InputError(at + ": a distribution table needs dist = \"uniform\" | \"normal\" | "
@@ -305,6 +304,7 @@ struct Loader {
           throw InputError(kat + ": must be \"design\" or \"flight\"");
         }
         sf.stage = st->get() == "design" ? Stage::design : Stage::flight;
+        sf.stage_given = true;
         continue;
       }
       if (key == "nominal") {
@@ -548,11 +548,11 @@ struct Loader {
 
   bool was_set(const std::string& path) const { return lines.count(path) > 0; }
 
-  // Where a field was set, for the cross-field messages of the models' validators.
-  std::string where_field(const std::string& message) const {
-    const size_t end = message.find_first_of(" :");
-    const std::string path = message.substr(0, end);
-    auto it = lines.find(path);
+  // Where the field of a models' validator error was set (the cross-field messages): the field
+  // the error names (InputError::field(), the model field's study path) looked up in the table.
+  std::string where_field(const InputError& error) const {
+    const FieldSpec* f = find_field(error.field());
+    auto it = f ? lines.find(std::string(f->path)) : lines.end();
     if (it == lines.end()) return source + ": ";
     if (it->second == 0) return source + " (--set): ";
     return where(source, it->second);
@@ -560,6 +560,14 @@ struct Loader {
 
   void finish() {
     Study& s = study;
+    // A sampled field's stage defaults by the study's kind, known only now that every table
+    // (and --set study.kind) has been read: tables are visited in key order, so [airframe]
+    // comes before [study].
+    for (SampledField& sf : s.sampled) {
+      if (!sf.stage_given) {
+        sf.stage = s.run.kind == StudyKind::design_space ? Stage::design : Stage::flight;
+      }
+    }
     // Storage: GD defaults to the preset's nominal value.
     if (!was_set("storage.gravimetric_density")) {
       s.aircraft.storage.gravimetric_density =
@@ -606,7 +614,7 @@ struct Loader {
       validate(s.sizing);
       validate(s.atmosphere);
     } catch (const InputError& e) {
-      throw InputError(where_field(e.what()) + e.what());
+      throw InputError(e.field(), where_field(e) + e.what());
     }
   }
 };

@@ -10,10 +10,17 @@ namespace h2vtol {
 
 // Backup battery: covers the power above the fuel cell's rating.
 struct BatteryParams {
-  double mass_kg;
-  double specific_energy_Wh_kg;  // seed 12.5: Li-Po ~150-250 Wh/kg
-  double max_power_W = 1.0e9;    // the most the battery can deliver on top of the fuel cell
+  double mass_kg = 0.5;                  // seed 13.2.1
+  double specific_energy_Wh_kg = 150.0;  // seed 12.5: Li-Po ~150-250 Wh/kg
+  // The most the battery can deliver on top of the fuel cell; the seed is silent: 75 Wh at 20 C
+  // assumed.
+  double max_power_W = 1500.0;
 };
+
+// Allowed ranges (validate checks them).
+inline constexpr FieldRange kBatteryMassRange_kg{0.0, false, 10000.0, false};
+inline constexpr FieldRange kBatterySpecificEnergyRange_Wh_kg{0.0, true, 1000.0, false};
+inline constexpr FieldRange kBatteryMaxPowerRange_W{0.0, false, 1e7, false};
 
 void validate(const BatteryParams& params);
 
@@ -25,8 +32,11 @@ struct AircraftParams {
   FuelCellParams fuel_cell;
   StorageParams storage;
   BatteryParams battery;
-  double avionics_power_W;  // P_av, eq. (38), (43)
+  double avionics_power_W = 20.0;  // P_av, eq. (38), (43) (seed 13.2.2)
 };
+
+// Allowed range of avionics_power_W (validate checks it).
+inline constexpr FieldRange kAvionicsPowerRange_W{0.0, false, 100000.0, false};
 
 // Validates every part; throws InputError naming the first bad field.
 void validate(const AircraftParams& params);

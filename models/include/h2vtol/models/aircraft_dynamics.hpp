@@ -16,11 +16,15 @@
 //   speeds at large alpha (early transition, gusts) stay bounded.
 #include <array>
 
+#include "h2vtol/models/aircraft.hpp"
 #include "h2vtol/models/effectiveness.hpp"
+#include "h2vtol/models/field_range.hpp"
 #include "h2vtol/models/rigid_body.hpp"
 
 namespace h2vtol {
 
+// The wing's geometry and polar come from WingParams (S, b, C_L0, C_La of eq. 15, C_D0, K); the
+// seed gives no moment derivatives: the defaults of eq. (32)-(34) are assumed (stable signs).
 struct AeroParams {
   double area_m2;                   // S
   double span_m;                    // b
@@ -29,10 +33,10 @@ struct AeroParams {
   double lift_slope_per_rad;        // C_La (eq. 15)
   double zero_lift_drag_coefficient;  // C_D0 (eq. 17)
   double induced_drag_factor;       // K (eq. 17)
-  double roll_moment_beta;          // C_l,beta (eq. 32)
-  double pitch_moment_alpha;        // C_m,alpha (eq. 33)
-  double yaw_moment_beta;           // C_n,beta (eq. 34)
-  double max_lift_coefficient = 1.4;       // C_L,max: the stall
+  double roll_moment_beta = -0.05;  // C_l,beta (eq. 32); < 0 is dihedral-stable
+  double pitch_moment_alpha = -0.5;  // C_m,alpha (eq. 33); < 0 is stable
+  double yaw_moment_beta = 0.05;    // C_n,beta (eq. 34); > 0 is weathercock-stable
+  double max_lift_coefficient = WingParams{}.max_lift_coefficient;  // C_L,max: the stall
   double pitch_moment_zero = 0.0;          // C_m0 (added to eq. 33)
   double elevator_pitch_moment_per_rad = 0.0;  // C_m,de (added to eq. 33); 0: no elevator
   double elevator_max_rad = 0.0;           // |de| limit
@@ -41,6 +45,18 @@ struct AeroParams {
   double yaw_damping = 0.0;                // C_n,r per r b / (2 V)
 };
 
+// Allowed ranges of the moment coefficients (validate checks them).
+inline constexpr FieldRange kRollMomentBetaRange_per_rad{-5.0, false, 5.0, false};
+inline constexpr FieldRange kPitchMomentAlphaRange_per_rad{-10.0, false, 10.0, false};
+inline constexpr FieldRange kYawMomentBetaRange_per_rad{-5.0, false, 5.0, false};
+inline constexpr FieldRange kPitchMomentZeroRange{-1.0, false, 1.0, false};
+inline constexpr FieldRange kElevatorPitchMomentRange_per_rad{-10.0, false, 0.0, false};
+inline constexpr FieldRange kRollDampingRange{-10.0, false, 0.0, false};
+inline constexpr FieldRange kPitchDampingRange{-100.0, false, 0.0, false};
+inline constexpr FieldRange kYawDampingRange{-10.0, false, 0.0, false};
+
+// The rotors' figure of merit, motor efficiency and maximum thrust, and the avionics power, are
+// the sizing model's (RotorParams, AircraftParams), defaults included.
 struct AircraftDynamicsParams {
   RigidBodyParams body;
   VehicleGeometry geometry;
@@ -48,11 +64,16 @@ struct AircraftDynamicsParams {
   double density_kg_m3;
   double rotor_disk_area_m2;   // A_i of each rotor
   bool rotor_inflow = true;    // thrust responds to axial inflow (the hover damping)
-  double max_thrust_N = 36.0;  // per rotor, in still air (the command's upper bound)
-  double figure_of_merit = 0.7;    // eq. (38)
-  double motor_efficiency = 0.85;  // eq. (38)
-  double avionics_power_W = 0.0;   // eq. (38)
+  // per rotor, in still air (the command's upper bound)
+  double max_thrust_N = RotorParams{}.max_thrust_N;
+  double figure_of_merit = RotorParams{}.figure_of_merit;    // eq. (38)
+  double motor_efficiency = RotorParams{}.motor_efficiency;  // eq. (38)
+  double avionics_power_W = AircraftParams{}.avionics_power_W;  // eq. (38)
 };
+
+// Throws InputError naming the field (with its study path, "aero.roll_moment_beta", ...) when a
+// moment coefficient, the rotors' torque coefficient or the rotor values above leave their range.
+void validate(const AircraftDynamicsParams& params);
 
 // The commands: each rotor's thrust setting, expressed as the thrust it gives in still air
 // (a power setting, P = T^{3/2} / sqrt(2 rho A)); tilts of rotors 1-3 (eq. 4); the elevator.

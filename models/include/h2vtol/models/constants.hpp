@@ -1,12 +1,13 @@
 #pragma once
-// Universal constants of the seed document, section 1.1.1.
+// Universal constants of the seed document, section 1.1.1. kPi and the unit conversions
+// (kJoulePerWh among them) are in units.hpp.
+#include "h2vtol/models/units.hpp"
+
 namespace h2vtol {
 
-inline constexpr double kPi = 3.14159265358979323846;
 // seed 1.1.1: g = 9.81 m/s^2 (the seed's value, used throughout the model).
 inline constexpr double kGravity_m_s2 = 9.81;
 // seed 1.1.1: LHV_H2 = 33.33 kWh/kg.
-inline constexpr double kJoulePerWh = 3600.0;
 inline constexpr double kLhvH2_Wh_kg = 33330.0;
 inline constexpr double kLhvH2_J_kg = kLhvH2_Wh_kg * kJoulePerWh;
 // Higher heating value of hydrogen, 141.88 MJ/kg = 39.41 kWh/kg (not in the seed; used only when

@@ -4,6 +4,8 @@
 #include <Eigen/Dense>
 #include <array>
 
+#include "h2vtol/models/field_range.hpp"
+
 namespace h2vtol {
 
 inline constexpr int kRotorCount = 5;
@@ -17,8 +19,11 @@ struct RotorGeometry {
 
 struct VehicleGeometry {
   std::array<RotorGeometry, kRotorCount> rotors;
-  double torque_coefficient;   // C_Q of eq. (31), ~0.01
+  double torque_coefficient = 0.01;  // C_Q of eq. (31)
 };
+
+// Allowed range of the torque coefficient.
+inline constexpr FieldRange kTorqueCoefficientRange{0.0, false, 0.1, false};
 
 // Seed 2.3's layout: rotor 1 at (x_f, 0, 0), 2 and 3 at (x_r, -+y_w, 0), 4 and 5 at (0, -+y_w, 0),
 // spins as appendix B's yaw row (rotors 1-3 one way, 4-5 the other).

@@ -1,5 +1,7 @@
 #pragma once
 // Hydrogen fuel cell, seed section 8.1-8.2 (eq. 51-57).
+#include "h2vtol/models/field_range.hpp"
+
 namespace h2vtol {
 
 enum class FuelCellModel { constant, polarization };
@@ -22,17 +24,32 @@ struct PolarizationCurve {
 // R 0.24 ohm cm^2, m 5.63e-6 V, n 11.42 cm^2/A, per cell.
 PolarizationCurve aerostak_200w_curve();
 
+// Defaults: the seed's 13.2.1 stack (2 kW, 1.5 kg, eta 0.55); for the polarization model 40 cells
+// of 120 cm^2 (assumed; the seed gives no stack).
 struct FuelCellParams {
   FuelCellModel model = FuelCellModel::constant;
-  double efficiency;            // eta_FC of eq. (53), used when model == constant
-  double rated_power_W;         // stack rating; power above it comes from the battery
-  double mass_kg;               // stack mass, used when specific_power_W_kg == 0
+  double efficiency = 0.55;     // eta_FC of eq. (53), used when model == constant
+  double rated_power_W = 2000.0;  // stack rating; power above it comes from the battery
+  double mass_kg = 1.5;         // stack mass, used when specific_power_W_kg == 0
   double specific_power_W_kg = 0.0;  // > 0: stack mass = rated_power_W / specific_power_W_kg
   HeatingValueBasis basis = HeatingValueBasis::lhv;
   PolarizationCurve curve = aerostak_200w_curve();
-  int cell_count = 1;           // cells in series (polarization model)
-  double cell_area_cm2 = 1.0;   // active area per cell (polarization model)
+  int cell_count = 40;          // cells in series (polarization model)
+  double cell_area_cm2 = 120.0;  // active area per cell (polarization model)
 };
+
+// Allowed ranges (validate checks them; efficiency: kEfficiencyRange).
+inline constexpr FieldRange kRatedPowerRange_W{0.0, true, 1e7, false};
+inline constexpr FieldRange kStackMassRange_kg{0.0, false, 10000.0, false};
+inline constexpr FieldRange kSpecificPowerRange_W_kg{0.0, false, 100000.0, false};
+inline constexpr FieldRange kCellCountRange{1, false, 10000, false};
+inline constexpr FieldRange kCellAreaRange_cm2{0.0, true, 100000.0, false};
+// eq. (52)'s coefficients.
+inline constexpr FieldRange kOpenCircuitVoltageRange_V{0.0, true, 2.0, false};
+inline constexpr FieldRange kTafelSlopeRange_V{0.0, false, 1.0, false};
+inline constexpr FieldRange kCellResistanceRange_ohm_cm2{0.0, false, 10.0, false};
+inline constexpr FieldRange kMassTransportRange_V{0.0, false, 1.0, false};
+inline constexpr FieldRange kMassTransportRange_cm2_A{0.0, false, 100.0, false};
 
 // Ranges of the single fields and, for the polarization model, that the rated power lies under
 // the curve's maximum stack power.

@@ -5,6 +5,7 @@
 
 #include "h2vtol/models/aircraft.hpp"
 #include "h2vtol/models/atmosphere.hpp"
+#include "h2vtol/models/field_range.hpp"
 #include "h2vtol/models/fuel_cell.hpp"
 #include "h2vtol/models/wing.hpp"
 
@@ -21,23 +22,34 @@ struct WindParams {
   double headwind_return_m_s = 0.0;   // per_leg: headwind on the return leg (< 0: tailwind)
 };
 
-// The six segments of seed section 9.1.
+// The six segments of seed section 9.1. Defaults: the seed's 13.1 mission (5 min hover, 50 km at
+// 20 m/s), the reserve of 13.2.2.
 struct MissionParams {
-  double takeoff_hover_s;         // segment 1, t_1
-  double climb_transition_s;      // segment 2, t_2
+  double takeoff_hover_s = 300.0;   // segment 1, t_1
+  double climb_transition_s = 0.0;  // segment 2, t_2
   double climb_rate_m_s = 0.0;    // vertical speed during segment 2 (adds m g V_climb)
   // > 0: segment 2 is flown at this mean electrical power instead of hover (+ climb) power:
   // the simulated transition's E / t (engine: mission.transition_model = "simulated").
   double transition_power_W = 0.0;
-  double cruise_out_m;            // segment 3, d_out
-  double cruise_speed_m_s;        // V_cruise (airspeed)
-  double loiter_s;                // segment 4, t_loiter
+  double cruise_out_m = 25000.0;  // segment 3, d_out
+  double cruise_speed_m_s = 20.0;  // V_cruise (airspeed)
+  double loiter_s = 0.0;          // segment 4, t_loiter
   LoiterMode loiter_mode = LoiterMode::hover;
-  double cruise_return_m;         // segment 5, d_ret
-  double transition_landing_s;    // segment 6, t_3
-  double reserve_fraction;        // f_reserve, eq. (58)
+  double cruise_return_m = 25000.0;  // segment 5, d_ret
+  double transition_landing_s = 0.0;  // segment 6, t_3
+  double reserve_fraction = 0.4;  // f_reserve, eq. (58)
   WindParams wind;
 };
+
+// Allowed ranges (validate checks them). Segment times: takeoff_hover_s, climb_transition_s,
+// loiter_s, transition_landing_s; distances: cruise_out_m, cruise_return_m.
+inline constexpr FieldRange kSegmentTimeRange_s{0.0, false, 1e6, false};
+inline constexpr FieldRange kClimbRateRange_m_s{0.0, false, 50.0, false};
+inline constexpr FieldRange kCruiseDistanceRange_m{0.0, false, 1e8, false};
+inline constexpr FieldRange kCruiseSpeedRange_m_s{0.0, true, 200.0, false};
+inline constexpr FieldRange kReserveFractionRange{0.0, false, 10.0, false};
+inline constexpr FieldRange kWindSpeedRange_m_s{0.0, false, 100.0, false};       // wind.speed_m_s
+inline constexpr FieldRange kHeadwindRange_m_s{-100.0, false, 100.0, false};    // per leg
 
 void validate(const MissionParams& params);
 

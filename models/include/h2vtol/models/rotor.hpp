@@ -1,17 +1,27 @@
 #pragma once
 // Rotor propulsion model, seed section 3 (momentum theory) and sections 6.1.2, 12.1.
 #include "h2vtol/models/atmosphere.hpp"
+#include "h2vtol/models/field_range.hpp"
 
 namespace h2vtol {
 
+// Defaults: the seed's section 13 example.
 struct RotorParams {
   int count = 5;                  // number of identical lifting rotors (seed: 5)
-  double radius_m;                // R_i
-  double figure_of_merit;         // FM, eq. (10); seed: ~0.75
-  double motor_efficiency;        // eta_motor (motor + ESC), eq. (11)
-  double propulsive_efficiency;   // eta_prop, electrical to thrust power in cruise, eq. (43), (62)
-  double max_thrust_N;            // T_i,max per rotor, for thrust-to-weight, eq. (82)
+  double radius_m = 0.25;         // R_i (seed 13.2.2)
+  double figure_of_merit = 0.75;  // FM, eq. (10) (seed 13.2.2)
+  double motor_efficiency = 0.85;  // eta_motor (motor + ESC), eq. (11) (seed 13.2.2)
+  // eta_prop, electrical to thrust power in cruise, eq. (43), (62) (seed 13.2.1)
+  double propulsive_efficiency = 0.75;
+  // T_i,max per rotor, for thrust-to-weight, eq. (82); the seed is silent: 36 N gives its printed
+  // T/W of 1.8 at 10.2 kg.
+  double max_thrust_N = 36.0;
 };
+
+// Allowed ranges (validate checks them; figure of merit and efficiencies: kEfficiencyRange).
+inline constexpr FieldRange kRotorCountRange{1, false, 64, false};
+inline constexpr FieldRange kRotorRadiusRange_m{0.0, true, 10.0, false};
+inline constexpr FieldRange kRotorMaxThrustRange_N{0.0, true, 1e6, false};
 
 void validate(const RotorParams& params);
 

@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "h2vtol/models/aircraft.hpp"
+#include "h2vtol/models/field_range.hpp"
 #include "h2vtol/models/mass.hpp"
 #include "h2vtol/models/metrics.hpp"
 #include "h2vtol/models/mission.hpp"
@@ -15,12 +16,18 @@ namespace h2vtol {
 inline constexpr int kMaxSizingIterations = kMaxFixedPointIterations;
 
 struct SizingParams {
-  double initial_hydrogen_kg;       // m_H2^(0) (loaded)
-  double tolerance_kg;              // epsilon of eq. (67)
+  double initial_hydrogen_kg = 0.5;  // m_H2^(0) (loaded; seed 13.2.2)
+  double tolerance_kg = 0.01;       // epsilon of eq. (67) (seed 10.2)
   int max_iterations = 50;          // 1 .. kMaxSizingIterations
   double relaxation = 1.0;          // lambda of eq. (68); 1 = no relaxation
   double max_takeoff_mass_kg = 1000.0;  // runaway guard: above this the loop is `diverged`
 };
+
+// Allowed ranges (validate checks them; relaxation: kEfficiencyRange).
+inline constexpr FieldRange kInitialHydrogenRange_kg{0.0, false, 10000.0, false};
+inline constexpr FieldRange kSizingToleranceRange_kg{0.0, true, 1000.0, false};
+inline constexpr FieldRange kSizingIterationsRange{1, false, kMaxSizingIterations, false};
+inline constexpr FieldRange kMaxTakeoffMassRange_kg{0.0, true, 1e6, false};
 
 void validate(const SizingParams& params);
 

@@ -2,6 +2,8 @@
 // Hydrogen storage, seed section 8.3 (eq. 59).
 #include <string_view>
 
+#include "h2vtol/models/field_range.hpp"
+
 namespace h2vtol {
 
 enum class StoragePreset { compressed_350bar, compressed_700bar, liquid, metal_hydride, custom };
@@ -21,9 +23,15 @@ const StoragePresetInfo& storage_preset_info(StoragePreset preset);
 
 struct StorageParams {
   StoragePreset preset = StoragePreset::compressed_350bar;
-  double gravimetric_density;   // GD, within the preset's range
+  // GD, within the preset's range; by default the default preset's nominal value (0.04).
+  double gravimetric_density =
+      storage_preset_info(StoragePreset::compressed_350bar).nominal_gravimetric_density;
   double usable_fraction = 1.0; // share of the loaded hydrogen that can be drawn (0, 1]
 };
+
+// Allowed range of GD for any preset (validate checks the preset's own range within it, and this
+// one for the custom preset); usable_fraction: kEfficiencyRange.
+inline constexpr FieldRange kGravimetricDensityRange{0.0, true, 1.0, true};
 
 void validate(const StorageParams& params);
 

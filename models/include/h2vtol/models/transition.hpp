@@ -24,6 +24,8 @@
 #include <cstdint>
 
 #include "h2vtol/models/aircraft_dynamics.hpp"
+#include "h2vtol/models/field_range.hpp"
+#include "h2vtol/models/units.hpp"
 #include "h2vtol/models/wind.hpp"
 
 namespace h2vtol {
@@ -50,13 +52,18 @@ struct TransitionGains {
   double weight_moment = 3.0;
 };
 
+// A study gives the two angles in degrees (transition.max_tilt_deg, transition.max_pitch_deg):
+// their defaults are declared here in degrees, once.
+inline constexpr double kDefaultMaxTilt_deg = 90.0;
+inline constexpr double kDefaultMaxPitch_deg = 20.0;
+
 struct TransitionParams {
   TiltSchedule schedule = TiltSchedule::smoothstep;
   double duration_s = 8.0;            // t_trans of eq. (39)
-  double max_tilt_rad = 1.5707963267948966;  // phi_max
+  double max_tilt_rad = kDefaultMaxTilt_deg * kDegToRad;  // phi_max
   double target_airspeed_m_s = 20.0;  // cruise speed to reach
   double step_s = 1e-3;               // RK4 step
-  double max_time_s = 25.0;           // simulated time at most
+  double max_time_s = 30.0;           // simulated time at most
   double altitude_m = 30.0;           // start height above ground (the Dryden scales)
   // Cruise is reached once t >= t_trans, |V_air - V_target| <= tolerance V_target and the wing
   // rotors carry less than wing_rotor_fraction of the weight, held for hold_s.
@@ -65,7 +72,7 @@ struct TransitionParams {
   double hold_s = 1.0;
   // Limits (seed 6.2.2).
   double max_altitude_loss_m = 5.0;
-  double max_pitch_rad = 0.35;
+  double max_pitch_rad = kDefaultMaxPitch_deg * kDegToRad;
   double max_saturation_time_s = 2.0;
   // Disturbances.
   SteadyWind wind;
@@ -75,6 +82,23 @@ struct TransitionParams {
   std::uint64_t turbulence_seed = 1;
   TransitionGains gains;
 };
+
+// Allowed ranges of the single fields (validate checks them, and the relations between fields:
+// max_time_s >= duration_s, at most 1e8 steps, hold_s < max_time_s, control_rate_Hz <= 1 /
+// step_s). The two angles are in degrees, as a study gives them.
+inline constexpr FieldRange kTransitionDurationRange_s{0.0, true, 120.0, false};
+inline constexpr FieldRange kMaxTiltRange_deg{0.0, true, 90.0, false};
+inline constexpr FieldRange kTargetAirspeedRange_m_s{0.0, true, 100.0, false};
+inline constexpr FieldRange kTransitionStepRange_s{0.0, true, 0.05, false};
+inline constexpr FieldRange kControlRateRange_Hz{0.0, true, 10000.0, false};
+inline constexpr FieldRange kTransitionMaxTimeRange_s{0.0, true, 600.0, false};
+// 10 to 1000 ft: the low-altitude Dryden model's range (MIL-F-8785C), which sets its scales.
+inline constexpr FieldRange kTransitionAltitudeRange_m{3.048, false, 304.8, false};
+inline constexpr FieldRange kSpeedToleranceRange{0.0, true, 1.0, true};
+inline constexpr FieldRange kHoldTimeRange_s{0.0, false, 60.0, false};
+inline constexpr FieldRange kMaxAltitudeLossRange_m{0.0, true, 1000.0, false};
+inline constexpr FieldRange kMaxPitchRange_deg{0.0, true, 80.0, true};
+inline constexpr FieldRange kMaxSaturationTimeRange_s{0.0, false, 600.0, false};
 
 // Throws InputError naming the field (transition.duration_s > 0, step_s in (0, 0.05], ...).
 void validate(const TransitionParams& params);

@@ -5,14 +5,15 @@
 // and intensities.
 //
 // Sign convention: every velocity here is the velocity of the AIR MASS, not of the aircraft. The
-// aircraft's air-relative velocity is v_B - R_NB^T wind_N - gust_B (air_relative_velocity_B).
-// A wind blowing FROM the north (towards the south) is wind_N = (-V, 0, 0); an updraft is
+// aircraft's air-relative velocity is v_B - R_EB^T wind_E - gust_B (air_relative_velocity_B).
+// A wind blowing FROM the north (towards the south) is wind_E = (-V, 0, 0); an updraft is
 // (0, 0, -w) in NED (z down).
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
 #include <cstdint>
 
+#include "h2vtol/models/field_range.hpp"
 #include "h2vtol/numerics/random.hpp"
 
 namespace h2vtol {
@@ -26,13 +27,13 @@ struct SteadyWind {
 
 // Horizontal wind of `speed_m_s` blowing FROM the heading `from_heading_rad` (0 = from the north,
 // pi/2 = from the east, the meteorological convention):
-// wind_N = -speed (cos(from), sin(from), 0). From the north: (-V, 0, 0).
+// wind_E = -speed (cos(from), sin(from), 0). From the north: (-V, 0, 0).
 SteadyWind steady_wind_from(double speed_m_s, double from_heading_rad);
 
 // Air-relative velocity in body axes, the velocity the aerodynamics sees:
-// v_rel_B = v_B - R_NB^T wind_N - gust_B (R_NB: body to NED, rotation_ned_from_body).
-Eigen::Vector3d air_relative_velocity_B(const Eigen::Vector3d& v_B, const Eigen::Matrix3d& R_NB,
-                                        const Eigen::Vector3d& wind_N,
+// v_rel_B = v_B - R_EB^T wind_E - gust_B (R_EB: body to NED, rotation_ned_from_body).
+Eigen::Vector3d air_relative_velocity_B(const Eigen::Vector3d& v_B, const Eigen::Matrix3d& R_EB,
+                                        const Eigen::Vector3d& wind_E,
                                         const Eigen::Vector3d& gust_B);
 
 // ---------------------------------------------------------------------------------------------
@@ -44,13 +45,18 @@ Eigen::Vector3d air_relative_velocity_B(const Eigen::Vector3d& v_B, const Eigen:
 //   v(t) = A/2 (1 - cos(2 pi (t - t0) / T)) n   for t0 <= t <= t0 + T,   0 otherwise,
 // peak A at t0 + T/2, along the unit NED direction n ((0, 0, -1): an updraft of amplitude A).
 struct OneCosineGust {
-  double amplitude_m_s = 0.0;  // A, peak air velocity (any finite value; < 0 reverses n)
-  double start_s = 0.0;        // t0
+  double amplitude_m_s = 0.0;  // A, peak air velocity (< 0 reverses n); 0: no gust
+  double start_s = 4.0;        // t0
   double duration_s = 1.0;     // T, the whole wave (= 2 H / V in CS-25 terms)
   Eigen::Vector3d direction_ned = Eigen::Vector3d(0.0, 0.0, -1.0);  // n, unit vector
 };
 
-// Throws InputError naming "gust.amplitude_m_s", "gust.start_s", "gust.duration_s" (> 0) or
+// Allowed ranges (validate checks them; the study's transition.gust_* fields read them).
+inline constexpr FieldRange kGustAmplitudeRange_m_s{-30.0, false, 30.0, false};
+inline constexpr FieldRange kGustStartRange_s{0.0, false, 600.0, false};
+inline constexpr FieldRange kGustDurationRange_s{0.0, true, 60.0, false};
+
+// Throws InputError naming "gust.amplitude_m_s", "gust.start_s", "gust.duration_s" or
 // "gust.direction_ned" (finite, |n| = 1 within 1e-9).
 void validate(const OneCosineGust& gust);
 

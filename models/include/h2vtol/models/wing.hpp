@@ -1,24 +1,35 @@
 #pragma once
 // Wing aerodynamics, seed section 4 (eq. 14-17), 6.3 (eq. 40-44) and 9.3.1 (eq. 61).
 #include "h2vtol/models/atmosphere.hpp"
+#include "h2vtol/models/field_range.hpp"
 
 namespace h2vtol {
 
 enum class InducedDragModel { given, oswald };  // K given directly, or K = 1 / (pi e AR)
 enum class LiftCoefficientMode { fixed, required };  // C_L fixed (seed 13), or from L = m g
 
+// Defaults: the seed's section 13.2.1 wing.
 struct WingParams {
-  double area_m2;                 // S
-  double span_m;                  // b
-  double zero_lift_drag_coefficient;  // C_D,0
+  double area_m2 = 0.8;           // S
+  double span_m = 2.0;            // b
+  double zero_lift_drag_coefficient = 0.025;  // C_D,0
   InducedDragModel induced_drag_model = InducedDragModel::given;
-  double induced_drag_factor;     // K, used when induced_drag_model == given
-  double oswald_efficiency;       // e, used when induced_drag_model == oswald
-  double max_lift_coefficient;    // C_L,max for the stall check
+  double induced_drag_factor = 0.05;  // K, used when induced_drag_model == given
+  double oswald_efficiency = 0.85;  // e, used when induced_drag_model == oswald (seed 4.1.2)
+  double max_lift_coefficient = 1.4;  // C_L,max for the stall check (seed silent; assumed)
   double zero_lift_coefficient = 0.0;  // C_L,0 of eq. (15)
   LiftCoefficientMode lift_coefficient_mode = LiftCoefficientMode::fixed;
-  double cruise_lift_coefficient; // C_L when lift_coefficient_mode == fixed
+  double cruise_lift_coefficient = 0.6;  // C_L when lift_coefficient_mode == fixed
 };
+
+// Allowed ranges (validate checks them; oswald_efficiency: kEfficiencyRange).
+inline constexpr FieldRange kWingAreaRange_m2{0.0, true, 1000.0, false};
+inline constexpr FieldRange kWingSpanRange_m{0.0, true, 100.0, false};
+inline constexpr FieldRange kZeroLiftDragCoefficientRange{0.0, true, 1.0, false};
+inline constexpr FieldRange kInducedDragFactorRange{0.0, true, 1.0, false};
+inline constexpr FieldRange kMaxLiftCoefficientRange{0.0, true, 5.0, false};
+inline constexpr FieldRange kZeroLiftCoefficientRange{-1.0, false, 2.0, false};
+inline constexpr FieldRange kCruiseLiftCoefficientRange{0.0, true, 5.0, false};
 
 void validate(const WingParams& params);
 

@@ -65,11 +65,10 @@ struct DesignChecks {
   bool battery_ok;           // battery capacity covers the energy above the fuel cell rating
   bool power_ok;             // peak power <= fuel cell rating + battery.max_power_W
   bool fuel_cell_curve_ok;   // every segment under the polarization curve's maximum
+  bool hydrogen_ok;          // usable hydrogen >= used x (1 + requirements.landing_reserve_fraction)
+  bool ground_speed_ok;      // every cruise leg has a positive ground speed
 
-  bool all_ok() const {
-    return thrust_to_weight_ok && cruise_stall_ok && loiter_stall_ok && battery_ok && power_ok &&
-           fuel_cell_curve_ok;
-  }
+  bool all_ok() const { return criteria.all_ok(); }
 };
 
 DesignChecks check_design(const Study& study, const SizingResult& result);

@@ -1,6 +1,9 @@
 #pragma once
 // The one declarative table of study fields: path, unit, range, default, meaning. The loader,
 // the validator, `h2vtol fields` (and later the HDF5 units attributes and the samplers) read it.
+// A field that lands in a model's parameter struct takes its range from the model (a FieldRange
+// declared beside the struct, which the model's validator checks) and its default from the
+// struct's in-class default; only the engine's own fields declare theirs in the table.
 #include <span>
 #include <string>
 #include <string_view>

@@ -8,9 +8,11 @@
 #include "h2vtol/engine/study/optimize_spec.hpp"
 
 #include "h2vtol/models/aircraft.hpp"
+#include "h2vtol/models/aircraft_dynamics.hpp"
 #include "h2vtol/models/atmosphere.hpp"
 #include "h2vtol/models/mission.hpp"
 #include "h2vtol/models/sizing.hpp"
+#include "h2vtol/models/transition.hpp"
 
 namespace h2vtol {
 
@@ -39,7 +41,9 @@ enum class PolarizationPreset { aerostak_200w, custom };
 
 // The 6-DOF model's fields beyond the sizing model (geometry of seed 2.3, aerodynamic
 // derivatives of eq. 32-34 and the elevator, the transition of section 6.2 and its limits).
-// Angles are in degrees here (as a study file gives them) and converted where the model is built.
+// Angles are in degrees here (as a study file gives them) and converted where the model is built
+// (engine/evaluation/src/design.cpp). A field that lands one to one in a model's struct
+// (AeroParams, VehicleGeometry, TransitionParams, OneCosineGust) takes that struct's default.
 enum class TransitionModel { hover_power, simulated };  // segment 2 of the mission
 enum class GustAxis { vertical, longitudinal, lateral };
 enum class TiltScheduleChoice { smoothstep, linear };
@@ -50,36 +54,38 @@ struct FlightStudyParams {
   double wing_rotor_y_m = 0.8;    // y_w
   double cg_offset_x_m = 0.0;     // CG ahead of the reference point
   double cg_offset_y_m = 0.0;     // CG to the right
-  double torque_coefficient = 0.01;  // C_Q (eq. 31)
+  double torque_coefficient = VehicleGeometry{}.torque_coefficient;  // C_Q (eq. 31)
   double mean_chord_m = 0.0;      // 0: S / b
-  double roll_moment_beta = -0.05;
-  double pitch_moment_alpha = -0.5;
-  double yaw_moment_beta = 0.05;
-  double pitch_moment_zero = 0.0;
+  double roll_moment_beta = AeroParams{}.roll_moment_beta;
+  double pitch_moment_alpha = AeroParams{}.pitch_moment_alpha;
+  double yaw_moment_beta = AeroParams{}.yaw_moment_beta;
+  double pitch_moment_zero = AeroParams{}.pitch_moment_zero;
+  // The elevator the seed's aircraft lacks (AeroParams defaults to the seed: none), without which
+  // it cannot trim in cruise (aircraft_dynamics.hpp): C_m,de = -1 per rad, +-25 deg.
   double elevator_pitch_moment_per_rad = -1.0;
   double elevator_max_deg = 25.0;
-  double roll_damping = 0.0;
-  double pitch_damping = 0.0;
-  double yaw_damping = 0.0;
+  double roll_damping = AeroParams{}.roll_damping;
+  double pitch_damping = AeroParams{}.pitch_damping;
+  double yaw_damping = AeroParams{}.yaw_damping;
   double inertia_scale = 1.0;     // multiplies the eq. (2) tensor
   TiltScheduleChoice schedule = TiltScheduleChoice::smoothstep;
-  double duration_s = 8.0;
-  double max_tilt_deg = 90.0;
+  double duration_s = TransitionParams{}.duration_s;
+  double max_tilt_deg = kDefaultMaxTilt_deg;
   double target_airspeed_m_s = 0.0;  // 0: mission.cruise_speed_m_s
-  double step_s = 1e-3;
-  double control_rate_Hz = 100.0;
-  double max_time_s = 30.0;
-  double altitude_m = 30.0;
-  double speed_tolerance = 0.05;
-  double hold_s = 1.0;
-  double max_altitude_loss_m = 5.0;
-  double max_pitch_deg = 20.0;
-  double max_saturation_time_s = 2.0;
+  double step_s = TransitionParams{}.step_s;
+  double control_rate_Hz = TransitionParams{}.gains.control_rate_Hz;
+  double max_time_s = TransitionParams{}.max_time_s;
+  double altitude_m = TransitionParams{}.altitude_m;
+  double speed_tolerance = TransitionParams{}.speed_tolerance;
+  double hold_s = TransitionParams{}.hold_s;
+  double max_altitude_loss_m = TransitionParams{}.max_altitude_loss_m;
+  double max_pitch_deg = kDefaultMaxPitch_deg;
+  double max_saturation_time_s = TransitionParams{}.max_saturation_time_s;
   double wind_speed_m_s = 0.0;
   double wind_from_deg = 0.0;        // relative to the heading: 0 head-on, 90 from the right
-  double gust_amplitude_m_s = 0.0;
-  double gust_start_s = 4.0;
-  double gust_duration_s = 1.0;
+  double gust_amplitude_m_s = OneCosineGust{}.amplitude_m_s;
+  double gust_start_s = OneCosineGust{}.start_s;
+  double gust_duration_s = OneCosineGust{}.duration_s;
   GustAxis gust_axis = GustAxis::vertical;
   double turbulence_wind_at_20ft_m_s = 0.0;  // 0: no turbulence
   TransitionModel transition_model = TransitionModel::hover_power;
@@ -110,7 +116,8 @@ struct SampledField {
   const FieldSpec* field = nullptr;
   Distribution distribution;
   double nominal = 0.0;  // the value the nominal design is sized with (for a choice: its index)
-  Stage stage = Stage::flight;
+  Stage stage = Stage::flight;  // default: design in a design_space study, else flight
+  bool stage_given = false;     // the file says stage = ...
   int line = 0;
 };
 
