@@ -1,59 +1,57 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# h2vtol_test(name): one gtest file tests/<name>.cpp.
-function(h2vtol_test name)
-  add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE h2vtol::engine GTest::gtest_main h2vtol_warnings)
-  target_compile_definitions(${name} PRIVATE
-    H2VTOL_EXE="$<TARGET_FILE:h2vtol>"
-    H2VTOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(${name} h2vtol)
+# The tests mirror the layers: tests/models (linked to h2vtol::models only: the physics and the
+# numerics stand alone), tests/engine (the engine's libraries), tests/cli (the h2vtol executable,
+# run as a user would). Shared helpers are in tests/support.
+#
+# h2vtol_test(layer name): one gtest file tests/<layer>/<name>.cpp.
+function(h2vtol_test layer name)
+  add_executable(${name} ${layer}/${name}.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(${name} PRIVATE GTest::gtest_main h2vtol_warnings)
+  if(layer STREQUAL "models")
+    target_link_libraries(${name} PRIVATE h2vtol::models)
+  else()
+    target_link_libraries(${name} PRIVATE h2vtol::engine HDF5::HDF5)
+    target_compile_definitions(${name} PRIVATE H2VTOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+  if(layer STREQUAL "cli")
+    target_compile_definitions(${name} PRIVATE H2VTOL_EXE="$<TARGET_FILE:h2vtol>")
+    add_dependencies(${name} h2vtol)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-h2vtol_test(test_study)
-h2vtol_test(test_defaults)
-h2vtol_test(test_cli)
-h2vtol_test(test_audit)
-h2vtol_test(test_atmosphere_rotor)
-h2vtol_test(test_wing_fuel_cell)
-h2vtol_test(test_mission_sizing)
-h2vtol_test(test_statistics)
-h2vtol_test(test_distributions)
-h2vtol_test(test_run)
-h2vtol_test(test_dynamics)
-h2vtol_test(test_allocation)
-h2vtol_test(test_trim)
-h2vtol_test(test_linearize)
-h2vtol_test(test_aircraft_dynamics)
-h2vtol_test(test_wind)
-h2vtol_test(test_transition)
-h2vtol_test(test_flight)
-target_link_libraries(test_flight PRIVATE HDF5::HDF5)
-target_link_libraries(test_run PRIVATE HDF5::HDF5)
-h2vtol_test(test_optimize)
-h2vtol_test(test_criteria)
-h2vtol_test(test_readme_numbers)
-target_link_libraries(test_optimize PRIVATE HDF5::HDF5)
+foreach(t test_atmosphere_rotor test_wing_fuel_cell test_mission_sizing test_dynamics
+          test_allocation test_trim test_linearize test_aircraft_dynamics test_wind test_transition)
+  h2vtol_test(models ${t})
+endforeach()
+foreach(t test_study test_defaults test_audit test_statistics test_distributions test_run
+          test_flight test_optimize test_criteria test_readme_numbers)
+  h2vtol_test(engine ${t})
+endforeach()
+foreach(t test_cli test_cli_flight test_cli_optimize)
+  h2vtol_test(cli ${t})
+endforeach()
 
 # The results file read by h5py, pandas and h5dump alone (Debian's /usr/bin/python3).
 add_test(NAME hdf5_readback_h5py_pandas_h5dump
   COMMAND sh -c "rm -f \"$1\" && \"$0\" run \"$2\" --samples 5000 --out \"$1\" > /dev/null && /usr/bin/python3 \"$3\" \"$1\""
           $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/readback.h5
-          ${PROJECT_SOURCE_DIR}/studies/baseline.toml ${CMAKE_CURRENT_SOURCE_DIR}/read_results.py)
+          ${PROJECT_SOURCE_DIR}/studies/baseline.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/read_results.py)
 
 # The transition time history read by h5py, numpy and h5dump alone.
 add_test(NAME hdf5_simulate_h5py_h5dump
   COMMAND sh -c "rm -f \"$1\" && \"$0\" simulate \"$2\" --out \"$1\" --set transition.step_s=0.005 > /dev/null && /usr/bin/python3 \"$3\" \"$1\""
           $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/simulate.h5
-          ${PROJECT_SOURCE_DIR}/studies/seed_example.toml ${CMAKE_CURRENT_SOURCE_DIR}/read_simulation.py)
+          ${PROJECT_SOURCE_DIR}/studies/seed_example.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/read_simulation.py)
 
 # The optimize file read by h5py and h5dump alone.
 add_test(NAME optimize_hdf5_readback_h5py_h5dump
   COMMAND sh -c "rm -f \"$1\" && \"$0\" optimize \"$2\" --quiet --samples 1000 --max-evaluations 60 --check-samples 5000 --out \"$1\" > /dev/null && /usr/bin/python3 \"$3\" \"$1\""
           $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/optimize_readback.h5
-          ${PROJECT_SOURCE_DIR}/studies/robust_design.toml ${CMAKE_CURRENT_SOURCE_DIR}/read_optimize.py)
+          ${PROJECT_SOURCE_DIR}/studies/robust_design.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/read_optimize.py)
 
 # The engine's layers: every include points down (numerics < models < uq < study < evaluation
 # < exec < io < report < cli), and no include cycle.

@@ -1,4 +1,5 @@
 #include "h2vtol/models/aircraft_dynamics.hpp"
+#include "h2vtol/models/wing.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -92,7 +93,7 @@ BodyWrench wing_wrench(const AeroParams& a, double rho, const Eigen::Vector3d& v
   const double alpha_lo = (-a.max_lift_coefficient - a.zero_lift_coefficient) / a.lift_slope_per_rad;
   const double alpha_eff = std::clamp(alpha, alpha_lo, alpha_hi);
   const double cl = a.zero_lift_coefficient + a.lift_slope_per_rad * alpha_eff;  // eq. (15)
-  double cd = a.zero_lift_drag_coefficient + a.induced_drag_factor * cl * cl;     // eq. (17)
+  double cd = drag_coefficient(a.zero_lift_drag_coefficient, a.induced_drag_factor, cl);  // eq. (17)
   if (alpha != alpha_eff) {
     const double sa = std::sin(alpha), se = std::sin(alpha_eff);
     cd += 1.2 * std::max(0.0, sa * sa - se * se);

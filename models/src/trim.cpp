@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "h2vtol/models/constants.hpp"
+#include "h2vtol/models/wing.hpp"
 
 namespace h2vtol {
 
@@ -41,7 +42,7 @@ CruiseTrim trim_cruise(const WingParams& wing, double mass_kg, double v, const A
   auto residual = [&](double alpha, double thrust, double* rx, double* rz) {
     const double cl = wing.zero_lift_coefficient + cla * alpha;               // eq. (15)
     const double lift = qs * cl;                                              // eq. (14)
-    const double drag = qs * (wing.zero_lift_drag_coefficient + k * cl * cl);  // eq. (16)-(17)
+    const double drag = qs * drag_coefficient(wing.zero_lift_drag_coefficient, k, cl);  // eq. (16)-(17)
     const double ca = std::cos(alpha), sa = std::sin(alpha);
     *rx = thrust - drag * ca + lift * sa - weight * sa;  // eq. (20)-(22), x
     *rz = -drag * sa - lift * ca + weight * ca;          // z
@@ -49,7 +50,7 @@ CruiseTrim trim_cruise(const WingParams& wing, double mass_kg, double v, const A
   // Start from eq. (41)-(42) and (40): L = m g, T = D.
   CruiseTrim t{};
   double alpha = (weight / qs - wing.zero_lift_coefficient) / cla;
-  double thrust = qs * (wing.zero_lift_drag_coefficient + k * std::pow(weight / qs, 2));
+  double thrust = qs * drag_coefficient(wing.zero_lift_drag_coefficient, k, weight / qs);
   t.status = TrimStatus::no_convergence;
   for (int it = 0; it < 50; ++it) {
     double rx, rz;
@@ -77,7 +78,7 @@ CruiseTrim trim_cruise(const WingParams& wing, double mass_kg, double v, const A
   t.thrust_N = thrust;
   t.lift_coefficient = cl;
   t.lift_N = qs * cl;
-  t.drag_N = qs * (wing.zero_lift_drag_coefficient + k * cl * cl);
+  t.drag_N = qs * drag_coefficient(wing.zero_lift_drag_coefficient, k, cl);  // eq. (16)-(17)
   residual(alpha, thrust, &t.residual_x_N, &t.residual_z_N);
   if (t.status == TrimStatus::trimmed && (cl > wing.max_lift_coefficient || thrust < 0.0)) {
     t.status = TrimStatus::infeasible;  // stalled, or a glide (no thrust needed)

@@ -16,60 +16,14 @@
 #include "h2vtol/engine/report/optimize_report.hpp"
 #include "h2vtol/engine/report/sizing_report.hpp"
 #include "h2vtol/engine/study/study.hpp"
+#include "optimize_fixture.hpp"
 #include "test_support.hpp"
 
 namespace h2vtol {
 namespace {
 
-// The seed aircraft with the required-C_L wing (so cruise drag has a minimum in speed), and
-// three uncertainties: airframe mass, fuel cell efficiency, Weibull wind. Two design
-// variables: cruise speed and hydrogen reserve; minimise the mean takeoff mass subject to
-// P(success) >= target.
-const char* kUncertain = R"(
-[airframe]
-mass_kg = { dist = "normal", mean = 5.0, std = 0.1, nominal = 5.0 }
-[fuel_cell]
-efficiency = { dist = "truncated_normal", mean = 0.55, std = 0.02, min = 0.48, max = 0.60, nominal = 0.55 }
-[wind]
-speed_m_s = { dist = "weibull", shape = 2.0, scale = 3.0, nominal = 0.0 }
-)";
-
-std::string two_variable_study(const std::string& uncertainty, double target, double reserve_min,
-                               double reserve_max, const std::string& extra_optimize = "") {
-  return R"(
-[study]
-name = "opt_test"
-kind = "reliability"
-seed = 7
-[wing]
-lift_coefficient_mode = "required"
-[sizing]
-tolerance_kg = 1e-9
-max_iterations = 200
-)" + uncertainty + R"(
-[optimize]
-inner_samples = 500
-check_samples = 2000
-max_evaluations = 300
-relative_tolerance = 1e-6
-)" + extra_optimize + R"(
-[optimize.objective]
-output = "takeoff_mass_kg"
-statistic = "mean"
-[[optimize.variables]]
-path = "mission.cruise_speed_m_s"
-min = 12.0
-max = 28.0
-start = 20.0
-[[optimize.variables]]
-path = "mission.reserve_fraction"
-min = )" + std::to_string(reserve_min) + R"(
-max = )" + std::to_string(reserve_max) + R"(
-start = )" + std::to_string(reserve_max) + R"(
-[[optimize.constraints]]
-type = "p_success"
-min = )" + std::to_string(target) + "\n";
-}
+using test::kUncertain;
+using test::two_variable_study;
 
 Study parse(const std::string& text) { return parse_study(text, "opt_test.toml"); }
 
@@ -464,70 +418,6 @@ TEST(OptimizeFile, HistoryBestAndCheckAreWritten) {
   }
   H5Fclose(f);
   std::filesystem::remove(path);
-}
-
-using test::CliRun;
-using test::run_cli;
-
-std::string write_study(const std::string& name, const std::string& text) {
-  const std::string path = temp_path(name);
-  FILE* f = std::fopen(path.c_str(), "w");
-  std::fputs(text.c_str(), f);
-  std::fclose(f);
-  return path;
-}
-
-TEST(OptimizeCli, ExitCodesFilesAndMessages) {
-  const std::string good = write_study("good.toml", two_variable_study(kUncertain, 0.9, 0.1, 0.8));
-  const std::string out = temp_path("cli.h5");
-  std::filesystem::remove(out);
-  CliRun r = run_cli("optimize " + good + " --out " + out + " --max-evaluations 60 --threads 2");
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("eval    1 main"), std::string::npos);  // progress per evaluation
-  EXPECT_NE(r.output.find("out-of-sample"), std::string::npos);
-  EXPECT_TRUE(std::filesystem::exists(out));
-  // Never overwritten without --force.
-  const auto before = std::filesystem::last_write_time(out);
-  r = run_cli("optimize " + good + " --out " + out + " --quiet");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("--force"), std::string::npos);
-  EXPECT_EQ(std::filesystem::last_write_time(out), before);
-
-  // Infeasible: exit 3, the least infeasible design reported and written.
-  const std::string infeasible = write_study("infeasible.toml", two_variable_study(kUncertain, 0.99, 0.0, 0.05));
-  const std::string out3 = temp_path("cli3.h5");
-  std::filesystem::remove(out3);
-  r = run_cli("optimize " + infeasible + " --out " + out3 + " --quiet --max-evaluations 80");
-  EXPECT_EQ(r.exit_code, 3) << r.output;
-  EXPECT_NE(r.output.find("no feasible design within the bounds"), std::string::npos) << r.output;
-  EXPECT_TRUE(std::filesystem::exists(out3));
-
-  // Bad input: exit 2 with the file and the key named; nothing written.
-  std::string bad_text = two_variable_study(kUncertain, 0.9, 0.1, 0.8);
-  bad_text.replace(bad_text.find("[optimize]\n"), 11, "[optimize]\nalgorithm = \"newton\"\n");
-  const std::string bad = write_study("bad.toml", bad_text);
-  const std::string out2 = temp_path("cli2.h5");
-  std::filesystem::remove(out2);
-  r = run_cli("optimize " + bad + " --out " + out2);
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("optimize.algorithm = \"newton\""), std::string::npos) << r.output;
-  EXPECT_FALSE(std::filesystem::exists(out2));
-  // A study without [optimize].
-  r = run_cli("optimize " + std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline.toml --no-write");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("[optimize]"), std::string::npos) << r.output;
-  for (const std::string& p : {good, infeasible, bad, out, out3}) std::filesystem::remove(p);
-}
-
-TEST(OptimizeCli, RobustDesignStudyLoadsAndRunsAsAReliabilityStudy) {
-  // The shipped study: its start design is an ordinary reliability study for `h2vtol run`.
-  const Study s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/robust_design.toml");
-  ASSERT_TRUE(s.optimize.present);
-  EXPECT_EQ(s.optimize.variables.size(), 4u);
-  EXPECT_EQ(s.optimize.constraints.front().limit, 0.99);
-  const CliRun r = run_cli("run " + std::string(H2VTOL_SOURCE_DIR) +
-                           "/studies/robust_design.toml --samples 2000 --no-write");
-  EXPECT_EQ(r.exit_code, 0) << r.output;
 }
 
 // Review finding (issue 9): a candidate whose values break a relation between fields that only

@@ -1,7 +1,6 @@
 #pragma once
-// Helpers shared by the tests.
+// Helpers shared by the tests of every layer (models tests use only these and h2vtol::models).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
@@ -25,23 +24,6 @@ void expect_input_error_naming(F&& f, const std::string& field) {
     EXPECT_NE(std::string(e.what()).find(field), std::string::npos)
         << "message '" << e.what() << "' does not name " << field;
   }
-}
-
-// The h2vtol executable (H2VTOL_EXE, set by tests/CMakeLists.txt) run with `args`: its exit
-// code and its stdout and stderr together.
-struct CliRun {
-  int exit_code;
-  std::string output;
-};
-inline CliRun run_cli(const std::string& args) {
-  const std::string cmd = std::string(H2VTOL_EXE) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
 // Seed 13.2.1's wing: S = 0.8 m^2, b = 2 m, C_D0 = 0.025, K = 0.05, C_L fixed at 0.6;

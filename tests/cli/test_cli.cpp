@@ -5,7 +5,7 @@
 #include <fstream>
 #include <string>
 
-#include "test_support.hpp"
+#include "cli_support.hpp"
 
 namespace {
 
@@ -14,9 +14,7 @@ using h2vtol::test::run_cli;
 
 const std::string kSeed = std::string(H2VTOL_SOURCE_DIR) + "/studies/seed_example.toml";
 
-bool has(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
+using h2vtol::test::has;
 
 TEST(Cli, SizeJsonHasEveryRequiredKeyAndNoNonFinite) {
   const CliRun r = run_cli("size " + kSeed + " --json");
@@ -209,4 +207,4 @@ TEST(Cli, AuditPrintsTheTableAndJson) {
 }
 
 }  // namespace
-#include "test_support.hpp"
+#include "cli_support.hpp"
