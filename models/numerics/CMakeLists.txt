@@ -8,6 +8,12 @@ add_library(h2vtol_numerics
   src/random.cpp
 )
 add_library(h2vtol::numerics ALIAS h2vtol_numerics)
+# The allocator's three instantiations are the heaviest code of the project (~85 s of compiler
+# time and 1.7 GB together): compiled to machine code once, not carried as LTO bytecode that
+# every executable's link would optimise again. Results are the same bits (no fast-math, no FP
+# contraction under -std=c++20); only inlining across this boundary is given up.
+set_source_files_properties(src/allocation_4x5.cpp src/allocation_5x6.cpp src/allocation_4x6.cpp
+                            PROPERTIES COMPILE_OPTIONS "-fno-lto")
 set_target_properties(h2vtol_numerics PROPERTIES EXPORT_NAME numerics)
 target_include_directories(h2vtol_numerics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
