@@ -4,10 +4,17 @@ include(GoogleTest)
 # The tests mirror the layers: tests/models (linked to h2vtol::models only: the physics and the
 # numerics stand alone), tests/engine (the engine's libraries), tests/cli (the h2vtol executable,
 # run as a user would). Shared helpers are in tests/support.
-#
-# h2vtol_test(layer name): one gtest file tests/<layer>/<name>.cpp.
-function(h2vtol_test layer name)
-  add_executable(${name} ${layer}/${name}.cpp)
+# h2vtol_test_suite(layer files...): one gtest executable per layer, h2vtol_tests_<layer>, of
+# the files tests/<layer>/<file>.cpp (one executable rather than one per file: each link of the
+# Release build runs GCC's LTO over everything it links, so 23 links cost more than the tests'
+# own compilation).
+function(h2vtol_test_suite layer)
+  set(sources)
+  foreach(f ${ARGN})
+    list(APPEND sources ${layer}/${f}.cpp)
+  endforeach()
+  set(name h2vtol_tests_${layer})
+  add_executable(${name} ${sources})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_link_libraries(${name} PRIVATE GTest::gtest_main h2vtol_warnings)
   if(layer STREQUAL "models")
@@ -23,17 +30,12 @@ function(h2vtol_test layer name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(t test_atmosphere_rotor test_wing_fuel_cell test_mission_sizing test_dynamics
-          test_allocation test_trim test_linearize test_aircraft_dynamics test_wind test_transition)
-  h2vtol_test(models ${t})
-endforeach()
-foreach(t test_study test_defaults test_audit test_statistics test_distributions test_run
-          test_flight test_optimize test_criteria test_readme_numbers)
-  h2vtol_test(engine ${t})
-endforeach()
-foreach(t test_cli test_cli_flight test_cli_optimize)
-  h2vtol_test(cli ${t})
-endforeach()
+h2vtol_test_suite(models test_atmosphere_rotor test_wing_fuel_cell test_mission_sizing
+                  test_dynamics test_allocation test_trim test_linearize test_aircraft_dynamics
+                  test_wind test_transition)
+h2vtol_test_suite(engine test_study test_defaults test_audit test_statistics test_distributions
+                  test_run test_flight test_optimize test_criteria test_readme_numbers)
+h2vtol_test_suite(cli test_cli test_cli_flight test_cli_optimize)
 
 # The results file read by h5py, pandas and h5dump alone (Debian's /usr/bin/python3).
 add_test(NAME hdf5_readback_h5py_pandas_h5dump
