@@ -20,9 +20,7 @@ inline std::string format_value(double value) {
 // Requires lo <(=) value <(=) hi; lo_open/hi_open pick the strict side. Infinite bounds allowed.
 inline void require_range(const char* field, double value, double lo, bool lo_open, double hi,
                           bool hi_open) {
-  const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) &&
-                  (hi_open ? value < hi : value <= hi);
-  if (ok) return;
+  if (contains(FieldRange{lo, lo_open, hi, hi_open}, value)) return;
   std::string range = std::string(lo_open ? "(" : "[") + format_value(lo) + ", " +
                       (std::isinf(hi) ? std::string("inf") : format_value(hi)) +
                       (hi_open ? ")" : "]");

@@ -273,7 +273,7 @@ TEST(Ranges, EachModelFieldsTableRangeIsWhatItsModelAccepts) {
       return bound + direction * step;
     };
     for (const auto& [bound, open, direction] :
-         {std::tuple{f.min, f.min_open, -1.0}, std::tuple{f.max, f.max_open, 1.0}}) {
+         {std::tuple{f.range.min, f.range.min_open, -1.0}, std::tuple{f.range.max, f.range.max_open, 1.0}}) {
       if (!std::isfinite(bound)) continue;
       const double v = outside(bound, open, direction);
       ASSERT_FALSE(f.in_range(v)) << f.path << " = " << v;

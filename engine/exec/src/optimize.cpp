@@ -223,7 +223,6 @@ struct RobustEvaluator::Impl {
           ScratchValues in(d);
           double out_values[kOutputCount];
           for (uint64_t i = first; i != first + rows; ++i) {
-            std::fill(out_values, out_values + kOutputCount, 0.0);
             const SampleOutcome r = kernel.evaluate(i, in.data(), out_values);
             status[i] = static_cast<uint8_t>(r.status);
             g[i] = r.limit_state;

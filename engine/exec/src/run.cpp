@@ -49,7 +49,6 @@ void compute_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block
   double* in = in_scratch.data();
   double* out = out_scratch.data();
   for (uint64_t j = 0; j < n; ++j) {
-    std::fill(out, out + k_out, 0.0);
     const SampleOutcome r = kernel.evaluate(first + j, in, out);
     for (int k = 0; k < d; ++k) b.inputs[static_cast<size_t>(k) * n + j] = in[k];
     for (int k = 0; k < k_out; ++k) b.outputs[static_cast<size_t>(k) * n + j] = out[k];

@@ -24,15 +24,14 @@ constexpr FieldRange range(double min, bool min_open, double max, bool max_open)
 // a text field's default is given here.
 #define H2_REAL(PATH, MEMBER, UNIT, RANGE, MEANING)                                         \
   FieldSpec {                                                                              \
-    PATH, FieldType::real, UNIT, (RANGE).min, (RANGE).min_open, (RANGE).max,               \
-        (RANGE).max_open, defaults.MEMBER, "", {}, MEANING,                                \
+    PATH, FieldType::real, UNIT, RANGE, defaults.MEMBER, "", {}, MEANING,                  \
         [](const ModelParams& s) -> double { return s.MEMBER; },                           \
         [](ModelParams& s, double v) { s.MEMBER = v; }, nullptr, nullptr, nullptr, nullptr \
   }
 
 #define H2_INT(PATH, MEMBER, RANGE, MEANING)                                                \
   FieldSpec {                                                                              \
-    PATH, FieldType::integer, "-", (RANGE).min, false, (RANGE).max, false,                 \
+    PATH, FieldType::integer, "-", FieldRange{(RANGE).min, false, (RANGE).max, false},     \
         static_cast<double>(defaults.MEMBER), "", {}, MEANING, nullptr, nullptr,           \
         [](const ModelParams& s) -> int { return s.MEMBER; },                              \
         [](ModelParams& s, int v) { s.MEMBER = v; }, nullptr, nullptr                      \
@@ -40,7 +39,7 @@ constexpr FieldRange range(double min, bool min_open, double max, bool max_open)
 
 #define H2_CHOICE(PATH, MEMBER, ENUM, CHOICES, MEANING)                                     \
   FieldSpec {                                                                              \
-    PATH, FieldType::choice, "-", 0, false, 0, false, 0,                                   \
+    PATH, FieldType::choice, "-", FieldRange{}, 0,                                         \
         (CHOICES)[static_cast<size_t>(defaults.MEMBER)], CHOICES, MEANING, nullptr,        \
         nullptr, [](const ModelParams& s) -> int { return static_cast<int>(s.MEMBER); },   \
         [](ModelParams& s, int v) { s.MEMBER = static_cast<ENUM>(v); }, nullptr, nullptr   \
@@ -48,7 +47,7 @@ constexpr FieldRange range(double min, bool min_open, double max, bool max_open)
 
 #define H2_TEXT(PATH, MEMBER, DEF, MEANING)                                                 \
   FieldSpec {                                                                              \
-    PATH, FieldType::text, "-", 0, false, 0, false, 0, DEF, {}, MEANING, nullptr, nullptr,  \
+    PATH, FieldType::text, "-", FieldRange{}, 0, DEF, {}, MEANING, nullptr, nullptr,        \
         nullptr, nullptr, [](const Study& s) -> const std::string& { return s.MEMBER; },   \
         [](Study& s, std::string v) { s.MEMBER = std::move(v); }                           \
   }
@@ -357,19 +356,14 @@ bool FieldSpec::can_vary() const {
          !path.starts_with("fuel_cell.polarization.preset");
 }
 
-bool FieldSpec::in_range(double v) const {
-  if (!std::isfinite(v)) return false;
-  const bool lo_ok = min_open ? v > min : v >= min;
-  const bool hi_ok = max_open ? v < max : v <= max;
-  return lo_ok && hi_ok;
-}
+bool FieldSpec::in_range(double v) const { return contains(range, v); }
 
 std::string FieldSpec::range_text() const {
   switch (type) {
     case FieldType::real:
     case FieldType::integer:
-      return std::string(min_open ? "(" : "[") + number_text(min) + ", " + number_text(max) +
-             (max_open ? ")" : "]");
+      return std::string(range.min_open ? "(" : "[") + number_text(range.min) + ", " +
+             number_text(range.max) + (range.max_open ? ")" : "]");
     case FieldType::choice: {
       std::string out = "one of ";
       for (size_t i = 0; i < choices.size(); ++i) {

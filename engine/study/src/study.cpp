@@ -415,8 +415,8 @@ struct Loader {
       }
       return;
     }
-    const double below = std::isfinite(f.min) ? cdf(d, f.min) : 0.0;
-    const double above = std::isfinite(f.max) ? 1.0 - cdf(d, f.max) : 0.0;
+    const double below = std::isfinite(f.range.min) ? cdf(d, f.range.min) : 0.0;
+    const double above = std::isfinite(f.range.max) ? 1.0 - cdf(d, f.range.max) : 0.0;
     if (below + above > 1e-6) {
       throw InputError(at + distribution_kind_name(d.kind) + " puts " +
                        detail_number(100.0 * (below + above)) + " % of samples outside the field's "

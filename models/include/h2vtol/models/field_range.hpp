@@ -2,6 +2,8 @@
 // The allowed range of one field of a model's parameter struct, declared once beside the struct
 // (kRotorRadiusRange_m in rotor.hpp, ...): the model's validator checks it, and the study's field
 // table (engine/study/src/fields.cpp) shows and enforces the same numbers.
+#include <cmath>
+
 namespace h2vtol {
 
 struct FieldRange {
@@ -10,6 +12,12 @@ struct FieldRange {
   double max;
   bool max_open;  // true: value < max; false: value <= max
 };
+
+// Whether `value` is finite and inside the range.
+inline bool contains(const FieldRange& r, double value) {
+  return std::isfinite(value) && (r.min_open ? value > r.min : value >= r.min) &&
+         (r.max_open ? value < r.max : value <= r.max);
+}
 
 // Efficiencies and fractions: (0, 1].
 inline constexpr FieldRange kEfficiencyRange{0.0, true, 1.0, false};

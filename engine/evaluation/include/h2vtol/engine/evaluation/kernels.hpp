@@ -50,7 +50,7 @@ class SampleKernel {
   virtual const NominalDesign* nominal() const { return nullptr; }
 
   // Sample `index`: inputs[k] for input_fields()[k] (a choice: its index), outputs[k] for
-  // outputs()[k] (0 where not computed).
+  // outputs()[k]: every one is written (0 where not computed).
   virtual SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const = 0;
 };
 

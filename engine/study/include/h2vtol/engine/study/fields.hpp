@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "h2vtol/engine/study/study.hpp"
+#include "h2vtol/models/field_range.hpp"
 
 namespace h2vtol {
 
@@ -19,10 +20,7 @@ struct FieldSpec {
   std::string_view path;     // dotted path, "wing.area_m2"
   FieldType type;
   std::string_view unit;     // "m2", "-", "W", ...
-  double min;                // real/integer range (ignored for choice/text)
-  bool min_open;             // true: value must be > min; false: >= min
-  double max;
-  bool max_open;
+  FieldRange range;          // real/integer range (ignored for choice/text)
   double default_number;     // real/integer default
   std::string_view default_text;  // choice/text default
   std::vector<std::string_view> choices;  // allowed names (choice)
