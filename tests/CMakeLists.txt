@@ -69,6 +69,12 @@ add_test(NAME field_ends_sweep_finite
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/sweep_field_ends.py $<TARGET_FILE:h2vtol>
           ${PROJECT_SOURCE_DIR})
 
+# Issue 11: SIGINT, SIGTERM and SIGKILL at a random block of every study kind, then
+# `run --resume`: the finished file equals the uninterrupted run's; the refusals around it.
+add_test(NAME run_interrupted_and_resumed
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume_faults.py $<TARGET_FILE:h2vtol>)
+set_tests_properties(run_interrupted_and_resumed PROPERTIES TIMEOUT 900)
+
 # The engine's layers: every include points down (numerics < models < uq < study < evaluation
 # < exec < io < report < cli), and no include cycle.
 add_test(NAME layers_include_downward_only

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -45,6 +47,8 @@ constexpr int kExitExpectFailed = 5;
 // 6: the output could not be written (disk full, permission, name too long, I/O error); the
 // message names the path and the reason; nothing was renamed onto the target.
 constexpr int kExitOutput = 6;
+// 130 / 143 (run): stopped by SIGINT / SIGTERM; the results file's ".partial" is resumable
+// (h2vtol run --resume).
 
 std::vector<h2vtol::Override> overrides_of(const std::vector<std::string>& sets) {
   std::vector<h2vtol::Override> overrides;
@@ -80,7 +84,56 @@ int run_analyze(const std::string& path, const std::vector<std::string>& sets, b
   return d.criteria.all_ok() ? 0 : kExitCheckFailed;
 }
 
+// SIGINT and SIGTERM during `run`: the first stops the run after the blocks in flight (the
+// results file is left resumable), a second one ends the process at once (the file is still
+// resumable from its last checkpoint).
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  if (g_stop.load()) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
+  g_stop_signal = sig;
+  g_stop.store(true);
+  static const char message[] =
+      "\nh2vtol run: stopping after the blocks in flight (again to stop at once)\n";
+  const ssize_t ignored = ::write(STDERR_FILENO, message, sizeof message - 1);
+  (void)ignored;
+}
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+// An interrupted run: what was done and how to continue; exit 128 + the signal (130 SIGINT,
+// 143 SIGTERM), as a shell reports a process ended by it.
+int report_interrupted(const h2vtol::RunResult& result, const std::string& out_path) {
+  std::fprintf(stderr, "h2vtol run: interrupted after %llu of %llu samples",
+               static_cast<unsigned long long>(result.completed),
+               static_cast<unsigned long long>(result.samples));
+  if (result.trials > 0) {
+    std::fprintf(stderr, " (p_success %.5f [%.5f, %.5f] over them)", result.p_success(),
+                 result.wilson.lo, result.wilson.hi);
+  }
+  if (out_path.empty()) {
+    std::fprintf(stderr, "; nothing written\n");
+  } else {
+    std::fprintf(stderr, "; %s keeps them: continue with `h2vtol run --resume %s`\n",
+                 h2vtol::partial_path(out_path).c_str(), out_path.c_str());
+  }
+  return 128 + (g_stop_signal ? static_cast<int>(g_stop_signal) : SIGINT);
+}
+
 struct RunFlags {
+  std::string resume;
   uint64_t samples = 0;
   int64_t seed = -1;
   int threads = 0;
@@ -89,11 +142,56 @@ struct RunFlags {
   bool force = false;
   bool compress = false;
   bool no_write = false;
+  double checkpoint_s = h2vtol::kDefaultCheckpointSeconds;
 };
 
+int finish_run(const std::string& path, const h2vtol::Study& study,
+               const h2vtol::RunOptions& options, const h2vtol::RunResult& result,
+               const std::string& out_path);
+
+// h2vtol run --resume FILE: the interrupted run of FILE (or FILE = its ".partial") continues
+// with the study, samples, seed and chunk stored in it; the finished file is bit-identical to
+// an uninterrupted run's (datasets and summary).
+int run_resume(const RunFlags& flags) {
+  std::string out_path = flags.resume;
+  const std::string suffix = h2vtol::partial_path("");
+  if (out_path.size() > suffix.size() && out_path.ends_with(suffix)) {
+    out_path.resize(out_path.size() - suffix.size());
+  }
+  h2vtol::check_output_path(out_path, flags.force);
+  const std::unique_ptr<h2vtol::ResultsFile> file =
+      h2vtol::ResultsFile::resume(out_path, flags.checkpoint_s);
+  const h2vtol::PartialRun& p = file->partial();
+  const h2vtol::Study study =
+      h2vtol::parse_study(p.study_toml, h2vtol::partial_path(out_path) + " (its study_toml)");
+  h2vtol::RunOptions options;
+  options.samples = p.samples;
+  options.has_seed = true;
+  options.seed = p.seed;
+  options.chunk = p.chunk;
+  options.threads = flags.threads;
+  options.progress = isatty(fileno(stderr)) != 0;
+  options.stop = &g_stop;
+  std::fprintf(stderr, "h2vtol run: resuming %s at sample %llu of %llu\n", out_path.c_str(),
+               static_cast<unsigned long long>(p.completed_rows),
+               static_cast<unsigned long long>(p.samples));
+  const h2vtol::RunResult result = h2vtol::run_study(study, options, file.get());
+  return finish_run(h2vtol::partial_path(out_path), study, options, result, out_path);
+}
+
 int run_run(const std::string& path, const std::vector<std::string>& sets, const RunFlags& flags) {
+  install_stop_handlers();
+  if (!flags.resume.empty()) {
+    if (!path.empty()) {
+      throw h2vtol::InputError("run --resume " + flags.resume +
+                               " takes its study from the file; give no study file with it");
+    }
+    return run_resume(flags);
+  }
+  if (path.empty()) throw h2vtol::InputError("run needs a study file (or --resume FILE)");
   const h2vtol::Study study = h2vtol::load_study(path, overrides_of(sets));
   h2vtol::RunOptions options;
+  options.stop = &g_stop;
   options.samples = flags.samples;
   if (flags.seed >= 0) {
     options.has_seed = true;
@@ -106,15 +204,24 @@ int run_run(const std::string& path, const std::vector<std::string>& sets, const
   if (!flags.no_write) {
     out_path = flags.out.empty() ? "results/" + study.name + ".h5" : flags.out;
     h2vtol::check_output_path(out_path, flags.force);
+    h2vtol::check_no_interrupted_run(out_path, flags.force);
   }
   const h2vtol::RunResult result =
-      h2vtol::run_study_to_file(study, options, out_path, flags.compress);
+      h2vtol::run_study_to_file(study, options, out_path, flags.compress, flags.checkpoint_s);
+  return finish_run(path, study, options, result, out_path);
+}
+
+int finish_run(const std::string& path, const h2vtol::Study& study,
+               const h2vtol::RunOptions& options, const h2vtol::RunResult& result,
+               const std::string& out_path) {
+  if (result.interrupted) return report_interrupted(result, out_path);
   std::cout << h2vtol::run_summary_text(study, result);
   if (!out_path.empty()) std::cout << "wrote " << out_path << "\n";
   if (!options.progress) {
+    const uint64_t evaluated = result.samples - result.resumed_from;
     std::fprintf(stderr, "h2vtol run: %llu samples in %.2f s (%.3g samples/s, %d threads)\n",
-                 static_cast<unsigned long long>(result.samples), result.seconds,
-                 result.seconds > 0 ? static_cast<double>(result.samples) / result.seconds : 0.0,
+                 static_cast<unsigned long long>(evaluated), result.seconds,
+                 result.seconds > 0 ? static_cast<double>(evaluated) / result.seconds : 0.0,
                  result.threads);
   }
   std::string message;
@@ -265,20 +372,29 @@ int main(int argc, char** argv) {
 
   RunFlags run_flags;
   CLI::App* run = app.add_subcommand("run", "run a Monte Carlo study and write its HDF5 results");
-  run->add_option("study", study_path, "study file (TOML)")->required();
-  run->add_option("--samples", run_flags.samples, "samples (default: study.samples)")
+  run->add_option("study", study_path, "study file (TOML); not with --resume");
+  CLI::Option* run_samples = run->add_option("--samples", run_flags.samples, "samples (default: study.samples)")
       ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 40));
-  run->add_option("--seed", run_flags.seed, "seed (default: study.seed)")
+  CLI::Option* run_seed = run->add_option("--seed", run_flags.seed, "seed (default: study.seed)")
       ->check(CLI::Range(int64_t{0}, int64_t{2147483647}));
   run->add_option("--threads", run_flags.threads, "threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
-  run->add_option("--chunk", run_flags.chunk, "samples per block and HDF5 chunk (default 4096)")
+  CLI::Option* run_chunk = run->add_option("--chunk", run_flags.chunk, "samples per block and HDF5 chunk (default 4096)")
       ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 24));
-  run->add_option("--out", run_flags.out, "results file (default results/<study.name>.h5)");
-  run->add_flag("--force", run_flags.force, "overwrite an existing results file");
-  run->add_flag("--compress", run_flags.compress, "shuffle + deflate the datasets");
-  run->add_flag("--no-write", run_flags.no_write, "write no file (summary only)");
-  run->add_option("--set", sets, "override a field: --set path=value (repeatable)");
+  CLI::Option* run_out = run->add_option("--out", run_flags.out, "results file (default results/<study.name>.h5)");
+  run->add_flag("--force", run_flags.force,
+                "overwrite an existing results file (or an interrupted run of it)");
+  CLI::Option* run_compress = run->add_flag("--compress", run_flags.compress, "shuffle + deflate the datasets");
+  CLI::Option* run_no_write = run->add_flag("--no-write", run_flags.no_write, "write no file (summary only)");
+  CLI::Option* run_set = run->add_option("--set", sets, "override a field: --set path=value (repeatable)");
+  run->add_option("--checkpoint", run_flags.checkpoint_s,
+                  "seconds between checkpoints of the results file at most, besides one per "
+                  "65536 rows (default 10; 0: after every block)")
+      ->check(CLI::Range(0.0, 86400.0));
+  run->add_option("--resume", run_flags.resume,
+                  "continue the run interrupted (SIGINT, SIGTERM, killed) while writing FILE, "
+                  "from FILE.partial; its study, samples, seed and chunk are in it")
+      ->excludes(run_samples, run_seed, run_chunk, run_out, run_compress, run_no_write, run_set);
 
   uint64_t bench_samples = 2000000;
   int bench_repeats = 3;

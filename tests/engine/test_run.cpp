@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -246,6 +250,89 @@ TEST(Reliability, WeibullWindFailuresCarryTheWindBitInARun) {
   const double share = static_cast<double>(r.failure_counts[5]) / 4000.0;
   EXPECT_NEAR(share, p_wind, 4.0 * std::sqrt(p_wind * (1 - p_wind) / 4000.0));
   EXPECT_EQ(r.status_counts[static_cast<int>(SampleStatus::mission_infeasible)], r.failure_counts[5]);
+}
+
+// The statistics of a run, every bit: what a resumed run must reproduce.
+void expect_same_statistics(const RunResult& a, const RunResult& b) {
+  EXPECT_EQ(a.successes, b.successes);
+  EXPECT_EQ(a.trials, b.trials);
+  EXPECT_EQ(a.status_counts, b.status_counts);
+  EXPECT_EQ(a.failure_counts, b.failure_counts);
+  ASSERT_EQ(a.outputs.size(), b.outputs.size());
+  for (size_t k = 0; k < a.outputs.size(); ++k) {
+    const Moments &x = a.outputs[k].moments, &y = b.outputs[k].moments;
+    EXPECT_EQ(x.count, y.count) << a.outputs[k].name;
+    EXPECT_EQ(std::memcmp(&x.mean, &y.mean, sizeof x.mean), 0) << a.outputs[k].name;
+    EXPECT_EQ(std::memcmp(&x.m2, &y.m2, sizeof x.m2), 0) << a.outputs[k].name;
+    for (double p : {0.01, 0.5, 0.99}) {
+      EXPECT_EQ(a.outputs[k].sketch.quantile(p), b.outputs[k].sketch.quantile(p))
+          << a.outputs[k].name << " q" << p;
+    }
+  }
+}
+
+// A run stopped by its stop flag (what SIGINT / SIGTERM set) before any block, and one stopped
+// while running, are resumed from their files to the statistics and rows of the uninterrupted
+// run; nested rows count their inner flights again from p_success.
+TEST(Run, StoppedRunResumesToTheUninterruptedStatistics) {
+  for (const char* name : {"baseline", "nested"}) {
+    const Study s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/" + name + ".toml");
+    RunOptions o;
+    o.samples = std::string(name) == "nested" ? 40 : 300000;
+    o.chunk = std::string(name) == "nested" ? 8000 : 1000;
+    o.threads = 2;
+    const std::string full = temp_path(std::string("resume_full_") + name + ".h5");
+    const std::string cut = temp_path(std::string("resume_cut_") + name + ".h5");
+    for (const std::string& p : {full, cut, cut + ".partial"}) std::filesystem::remove(p);
+    const RunResult reference = run_study_to_file(s, o, full);
+    ASSERT_FALSE(reference.interrupted);
+    EXPECT_EQ(reference.completed, o.samples);
+
+    std::atomic<bool> stop{true};  // stopped before the first block
+    RunOptions stopped = o;
+    stopped.stop = &stop;
+    const RunResult none = run_study_to_file(s, stopped, cut);
+    EXPECT_TRUE(none.interrupted);
+    EXPECT_EQ(none.completed, 0u);
+    ASSERT_TRUE(std::filesystem::exists(cut + ".partial"));
+    EXPECT_FALSE(std::filesystem::exists(cut));
+
+    // Resumed, then stopped again from another thread while it runs.
+    RunResult second;
+    {
+      std::unique_ptr<ResultsFile> file = ResultsFile::resume(cut, 0.0);
+      EXPECT_EQ(file->partial().completed_rows, 0u);
+      EXPECT_EQ(file->partial().samples, o.samples);
+      std::atomic<bool> later{false};
+      RunOptions again = o;
+      again.stop = &later;
+      std::thread stopper([&] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(60));
+        later = true;
+      });
+      second = run_study(s, again, file.get());
+      stopper.join();
+    }
+    if (second.interrupted) {
+      ASSERT_TRUE(std::filesystem::exists(cut + ".partial"));
+      std::unique_ptr<ResultsFile> file = ResultsFile::resume(cut, 0.0);
+      EXPECT_EQ(file->partial().completed_rows, second.completed);
+      const RunResult last = run_study(s, o, file.get());
+      EXPECT_FALSE(last.interrupted);
+      EXPECT_EQ(last.resumed_from, second.completed / (std::string(name) == "nested" ? 4 : 1000) *
+                                       (std::string(name) == "nested" ? 4 : 1000));
+      expect_same_statistics(reference, last);
+    } else {
+      expect_same_statistics(reference, second);  // the machine outran the stopper
+    }
+    ASSERT_TRUE(std::filesystem::exists(cut));
+    EXPECT_FALSE(std::filesystem::exists(cut + ".partial"));
+    EXPECT_EQ(read_dataset<uint8_t>(full, "/status", H5T_NATIVE_UINT8),
+              read_dataset<uint8_t>(cut, "/status", H5T_NATIVE_UINT8));
+    const std::string out0 = "/outputs/" + std::string(output_name(0));
+    EXPECT_EQ(read_dataset<double>(full, out0, H5T_NATIVE_DOUBLE),
+              read_dataset<double>(cut, out0, H5T_NATIVE_DOUBLE));
+  }
 }
 
 TEST(Run, FileHasEveryDatasetWithUnits) {

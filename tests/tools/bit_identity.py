@@ -134,6 +134,14 @@ if __name__ == "__main__":
         capture(sys.argv[2], sys.argv[3])
     elif len(sys.argv) == 4 and sys.argv[1] == "compare":
         sys.exit(compare(sys.argv[2], sys.argv[3]))
+    elif len(sys.argv) == 4 and sys.argv[1] == "files":
+        # Two HDF5 files: every object, attribute and dataset value (created_utc aside).
+        diffs = []
+        compare_h5(sys.argv[2], sys.argv[3], diffs)
+        for d in diffs:
+            print(d)
+        print(f"{sys.argv[2]} and {sys.argv[3]}: " + (f"{len(diffs)} differences" if diffs else "identical"))
+        sys.exit(1 if diffs else 0)
     else:
         print(__doc__)
         sys.exit(2)

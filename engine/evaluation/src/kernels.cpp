@@ -1,6 +1,7 @@
 #include "h2vtol/engine/evaluation/kernels.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "h2vtol/engine/uq/statistics.hpp"
 #include "h2vtol/models/error.hpp"
@@ -135,6 +136,13 @@ class NestedKernel final : public SampleKernel {
   int flown_outputs() const override { return kOutputCount; }
   uint64_t block_size(uint64_t chunk) const override {
     return std::max<uint64_t>(1, chunk / static_cast<uint64_t>(study_.run.inner_samples));
+  }
+  // p_success (outputs[kOutputCount]) is successes / inner_samples, so the count is its product
+  // rounded (exact for any inner sample below 2^52).
+  RowCounts row_counts(SampleStatus, const double* outputs, size_t stride) const override {
+    const uint64_t inner = static_cast<uint64_t>(study_.run.inner_samples);
+    const double p = outputs[static_cast<size_t>(kOutputCount) * stride];
+    return {inner, static_cast<uint64_t>(std::llround(p * static_cast<double>(inner)))};
   }
   SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override {
     outer_->draw(index, inputs);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 
 #include "h2vtol/engine/exec/sample_loop.hpp"
@@ -38,11 +39,45 @@ struct Block {
   }
 };
 
-// The kernel over the block's rows: values into the columns, statistics into the block's own.
+// The block's statistics from its columns, row by row in index order: the same for rows just
+// evaluated and for rows read back from a resumed file.
+void reduce_block(const SampleKernel& kernel, uint64_t n, Block& b) {
+  const int k_out = static_cast<int>(kernel.outputs().size());
+  const int k_flown = kernel.flown_outputs();
+  b.moments.assign(static_cast<size_t>(k_out), Moments{});
+  b.sketches.resize(static_cast<size_t>(k_out));
+  for (QuantileSketch& sk : b.sketches) sk.clear();
+  b.successes = b.trials = 0;
+  b.status_counts.fill(0);
+  b.failure_counts.fill(0);
+  for (uint64_t j = 0; j < n; ++j) {
+    const auto status = static_cast<SampleStatus>(b.status[j]);
+    const uint32_t failures = b.failures[j];
+    const double* out = b.outputs.data() + j;  // output k at out[k * n]
+    const SampleKernel::RowCounts c = kernel.row_counts(status, out, n);
+    b.trials += c.trials;
+    b.successes += c.successes;
+    ++b.status_counts[b.status[j]];
+    for (int bit = 0; bit < kFailureBitCount; ++bit) {
+      if (failures & (1u << bit)) ++b.failure_counts[bit];
+    }
+    if (flown(status)) {
+      for (int k = 0; k < k_flown; ++k) {
+        b.moments[k].add(out[static_cast<size_t>(k) * n]);
+        b.sketches[k].add(out[static_cast<size_t>(k) * n]);
+      }
+    }
+    for (int k = k_flown; k < k_out; ++k) {  // nested: every design's p_success
+      b.moments[k].add(out[static_cast<size_t>(k) * n]);
+      b.sketches[k].add(out[static_cast<size_t>(k) * n]);
+    }
+  }
+}
+
+// The kernel over the block's rows into the columns, then the block's statistics.
 void compute_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block& b) {
   const int d = static_cast<int>(kernel.input_fields().size());
   const int k_out = static_cast<int>(kernel.outputs().size());
-  const int k_flown = kernel.flown_outputs();
   b.reset(n, d, k_out);
   ScratchValues in_scratch(d);
   ScratchValues out_scratch(k_out);
@@ -52,25 +87,23 @@ void compute_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block
     const SampleOutcome r = kernel.evaluate(first + j, in, out);
     for (int k = 0; k < d; ++k) b.inputs[static_cast<size_t>(k) * n + j] = in[k];
     for (int k = 0; k < k_out; ++k) b.outputs[static_cast<size_t>(k) * n + j] = out[k];
-    b.trials += r.trials;
-    b.successes += r.successes;
     b.status[j] = static_cast<uint8_t>(r.status);
     b.failures[j] = r.failures;
-    ++b.status_counts[static_cast<int>(r.status)];
-    for (int bit = 0; bit < kFailureBitCount; ++bit) {
-      if (r.failures & (1u << bit)) ++b.failure_counts[bit];
-    }
-    if (flown(r.status)) {
-      for (int k = 0; k < k_flown; ++k) {
-        b.moments[k].add(out[k]);
-        b.sketches[k].add(out[k]);
-      }
-    }
-    for (int k = k_flown; k < k_out; ++k) {  // nested: every design's p_success
-      b.moments[k].add(out[k]);
-      b.sketches[k].add(out[k]);
-    }
   }
+  reduce_block(kernel, n, b);
+}
+
+// Whether the stored row `index` (read into `stored`, one row) is what the kernel evaluates now,
+// bit for bit: a resumed file must come from this build and this study.
+bool row_reproduces(const SampleKernel& kernel, uint64_t index, const Block& stored) {
+  Block fresh;
+  compute_block(kernel, index, 1, fresh);
+  auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+  };
+  return same(fresh.inputs, stored.inputs) && same(fresh.outputs, stored.outputs) &&
+         fresh.status == stored.status && fresh.failures == stored.failures;
 }
 
 void print_progress(uint64_t done, uint64_t total, double seconds, bool final_line) {
@@ -103,6 +136,7 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
   }
   RunLayout layout;
   layout.samples = result.samples;
+  layout.chunk = options.chunk;
   layout.input_fields = kernel->input_fields();
   layout.outputs = kernel->outputs();
   for (const OutputColumn& c : layout.outputs) {
@@ -116,7 +150,48 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
 
   const SampleLoop loop(options.threads);
   result.threads = loop.threads();
-  if (sink) sink->begin(study, layout, result);
+  const uint64_t stored = sink ? sink->begin(study, layout, result) : 0;
+
+  auto merge = [&](const Block& b) {
+    for (int k = 0; k < n_out; ++k) {
+      result.outputs[k].moments.merge(b.moments[k]);
+      result.outputs[k].sketch.merge(b.sketches[k]);
+    }
+    result.successes += b.successes;
+    result.trials += b.trials;
+    for (int s = 0; s < kStatusCount; ++s) result.status_counts[s] += b.status_counts[s];
+    for (int f = 0; f < kFailureBitCount; ++f) result.failure_counts[f] += b.failure_counts[f];
+  };
+
+  // A resumed file: its rows up to the last whole block are reduced again, block by block as
+  // the uninterrupted run reduced them (the statistics are bit-identical); the run goes on from
+  // there. Its last row must be what this build evaluates.
+  uint64_t begin = 0;
+  if (stored > 0) {
+    begin = std::min(stored, result.samples) / block * block;
+    if (begin > 0) {
+      Block last;
+      last.reset(1, static_cast<int>(layout.input_fields.size()), n_out);
+      sink->read_rows(begin - 1, 1, last.inputs.data(), last.outputs.data(), last.status.data(),
+                      last.failures.data());
+      if (!row_reproduces(*kernel, begin - 1, last)) {
+        throw InputError(study.source_path + ": the stored sample " + std::to_string(begin - 1) +
+                         " is not what this build computes for it (another h2vtol version, or a "
+                         "damaged file): cannot resume; run the study again");
+      }
+    }
+    Block b;
+    for (uint64_t first = 0; first < begin; first += block) {
+      const uint64_t n = std::min(block, begin - first);
+      b.reset(n, static_cast<int>(layout.input_fields.size()), n_out);
+      sink->read_rows(first, n, b.inputs.data(), b.outputs.data(), b.status.data(),
+                      b.failures.data());
+      reduce_block(*kernel, n, b);
+      merge(b);
+    }
+    sink->continue_at(begin);
+  }
+  result.resumed_from = begin;
 
   // One block per slot of the loop, reused: memory does not grow with N.
   std::vector<Block> blocks(static_cast<size_t>(loop.slots()));
@@ -125,8 +200,8 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   double last_progress = -1.0;
-  uint64_t done = 0;
-  loop.run(
+  uint64_t done = begin;
+  result.completed = loop.run(
       result.samples, block,
       [&](int slot, uint64_t first, uint64_t n) {
         compute_block(*kernel, first, n, blocks[static_cast<size_t>(slot)]);
@@ -137,28 +212,29 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
           sink->block(first, n, b.inputs.data(), b.outputs.data(), b.status.data(),
                       b.failures.data());
         }
-        for (int k = 0; k < n_out; ++k) {
-          result.outputs[k].moments.merge(b.moments[k]);
-          result.outputs[k].sketch.merge(b.sketches[k]);
-        }
-        result.successes += b.successes;
-        result.trials += b.trials;
-        for (int s = 0; s < kStatusCount; ++s) result.status_counts[s] += b.status_counts[s];
-        for (int f = 0; f < kFailureBitCount; ++f) result.failure_counts[f] += b.failure_counts[f];
+        merge(b);
         done += n;
         if (options.progress) {
           const double t = elapsed();
           if (t - last_progress > 0.2) {
-            print_progress(done, result.samples, t, false);
+            print_progress(done - begin, result.samples - begin, t, false);
             last_progress = t;
           }
         }
-      });
+      },
+      begin, options.stop);
+  result.interrupted = result.completed < result.samples;
   result.seconds = elapsed();
-  if (options.progress) print_progress(done, result.samples, result.seconds, true);
+  if (options.progress) print_progress(done - begin, result.samples - begin, result.seconds, true);
   result.wilson = wilson_interval(result.successes, result.trials);
   result.clopper_pearson = clopper_pearson_interval(result.successes, result.trials);
-  if (sink) sink->finish(study, result);
+  if (sink) {
+    if (result.interrupted) {
+      sink->suspend(study, result);
+    } else {
+      sink->finish(study, result);
+    }
+  }
   return result;
 }
 

@@ -23,8 +23,9 @@ SampleLoop::~SampleLoop() = default;
 
 void SampleLoop::execute(const std::function<void()>& f) const { arena_->arena.execute(f); }
 
-void SampleLoop::run(uint64_t samples, uint64_t block, const BlockFunction& compute,
-                     const BlockFunction& consume) const {
+uint64_t SampleLoop::run(uint64_t samples, uint64_t block, const BlockFunction& compute,
+                         const BlockFunction& consume, uint64_t begin,
+                         const std::atomic<bool>* stop) const {
   struct Token {
     int slot;
     uint64_t first;
@@ -36,14 +37,15 @@ void SampleLoop::run(uint64_t samples, uint64_t block, const BlockFunction& comp
   tbb::concurrent_queue<int> free_slots;
   for (int s = 0; s < tokens; ++s) free_slots.push(s);
   std::vector<Token> storage(static_cast<size_t>(tokens));
-  uint64_t next = 0;
+  uint64_t next = begin;
+  uint64_t consumed = begin;
   arena_->arena.execute([&] {
     tbb::parallel_pipeline(
         static_cast<size_t>(tokens),
         tbb::make_filter<void, Token*>(
             tbb::filter_mode::serial_in_order,
             [&](tbb::flow_control& fc) -> Token* {
-              if (next >= samples) {
+              if (next >= samples || (stop && stop->load(std::memory_order_relaxed))) {
                 fc.stop();
                 return nullptr;
               }
@@ -63,9 +65,11 @@ void SampleLoop::run(uint64_t samples, uint64_t block, const BlockFunction& comp
                                              }) &
             tbb::make_filter<Token*, void>(tbb::filter_mode::serial_in_order, [&](Token* t) {
               consume(t->slot, t->first, t->n);
+              consumed = t->first + t->n;
               free_slots.push(t->slot);
             }));
   });
+  return consumed;
 }
 
 }  // namespace h2vtol

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <memory>
 #include <ctime>
 #include <cstdio>
@@ -41,11 +42,12 @@ hid_t checked(hid_t id, const std::string& what) {
 
 // Creates `temp` exclusively (a stale one left by a killed run is removed first: the caller holds
 // the output's lock).
-hid_t create_exclusive(const std::string& temp, const std::string& path) {
+hid_t create_exclusive(const std::string& temp, const std::string& path,
+                       hid_t fapl = H5P_DEFAULT) {
   quiet_hdf5();
   std::remove(temp.c_str());
   errno = 0;
-  const hid_t f = H5Fcreate(temp.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t f = H5Fcreate(temp.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl);
   if (f < 0) throw output_error(path, "cannot create " + temp);
   return f;
 }
@@ -94,7 +96,112 @@ void double_array_attribute(hid_t object, const std::string& name, const std::ve
   H5Sclose(space);
 }
 
+// The file access of a results file: no sieve buffer, so that each raw write (a chunk of rows,
+// then the checkpoint) reaches the file in the order it is made; for a compressed file (whose
+// chunks are allocated as they are written) the metadata cache never evicts, so HDF5 metadata
+// reaches the file only at the checkpoints' flushes.
+hid_t results_fapl(bool compressed) {
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_sieve_buf_size(fapl, 0);
+  if (compressed) {
+    H5AC_cache_config_t config{};
+    config.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+    if (H5Pget_mdc_config(fapl, &config) >= 0) {
+      config.evictions_enabled = false;
+      config.incr_mode = H5C_incr__off;
+      config.flash_incr_mode = H5C_flash_incr__off;
+      config.decr_mode = H5C_decr__off;
+      H5Pset_mdc_config(fapl, &config);
+    }
+  }
+  return fapl;
+}
+
+// A root attribute of an open file: a string, or false when it is missing or not a string.
+bool read_string_attribute(hid_t file, const char* name, std::string* value) {
+  if (H5Aexists(file, name) <= 0) return false;
+  const hid_t attr = H5Aopen(file, name, H5P_DEFAULT);
+  if (attr < 0) return false;
+  const hid_t ftype = H5Aget_type(attr);
+  bool ok = H5Tget_class(ftype) == H5T_STRING && H5Tis_variable_str(ftype) > 0;
+  if (ok) {
+    const hid_t type = string_type();
+    char* text = nullptr;
+    ok = H5Aread(attr, type, &text) >= 0 && text != nullptr;
+    if (ok) *value = text;
+    if (text) H5free_memory(text);
+    H5Tclose(type);
+  }
+  H5Tclose(ftype);
+  H5Aclose(attr);
+  return ok;
+}
+
+bool read_uint64_attribute(hid_t file, const char* name, uint64_t* value) {
+  if (H5Aexists(file, name) <= 0) return false;
+  const hid_t attr = H5Aopen(file, name, H5P_DEFAULT);
+  if (attr < 0) return false;
+  const hid_t ftype = H5Aget_type(attr);
+  const hid_t space = H5Aget_space(attr);
+  const bool ok = H5Tget_class(ftype) == H5T_INTEGER && H5Sget_simple_extent_npoints(space) == 1 &&
+                  H5Aread(attr, H5T_NATIVE_UINT64, value) >= 0;
+  H5Sclose(space);
+  H5Tclose(ftype);
+  H5Aclose(attr);
+  return ok;
+}
+
+// /progress/completed_rows of an open results file, or false.
+bool read_progress(hid_t file, uint64_t* rows) {
+  if (H5Lexists(file, "progress", H5P_DEFAULT) <= 0 ||
+      H5Lexists(file, "progress/completed_rows", H5P_DEFAULT) <= 0) {
+    return false;
+  }
+  const hid_t d = H5Dopen2(file, "progress/completed_rows", H5P_DEFAULT);
+  if (d < 0) return false;
+  const hid_t space = H5Dget_space(d);
+  const bool ok = H5Sget_simple_extent_npoints(space) == 1 &&
+                  H5Dread(d, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, rows) >= 0;
+  H5Sclose(space);
+  H5Dclose(d);
+  return ok;
+}
+
 }  // namespace
+
+bool read_partial_run(const std::string& partial, PartialRun* run) {
+  quiet_hdf5();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(partial, ec)) return false;
+  if (H5Fis_hdf5(partial.c_str()) <= 0) return false;
+  const hid_t fapl = results_fapl(false);
+  const hid_t file = H5Fopen(partial.c_str(), H5F_ACC_RDONLY, fapl);
+  H5Pclose(fapl);
+  if (file < 0) return false;
+  PartialRun r;
+  uint64_t complete = 1;
+  bool ok = read_string_attribute(file, "h2vtol_version", &r.h2vtol_version) &&
+            read_string_attribute(file, "study_toml", &r.study_toml) &&
+            read_uint64_attribute(file, "samples", &r.samples) &&
+            read_uint64_attribute(file, "seed", &r.seed) &&
+            read_uint64_attribute(file, "chunk", &r.chunk) &&
+            read_uint64_attribute(file, "complete", &complete) && complete == 0 &&
+            read_progress(file, &r.completed_rows) && r.completed_rows <= r.samples &&
+            H5Lexists(file, "status", H5P_DEFAULT) > 0;
+  if (ok) {
+    const hid_t d = H5Dopen2(file, "status", H5P_DEFAULT);
+    ok = d >= 0;
+    if (ok) {
+      const hid_t dcpl = H5Dget_create_plist(d);
+      r.compressed = H5Pget_nfilters(dcpl) > 0;
+      H5Pclose(dcpl);
+      H5Dclose(d);
+    }
+  }
+  H5Fclose(file);
+  if (ok) *run = std::move(r);
+  return ok;
+}
 
 struct H5ResultWriter::Impl {
   std::unique_ptr<OutputLock> lock;
@@ -103,8 +210,15 @@ struct H5ResultWriter::Impl {
   hid_t file = -1;
   std::vector<hid_t> inputs, outputs;
   hid_t status = -1, failures = -1;
+  hid_t progress = -1;  // /progress/completed_rows
   uint64_t samples = 0;
+  bool compressed = false;
   bool committed = false;
+  bool kept = false;     // suspended, or a resumed file: never removed
+  PartialRun partial;    // a resumed file
+  uint64_t window_first = UINT64_MAX;  // rows staged for read_rows (a resumed file)
+  double checkpoint_s = 10.0;
+  std::chrono::steady_clock::time_point last_checkpoint = std::chrono::steady_clock::now();
   // Rows are staged and written one HDF5 chunk at a time (blocks arrive in row order), so the
   // number of H5Dwrite calls does not depend on the run's block size.
   uint64_t stage_rows = 0;    // capacity in rows (= the dataset chunk)
@@ -126,6 +240,34 @@ struct H5ResultWriter::Impl {
     write_rows(failures, H5T_NATIVE_UINT32, staged_first, staged, stage_failures.data());
     staged_first += staged;
     staged = 0;
+    checkpoint();
+  }
+
+  // Rows [0, staged_first) are in the file: /progress/completed_rows says so, after them.
+  void checkpoint() {
+    check(H5Dwrite(progress, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &staged_first),
+          "write /progress");
+    // A compressed file's chunks changed its metadata: flushed, so the file is whole on disk.
+    if (compressed) check(H5Fflush(file, H5F_SCOPE_LOCAL), "flush");
+    last_checkpoint = std::chrono::steady_clock::now();
+  }
+  bool checkpoint_due() const {
+    return staged > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                       last_checkpoint).count() >= checkpoint_s;
+  }
+
+  // Rows [first, first + n) of `dataset` into `data`.
+  void read_rows(hid_t dataset, hid_t mem_type, uint64_t first, uint64_t n, void* data) {
+    const hid_t file_space = H5Dget_space(dataset);
+    const hsize_t start = first, count = n;
+    H5Sselect_hyperslab(file_space, H5S_SELECT_SET, &start, nullptr, &count, nullptr);
+    const hid_t mem_space = H5Screate_simple(1, &count, nullptr);
+    const herr_t rc = H5Dread(dataset, mem_type, mem_space, file_space, H5P_DEFAULT, data);
+    H5Sclose(mem_space);
+    H5Sclose(file_space);
+    if (rc < 0) {
+      throw InputError(temp_path + ": cannot read its stored rows (a damaged file); cannot resume");
+    }
   }
 
   hid_t group(const std::string& path) {
@@ -148,6 +290,11 @@ struct H5ResultWriter::Impl {
     if (compress) {
       H5Pset_shuffle(dcpl);
       H5Pset_deflate(dcpl, 4);
+    } else {
+      // Every chunk allocated now (the file's space, not its bytes: nothing is written until the
+      // rows are), so writing rows later changes no metadata.
+      H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY);
+      H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER);
     }
     // Whole chunks are written once each, in order: no chunk cache, HDF5 writes them through.
     const hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
@@ -180,7 +327,8 @@ struct H5ResultWriter::Impl {
     outputs.clear();
     if (status >= 0) ok = H5Dclose(status) >= 0 && ok;
     if (failures >= 0) ok = H5Dclose(failures) >= 0 && ok;
-    status = failures = -1;
+    if (progress >= 0) ok = H5Dclose(progress) >= 0 && ok;
+    status = failures = progress = -1;
     if (file >= 0) ok = H5Fclose(file) >= 0 && ok;
     file = -1;
     return ok;
@@ -196,9 +344,17 @@ H5ResultWriter::H5ResultWriter(const std::string& path, uint64_t samples, uint64
   impl_->final_path = path;
   impl_->temp_path = partial_path(path);
   impl_->samples = samples;
+  impl_->compressed = compress;
   try {
     impl_->lock = std::make_unique<OutputLock>(path);
-    impl_->file = create_exclusive(impl_->temp_path, path);
+    const hid_t fapl = results_fapl(compress);
+    try {
+      impl_->file = create_exclusive(impl_->temp_path, path, fapl);
+    } catch (...) {
+      H5Pclose(fapl);
+      throw;
+    }
+    H5Pclose(fapl);
   } catch (...) {
     delete impl_;
     throw;
@@ -227,6 +383,24 @@ H5ResultWriter::H5ResultWriter(const std::string& path, uint64_t samples, uint64
     impl_->failures = impl_->column(impl_->file, "failure_modes", H5T_STD_U32LE, chunk, compress);
     string_array_attribute(impl_->failures, "bit_names", failure_bit_names);
     string_attribute(impl_->failures, "units", "-");
+    {
+      // The checkpoint: a scalar, contiguous and allocated now (its writes are raw writes).
+      const hid_t gp = impl_->group("progress");
+      const hid_t space = H5Screate(H5S_SCALAR);
+      const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+      H5Pset_layout(dcpl, H5D_CONTIGUOUS);
+      H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY);
+      impl_->progress = checked(H5Dcreate2(gp, "completed_rows", H5T_STD_U64LE, space,
+                                           H5P_DEFAULT, dcpl, H5P_DEFAULT),
+                                "dataset /progress/completed_rows");
+      H5Pclose(dcpl);
+      H5Sclose(space);
+      H5Gclose(gp);
+      string_attribute(impl_->progress, "units", "-");
+      string_attribute(impl_->progress, "meaning",
+                       "rows [0, completed_rows) are written; samples when the run is complete");
+      impl_->checkpoint();
+    }
     const size_t rows = static_cast<size_t>(impl_->stage_rows);
     impl_->stage_in.assign(inputs.size(), std::vector<double>(rows));
     impl_->stage_out.assign(outputs.size(), std::vector<double>(rows));
@@ -240,10 +414,170 @@ H5ResultWriter::H5ResultWriter(const std::string& path, uint64_t samples, uint64
   }
 }
 
+H5ResultWriter::H5ResultWriter(const std::string& path, Resume) : impl_(new Impl) {
+  impl_->final_path = path;
+  impl_->temp_path = partial_path(path);
+  try {
+    impl_->lock = std::make_unique<OutputLock>(path);
+    if (!read_partial_run(impl_->temp_path, &impl_->partial)) {
+      std::error_code ec;
+      throw InputError(std::filesystem::exists(impl_->temp_path, ec)
+                           ? impl_->temp_path + ": not an interrupted run of h2vtol run (not HDF5, "
+                             "complete, or stopped before its first checkpoint); cannot resume"
+                           : "no interrupted run of " + path + ": " + impl_->temp_path +
+                                 " does not exist");
+    }
+    impl_->samples = impl_->partial.samples;
+    impl_->compressed = impl_->partial.compressed;
+    impl_->kept = true;  // from here on the interrupted run is never removed by a failure
+    quiet_hdf5();
+    const hid_t fapl = results_fapl(impl_->compressed);
+    errno = 0;
+    impl_->file = H5Fopen(impl_->temp_path.c_str(), H5F_ACC_RDWR, fapl);
+    H5Pclose(fapl);
+    if (impl_->file < 0) throw output_error(impl_->temp_path, "cannot open it for writing");
+    impl_->progress = H5Dopen2(impl_->file, "progress/completed_rows", H5P_DEFAULT);
+    if (impl_->progress < 0) throw InputError(impl_->temp_path + ": no /progress/completed_rows");
+  } catch (...) {
+    impl_->close_all();
+    delete impl_;
+    throw;
+  }
+}
+
+const PartialRun& H5ResultWriter::partial() const { return impl_->partial; }
+
+void H5ResultWriter::open_columns(const std::vector<H5Column>& inputs,
+                                  const std::vector<H5Column>& outputs) {
+  Impl& w = *impl_;
+  quiet_hdf5();
+  const hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
+  H5Pset_chunk_cache(dapl, 0, 0, 1.0);
+  auto open = [&](const std::string& name) {
+    const std::string where = w.temp_path + ": dataset " + name;
+    const hid_t d = H5Lexists(w.file, name.c_str(), H5P_DEFAULT) > 0
+                        ? H5Dopen2(w.file, name.c_str(), dapl)
+                        : -1;
+    if (d < 0) throw InputError(where + " is missing; the file does not hold this study's run");
+    const hid_t space = H5Dget_space(d);
+    const bool rows_ok = H5Sget_simple_extent_ndims(space) == 1 &&
+                         H5Sget_simple_extent_npoints(space) == static_cast<hssize_t>(w.samples);
+    H5Sclose(space);
+    if (!rows_ok) {
+      H5Dclose(d);
+      throw InputError(where + " does not have " + std::to_string(w.samples) + " rows");
+    }
+    return d;
+  };
+  auto count_links = [&](const char* group) {
+    H5G_info_t info{};
+    return H5Gget_info_by_name(w.file, group, &info, H5P_DEFAULT) >= 0 ? info.nlinks : hsize_t{0};
+  };
+  try {
+    if (count_links("inputs") != inputs.size() || count_links("outputs") != outputs.size()) {
+      throw InputError(w.temp_path + ": its columns are not this study's (" +
+                       std::to_string(count_links("inputs")) + " inputs, " +
+                       std::to_string(count_links("outputs")) + " outputs)");
+    }
+    for (const H5Column& c : inputs) w.inputs.push_back(open("inputs/" + c.name));
+    for (const H5Column& c : outputs) w.outputs.push_back(open("outputs/" + c.name));
+    w.status = open("status");
+    w.failures = open("failure_modes");
+    const hid_t dcpl = H5Dget_create_plist(w.status);
+    hsize_t chunk = 0;
+    const bool chunked = H5Pget_layout(dcpl) == H5D_CHUNKED && H5Pget_chunk(dcpl, 1, &chunk) == 1;
+    H5Pclose(dcpl);
+    if (!chunked || chunk == 0) throw InputError(w.temp_path + ": /status is not chunked");
+    w.stage_rows = chunk;
+  } catch (...) {
+    H5Pclose(dapl);
+    throw;
+  }
+  H5Pclose(dapl);
+  const size_t rows = static_cast<size_t>(w.stage_rows);
+  w.stage_in.assign(inputs.size(), std::vector<double>(rows));
+  w.stage_out.assign(outputs.size(), std::vector<double>(rows));
+  w.stage_status.assign(rows, 0);
+  w.stage_failures.assign(rows, 0);
+}
+
+void H5ResultWriter::start() {
+  quiet_hdf5();
+  try {
+    check(H5Fflush(impl_->file, H5F_SCOPE_GLOBAL), "flush");
+  } catch (const OutputError& e) {
+    throw OutputError(impl_->final_path + ": " + e.what() + "; nothing was written to it");
+  }
+}
+
+void H5ResultWriter::set_checkpoint_interval(double seconds) { impl_->checkpoint_s = seconds; }
+
+void H5ResultWriter::read_rows(uint64_t first, uint64_t n, double* inputs, double* outputs,
+                               uint8_t* status, uint32_t* failures) {
+  Impl& w = *impl_;
+  quiet_hdf5();
+  if (first + n > w.samples) throw std::logic_error("read_rows past the end");
+  // Whole HDF5 chunks are read into the staging buffers (unused until continue_at), so that a
+  // compressed chunk is decompressed once, whatever the run's block size.
+  uint64_t done = 0;
+  while (done < n) {
+    const uint64_t row = first + done;
+    const uint64_t window = row / w.stage_rows * w.stage_rows;
+    const uint64_t window_rows = std::min(w.stage_rows, w.samples - window);
+    if (w.window_first != window) {
+      w.window_first = UINT64_MAX;
+      for (size_t k = 0; k < w.inputs.size(); ++k) {
+        w.read_rows(w.inputs[k], H5T_NATIVE_DOUBLE, window, window_rows, w.stage_in[k].data());
+      }
+      for (size_t k = 0; k < w.outputs.size(); ++k) {
+        w.read_rows(w.outputs[k], H5T_NATIVE_DOUBLE, window, window_rows, w.stage_out[k].data());
+      }
+      w.read_rows(w.status, H5T_NATIVE_UINT8, window, window_rows, w.stage_status.data());
+      w.read_rows(w.failures, H5T_NATIVE_UINT32, window, window_rows, w.stage_failures.data());
+      w.window_first = window;
+    }
+    const uint64_t at = row - window;
+    const uint64_t take = std::min(n - done, window_rows - at);
+    const auto off = static_cast<std::ptrdiff_t>(at);
+    for (size_t k = 0; k < w.inputs.size(); ++k) {
+      std::copy_n(w.stage_in[k].begin() + off, take, inputs + k * n + done);
+    }
+    for (size_t k = 0; k < w.outputs.size(); ++k) {
+      std::copy_n(w.stage_out[k].begin() + off, take, outputs + k * n + done);
+    }
+    std::copy_n(w.stage_status.begin() + off, take, status + done);
+    std::copy_n(w.stage_failures.begin() + off, take, failures + done);
+    done += take;
+  }
+}
+
+void H5ResultWriter::continue_at(uint64_t first) {
+  impl_->window_first = UINT64_MAX;
+  impl_->staged_first = first;
+  impl_->staged = 0;
+}
+
+void H5ResultWriter::suspend() {
+  Impl& w = *impl_;
+  quiet_hdf5();
+  try {
+    w.flush();
+    w.checkpoint();
+    if (!w.close_all()) throw OutputError("HDF5: close failed (disk full or I/O error?)");
+    flush_to_disk(w.temp_path);
+  } catch (const OutputError& e) {
+    w.close_all();
+    if (!w.kept) std::remove(w.temp_path.c_str());
+    w.committed = true;
+    throw OutputError(w.final_path + ": the interrupted run could not be saved: " + e.what());
+  }
+  w.kept = true;
+}
+
 H5ResultWriter::~H5ResultWriter() {
   if (!impl_->committed) {
     impl_->close_all();
-    std::remove(impl_->temp_path.c_str());
+    if (!impl_->kept) std::remove(impl_->temp_path.c_str());
   }
   delete impl_;
 }
@@ -256,6 +590,7 @@ void H5ResultWriter::write_block(uint64_t first, uint64_t n, const double* input
   if (first != w.staged_first + w.staged) throw std::logic_error("HDF5 blocks out of order");
   try {
     stage_rows(w, n, inputs, outputs, status, failures);
+    if (w.checkpoint_due()) w.flush();
   } catch (const OutputError& e) {
     throw OutputError(w.final_path + ": " + e.what() + "; nothing was written to it");
   }
@@ -265,7 +600,10 @@ void H5ResultWriter::stage_rows(Impl& w, uint64_t n, const double* inputs, const
                                 const uint8_t* status, const uint32_t* failures) {
   uint64_t done = 0;
   while (done < n) {
-    const uint64_t take = std::min(n - done, w.stage_rows - w.staged);
+    // Staged up to the end of the current HDF5 chunk (a resumed run may start inside one).
+    const uint64_t pos = w.staged_first + w.staged;
+    const uint64_t end = std::min(w.samples, (pos / w.stage_rows + 1) * w.stage_rows);
+    const uint64_t take = std::min(n - done, end - pos);
     for (size_t k = 0; k < w.inputs.size(); ++k) {
       std::copy_n(inputs + k * n + done, take, w.stage_in[k].begin() + static_cast<std::ptrdiff_t>(w.staged));
     }
@@ -276,7 +614,7 @@ void H5ResultWriter::stage_rows(Impl& w, uint64_t n, const double* inputs, const
     std::copy_n(failures + done, take, w.stage_failures.begin() + static_cast<std::ptrdiff_t>(w.staged));
     w.staged += take;
     done += take;
-    if (w.staged == w.stage_rows) w.flush();
+    if (w.staged_first + w.staged == end) w.flush();
   }
 }
 
@@ -287,7 +625,10 @@ void H5ResultWriter::root_string_attribute(const std::string& name, const std::s
 void H5ResultWriter::root_uint64_attribute(const std::string& name, uint64_t value) {
   const hid_t space = H5Screate(H5S_SCALAR);
   const hid_t attr = checked(
-      H5Acreate2(impl_->file, name.c_str(), H5T_STD_U64LE, space, H5P_DEFAULT, H5P_DEFAULT), name);
+      H5Aexists(impl_->file, name.c_str()) > 0
+          ? H5Aopen(impl_->file, name.c_str(), H5P_DEFAULT)
+          : H5Acreate2(impl_->file, name.c_str(), H5T_STD_U64LE, space, H5P_DEFAULT, H5P_DEFAULT),
+      name);
   check(H5Awrite(attr, H5T_NATIVE_UINT64, &value), "attribute " + name);
   H5Aclose(attr);
   H5Sclose(space);
@@ -339,7 +680,7 @@ void H5ResultWriter::commit() {
   }
   impl_->committed = true;  // from here the temporary is this function's to remove
   if (!impl_->close_all()) {
-    std::remove(impl_->temp_path.c_str());
+    if (!impl_->kept) std::remove(impl_->temp_path.c_str());
     errno = 0;
     throw OutputError(impl_->final_path + ": the results file could not be closed (disk full or "
                       "I/O error); nothing was written to " + impl_->final_path);

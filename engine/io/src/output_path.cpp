@@ -122,6 +122,11 @@ void durable_rename(const std::string& temp, const std::string& path) {
   sync_path(folder_of(path), O_RDONLY | O_DIRECTORY);  // the rename itself; best effort
 }
 
+void flush_to_disk(const std::string& path) {
+  errno = 0;
+  if (!sync_path(path, O_RDONLY)) throw output_error(path, "cannot flush it to disk");
+}
+
 void write_text_file(const std::string& path, const std::string& text) {
   const OutputLock lock(path);
   const std::string temp = partial_path(path);

@@ -1,20 +1,44 @@
 #include "h2vtol/engine/io/results_file.hpp"
 
 #include "h2vtol/engine/study/fields.hpp"
+#include "h2vtol/models/error.hpp"
 
 namespace h2vtol {
+namespace {
+// results/README.md: 1.1 added the root attributes chunk and complete and /progress.
+constexpr const char* kResultsFormatVersion = "1.1";
+}  // namespace
 
-ResultsFile::ResultsFile(std::string path, bool compress)
-    : path_(std::move(path)), compress_(compress) {
+ResultsFile::ResultsFile(std::string path, bool compress, double checkpoint_s)
+    : path_(std::move(path)), compress_(compress), checkpoint_s_(checkpoint_s) {
   // The names of /status codes and /failure_modes bits (index = code, bit).
   for (int s = 0; s < kStatusCount; ++s) status_names_.emplace_back(status_name(s));
   for (int b = 0; b < kFailureBitCount; ++b) bit_names_.emplace_back(failure_bit_name(b));
 }
 
+ResultsFile::ResultsFile(std::string path, std::unique_ptr<H5ResultWriter> resumed,
+                         double checkpoint_s)
+    : ResultsFile(std::move(path), resumed->partial().compressed, checkpoint_s) {
+  writer_ = std::move(resumed);
+}
+
+std::unique_ptr<ResultsFile> ResultsFile::resume(const std::string& path, double checkpoint_s) {
+  auto writer = std::make_unique<H5ResultWriter>(path, H5ResultWriter::Resume{});
+  writer->set_checkpoint_interval(checkpoint_s);
+  if (writer->partial().h2vtol_version != H2VTOL_VERSION) {
+    throw InputError(partial_path(path) + ": written by h2vtol " +
+                     writer->partial().h2vtol_version + ", this is " + H2VTOL_VERSION +
+                     ": a run is resumed by the version that started it");
+  }
+  return std::unique_ptr<ResultsFile>(new ResultsFile(path, std::move(writer), checkpoint_s));
+}
+
 ResultsFile::~ResultsFile() = default;
 
-void ResultsFile::begin(const Study& study, const RunLayout& layout, const RunResult& result) {
-  std::vector<H5Column> inputs, outputs;
+namespace {
+
+void columns_of(const Study& study, const RunLayout& layout, const RunResult& result,
+                std::vector<H5Column>* inputs, std::vector<H5Column>* outputs) {
   for (int k : layout.input_fields) {
     const SampledField& sf = study.sampled[k];
     H5Column c{sf.path, std::string(sf.field->unit), {}};
@@ -28,12 +52,53 @@ void ResultsFile::begin(const Study& study, const RunLayout& layout, const RunRe
       c.extra_string_attrs.push_back("choices");
       c.extra_string_attrs.push_back(names);
     }
-    inputs.push_back(std::move(c));
+    inputs->push_back(std::move(c));
   }
-  for (const OutputStatistics& o : result.outputs) outputs.push_back({o.name, o.unit, {}});
+  for (const OutputStatistics& o : result.outputs) outputs->push_back({o.name, o.unit, {}});
+}
+
+}  // namespace
+
+uint64_t ResultsFile::begin(const Study& study, const RunLayout& layout, const RunResult& result) {
+  std::vector<H5Column> inputs, outputs;
+  columns_of(study, layout, result, &inputs, &outputs);
+  if (writer_) {  // resumed: the file must hold this run's columns
+    const PartialRun& p = writer_->partial();
+    if (p.samples != layout.samples || p.chunk != layout.chunk) {
+      throw InputError(partial_path(path_) + ": holds a run of " + std::to_string(p.samples) +
+                       " samples in chunks of " + std::to_string(p.chunk) + ", not " +
+                       std::to_string(layout.samples) + " in chunks of " +
+                       std::to_string(layout.chunk));
+    }
+    writer_->open_columns(inputs, outputs);
+    return p.completed_rows;
+  }
   // HDF5 chunks of 65536 rows (512 KiB of float64), whatever the block size.
   writer_ = std::make_unique<H5ResultWriter>(path_, layout.samples, uint64_t{1} << 16, compress_,
                                              inputs, outputs, status_names_, bit_names_);
+  writer_->set_checkpoint_interval(checkpoint_s_);
+  // What the run is, written first: an interrupted run is resumed from these.
+  try {
+    writer_->root_string_attribute("h2vtol_version", H2VTOL_VERSION);
+    writer_->root_string_attribute("format_version", kResultsFormatVersion);
+    writer_->root_string_attribute("study_toml", study_to_toml(study));
+    writer_->root_string_attribute("study_name", study.name);
+    writer_->root_string_attribute("study_kind", study_kind_name(study.run.kind));
+    writer_->root_uint64_attribute("seed", result.seed);
+    writer_->root_string_attribute("sampler", sampler_kind_name(study.run.sampler));
+    writer_->root_uint64_attribute("samples", result.samples);
+    if (study.run.kind == StudyKind::nested) {
+      writer_->root_uint64_attribute("inner_samples",
+                                     static_cast<uint64_t>(study.run.inner_samples));
+    }
+    writer_->root_uint64_attribute("chunk", layout.chunk);
+    writer_->root_uint64_attribute("complete", 0);
+    writer_->root_string_attribute("created_utc", utc_now());
+  } catch (const OutputError& e) {
+    throw OutputError(path_ + ": " + e.what() + "; nothing was written to it");
+  }
+  writer_->start();
+  return 0;
 }
 
 void ResultsFile::block(uint64_t first, uint64_t n, const double* inputs, const double* outputs,
@@ -41,9 +106,19 @@ void ResultsFile::block(uint64_t first, uint64_t n, const double* inputs, const 
   writer_->write_block(first, n, inputs, outputs, status, failures);
 }
 
+void ResultsFile::read_rows(uint64_t first, uint64_t n, double* inputs, double* outputs,
+                            uint8_t* status, uint32_t* failures) {
+  writer_->read_rows(first, n, inputs, outputs, status, failures);
+}
+
+void ResultsFile::continue_at(uint64_t first) { writer_->continue_at(first); }
+
+void ResultsFile::suspend(const Study&, const RunResult&) { writer_->suspend(); }
+
 void ResultsFile::finish(const Study& study, const RunResult& result) {
   try {
     write_summary(study, result);
+    writer_->root_uint64_attribute("complete", 1);
   } catch (const OutputError& e) {
     throw OutputError(path_ + ": " + e.what() + "; nothing was written to it");
   }
@@ -53,18 +128,6 @@ void ResultsFile::finish(const Study& study, const RunResult& result) {
 void ResultsFile::write_summary(const Study& study, const RunResult& result) {
   const std::vector<std::string>& status_names = status_names_;
   const std::vector<std::string>& bit_names = bit_names_;
-  writer_->root_string_attribute("h2vtol_version", H2VTOL_VERSION);
-  writer_->root_string_attribute("format_version", "1.0");
-  writer_->root_string_attribute("study_toml", study_to_toml(study));
-  writer_->root_string_attribute("study_name", study.name);
-  writer_->root_string_attribute("study_kind", study_kind_name(study.run.kind));
-  writer_->root_uint64_attribute("seed", result.seed);
-  writer_->root_string_attribute("sampler", sampler_kind_name(study.run.sampler));
-  writer_->root_uint64_attribute("samples", result.samples);
-  if (study.run.kind == StudyKind::nested) {
-    writer_->root_uint64_attribute("inner_samples", static_cast<uint64_t>(study.run.inner_samples));
-  }
-  writer_->root_string_attribute("created_utc", utc_now());
   writer_->dataset("/summary/p_success", {result.p_success()},
                   {"units", "-", "meaning",
                    study.run.kind == StudyKind::nested
@@ -95,10 +158,19 @@ void ResultsFile::write_summary(const Study& study, const RunResult& result) {
   }
 }
 
+void check_no_interrupted_run(const std::string& path, bool force) {
+  PartialRun p;
+  const std::string partial = partial_path(path);
+  if (force || !read_partial_run(partial, &p)) return;
+  throw InputError(partial + ": holds an interrupted run (" + std::to_string(p.completed_rows) +
+                   " of " + std::to_string(p.samples) + " samples done): continue it with "
+                   "`h2vtol run --resume " + path + "`, or pass --force to start again");
+}
+
 RunResult run_study_to_file(const Study& study, const RunOptions& options, const std::string& path,
-                            bool compress) {
+                            bool compress, double checkpoint_s) {
   if (path.empty()) return run_study(study, options);
-  ResultsFile file(path, compress);
+  ResultsFile file(path, compress, checkpoint_s);
   return run_study(study, options, &file);
 }
 

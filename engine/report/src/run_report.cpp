@@ -11,8 +11,16 @@ std::string run_summary_text(const Study& study, const RunResult& r) {
                 study.name.c_str(), study_kind_name(r.kind), sampler_kind_name(study.run.sampler),
                 static_cast<unsigned long long>(r.seed), static_cast<unsigned long long>(r.samples),
                 r.kind == StudyKind::nested ? "designs" : "samples", r.seconds, r.threads,
-                r.threads == 1 ? "" : "s", r.seconds > 0 ? static_cast<double>(r.samples) / r.seconds : 0.0);
+                r.threads == 1 ? "" : "s",
+                r.seconds > 0 ? static_cast<double>(r.samples - r.resumed_from) / r.seconds : 0.0);
   out += buf;
+  if (r.resumed_from > 0) {
+    std::snprintf(buf, sizeof buf,
+                  "resumed: samples [0, %llu) read back from the interrupted run's file, the "
+                  "rest evaluated in the time above\n",
+                  static_cast<unsigned long long>(r.resumed_from));
+    out += buf;
+  }
   if (r.has_nominal) {
     if (study.run.nominal_design == NominalDesignChoice::as_built) {
       std::snprintf(buf, sizeof buf, "nominal design: %.4f kg takeoff, %.5f kg hydrogen loaded (as built)\n",

@@ -52,6 +52,20 @@ class SampleKernel {
   // Sample `index`: inputs[k] for input_fields()[k] (a choice: its index), outputs[k] for
   // outputs()[k]: every one is written (0 where not computed).
   virtual SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const = 0;
+
+  // The flights a stored row stands for (SampleOutcome::trials, successes) from its status and
+  // its outputs (outputs[k * stride] for outputs()[k]): what the statistics of a run count, so
+  // that the statistics of stored rows (a resumed run) are those of evaluated ones. One flight
+  // each, a success when the status is; a nested design: its inner flights.
+  struct RowCounts {
+    uint64_t trials;
+    uint64_t successes;
+  };
+  virtual RowCounts row_counts(SampleStatus status, const double* outputs, size_t stride) const {
+    (void)outputs;
+    (void)stride;
+    return {1, status == SampleStatus::success ? uint64_t{1} : uint64_t{0}};
+  }
 };
 
 // The kernel of a study's kind for a run of `samples` samples from `seed`. Throws InputError for

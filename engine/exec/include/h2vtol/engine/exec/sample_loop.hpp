@@ -4,6 +4,7 @@
 // slots() blocks in flight; the caller's per-slot storage is reused) and every reduction that
 // consume() does is deterministic: the same at any thread count. `h2vtol run` (every study kind)
 // and `h2vtol optimize`'s inner evaluation use it.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -24,11 +25,15 @@ class SampleLoop {
 
   // compute(slot, first, n) for the block [first, first + n) in parallel, then
   // consume(slot, first, n) serially in increasing `first`; `slot` in [0, slots()) names the
-  // storage the block may use until its consume returns. Blocks have `block` indices (the last
-  // one fewer). An exception from either stops the loop and is rethrown.
+  // storage the block may use until its consume returns. Blocks start at `begin` and have
+  // `block` indices (the last one fewer), so a loop resumed at a block boundary has the blocks
+  // of the uninterrupted one. An exception from either stops the loop and is rethrown.
+  // When `*stop` becomes true no block is started any more; those in flight are computed and
+  // consumed. Returns the end of the consumed range: `samples`, or less when stopped.
   using BlockFunction = std::function<void(int slot, uint64_t first, uint64_t n)>;
-  void run(uint64_t samples, uint64_t block, const BlockFunction& compute,
-           const BlockFunction& consume) const;
+  uint64_t run(uint64_t samples, uint64_t block, const BlockFunction& compute,
+               const BlockFunction& consume, uint64_t begin = 0,
+               const std::atomic<bool>* stop = nullptr) const;
 
   // Runs `f` inside this loop's arena (its thread count), e.g. a parallel pre-draw.
   void execute(const std::function<void()>& f) const;

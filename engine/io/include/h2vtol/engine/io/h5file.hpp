@@ -16,26 +16,60 @@ struct H5Column {
   std::vector<std::string> extra_string_attrs;  // name=value pairs, flattened: {name, value, ...}
 };
 
+// The identity of an interrupted run kept in its temporary (root attributes and /progress).
+struct PartialRun {
+  std::string h2vtol_version;
+  std::string study_toml;
+  uint64_t samples = 0;
+  uint64_t seed = 0;
+  uint64_t chunk = 0;           // the run's --chunk (its blocks follow from it)
+  uint64_t completed_rows = 0;  // /progress/completed_rows: rows [0, n) are on disk
+  bool compressed = false;
+};
+
 class H5ResultWriter {
  public:
   // Creates the temporary file with /inputs/<inputs[k].name> and /outputs/<outputs[k].name>
-  // (float64 [samples]), /status (uint8) and /failure_modes (uint32), chunked by `chunk`,
-  // with shuffle + deflate level 4 when `compress`.
+  // (float64 [samples]), /status (uint8), /failure_modes (uint32) and /progress/completed_rows,
+  // chunked by `chunk`, with shuffle + deflate level 4 when `compress`. Uncompressed datasets are
+  // allocated whole at creation, so that writing rows changes no HDF5 metadata: after start(),
+  // the file on disk is a valid HDF5 file at every instant, whatever kills the run.
   H5ResultWriter(const std::string& path, uint64_t samples, uint64_t chunk, bool compress,
                  const std::vector<H5Column>& inputs, const std::vector<H5Column>& outputs,
                  const std::vector<std::string>& status_names,
                  const std::vector<std::string>& failure_bit_names);
-  ~H5ResultWriter();  // removes the temporary file unless commit() succeeded
+  // Opens the temporary of an interrupted run of `path` to continue it (under the output's lock).
+  // Throws InputError when there is none or it cannot be resumed (never started, not ours).
+  struct Resume {};
+  H5ResultWriter(const std::string& path, Resume);
+  ~H5ResultWriter();  // removes the temporary file unless commit() or suspend() succeeded
   H5ResultWriter(const H5ResultWriter&) = delete;
   H5ResultWriter& operator=(const H5ResultWriter&) = delete;
 
+  // A resumed file: its identity; open_columns() opens its datasets, which must be exactly
+  // these columns of `samples` rows (InputError otherwise).
+  const PartialRun& partial() const;
+  void open_columns(const std::vector<H5Column>& inputs, const std::vector<H5Column>& outputs);
+
+  // Writes everything so far to disk: the first checkpoint (a new file, after its attributes).
+  void start();
+  // Besides each full HDF5 chunk, a checkpoint of the rows staged so far once `seconds` have
+  // passed since the last one (0: after every block). Default 10 s.
+  void set_checkpoint_interval(double seconds);
+
   // Rows [first, first + n): inputs[k * n + j], outputs[k * n + j] (column-major blocks).
-  // Blocks must come in row order; rows are staged and written a chunk at a time.
+  // Blocks must come in row order; rows are staged and written an HDF5 chunk at a time, each
+  // chunk followed by /progress/completed_rows (the checkpoint a resume starts from).
   void write_block(uint64_t first, uint64_t n, const double* inputs, const double* outputs,
                    const uint8_t* status, const uint32_t* failures);
+  // A resumed file: reads rows back (same layout as write_block), then continue_at(first) before
+  // the first write_block.
+  void read_rows(uint64_t first, uint64_t n, double* inputs, double* outputs, uint8_t* status,
+                 uint32_t* failures);
+  void continue_at(uint64_t first);
 
   void root_string_attribute(const std::string& name, const std::string& value);
-  void root_uint64_attribute(const std::string& name, uint64_t value);
+  void root_uint64_attribute(const std::string& name, uint64_t value);  // creates or rewrites
   // A float64 dataset at an absolute path ("/summary/p_success"), groups created as needed,
   // with optional string attributes {name, value, ...} and an optional float64 array attribute.
   void dataset(const std::string& path, const std::vector<double>& values,
@@ -47,6 +81,9 @@ class H5ResultWriter {
 
   // Closes the file and renames it onto the final path. Throws on failure.
   void commit();
+  // Writes the staged rows and the checkpoint, closes the temporary and keeps it (an
+  // interrupted run, resumable). Throws on failure (the temporary is then removed).
+  void suspend();
 
  private:
   struct Impl;
@@ -54,6 +91,10 @@ class H5ResultWriter {
                          const uint8_t* status, const uint32_t* failures);
   Impl* impl_;
 };
+
+// The identity of the interrupted run whose temporary is `partial`, or false when it is not one
+// (missing, not HDF5, not a results file of h2vtol run, written before its first checkpoint).
+bool read_partial_run(const std::string& partial, PartialRun* run);
 
 // A small HDF5 file written whole (h2vtol optimize, h2vtol simulate): created as
 // "<path>.partial", renamed onto <path> by commit(); destroyed before that, it removes the

@@ -45,6 +45,9 @@ std::string partial_path(const std::string& path);
 // left as it was.
 void durable_rename(const std::string& temp, const std::string& path);
 
+// Flushes a file to disk (fsync). Throws OutputError naming the path and the reason.
+void flush_to_disk(const std::string& path);
+
 // Writes a text file (h2vtol size --as-built) the same way: lock, exclusive temporary, checked
 // write and close, durable rename.
 void write_text_file(const std::string& path, const std::string& text);

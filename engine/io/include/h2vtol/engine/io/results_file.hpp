@@ -1,6 +1,8 @@
 #pragma once
 // The HDF5 results file of `h2vtol run` (layout in results/README.md): a sink of the run's rows,
-// written to "<path>.partial" and renamed onto <path> only when the run finished.
+// written to "<path>.partial" and renamed onto <path> only when the run finished. A run stopped
+// by SIGINT or SIGTERM (or killed) leaves the temporary, a valid HDF5 file marked incomplete
+// (root attribute complete = 0, /progress/completed_rows), which `h2vtol run --resume` continues.
 #include <memory>
 #include <string>
 
@@ -9,27 +11,49 @@
 
 namespace h2vtol {
 
+// Seconds between two checkpoints of a results file at most (run --checkpoint).
+constexpr double kDefaultCheckpointSeconds = 10.0;
+
 class ResultsFile final : public RunSink {
  public:
-  // `compress`: shuffle + deflate.
-  ResultsFile(std::string path, bool compress);
+  // A new results file; `compress`: shuffle + deflate; a checkpoint at least every
+  // `checkpoint_s` seconds (H5ResultWriter::set_checkpoint_interval).
+  ResultsFile(std::string path, bool compress, double checkpoint_s = kDefaultCheckpointSeconds);
+  // The interrupted run of `path` (its temporary "<path>.partial"), to continue: takes the
+  // output's lock; partial() says what the run was. Throws InputError when there is none.
+  static std::unique_ptr<ResultsFile> resume(const std::string& path,
+                                             double checkpoint_s = kDefaultCheckpointSeconds);
   ~ResultsFile() override;
 
-  void begin(const Study& study, const RunLayout& layout, const RunResult& result) override;
+  const PartialRun& partial() const { return writer_->partial(); }
+
+  uint64_t begin(const Study& study, const RunLayout& layout, const RunResult& result) override;
   void block(uint64_t first, uint64_t n, const double* inputs, const double* outputs,
              const uint8_t* status, const uint32_t* failures) override;
   void finish(const Study& study, const RunResult& result) override;
+  void suspend(const Study& study, const RunResult& result) override;
+  void read_rows(uint64_t first, uint64_t n, double* inputs, double* outputs, uint8_t* status,
+                 uint32_t* failures) override;
+  void continue_at(uint64_t first) override;
 
  private:
+  ResultsFile(std::string path, std::unique_ptr<H5ResultWriter> resumed, double checkpoint_s);
   void write_summary(const Study& study, const RunResult& result);
   std::string path_;
   bool compress_;
+  double checkpoint_s_;
   std::vector<std::string> status_names_, bit_names_;
   std::unique_ptr<H5ResultWriter> writer_;
 };
 
 // run_study writing its results file: `path` ("" writes none).
 RunResult run_study_to_file(const Study& study, const RunOptions& options,
-                            const std::string& path, bool compress = false);
+                            const std::string& path, bool compress = false,
+                            double checkpoint_s = kDefaultCheckpointSeconds);
+
+// Before a new run onto `path`: its temporary holds an interrupted run (resumable) -> InputError
+// naming it and `h2vtol run --resume`, unless `force` (it is then started again). A temporary
+// that is not one (left by a run killed before its first checkpoint) is no obstacle.
+void check_no_interrupted_run(const std::string& path, bool force);
 
 }  // namespace h2vtol
