@@ -58,7 +58,7 @@ add_test(NAME optimize_hdf5_readback_h5py_h5dump
 
 # Issue 11: the bad-input corpus (exit code and message of each case; no crash, hang or NaN),
 # its generated range cases kept current with the field table, and every field at both ends of
-# its range through size, run and simulate with every number finite.
+# its range through size, trim, stability, run and simulate with every number finite.
 add_test(NAME bad_input_corpus
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/run_bad_inputs.py $<TARGET_FILE:h2vtol>
           ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_studies)

@@ -73,9 +73,14 @@ def case(name, study, samples, extra, sig, tmp, rounds=1):
     check(r.returncode in (0, 5), f"{name}: uninterrupted run (exit {r.returncode})")
     resume_extra = ["--checkpoint", extra[extra.index("--checkpoint") + 1]] if "--checkpoint" in extra else []
     args = base + ["--out", cut]
+    # Each round waits for a checkpoint past the previous round's: the signal then reaches a
+    # process that is running its loop (at start-up it would meet the default action).
+    targets = sorted(rng.sample(range(samples // 10, samples * 7 // 10), rounds))
+    done = 0
     for k in range(rounds):
-        rows = rng.randint(samples // 10, samples * 7 // 10)
+        rows = max(targets[k], done + 1)
         code, err, seen = interrupt(args, cut + ".partial", rows, sig)
+        done = progress_of(cut + ".partial")
         expect = {signal.SIGINT: 130, signal.SIGTERM: 143, signal.SIGKILL: -9}[sig]
         check(code == expect, f"{name}: round {k + 1}: {sig.name} after {seen} >= {rows} rows: exit "
               f"{code} (want {expect}) {err.strip()[-300:]}")

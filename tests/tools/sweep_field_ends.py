@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Every numeric study field at both ends of its allowed range, through `size --json`, a small
-`run` (its HDF5 file read back) and `simulate --json`: every number h2vtol prints or writes must
+"""Every numeric study field at both ends of its allowed range, through `size --json`,
+`trim --json`, `stability --json`, a small `run` (its HDF5 file read back) and `simulate --json`: every number h2vtol prints or writes must
 be finite, and every run must end by exit (0, 2 bad input from a cross-field check, 3 not sized,
 4 a check failed), never a crash, a hang or an internal error (1).
 
@@ -87,6 +87,8 @@ def one(exe, src, field, value, scratch):
     base = os.path.join(src, "studies", "baseline.toml")
     label = f"{field}={value!r}"
     for what, argv in (("size", [exe, "size", seed, "--json"] + sets),
+                       ("trim", [exe, "trim", seed, "--json"] + sets),
+                       ("stability", [exe, "stability", seed, "--json"] + sets),
                        ("simulate", [exe, "simulate", seed, "--json", "--set", "transition.step_s=0.01"] + sets)):
         code, out = run(argv, scratch)
         if code is None:
@@ -122,7 +124,7 @@ def main():
     with tempfile.TemporaryDirectory(prefix="h2vtol_sweep_") as scratch:
         with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
             failures = [r for r in pool.map(lambda c: one(exe, src, c[0], c[1], scratch), cases) if r]
-    print(f"{len(cases)} field ends through size, run and simulate: {len(cases) - len(failures)} hold")
+    print(f"{len(cases)} field ends through size, trim, stability, run and simulate: {len(cases) - len(failures)} hold")
     for f in failures:
         print("FAIL " + f)
     sys.exit(1 if failures else 0)

@@ -62,7 +62,8 @@ struct InertiaParams {
 };
 
 // Allowed range of each radius (validate checks it).
-inline constexpr FieldRange kRadiusOfGyrationRange_m{0.0, true, 50.0, false};
+// From 5 mm: I = m k^2 must stay a number the stability matrices can divide by (issue 11).
+inline constexpr FieldRange kRadiusOfGyrationRange_m{0.005, false, 50.0, false};
 
 void validate(const InertiaParams& params);
 

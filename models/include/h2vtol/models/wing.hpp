@@ -39,7 +39,9 @@ struct WingParams {
 // Allowed ranges (validate checks them; oswald_efficiency: kEfficiencyRange).
 // From 0.01 m2 up (1e-300 m2 gave an infinite cruise power).
 inline constexpr FieldRange kWingAreaRange_m2{0.01, false, 1000.0, false};
-inline constexpr FieldRange kWingSpanRange_m{0.0, true, 100.0, false};
+// From 5 cm: below it the aspect ratio b^2 / S of the smallest wing area tends to 0 and the
+// induced drag to infinity (trim; issue 11).
+inline constexpr FieldRange kWingSpanRange_m{0.05, false, 100.0, false};
 inline constexpr FieldRange kZeroLiftDragCoefficientRange{0.0, true, 1.0, false};
 inline constexpr FieldRange kInducedDragFactorRange{0.0, true, 1.0, false};
 inline constexpr FieldRange kMaxLiftCoefficientRange{0.0, true, 5.0, false};
