@@ -20,6 +20,7 @@
 
 #include "h2vtol/engine/evaluation/kernels.hpp"
 #include "h2vtol/engine/exec/sample_loop.hpp"
+#include "h2vtol/engine/exec/tsan.hpp"
 #include "h2vtol/engine/study/fields.hpp"
 #include "h2vtol/models/error.hpp"
 
@@ -124,9 +125,11 @@ struct RobustEvaluator::Impl {
       loop->execute([&] {
         tbb::parallel_for(tbb::blocked_range<uint64_t>(0, samples, 1024),
                           [&](const tbb::blocked_range<uint64_t>& range) {
+                            tsan::acquire();
                             for (uint64_t i = range.begin(); i != range.end(); ++i) {
                               sampler->draw(i, points.data() + i * d);
                             }
+                            tsan::release();
                           });
       });
     }

@@ -1,5 +1,7 @@
 #include "h2vtol/engine/exec/sample_loop.hpp"
 
+#include "h2vtol/engine/exec/tsan.hpp"
+
 #include <tbb/concurrent_queue.h>
 #include <tbb/info.h>
 #include <tbb/parallel_pipeline.h>
@@ -21,7 +23,11 @@ SampleLoop::SampleLoop(int threads)
 
 SampleLoop::~SampleLoop() = default;
 
-void SampleLoop::execute(const std::function<void()>& f) const { arena_->arena.execute(f); }
+void SampleLoop::execute(const std::function<void()>& f) const {
+  tsan::release();
+  arena_->arena.execute(f);
+  tsan::acquire();
+}
 
 uint64_t SampleLoop::run(uint64_t samples, uint64_t block, const BlockFunction& compute,
                          const BlockFunction& consume, uint64_t begin,
@@ -39,14 +45,17 @@ uint64_t SampleLoop::run(uint64_t samples, uint64_t block, const BlockFunction& 
   std::vector<Token> storage(static_cast<size_t>(tokens));
   uint64_t next = begin;
   uint64_t consumed = begin;
+  tsan::release();
   arena_->arena.execute([&] {
     tbb::parallel_pipeline(
         static_cast<size_t>(tokens),
         tbb::make_filter<void, Token*>(
             tbb::filter_mode::serial_in_order,
             [&](tbb::flow_control& fc) -> Token* {
+              tsan::acquire();
               if (next >= samples || (stop && stop->load(std::memory_order_relaxed))) {
                 fc.stop();
+                tsan::release();
                 return nullptr;
               }
               int slot = 0;
@@ -56,19 +65,25 @@ uint64_t SampleLoop::run(uint64_t samples, uint64_t block, const BlockFunction& 
               Token* t = &storage[static_cast<size_t>(slot)];
               *t = {slot, next, std::min(block, samples - next)};
               next += t->n;
+              tsan::release();
               return t;
             }) &
             tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel,
                                              [&](Token* t) {
+                                               tsan::acquire();
                                                compute(t->slot, t->first, t->n);
+                                               tsan::release();
                                                return t;
                                              }) &
             tbb::make_filter<Token*, void>(tbb::filter_mode::serial_in_order, [&](Token* t) {
+              tsan::acquire();
               consume(t->slot, t->first, t->n);
               consumed = t->first + t->n;
+              tsan::release();
               free_slots.push(t->slot);
             }));
   });
+  tsan::acquire();
   return consumed;
 }
 
