@@ -141,6 +141,14 @@ def refusals(tmp):
     check(r.returncode == 2 and "not what this build computes" in r.stderr,
           f"a tampered run is not resumed: {r.stderr.strip()}")
     check(os.path.exists(out + ".partial"), "the refused run's .partial is kept")
+    # A status code out of range in a stored row (not the last one, which is checked by
+    # evaluation): refused by name, never counted past the status table.
+    with h5py.File(out + ".partial", "r+") as f:
+        f.attrs.modify("seed", f.attrs["seed"] - 1)
+        f["status"][5] = 200
+    r = run(["run", "--resume", out])
+    check(r.returncode == 2 and "has status 200" in r.stderr,
+          f"a damaged status is refused: {r.stderr.strip()}")
     with open(out + ".partial", "w") as f:
         f.write("not HDF5\n")
     r = run(["run", "--resume", out])

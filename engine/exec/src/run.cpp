@@ -186,6 +186,14 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
       b.reset(n, static_cast<int>(layout.input_fields.size()), n_out);
       sink->read_rows(first, n, b.inputs.data(), b.outputs.data(), b.status.data(),
                       b.failures.data());
+      // A stored status is an index into the counts: a damaged file must not write past them.
+      for (uint64_t j = 0; j < n; ++j) {
+        if (b.status[j] >= kStatusCount) {
+          throw InputError(study.source_path + ": stored sample " + std::to_string(first + j) +
+                           " has status " + std::to_string(b.status[j]) + " (codes 0 to " +
+                           std::to_string(kStatusCount - 1) + "): a damaged file; cannot resume");
+        }
+      }
       reduce_block(*kernel, n, b);
       merge(b);
     }
