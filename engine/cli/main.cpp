@@ -121,7 +121,7 @@ int report_interrupted(const h2vtol::RunResult& result, const std::string& out_p
                static_cast<unsigned long long>(result.samples));
   if (result.trials > 0) {
     std::fprintf(stderr, " (p_success %.5f [%.5f, %.5f] over them)", result.p_success(),
-                 result.wilson.lo, result.wilson.hi);
+                 result.p_success_ci95.lo, result.p_success_ci95.hi);
   }
   if (out_path.empty()) {
     std::fprintf(stderr, "; nothing written\n");

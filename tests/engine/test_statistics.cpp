@@ -524,5 +524,85 @@ TEST(IntervalCoverage, ClopperPearsonAtLeastNominal) {
   }
 }
 
+
+// ---- Intervals of means and quantiles (issue 12) ----------------------------------------------
+
+// The order-statistic ranks: by construction P(B <= lo - 1) <= alpha/2 < P(B <= lo) and
+// P(B <= hi - 2) < 1 - alpha/2 <= P(B <= hi - 1), so the coverage P(lo <= B <= hi - 1) =
+// P(B <= hi - 1) - P(B <= lo - 1) >= 1 - alpha, B ~ Binomial(n, q) (the count of values below
+// the true quantile).
+TEST(QuantileInterval, RanksAreTheExactBinomialOnes) {
+  for (uint64_t n : {20u, 59u, 100u, 1000u, 100000u}) {
+    for (double q : {0.01, 0.05, 0.5, 0.95, 0.99}) {
+      const RankInterval r = quantile_rank_interval(n, q);
+      const int64_t lo = static_cast<int64_t>(r.lo), hi = static_cast<int64_t>(r.hi);
+      if (lo > 0) {
+        EXPECT_LE(binomial_cdf(lo - 1, n, q), 0.025) << n << " " << q;
+        EXPECT_GT(binomial_cdf(lo, n, q), 0.025) << n << " " << q;
+      } else {
+        EXPECT_GT(binomial_cdf(0, n, q), 0.025) << n << " " << q;  // no rank has the tail
+      }
+      if (hi <= static_cast<int64_t>(n)) {
+        EXPECT_GE(binomial_cdf(hi - 1, n, q), 0.975) << n << " " << q;
+        EXPECT_LT(binomial_cdf(hi - 2, n, q), 0.975) << n << " " << q;
+      }
+      EXPECT_GE(binomial_cdf(hi - 1, n, q) - binomial_cdf(lo - 1, n, q), 0.95) << n << " " << q;
+    }
+  }
+  // n = 20, q = 0.05: P(B <= 0) = 0.95^20 = 0.358 > 0.025: no lower rank; the upper rank is the
+  // smallest u with P(B <= u - 1) >= 0.975: P(B <= 2) = 0.9245, P(B <= 3) = 0.9841 -> u = 4.
+  const RankInterval r = quantile_rank_interval(20, 0.05);
+  EXPECT_EQ(r.lo, 0u);
+  EXPECT_EQ(r.hi, 4u);
+  // The median of 100: ranks 40 and 61 (the textbook values for n = 100, 95 %).
+  const RankInterval m = quantile_rank_interval(100, 0.5);
+  EXPECT_EQ(m.lo, 40u);
+  EXPECT_EQ(m.hi, 61u);
+}
+
+// Coverage over repeated seeds: the 5 % quantile of a lognormal and the mean of an exponential
+// (skewed: the t interval is approximate at n = 200; its coverage is still near 95 %).
+TEST(IntervalCoverage, QuantileAndMeanIntervalsNearNominal) {
+  const double true_q05 = std::exp(-1.6448536269514722 * 0.5);  // lognormal(0, 0.5)
+  const double true_mean = 2.0;                                  // exponential, mean 2
+  int q_cover = 0, m_cover = 0;
+  const int seeds = 400;
+  for (int seed = 0; seed < seeds; ++seed) {
+    std::mt19937_64 rng(1000 + seed);
+    std::lognormal_distribution<double> ln(0.0, 0.5);
+    std::exponential_distribution<double> ex(0.5);
+    QuantileSketch sk;
+    Moments m;
+    for (int i = 0; i < 200; ++i) {
+      sk.add(ln(rng));
+      m.add(ex(rng));
+    }
+    const Interval qi = quantile_interval(sk, 0.05);
+    if (qi.lo <= true_q05 && true_q05 <= qi.hi) ++q_cover;
+    const Interval mi = mean_interval(m);
+    if (mi.lo <= true_mean && true_mean <= mi.hi) ++m_cover;
+  }
+  // Binomial(400, 0.95) has sd 4.4: [0.92, 0.985] is 7 sd below and 8 above (the order-statistic
+  // interval is conservative: its coverage at n = 200, q = 0.05 is 0.961).
+  EXPECT_GE(q_cover, 368);
+  EXPECT_LE(q_cover, 394);
+  EXPECT_GE(m_cover, 364);
+  EXPECT_LE(m_cover, 392);
+}
+
+TEST(MeanInterval, HandValueAndDegenerateCases) {
+  // {1, 2, 3, 4}: mean 2.5, s = sqrt(5/3), t_{3, 0.975} = 3.182446305: half 3.1824 * 1.29099 / 2.
+  Moments m;
+  for (double x : {1.0, 2.0, 3.0, 4.0}) m.add(x);
+  const Interval ci = mean_interval(m);
+  const double half = 3.182446305284263 * std::sqrt(5.0 / 3.0) / 2.0;
+  EXPECT_NEAR(ci.lo, 2.5 - half, 1e-9);
+  EXPECT_NEAR(ci.hi, 2.5 + half, 1e-9);
+  Moments one;
+  one.add(3.0);
+  EXPECT_TRUE(std::isinf(mean_interval(one).lo) && std::isinf(mean_interval(one).hi));
+  const Interval empty = quantile_interval(QuantileSketch{}, 0.5);
+  EXPECT_TRUE(std::isinf(empty.lo) && std::isinf(empty.hi));
+}
 }  // namespace
 }  // namespace h2vtol

@@ -89,6 +89,7 @@ class TransitionKernel final : public SampleKernel {
   const std::vector<OutputColumn>& outputs() const override { return outputs_; }
   int flown_outputs() const override { return kTransitionOutputCount; }
   const NominalDesign* nominal() const override { return &design_; }
+  uint64_t reduction_leaf() const override { return 1; }
   uint64_t block_size(uint64_t chunk) const override {
     // A transition is ~10^4 RK4 steps (tens of milliseconds, 3x longer when it never reaches
     // cruise): one sample per block at the default chunk (chunk / 4096) keeps the threads
@@ -117,7 +118,9 @@ class TransitionKernel final : public SampleKernel {
 // reliability sample of the flight-stage fields; its p_success and Wilson interval are outputs.
 class NestedKernel final : public SampleKernel {
  public:
-  static constexpr int kExtraOutputs = 3;  // p_success, p_success_ci95_lo, p_success_ci95_hi
+  // p_success, p_success_ci95_lo, p_success_ci95_hi, then per failure mode the count of inner
+  // flights that failed with it (inner_failures_<mode>).
+  static constexpr int kSummarised = kOutputCount + 3;
 
   NestedKernel(const Study& study, uint64_t samples, uint64_t seed)
       : study_(study), seed_(seed), outputs_(mission_outputs()),
@@ -129,6 +132,23 @@ class NestedKernel final : public SampleKernel {
     outer_ = std::make_unique<StudySampler>(study, design, samples, seed);
     for (const char* name : {"p_success", "p_success_ci95_lo", "p_success_ci95_hi"}) {
       outputs_.push_back({name, "-"});
+    }
+    for (int bit = 0; bit < kFailureBitCount; ++bit) {
+      outputs_.push_back({"inner_failures_" + std::string(failure_bit_name(bit)), "-"});
+    }
+  }
+  int summarised_outputs() const override { return kSummarised; }
+  uint64_t reduction_leaf() const override { return 1; }
+  void add_failures(SampleStatus status, uint32_t failures, const double* outputs, size_t stride,
+                    uint64_t* counts) const override {
+    const uint64_t inner = static_cast<uint64_t>(study_.run.inner_samples);
+    for (int bit = 0; bit < kFailureBitCount; ++bit) {
+      if (!flown(status)) {
+        if (failures & (1u << bit)) counts[bit] += inner;
+      } else {
+        counts[bit] += static_cast<uint64_t>(
+            std::llround(outputs[static_cast<size_t>(kSummarised + bit) * stride]));
+      }
     }
   }
   const std::vector<int>& input_fields() const override { return outer_->fields(); }
@@ -152,6 +172,7 @@ class NestedKernel final : public SampleKernel {
     SampleOutcome o = outcome_of(r);
     const uint64_t inner = static_cast<uint64_t>(study_.run.inner_samples);
     uint64_t ok = 0;
+    uint64_t failed[kFailureBitCount] = {};
     if (flown(r.status)) {
       NominalDesign design{p, {}, r.outputs[static_cast<int>(Output::hydrogen_loaded_kg)]};
       const StudySampler sampler(study_, flight_fields_, inner,
@@ -164,6 +185,9 @@ class NestedKernel final : public SampleKernel {
         const SampleResult f =
             sampler.apply(v, q) ? fly_design(q, design, air_of(q)) : out_of_range_sample();
         if (f.status == SampleStatus::success) ++ok;
+        for (int bit = 0; bit < kFailureBitCount; ++bit) {
+          if (f.failures & (1u << bit)) ++failed[bit];
+        }
       }
     }
     o.trials = inner;
@@ -172,6 +196,9 @@ class NestedKernel final : public SampleKernel {
     outputs[kOutputCount] = static_cast<double>(ok) / static_cast<double>(inner);
     outputs[kOutputCount + 1] = ci.lo;
     outputs[kOutputCount + 2] = ci.hi;
+    for (int bit = 0; bit < kFailureBitCount; ++bit) {
+      outputs[kSummarised + bit] = static_cast<double>(failed[bit]);
+    }
     return o;
   }
 

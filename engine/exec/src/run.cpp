@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <limits>
+#include <cmath>
 #include <memory>
 
 #include "h2vtol/engine/exec/sample_loop.hpp"
@@ -12,64 +14,75 @@
 namespace h2vtol {
 namespace {
 
-// Results of a block of consecutive samples, with the block's own statistics.
+// Results of a block of consecutive samples, with the block's own statistics: moments per
+// reduction leaf (merged leaf by leaf into the run's, so that the association of the floating
+// point merges is fixed by the sample index, not by the block), exact counts and sketches for the
+// whole block.
 struct Block {
   std::vector<double> inputs;    // [input][row]
   std::vector<double> outputs;   // [output][row]
   std::vector<uint8_t> status;
   std::vector<uint32_t> failures;
-  std::vector<Moments> moments;
-  std::vector<QuantileSketch> sketches;
+  uint64_t leaves = 0;
+  std::vector<Moments> moments;            // [leaf][summarised output]
+  std::vector<Moments> replicate_moments;  // [leaf][replicate][summarised output] (R > 1)
+  std::vector<QuantileSketch> sketches;    // [summarised output]
+  std::vector<uint64_t> replicate_successes, replicate_trials;  // [replicate]
   uint64_t successes = 0;
   uint64_t trials = 0;
   std::array<uint64_t, kStatusCount> status_counts{};
   std::array<uint64_t, kFailureBitCount> failure_counts{};
 
+  // Sizes the columns for `rows` rows (the statistics are sized by reduce_block).
   void reset(uint64_t rows, int n_inputs, int n_outputs) {
     inputs.assign(static_cast<size_t>(n_inputs) * rows, 0.0);
     outputs.assign(static_cast<size_t>(n_outputs) * rows, 0.0);
     status.assign(rows, 0);
     failures.assign(rows, 0);
-    moments.assign(static_cast<size_t>(n_outputs), Moments{});
-    sketches.resize(static_cast<size_t>(n_outputs));
-    for (QuantileSketch& sk : sketches) sk.clear();
-    successes = trials = 0;
-    status_counts.fill(0);
-    failure_counts.fill(0);
   }
 };
 
-// The block's statistics from its columns, row by row in index order: the same for rows just
-// evaluated and for rows read back from a resumed file.
-void reduce_block(const SampleKernel& kernel, uint64_t n, Block& b) {
-  const int k_out = static_cast<int>(kernel.outputs().size());
+// The block [first, first + n)'s statistics from its columns, row by row in index order: the
+// same for rows just evaluated and for rows read back from a resumed file. Leaves are the
+// aligned ranges [m leaf, (m + 1) leaf) of sample indices.
+void reduce_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block& b) {
+  const int k_sum = kernel.summarised_outputs();
   const int k_flown = kernel.flown_outputs();
-  b.moments.assign(static_cast<size_t>(k_out), Moments{});
-  b.sketches.resize(static_cast<size_t>(k_out));
+  const uint64_t leaf = kernel.reduction_leaf();
+  const uint64_t reps = kernel.replicates();
+  const uint64_t leaf0 = first / leaf;
+  b.leaves = n == 0 ? 0 : (first + n - 1) / leaf - leaf0 + 1;
+  b.moments.assign(static_cast<size_t>(b.leaves * k_sum), Moments{});
+  b.replicate_moments.assign(reps > 1 ? static_cast<size_t>(b.leaves * reps * k_sum) : 0, Moments{});
+  b.sketches.resize(static_cast<size_t>(k_sum));
   for (QuantileSketch& sk : b.sketches) sk.clear();
+  b.replicate_successes.assign(reps, 0);
+  b.replicate_trials.assign(reps, 0);
   b.successes = b.trials = 0;
   b.status_counts.fill(0);
   b.failure_counts.fill(0);
   for (uint64_t j = 0; j < n; ++j) {
+    const uint64_t index = first + j;
+    const uint64_t l = index / leaf - leaf0;
+    const uint64_t rep = index % reps;
     const auto status = static_cast<SampleStatus>(b.status[j]);
-    const uint32_t failures = b.failures[j];
     const double* out = b.outputs.data() + j;  // output k at out[k * n]
     const SampleKernel::RowCounts c = kernel.row_counts(status, out, n);
     b.trials += c.trials;
     b.successes += c.successes;
+    b.replicate_trials[rep] += c.trials;
+    b.replicate_successes[rep] += c.successes;
     ++b.status_counts[b.status[j]];
-    for (int bit = 0; bit < kFailureBitCount; ++bit) {
-      if (failures & (1u << bit)) ++b.failure_counts[bit];
-    }
-    if (flown(status)) {
-      for (int k = 0; k < k_flown; ++k) {
-        b.moments[k].add(out[static_cast<size_t>(k) * n]);
-        b.sketches[k].add(out[static_cast<size_t>(k) * n]);
-      }
-    }
-    for (int k = k_flown; k < k_out; ++k) {  // nested: every design's p_success
-      b.moments[k].add(out[static_cast<size_t>(k) * n]);
-      b.sketches[k].add(out[static_cast<size_t>(k) * n]);
+    kernel.add_failures(status, b.failures[j], out, n, b.failure_counts.data());
+    Moments* leaf_m = b.moments.data() + l * k_sum;
+    Moments* rep_m = reps > 1 ? b.replicate_moments.data() + (l * reps + rep) * k_sum : nullptr;
+    for (int k = 0; k < k_sum; ++k) {
+      // Outputs [0, k_flown) over flown samples; the rest (a nested design's p_success) over all.
+      if (k < k_flown && !flown(status)) continue;
+      const double x = out[static_cast<size_t>(k) * n];
+      leaf_m[k].add(x);
+      if (rep_m) rep_m[k].add(x);
+      b.sketches[k].add(x);
     }
   }
 }
@@ -90,7 +103,7 @@ void compute_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block
     b.status[j] = static_cast<uint8_t>(r.status);
     b.failures[j] = r.failures;
   }
-  reduce_block(kernel, n, b);
+  reduce_block(kernel, first, n, b);
 }
 
 // Whether the stored row `index` (read into `stored`, one row) is what the kernel evaluates now,
@@ -120,7 +133,161 @@ void print_progress(uint64_t done, uint64_t total, double seconds, bool final_li
   std::fflush(stderr);
 }
 
+// What study.stop asks for, resolved against the run's outputs.
+struct StopRule {
+  bool active = false;
+  double p_half_width = 0.0;   // 0: none
+  int output = -1;             // summarised output index, -1: none
+  StopStatistic statistic = StopStatistic::mean;
+  double probability = 0.5;
+  double relative_half_width = 0.0;
+  uint64_t every = 0;
+};
+
+StopRule stop_rule(const Study& study, const RunLayout& layout, int k_sum, uint64_t leaf) {
+  StopRule rule;
+  const RunParams& run = study.run;
+  rule.p_half_width = run.stop_p_success_half_width;
+  rule.relative_half_width = run.stop_relative_half_width;
+  rule.statistic = run.stop_statistic;
+  rule.probability = run.stop_probability;
+  rule.every = static_cast<uint64_t>(run.stop_every);
+  if (!study.stop_output.empty()) {
+    for (int k = 0; k < k_sum; ++k) {
+      if (layout.outputs[static_cast<size_t>(k)].name == study.stop_output) rule.output = k;
+    }
+    if (rule.output < 0) {
+      std::string names;
+      for (int k = 0; k < k_sum; ++k) names += (k ? ", " : "") + layout.outputs[static_cast<size_t>(k)].name;
+      throw InputError(study.source_path + ": study.stop.output = \"" + study.stop_output +
+                       "\": not an output of a " + study_kind_name(study.run.kind) +
+                       " study (its outputs: " + names + ")");
+    }
+    if (rule.relative_half_width <= 0.0) {
+      throw InputError(study.source_path + ": study.stop.output = \"" + study.stop_output +
+                       "\" needs study.stop.relative_half_width in (0, 1]");
+    }
+  } else if (rule.relative_half_width > 0.0) {
+    throw InputError(study.source_path + ": study.stop.relative_half_width = " +
+                     std::to_string(rule.relative_half_width) +
+                     " needs study.stop.output (the output whose statistic it resolves)");
+  }
+  rule.active = rule.p_half_width > 0.0 || rule.output >= 0;
+  if (rule.active) {
+    if (study.run.sampler == SamplerKind::latin_hypercube) {
+      throw InputError(study.source_path + ": study.stop needs study.sampler = \"monte_carlo\" or "
+                       "\"sobol\": a Latin hypercube of N points is stratified only as a whole");
+    }
+    if (rule.every % leaf != 0) {
+      throw InputError(study.source_path + ": study.stop.every = " + std::to_string(rule.every) +
+                       ": must be a multiple of " + std::to_string(leaf) +
+                       " samples (the reduction leaf: the checkpoints are the same at any --chunk)");
+    }
+  }
+  return rule;
+}
+
+// The P(success) interval the run reports (see IntervalMethod).
+void set_p_success_interval(RunResult& r, int nested_p_output) {
+  r.wilson = wilson_interval(r.successes, r.trials);
+  r.clopper_pearson = clopper_pearson_interval(r.successes, r.trials);
+  r.p_success_ci95 = r.wilson;
+  r.p_success_ci95_method = IntervalMethod::wilson;
+  if (r.replicates > 1) {
+    Moments m;
+    for (uint64_t k = 0; k < r.replicates; ++k) {
+      if (r.replicate_trials[k] > 0) {
+        m.add(static_cast<double>(r.replicate_successes[k]) / static_cast<double>(r.replicate_trials[k]));
+      }
+    }
+    // Replicates that all agree (every flight a success) carry no spread: Wilson then.
+    if (m.count >= 2 && m.m2 > 0.0) {
+      const Interval t = t_interval(r.p_success(), m.std(), m.count);
+      r.p_success_ci95 = {std::clamp(t.lo, 0.0, 1.0), std::clamp(t.hi, 0.0, 1.0)};
+      r.p_success_ci95_method = IntervalMethod::student_t_over_replicates;
+    }
+  } else if (nested_p_output >= 0) {
+    // The designs are independent draws; each design's p has the between-design spread and its
+    // own binomial error, so the Student t of the designs' p covers both. Widened to contain the
+    // pooled Wilson interval (designs that all succeed still leave the binomial uncertainty).
+    const Moments& m = r.outputs[static_cast<size_t>(nested_p_output)].moments;
+    const Interval t = t_interval(r.p_success(), m.std(), m.count);
+    r.p_success_ci95 = {std::clamp(std::min(t.lo, r.wilson.lo), 0.0, 1.0),
+                        std::clamp(std::max(t.hi, r.wilson.hi), 0.0, 1.0)};
+    r.p_success_ci95_method = IntervalMethod::student_t_over_designs;
+  }
+}
+
+// The watched statistic of study.stop and its interval.
+void watched_statistic(const RunResult& r, const StopRule& rule, double* value, Interval* ci) {
+  const OutputStatistics& o = r.outputs[static_cast<size_t>(rule.output)];
+  if (rule.statistic == StopStatistic::mean) {
+    *value = o.moments.mean;
+    *ci = output_mean_interval(r, rule.output);
+  } else {
+    *value = o.sketch.quantile(rule.probability);
+    *ci = output_quantile_interval(r, rule.output, rule.probability);
+  }
+}
+
+// Whether every target of the rule holds; `factor`: the largest (achieved / target)^2 of the
+// half widths, the samples it would take relative to now (1 / sqrt(n) convergence).
+bool stop_reached(const RunResult& r, const StopRule& rule, double* factor) {
+  bool met = true;
+  *factor = 0.0;
+  if (rule.p_half_width > 0.0) {
+    const double half = 0.5 * (r.p_success_ci95.hi - r.p_success_ci95.lo);
+    met = met && half <= rule.p_half_width;
+    *factor = std::max(*factor, std::pow(half / rule.p_half_width, 2));
+  }
+  if (rule.output >= 0) {
+    double v = 0.0;
+    Interval ci{};
+    watched_statistic(r, rule, &v, &ci);
+    const double rel = 0.5 * (ci.hi - ci.lo) / std::abs(v);
+    const bool ok = std::isfinite(rel) && rel <= rule.relative_half_width;
+    met = met && ok;
+    *factor = std::max(*factor, std::isfinite(rel) ? std::pow(rel / rule.relative_half_width, 2)
+                                                   : std::numeric_limits<double>::infinity());
+  }
+  return met;
+}
+
 }  // namespace
+
+const char* interval_method_name(IntervalMethod m) {
+  switch (m) {
+    case IntervalMethod::wilson: return "wilson";
+    case IntervalMethod::student_t_over_designs: return "student_t_over_designs";
+    case IntervalMethod::student_t_over_replicates: return "student_t_over_replicates";
+  }
+  return "";
+}
+
+Interval output_mean_interval(const RunResult& r, int k) {
+  const OutputStatistics& o = r.outputs[static_cast<size_t>(k)];
+  if (r.replicates <= 1 || o.replicate_moments.empty()) return mean_interval(o.moments);
+  // Latin hypercube, Sobol: the replicates' means are independent estimates of the mean.
+  Moments m;
+  for (const Moments& rep : o.replicate_moments) {
+    if (rep.count > 0) m.add(rep.mean);
+  }
+  return t_interval(o.moments.mean, m.std(), m.count);
+}
+
+Interval output_quantile_interval(const RunResult& r, int k, double q) {
+  return quantile_interval(r.outputs[static_cast<size_t>(k)].sketch, q);
+}
+
+double failure_share(const RunResult& r, int bit) {
+  return r.trials ? static_cast<double>(r.failure_counts[static_cast<size_t>(bit)]) /
+                        static_cast<double>(r.trials)
+                  : 0.0;
+}
+
+Interval failure_share_interval(const RunResult& r, int bit) {
+  return wilson_interval(r.failure_counts[static_cast<size_t>(bit)], r.trials);
+}
 
 RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink) {
   RunResult result;
@@ -139,28 +306,101 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
   layout.chunk = options.chunk;
   layout.input_fields = kernel->input_fields();
   layout.outputs = kernel->outputs();
-  for (const OutputColumn& c : layout.outputs) {
+  const int k_sum = kernel->summarised_outputs();
+  result.replicates = kernel->replicates();
+  result.replicate_successes.assign(result.replicates, 0);
+  result.replicate_trials.assign(result.replicates, 0);
+  for (int k = 0; k < k_sum; ++k) {
     OutputStatistics o;
-    o.name = c.name;
-    o.unit = c.unit;
+    o.name = layout.outputs[static_cast<size_t>(k)].name;
+    o.unit = layout.outputs[static_cast<size_t>(k)].unit;
+    if (result.replicates > 1) o.replicate_moments.assign(result.replicates, Moments{});
     result.outputs.push_back(std::move(o));
   }
+  int nested_p_output = -1;
+  if (study.run.kind == StudyKind::nested) {
+    for (int k = 0; k < k_sum; ++k) {
+      if (result.outputs[static_cast<size_t>(k)].name == "p_success") nested_p_output = k;
+    }
+  }
+  const int n_in = static_cast<int>(layout.input_fields.size());
   const int n_out = static_cast<int>(layout.outputs.size());
-  const uint64_t block = kernel->block_size(options.chunk);
+  const uint64_t leaf = kernel->reduction_leaf();
+  // Blocks are whole reduction leaves (the summary is then the same at any --chunk).
+  const uint64_t block = (kernel->block_size(options.chunk) + leaf - 1) / leaf * leaf;
+  const StopRule rule = stop_rule(study, layout, k_sum, leaf);
+  for (const OutputExpectation& x : study.expect.outputs) {
+    if (find_output(result, x.output) < 0) {
+      std::string names;
+      for (const OutputStatistics& o : result.outputs) names += (names.empty() ? "" : ", ") + o.name;
+      throw InputError(study.source_path + ":" + std::to_string(x.line) + ": expect.output: \"" +
+                       x.output + "\" is not an output of a " + study_kind_name(study.run.kind) +
+                       " study (its outputs: " + names + ")");
+    }
+  }
+  result.adaptive = rule.active;
+
+  // Convergence checkpoints (blocks end at each): every study.stop.every samples in an adaptive
+  // run, else at leaf 2^k; and the last sample.
+  std::vector<uint64_t> checkpoints;
+  if (rule.active) {
+    for (uint64_t c = rule.every; c < result.samples; c += rule.every) checkpoints.push_back(c);
+  } else {
+    for (uint64_t c = leaf; c < result.samples; c *= 2) checkpoints.push_back(c);
+  }
+  checkpoints.push_back(result.samples);
+  auto block_end = [&](uint64_t first) {
+    uint64_t end = std::min(result.samples, (first / block + 1) * block);
+    const auto it = std::upper_bound(checkpoints.begin(), checkpoints.end(), first);
+    if (it != checkpoints.end()) end = std::min(end, *it);
+    return end;
+  };
 
   const SampleLoop loop(options.threads);
   result.threads = loop.threads();
   const uint64_t stored = sink ? sink->begin(study, layout, result) : 0;
 
   auto merge = [&](const Block& b) {
-    for (int k = 0; k < n_out; ++k) {
-      result.outputs[k].moments.merge(b.moments[k]);
-      result.outputs[k].sketch.merge(b.sketches[k]);
+    for (uint64_t l = 0; l < b.leaves; ++l) {
+      for (int k = 0; k < k_sum; ++k) {
+        OutputStatistics& o = result.outputs[static_cast<size_t>(k)];
+        o.moments.merge(b.moments[l * k_sum + k]);
+        for (uint64_t rep = 0; rep < o.replicate_moments.size(); ++rep) {
+          o.replicate_moments[rep].merge(b.replicate_moments[(l * result.replicates + rep) * k_sum + k]);
+        }
+      }
     }
+    for (int k = 0; k < k_sum; ++k) result.outputs[static_cast<size_t>(k)].sketch.merge(b.sketches[k]);
     result.successes += b.successes;
     result.trials += b.trials;
+    for (uint64_t rep = 0; rep < result.replicates; ++rep) {
+      result.replicate_successes[rep] += b.replicate_successes[rep];
+      result.replicate_trials[rep] += b.replicate_trials[rep];
+    }
     for (int s = 0; s < kStatusCount; ++s) result.status_counts[s] += b.status_counts[s];
     for (int f = 0; f < kFailureBitCount; ++f) result.failure_counts[f] += b.failure_counts[f];
+  };
+
+  // After the block ending at `end`: at a checkpoint, the convergence record and the stop rule.
+  std::atomic<bool> halt{false};
+  uint64_t stop_at = result.samples;
+  double need_factor = 0.0;
+  auto after_block = [&](uint64_t end) {
+    if (!std::binary_search(checkpoints.begin(), checkpoints.end(), end)) return;
+    set_p_success_interval(result, nested_p_output);
+    ConvergencePoint c;
+    c.samples = end;
+    c.p_success = result.p_success();
+    c.p_success_ci95 = result.p_success_ci95;
+    if (rule.output >= 0) watched_statistic(result, rule, &c.watched, &c.watched_ci95);
+    result.convergence.push_back(c);
+    if (rule.active) {
+      if (stop_reached(result, rule, &need_factor)) {
+        result.stop_met = true;
+        stop_at = end;
+        halt.store(true, std::memory_order_relaxed);
+      }
+    }
   };
 
   // A resumed file: its rows up to the last whole block are reduced again, block by block as
@@ -168,10 +408,10 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
   // there. Its last row must be what this build evaluates.
   uint64_t begin = 0;
   if (stored > 0) {
-    begin = std::min(stored, result.samples) / block * block;
+    begin = std::min(stored, result.samples) / leaf * leaf;
     if (begin > 0) {
       Block last;
-      last.reset(1, static_cast<int>(layout.input_fields.size()), n_out);
+      last.reset(1, n_in, n_out);
       sink->read_rows(begin - 1, 1, last.inputs.data(), last.outputs.data(), last.status.data(),
                       last.failures.data());
       if (!row_reproduces(*kernel, begin - 1, last)) {
@@ -181,9 +421,9 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
       }
     }
     Block b;
-    for (uint64_t first = 0; first < begin; first += block) {
-      const uint64_t n = std::min(block, begin - first);
-      b.reset(n, static_cast<int>(layout.input_fields.size()), n_out);
+    for (uint64_t first = 0; first < begin && !result.stop_met;) {
+      const uint64_t n = std::min(block_end(first), begin) - first;
+      b.reset(n, n_in, n_out);
       sink->read_rows(first, n, b.inputs.data(), b.outputs.data(), b.status.data(),
                       b.failures.data());
       // A stored status is an index into the counts: a damaged file must not write past them.
@@ -194,9 +434,12 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
                            std::to_string(kStatusCount - 1) + "): a damaged file; cannot resume");
         }
       }
-      reduce_block(*kernel, n, b);
+      reduce_block(*kernel, first, n, b);
       merge(b);
+      first += n;
+      after_block(first);
     }
+    if (result.stop_met) begin = stop_at;
     sink->continue_at(begin);
   }
   result.resumed_from = begin;
@@ -209,33 +452,44 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
   };
   double last_progress = -1.0;
   uint64_t done = begin;
-  result.completed = loop.run(
-      result.samples, block,
-      [&](int slot, uint64_t first, uint64_t n) {
-        compute_block(*kernel, first, n, blocks[static_cast<size_t>(slot)]);
-      },
-      [&](int slot, uint64_t first, uint64_t n) {
-        const Block& b = blocks[static_cast<size_t>(slot)];
-        if (sink) {
-          sink->block(first, n, b.inputs.data(), b.outputs.data(), b.status.data(),
-                      b.failures.data());
-        }
-        merge(b);
-        done += n;
-        if (options.progress) {
-          const double t = elapsed();
-          if (t - last_progress > 0.2) {
-            print_progress(done - begin, result.samples - begin, t, false);
-            last_progress = t;
+  if (!result.stop_met) {
+    result.completed = loop.run(
+        result.samples, block_end,
+        [&](int slot, uint64_t first, uint64_t n) {
+          compute_block(*kernel, first, n, blocks[static_cast<size_t>(slot)]);
+        },
+        [&](int slot, uint64_t first, uint64_t n) {
+          if (result.stop_met) return;  // in flight past the adaptive stop: not part of the run
+          const Block& b = blocks[static_cast<size_t>(slot)];
+          if (sink) {
+            sink->block(first, n, b.inputs.data(), b.outputs.data(), b.status.data(),
+                        b.failures.data());
           }
-        }
-      },
-      begin, options.stop);
+          merge(b);
+          done += n;
+          after_block(first + n);
+          if (options.progress) {
+            const double t = elapsed();
+            if (t - last_progress > 0.2) {
+              print_progress(done - begin, result.samples - begin, t, false);
+              last_progress = t;
+            }
+          }
+        },
+        begin, options.stop, &halt);
+  }
+  if (result.stop_met) {
+    result.completed = stop_at;
+    result.samples = stop_at;  // the run is the samples [0, stop_at)
+  } else if (rule.active && result.completed == result.samples) {
+    result.stop_needed = std::isfinite(need_factor)
+                             ? static_cast<uint64_t>(std::ceil(need_factor * static_cast<double>(result.samples)))
+                             : 0;
+  }
   result.interrupted = result.completed < result.samples;
   result.seconds = elapsed();
   if (options.progress) print_progress(done - begin, result.samples - begin, result.seconds, true);
-  result.wilson = wilson_interval(result.successes, result.trials);
-  result.clopper_pearson = clopper_pearson_interval(result.successes, result.trials);
+  set_p_success_interval(result, nested_p_output);
   if (sink) {
     if (result.interrupted) {
       sink->suspend(study, result);
@@ -248,24 +502,66 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
 
 bool check_expectations(const Study& study, const RunResult& r, std::string* message) {
   bool ok = true;
-  char buf[256];
-  if (study.expect.has_p_success_min && r.wilson.lo < study.expect.p_success_min) {
+  char buf[512];
+  const char* method = interval_method_name(r.p_success_ci95_method);
+  if (study.expect.has_p_success_min && r.p_success_ci95.lo < study.expect.p_success_min) {
     std::snprintf(buf, sizeof buf,
-                  "expect.p_success_min = %g not demonstrated: p_success = %.5f, 95 %% interval "
-                  "[%.5f, %.5f]\n",
-                  study.expect.p_success_min, r.p_success(), r.wilson.lo, r.wilson.hi);
+                  "expect.p_success_min = %.17g not demonstrated: p_success = %.6g, 95 %% interval "
+                  "[%.6g, %.6g] (%s)\n",
+                  study.expect.p_success_min, r.p_success(), r.p_success_ci95.lo,
+                  r.p_success_ci95.hi, method);
     *message += buf;
     ok = false;
   }
-  if (study.expect.has_p_success_max && r.wilson.hi > study.expect.p_success_max) {
+  if (study.expect.has_p_success_max && r.p_success_ci95.hi > study.expect.p_success_max) {
     std::snprintf(buf, sizeof buf,
-                  "expect.p_success_max = %g not demonstrated: p_success = %.5f, 95 %% interval "
-                  "[%.5f, %.5f]\n",
-                  study.expect.p_success_max, r.p_success(), r.wilson.lo, r.wilson.hi);
+                  "expect.p_success_max = %.17g not demonstrated: p_success = %.6g, 95 %% interval "
+                  "[%.6g, %.6g] (%s)\n",
+                  study.expect.p_success_max, r.p_success(), r.p_success_ci95.lo,
+                  r.p_success_ci95.hi, method);
     *message += buf;
     ok = false;
+  }
+  for (const OutputExpectation& x : study.expect.outputs) {
+    const int k = find_output(r, x.output);
+    if (k < 0) continue;  // checked before the run (run_study)
+    const OutputStatistics& o = r.outputs[static_cast<size_t>(k)];
+    const bool mean = x.statistic == StopStatistic::mean;
+    const double value = mean ? o.moments.mean : o.sketch.quantile(x.probability);
+    const Interval ci = mean ? output_mean_interval(r, k) : output_quantile_interval(r, k, x.probability);
+    char what[128];
+    if (mean) {
+      std::snprintf(what, sizeof what, "mean of %s", x.output.c_str());
+    } else {
+      std::snprintf(what, sizeof what, "%.6g quantile of %s", x.probability, x.output.c_str());
+    }
+    if (x.has_min && !(ci.lo >= x.min)) {
+      std::snprintf(buf, sizeof buf,
+                    "expect.output (line %d): %s >= %.17g not demonstrated: %.6g %s, 95 %% "
+                    "interval [%.6g, %.6g] over %llu samples\n",
+                    x.line, what, x.min, value, o.unit.c_str(), ci.lo, ci.hi,
+                    static_cast<unsigned long long>(o.moments.count));
+      *message += buf;
+      ok = false;
+    }
+    if (x.has_max && !(ci.hi <= x.max)) {
+      std::snprintf(buf, sizeof buf,
+                    "expect.output (line %d): %s <= %.17g not demonstrated: %.6g %s, 95 %% "
+                    "interval [%.6g, %.6g] over %llu samples\n",
+                    x.line, what, x.max, value, o.unit.c_str(), ci.lo, ci.hi,
+                    static_cast<unsigned long long>(o.moments.count));
+      *message += buf;
+      ok = false;
+    }
   }
   return ok;
+}
+
+int find_output(const RunResult& r, const std::string& name) {
+  for (size_t k = 0; k < r.outputs.size(); ++k) {
+    if (r.outputs[k].name == name) return static_cast<int>(k);
+  }
+  return -1;
 }
 
 }  // namespace h2vtol

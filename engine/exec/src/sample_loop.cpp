@@ -32,12 +32,20 @@ void SampleLoop::execute(const std::function<void()>& f) const {
 uint64_t SampleLoop::run(uint64_t samples, uint64_t block, const BlockFunction& compute,
                          const BlockFunction& consume, uint64_t begin,
                          const std::atomic<bool>* stop) const {
+  block = std::max<uint64_t>(block, 1);
+  return run(
+      samples, [&](uint64_t first) { return first + std::min(block, samples - first); }, compute,
+      consume, begin, stop, nullptr);
+}
+
+uint64_t SampleLoop::run(uint64_t samples, const BlockEnd& block_end, const BlockFunction& compute,
+                         const BlockFunction& consume, uint64_t begin,
+                         const std::atomic<bool>* stop, const std::atomic<bool>* halt) const {
   struct Token {
     int slot;
     uint64_t first;
     uint64_t n;
   };
-  block = std::max<uint64_t>(block, 1);
   const int tokens = slots();
   // Free slots: a block takes one when it starts and gives it back after its consume.
   tbb::concurrent_queue<int> free_slots;
@@ -53,7 +61,8 @@ uint64_t SampleLoop::run(uint64_t samples, uint64_t block, const BlockFunction& 
             tbb::filter_mode::serial_in_order,
             [&](tbb::flow_control& fc) -> Token* {
               tsan::acquire();
-              if (next >= samples || (stop && stop->load(std::memory_order_relaxed))) {
+              if (next >= samples || (stop && stop->load(std::memory_order_relaxed)) ||
+                  (halt && halt->load(std::memory_order_relaxed))) {
                 fc.stop();
                 tsan::release();
                 return nullptr;
@@ -63,7 +72,8 @@ uint64_t SampleLoop::run(uint64_t samples, uint64_t block, const BlockFunction& 
               while (!free_slots.try_pop(slot)) {
               }
               Token* t = &storage[static_cast<size_t>(slot)];
-              *t = {slot, next, std::min(block, samples - next)};
+              const uint64_t end = std::clamp(block_end(next), next + 1, samples);
+              *t = {slot, next, end - next};
               next += t->n;
               tsan::release();
               return t;

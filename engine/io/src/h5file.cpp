@@ -637,11 +637,14 @@ void H5ResultWriter::root_uint64_attribute(const std::string& name, uint64_t val
 void H5ResultWriter::dataset(const std::string& path, const std::vector<double>& values,
                              const std::vector<std::string>& string_attrs,
                              const std::string& array_attr_name,
-                             const std::vector<double>& array_attr) {
+                             const std::vector<double>& array_attr, size_t columns) {
   hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
   H5Pset_create_intermediate_group(lcpl, 1);
   const hsize_t n = values.size();
-  const hid_t space = n == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr);
+  const hsize_t dims2[2] = {columns ? n / columns : 0, columns};
+  const hid_t space = columns > 0 ? H5Screate_simple(2, dims2, nullptr)
+                      : n == 1    ? H5Screate(H5S_SCALAR)
+                                  : H5Screate_simple(1, &n, nullptr);
   const hid_t d = checked(H5Dcreate2(impl_->file, path.c_str(), H5T_IEEE_F64LE, space, lcpl,
                                      H5P_DEFAULT, H5P_DEFAULT),
                           "dataset " + path);
@@ -669,6 +672,20 @@ void H5ResultWriter::dataset_u64(const std::string& path, const std::vector<uint
   H5Dclose(d);
   H5Sclose(space);
   H5Pclose(lcpl);
+}
+
+void H5ResultWriter::truncate_rows(uint64_t rows) {
+  quiet_hdf5();
+  impl_->flush();
+  const hsize_t dims = rows;
+  std::vector<hid_t> all = impl_->inputs;
+  all.insert(all.end(), impl_->outputs.begin(), impl_->outputs.end());
+  all.push_back(impl_->status);
+  all.push_back(impl_->failures);
+  for (hid_t d : all) check(H5Dset_extent(d, &dims), "shrink a row dataset");
+  impl_->samples = rows;
+  impl_->staged_first = rows;
+  impl_->checkpoint();
 }
 
 void H5ResultWriter::commit() {

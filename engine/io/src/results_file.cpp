@@ -6,7 +6,7 @@
 namespace h2vtol {
 namespace {
 // results/README.md: 1.1 added the root attributes chunk and complete and /progress.
-constexpr const char* kResultsFormatVersion = "1.1";
+constexpr const char* kResultsFormatVersion = "1.2";
 }  // namespace
 
 ResultsFile::ResultsFile(std::string path, bool compress, double checkpoint_s)
@@ -71,9 +71,11 @@ uint64_t ResultsFile::begin(const Study& study, const RunLayout& layout, const R
                        std::to_string(layout.chunk));
     }
     writer_->open_columns(inputs, outputs);
+    max_samples_ = layout.samples;
     return p.completed_rows;
   }
   // HDF5 chunks of 65536 rows (512 KiB of float64), whatever the block size.
+  max_samples_ = layout.samples;
   writer_ = std::make_unique<H5ResultWriter>(path_, layout.samples, uint64_t{1} << 16, compress_,
                                              inputs, outputs, status_names_, bit_names_);
   writer_->set_checkpoint_interval(checkpoint_s_);
@@ -117,6 +119,13 @@ void ResultsFile::suspend(const Study&, const RunResult&) { writer_->suspend(); 
 
 void ResultsFile::finish(const Study& study, const RunResult& result) {
   try {
+    if (result.adaptive) {
+      // study.stop: the run is the samples [0, completed); study.samples was its maximum.
+      if (result.completed < max_samples_) writer_->truncate_rows(result.completed);
+      writer_->root_uint64_attribute("samples", result.completed);
+      writer_->root_uint64_attribute("max_samples", max_samples_);
+      writer_->root_uint64_attribute("stop_met", result.stop_met ? 1 : 0);
+    }
     write_summary(study, result);
     writer_->root_uint64_attribute("complete", 1);
   } catch (const OutputError& e) {
@@ -133,8 +142,10 @@ void ResultsFile::write_summary(const Study& study, const RunResult& result) {
                    study.run.kind == StudyKind::nested
                        ? "share of all inner flights (every design) that succeeded"
                        : "share of samples with status success"});
-  writer_->dataset("/summary/p_success_ci95", {result.wilson.lo, result.wilson.hi},
-                  {"units", "-", "method", "Wilson score, 95 %"});
+  writer_->dataset("/summary/p_success_ci95", {result.p_success_ci95.lo, result.p_success_ci95.hi},
+                  {"units", "-", "method", interval_method_name(result.p_success_ci95_method)});
+  writer_->dataset("/summary/p_success_ci95_wilson", {result.wilson.lo, result.wilson.hi},
+                  {"units", "-", "method", "Wilson score, 95 %, pooled flights as iid"});
   writer_->dataset("/summary/p_success_ci95_clopper_pearson",
                   {result.clopper_pearson.lo, result.clopper_pearson.hi},
                   {"units", "-", "method", "Clopper-Pearson exact, 95 %"});
@@ -144,6 +155,49 @@ void ResultsFile::write_summary(const Study& study, const RunResult& result) {
   std::vector<uint64_t> failure_counts(result.failure_counts.begin(), result.failure_counts.end());
   writer_->dataset_u64("/summary/status_counts", status_counts, status_names);
   writer_->dataset_u64("/summary/failure_mode_counts", failure_counts, bit_names);
+  std::vector<double> shares, share_ci;
+  for (int f = 0; f < kFailureBitCount; ++f) {
+    shares.push_back(failure_share(result, f));
+    const Interval ci = failure_share_interval(result, f);
+    share_ci.push_back(ci.lo);
+    share_ci.push_back(ci.hi);
+  }
+  writer_->dataset("/summary/failure_mode_share", shares,
+                  {"units", "-", "meaning", "failure_mode_counts / trials (a flight can fail in several modes)"});
+  writer_->dataset("/summary/failure_mode_share_ci95", share_ci,
+                  {"units", "-", "method", "Wilson score, 95 %", "columns", "lo, hi"}, "", {}, 2);
+  if (result.replicates > 1) {
+    writer_->dataset_u64("/summary/replicate_trials", result.replicate_trials);
+    writer_->dataset_u64("/summary/replicate_successes", result.replicate_successes);
+  }
+  if (!result.convergence.empty()) {
+    std::vector<uint64_t> n;
+    std::vector<double> p, p_ci, w, w_ci;
+    for (const ConvergencePoint& c : result.convergence) {
+      n.push_back(c.samples);
+      p.push_back(c.p_success);
+      p_ci.push_back(c.p_success_ci95.lo);
+      p_ci.push_back(c.p_success_ci95.hi);
+      w.push_back(c.watched);
+      w_ci.push_back(c.watched_ci95.lo);
+      w_ci.push_back(c.watched_ci95.hi);
+    }
+    writer_->dataset_u64("/convergence/samples", n);
+    writer_->dataset("/convergence/p_success", p, {"units", "-"});
+    writer_->dataset("/convergence/p_success_ci95", p_ci,
+                    {"units", "-", "method", interval_method_name(result.p_success_ci95_method),
+                     "columns", "lo, hi"}, "", {}, 2);
+    if (!study.stop_output.empty()) {
+      const int k = find_output(result, study.stop_output);
+      const std::string what = study.run.stop_statistic == StopStatistic::mean
+                                   ? "mean" : "quantile " + std::to_string(study.run.stop_probability);
+      const std::string unit = k >= 0 ? result.outputs[static_cast<size_t>(k)].unit : "-";
+      writer_->dataset("/convergence/watched", w,
+                      {"units", unit, "output", study.stop_output, "statistic", what});
+      writer_->dataset("/convergence/watched_ci95", w_ci,
+                      {"units", unit, "columns", "lo, hi"}, "", {}, 2);
+    }
+  }
   const std::vector<double> probs(kSummaryQuantiles.begin(), kSummaryQuantiles.end());
   for (const OutputStatistics& o : result.outputs) {
     const std::string g = "/summary/outputs/" + o.name + "/";
@@ -155,6 +209,20 @@ void ResultsFile::write_summary(const Study& study, const RunResult& result) {
     std::vector<double> q;
     for (double p : probs) q.push_back(o.sketch.quantile(p));
     writer_->dataset(g + "quantiles", q, {"units", o.unit}, "probabilities", probs);
+    const Interval mean_ci = output_mean_interval(result, static_cast<int>(&o - result.outputs.data()));
+    writer_->dataset(g + "mean_ci95", {mean_ci.lo, mean_ci.hi},
+                    {"units", o.unit, "method",
+                     result.replicates > 1 ? "Student t over the replicates' means, 95 %"
+                                           : "Student t, 95 %"});
+    std::vector<double> q_ci;
+    for (double p : probs) {
+      const Interval ci = quantile_interval(o.sketch, p);
+      q_ci.push_back(ci.lo);
+      q_ci.push_back(ci.hi);
+    }
+    writer_->dataset(g + "quantiles_ci95", q_ci,
+                    {"units", o.unit, "method", "order statistics, exact binomial ranks, 95 %",
+                     "columns", "lo, hi"}, "probabilities", probs, 2);
   }
 }
 

@@ -31,11 +31,54 @@ std::string run_summary_text(const Study& study, const RunResult& r) {
     }
     out += buf;
   }
-  std::snprintf(buf, sizeof buf, "P(success) = %.5f  95%% CI [%.5f, %.5f] (Wilson), [%.5f, %.5f] (Clopper-Pearson), %llu of %llu%s\n",
-                r.p_success(), r.wilson.lo, r.wilson.hi, r.clopper_pearson.lo, r.clopper_pearson.hi,
+  const char* method = interval_method_name(r.p_success_ci95_method);
+  std::snprintf(buf, sizeof buf,
+                "P(success) = %.5f  95%% CI [%.5f, %.5f] (%s), %llu of %llu%s; pooled Wilson "
+                "[%.5f, %.5f], Clopper-Pearson [%.5f, %.5f]\n",
+                r.p_success(), r.p_success_ci95.lo, r.p_success_ci95.hi, method,
                 static_cast<unsigned long long>(r.successes), static_cast<unsigned long long>(r.trials),
-                r.kind == StudyKind::nested ? " inner flights" : "");
+                r.kind == StudyKind::nested ? " inner flights" : "", r.wilson.lo, r.wilson.hi,
+                r.clopper_pearson.lo, r.clopper_pearson.hi);
   out += buf;
+  if (r.trials > 0 && 1.0 - r.p_success() < 1e-3) {
+    // A rare failure reads in scientific notation (0.99999 hides 9e-6 against 4e-6).
+    std::snprintf(buf, sizeof buf, "P(failure) = %.3e  95%% CI [%.3e, %.3e] (%s), %llu failed\n",
+                  1.0 - r.p_success(), 1.0 - r.p_success_ci95.hi, 1.0 - r.p_success_ci95.lo,
+                  method, static_cast<unsigned long long>(r.trials - r.successes));
+    out += buf;
+  }
+  if (r.replicates > 1) {
+    std::snprintf(buf, sizeof buf,
+                  "intervals of P(success) and of the means: Student t over %llu independent "
+                  "replicates (sample i in replicate i mod %llu)\n",
+                  static_cast<unsigned long long>(r.replicates),
+                  static_cast<unsigned long long>(r.replicates));
+    out += buf;
+  } else if (r.kind == StudyKind::nested) {
+    out += "interval of P(success): Student t over the designs' p (between-design spread and each "
+           "design's binomial error), widened to the pooled Wilson interval\n";
+  }
+  if (r.adaptive) {
+    if (r.stop_met) {
+      std::snprintf(buf, sizeof buf, "study.stop: targets met at %llu %s (at most %d)\n",
+                    static_cast<unsigned long long>(r.completed),
+                    r.kind == StudyKind::nested ? "designs" : "samples", study.run.samples);
+    } else if (r.stop_needed > 0) {
+      std::snprintf(buf, sizeof buf,
+                    "study.stop: targets NOT met at %llu %s (study.samples, the maximum): about "
+                    "%llu would meet them (half widths shrink as 1 / sqrt(n))\n",
+                    static_cast<unsigned long long>(r.completed),
+                    r.kind == StudyKind::nested ? "designs" : "samples",
+                    static_cast<unsigned long long>(r.stop_needed));
+    } else {
+      std::snprintf(buf, sizeof buf,
+                    "study.stop: targets NOT met at %llu %s (study.samples, the maximum); the "
+                    "watched statistic has no finite interval yet\n",
+                    static_cast<unsigned long long>(r.completed),
+                    r.kind == StudyKind::nested ? "designs" : "samples");
+    }
+    out += buf;
+  }
   out += "status:";
   for (int s = 0; s < kStatusCount; ++s) {
     if (r.status_counts[s]) {
@@ -44,13 +87,16 @@ std::string run_summary_text(const Study& study, const RunResult& r) {
       out += buf;
     }
   }
-  out += "\nfailure modes:";
+  out += r.kind == StudyKind::nested ? " (designs)\nfailure modes of the inner flights:"
+                                     : "\nfailure modes:";
   bool any = false;
   for (int f = 0; f < kFailureBitCount; ++f) {
     if (r.failure_counts[f]) {
-      std::snprintf(buf, sizeof buf, " %s %llu (%.3f %%);", std::string(failure_bit_name(f)).c_str(),
+      const Interval ci = failure_share_interval(r, f);
+      std::snprintf(buf, sizeof buf, "\n  %-26s %10llu  %.4g %%  95%% CI [%.4g, %.4g] %%",
+                    std::string(failure_bit_name(f)).c_str(),
                     static_cast<unsigned long long>(r.failure_counts[f]),
-                    100.0 * static_cast<double>(r.failure_counts[f]) / static_cast<double>(r.samples));
+                    100.0 * failure_share(r, f), 100.0 * ci.lo, 100.0 * ci.hi);
       out += buf;
       any = true;
     }
@@ -63,6 +109,20 @@ std::string run_summary_text(const Study& study, const RunResult& r) {
                   o.moments.mean, o.moments.std(), o.sketch.quantile(0.05), o.sketch.quantile(0.5),
                   o.sketch.quantile(0.95), o.sketch.quantile(0.99));
     out += buf;
+  }
+  out += "95% intervals (mean: Student t; quantiles: order statistics; -inf / inf: too few "
+         "samples for that end)\n";
+  for (size_t k = 0; k < r.outputs.size(); ++k) {
+    const OutputStatistics& o = r.outputs[k];
+    const Interval m = output_mean_interval(r, static_cast<int>(k));
+    std::snprintf(buf, sizeof buf, "%-24s mean [%.6g, %.6g]", o.name.c_str(), m.lo, m.hi);
+    out += buf;
+    for (double q : kSummaryQuantiles) {
+      const Interval ci = output_quantile_interval(r, static_cast<int>(k), q);
+      std::snprintf(buf, sizeof buf, "  q%02.0f [%.6g, %.6g]", 100.0 * q, ci.lo, ci.hi);
+      out += buf;
+    }
+    out += "\n";
   }
   return out;
 }

@@ -79,6 +79,23 @@ const std::vector<FieldSpec>& table() {
                 (SV{"sized", "as_built"}),
                 "reliability, transition: the nominal design sized from the mission, or the "
                 "aircraft as built ([as_built]: fuel_cell.sizing and battery.sizing \"given\")"),
+      H2_REAL("study.stop.p_success_half_width", run.stop_p_success_half_width, "-",
+              range(0, false, 0.5, false),
+              "adaptive stopping: stop once the 95 % interval of P(success) is at most this wide "
+              "on each side (0: no such target); study.samples is then the most samples"),
+      H2_TEXT("study.stop.output", stop_output, "",
+              "adaptive stopping: the output whose statistic must be resolved (\"\": none)"),
+      H2_CHOICE("study.stop.statistic", run.stop_statistic, StopStatistic, (SV{"mean", "quantile"}),
+                "adaptive stopping: the statistic of study.stop.output that is watched"),
+      H2_REAL("study.stop.probability", run.stop_probability, "-", range(0, true, 1, true),
+              "adaptive stopping: the watched quantile's probability (statistic = \"quantile\")"),
+      H2_REAL("study.stop.relative_half_width", run.stop_relative_half_width, "-",
+              range(0, false, 1, false),
+              "adaptive stopping: stop once the watched statistic's 95 % interval half width is at "
+              "most this fraction of its value (0: no such target)"),
+      H2_INT("study.stop.every", run.stop_every, range(1, false, 2000000000, false),
+             "adaptive stopping: samples (nested: designs) between checks, a multiple of 1024 "
+             "for reliability, design_space studies; the convergence record's checkpoints"),
 
       H2_REAL("airframe.mass_kg", aircraft.mass.airframe_kg, "kg", kAirframeMassRange_kg,
               "m_airframe: structure, wings, fuselage, motors, ESCs (eq. 1; seed 13.2.1: 5.0); "

@@ -484,8 +484,13 @@ struct Loader {
       bool ok = false;
       const double x = number_of(v, &ok);
       const std::string at = where(source, kline) + "expect." + key;
+      if (key == "output") {
+        parse_expect_outputs(v, kline);
+        continue;
+      }
       if (key != "p_success_min" && key != "p_success_max") {
-        throw InputError(at + ": unknown key (allowed: p_success_min, p_success_max)");
+        throw InputError(at + ": unknown key (allowed: p_success_min, p_success_max, "
+                         "[[expect.output]])");
       }
       if (!ok) throw InputError(at + ": expected a number");
       if (!(x >= 0.0 && x <= 1.0)) {
@@ -504,6 +509,70 @@ struct Loader {
       throw InputError(where(source, line) + "expect: p_success_min = " +
                        detail_number(e.p_success_min) + " > p_success_max = " +
                        detail_number(e.p_success_max) + ": no run can meet both");
+    }
+  }
+
+  // [[expect.output]]: output = "name", statistic = "mean" | "quantile", probability, min, max.
+  void parse_expect_outputs(const toml::node& node, int line) {
+    const toml::array* arr = node.as_array();
+    if (!arr) {
+      throw InputError(where(source, line) + "expect.output: expected [[expect.output]] tables "
+                       "with output, statistic, probability, min / max");
+    }
+    for (const toml::node& e : *arr) {
+      const toml::table* t = e.as_table();
+      const int eline = static_cast<int>(e.source().begin.line);
+      const std::string at = where(source, eline) + "expect.output";
+      if (!t) throw InputError(at + ": expected a table with output, statistic, min / max");
+      OutputExpectation x;
+      x.line = eline;
+      bool has_probability = false;
+      for (const auto& [k, v] : *t) {
+        const std::string key(k.str());
+        if (key == "output") {
+          if (!v.as_string()) throw InputError(at + ".output: expected an output name (a string)");
+          x.output = v.as_string()->get();
+        } else if (key == "statistic") {
+          const auto* st = v.as_string();
+          if (!st || (st->get() != "mean" && st->get() != "quantile")) {
+            throw InputError(at + ".statistic: must be \"mean\" or \"quantile\"");
+          }
+          x.statistic = st->get() == "mean" ? StopStatistic::mean : StopStatistic::quantile;
+        } else if (key == "probability" || key == "min" || key == "max") {
+          bool ok = false;
+          const double value = number_of(v, &ok);
+          if (!ok || !std::isfinite(value)) throw InputError(at + "." + key + ": expected a finite number");
+          if (key == "probability") {
+            if (!(value > 0.0 && value < 1.0)) {
+              throw InputError(at + ".probability = " + detail_number(value) + ": must be in (0, 1)");
+            }
+            x.probability = value;
+            has_probability = true;
+          } else if (key == "min") {
+            x.has_min = true;
+            x.min = value;
+          } else {
+            x.has_max = true;
+            x.max = value;
+          }
+        } else {
+          throw InputError(at + "." + key +
+                           ": unknown key (allowed: output, statistic, probability, min, max)");
+        }
+      }
+      if (x.output.empty()) throw InputError(at + ": needs output = \"<output name>\"");
+      if (!x.has_min && !x.has_max) throw InputError(at + " (" + x.output + "): needs min or max");
+      if (x.has_min && x.has_max && x.min > x.max) {
+        throw InputError(at + " (" + x.output + "): min = " + detail_number(x.min) + " > max = " +
+                         detail_number(x.max) + ": no run can meet both");
+      }
+      if (x.statistic == StopStatistic::quantile && !has_probability) {
+        throw InputError(at + " (" + x.output + "): statistic = \"quantile\" needs probability in (0, 1)");
+      }
+      if (x.statistic == StopStatistic::mean && has_probability) {
+        throw InputError(at + " (" + x.output + "): probability is for statistic = \"quantile\"");
+      }
+      study.expect.outputs.push_back(std::move(x));
     }
   }
 
@@ -571,6 +640,24 @@ struct Loader {
     };
     std::vector<std::array<int, 2>> pairs;
     for (const RankCorrelation& c : study.correlations) pairs.push_back({index_of(c, c.a), index_of(c, c.b)});
+    // A nested study draws the design stage and the flight stage from separate samplers: a
+    // correlation across them cannot be honoured.
+    if (study.run.kind == StudyKind::nested) {
+      auto stage_of = [&](const std::string& name) {
+        return std::find_if(study.sampled.begin(), study.sampled.end(),
+                            [&](const SampledField& sf) { return sf.path == name; })->stage;
+      };
+      auto stage_text = [](Stage st) { return st == Stage::design ? "design" : "flight"; };
+      for (const RankCorrelation& c : study.correlations) {
+        if (stage_of(c.a) != stage_of(c.b)) {
+          throw InputError(where(source, c.line) + "correlation: " + c.a + " (stage \"" +
+                           stage_text(stage_of(c.a)) + "\") and " + c.b + " (stage \"" +
+                           stage_text(stage_of(c.b)) + "\") are drawn by different stages of a "
+                           "nested study (the designs, then each design's flights): a correlation "
+                           "across them cannot be drawn; give both the same stage");
+        }
+      }
+    }
     const int n = static_cast<int>(names.size());
     Eigen::MatrixXd r = Eigen::MatrixXd::Identity(n, n);
     for (size_t k = 0; k < pairs.size(); ++k) {
@@ -895,6 +982,13 @@ std::string study_to_toml(const Study& study) {
     out += "\n[expect]\n";
     if (study.expect.has_p_success_min) out += "p_success_min = " + toml_number(study.expect.p_success_min) + "\n";
     if (study.expect.has_p_success_max) out += "p_success_max = " + toml_number(study.expect.p_success_max) + "\n";
+  }
+  for (const OutputExpectation& x : study.expect.outputs) {
+    out += "\n[[expect.output]]\noutput = " + toml_string(x.output) + "\nstatistic = " +
+           (x.statistic == StopStatistic::mean ? "\"mean\"" : "\"quantile\"") + "\n";
+    if (x.statistic == StopStatistic::quantile) out += "probability = " + toml_number(x.probability) + "\n";
+    if (x.has_min) out += "min = " + toml_number(x.min) + "\n";
+    if (x.has_max) out += "max = " + toml_number(x.max) + "\n";
   }
   for (const RankCorrelation& c : study.correlations) {
     out += "\n[[correlation]]\nfields = [" + toml_string(c.a) + ", " + toml_string(c.b) +

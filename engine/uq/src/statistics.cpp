@@ -12,6 +12,7 @@
 #include <string>
 
 #include <boost/math/distributions/normal.hpp>
+#include <boost/math/distributions/students_t.hpp>
 #include <boost/math/special_functions/beta.hpp>
 
 #include "h2vtol/models/error.hpp"
@@ -224,12 +225,16 @@ double QuantileSketch::quantile(double q) const {
   if (count_ == 0) return 0.0;
   if (q == 0.0) return min_;
   if (q == 1.0) return max_;
-  // Rank r = max(1, ceil(q n)), at most n; walk negatives (largest magnitude first), zeros,
-  // then positives. The result depends on the counts only, so merged and concatenated
-  // sketches agree bitwise.
+  // Rank r = max(1, ceil(q n)), at most n.
   const double n = static_cast<double>(count_);
-  const uint64_t rank =
-      std::min(count_, std::max<uint64_t>(1, static_cast<uint64_t>(std::ceil(q * n))));
+  return at_rank(std::min(count_, std::max<uint64_t>(1, static_cast<uint64_t>(std::ceil(q * n)))));
+}
+
+double QuantileSketch::at_rank(uint64_t rank) const {
+  if (count_ == 0) return 0.0;
+  rank = std::clamp<uint64_t>(rank, 1, count_);
+  // Walk negatives (largest magnitude first), zeros, then positives. The result depends on the
+  // counts only, so merged and concatenated sketches agree bitwise.
   uint64_t cumulative = 0;
   for (size_t i = negative_.counts.size(); i-- > 0;) {
     cumulative += negative_.counts[i];
@@ -303,6 +308,62 @@ Interval clopper_pearson_interval(uint64_t successes, uint64_t n, double confide
   const double hi =
       successes == n ? 1.0 : boost::math::ibeta_inv(k + 1.0, nn - k, 1.0 - alpha / 2.0, DoublePolicy());
   return {lo, hi};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Intervals of means and quantiles
+// ---------------------------------------------------------------------------------------------
+
+Interval t_interval(double mean, double std, uint64_t count, double confidence) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (count < 2) return {-kInf, kInf};
+  const double nn = static_cast<double>(count);
+  const boost::math::students_t_distribution<double, DoublePolicy> t(nn - 1.0);
+  const double half = boost::math::quantile(t, 1.0 - (1.0 - confidence) / 2.0) * std / std::sqrt(nn);
+  return {mean - half, mean + half};
+}
+
+Interval mean_interval(const Moments& m, double confidence) {
+  return t_interval(m.mean, m.std(), m.count, confidence);
+}
+
+// P(B <= k) = I_{1-p}(n - k, k + 1) = 1 - I_p(k + 1, n - k) (the regularised incomplete beta).
+double binomial_cdf(int64_t k, uint64_t n, double p) {
+  if (k < 0) return 0.0;
+  if (static_cast<uint64_t>(k) >= n) return 1.0;
+  if (p <= 0.0) return 1.0;
+  if (p >= 1.0) return 0.0;
+  const double kk = static_cast<double>(k);
+  return boost::math::ibetac(kk + 1.0, static_cast<double>(n) - kk, p, DoublePolicy());
+}
+
+RankInterval quantile_rank_interval(uint64_t n, double q, double confidence) {
+  const double tail = (1.0 - confidence) / 2.0;
+  const double nn = static_cast<double>(n);
+  // Start both searches at the normal approximation n q -+ z sqrt(n q (1 - q)), then step to
+  // the exact ranks (a few steps: the approximation is within a few ranks).
+  const double z = detail::normal_quantile(1.0 - tail);
+  const double sd = std::sqrt(nn * q * (1.0 - q));
+  auto clamp_rank = [&](double r) {
+    return static_cast<int64_t>(std::clamp(std::floor(r), 0.0, nn + 1.0));
+  };
+  // lo: the largest l in [0, n] with P(B <= l - 1) <= tail.
+  int64_t lo = clamp_rank(nn * q - z * sd);
+  while (lo > 0 && binomial_cdf(lo - 1, n, q) > tail) --lo;
+  while (lo < static_cast<int64_t>(n) && binomial_cdf(lo, n, q) <= tail) ++lo;
+  // hi: the smallest u in [1, n + 1] with P(B <= u - 1) >= 1 - tail.
+  int64_t hi = std::max<int64_t>(1, clamp_rank(nn * q + z * sd + 1.0));
+  while (hi <= static_cast<int64_t>(n) && binomial_cdf(hi - 1, n, q) < 1.0 - tail) ++hi;
+  while (hi > 1 && binomial_cdf(hi - 2, n, q) >= 1.0 - tail) --hi;
+  return {static_cast<uint64_t>(lo), static_cast<uint64_t>(hi)};
+}
+
+Interval quantile_interval(const QuantileSketch& sketch, double q, double confidence) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const uint64_t n = sketch.count();
+  if (n == 0) return {-kInf, kInf};
+  const RankInterval r = quantile_rank_interval(n, q, confidence);
+  return {r.lo == 0 ? -kInf : sketch.at_rank(r.lo), r.hi > n ? kInf : sketch.at_rank(r.hi)};
 }
 
 }  // namespace h2vtol

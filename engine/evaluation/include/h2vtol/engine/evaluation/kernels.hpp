@@ -66,6 +66,28 @@ class SampleKernel {
     (void)stride;
     return {1, status == SampleStatus::success ? uint64_t{1} : uint64_t{0}};
   }
+  // Adds the failure modes of the flights a stored row stands for to counts[kFailureBitCount]:
+  // the row's own bits (one flight), or a nested design's inner flights (its count columns; a
+  // design that did not size fails every one of its inner flights with its own modes).
+  virtual void add_failures(SampleStatus status, uint32_t failures, const double* outputs,
+                            size_t stride, uint64_t* counts) const {
+    (void)status;
+    (void)outputs;
+    (void)stride;
+    for (int bit = 0; bit < kFailureBitCount; ++bit) {
+      if (failures & (1u << bit)) ++counts[bit];
+    }
+  }
+  // Outputs [0, summarised_outputs()) get summary statistics; the rest (a nested design's inner
+  // failure counts) are stored columns only.
+  virtual int summarised_outputs() const { return static_cast<int>(outputs().size()); }
+  // Rows per reduction leaf: a run's statistics are reduced leaf by leaf in index order (each
+  // leaf's moments from its rows, then merged into the total), and its blocks are whole leaves,
+  // so the summary is bit-identical at any --chunk. 1 where a block may be a single sample.
+  virtual uint64_t reduction_leaf() const { return 1024; }
+  // Independent randomisations of the sampler (latin_hypercube, sobol): sample i belongs to
+  // replicate i mod replicates(); their spread gives the intervals. 1 for Monte Carlo.
+  virtual uint64_t replicates() const { return 1; }
 };
 
 // The kernel of a study's kind for a run of `samples` samples from `seed`. Throws InputError for

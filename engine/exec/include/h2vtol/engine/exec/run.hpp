@@ -32,6 +32,24 @@ struct OutputStatistics {
   std::string unit;
   Moments moments;        // over flown samples (status success or criteria_failed)
   QuantileSketch sketch;
+  std::vector<Moments> replicate_moments;  // [replicate] (latin_hypercube, sobol)
+};
+
+// How the P(success) interval was made (RunResult::p_success_ci95_method).
+enum class IntervalMethod {
+  wilson,                     // Monte Carlo: iid samples, Wilson score
+  student_t_over_designs,     // nested: Student t of the designs' p, widened to the pooled Wilson
+  student_t_over_replicates,  // latin_hypercube, sobol: Student t of the replicates' estimates
+};
+const char* interval_method_name(IntervalMethod m);
+
+// The run's statistics at one convergence checkpoint (every study.stop.every samples).
+struct ConvergencePoint {
+  uint64_t samples = 0;
+  double p_success = 0.0;
+  Interval p_success_ci95{0, 1};
+  double watched = 0.0;          // study.stop's output statistic (0 when none)
+  Interval watched_ci95{0, 0};
 };
 
 struct RunResult {
@@ -41,8 +59,13 @@ struct RunResult {
   int threads = 1;
   uint64_t successes = 0;   // status == success (nested: pooled inner flights)
   uint64_t trials = 0;      // samples (nested: inner flights flown in all)
-  Interval wilson{0, 1};
+  Interval wilson{0, 1};           // pooled binomial intervals (iid flights)
   Interval clopper_pearson{0, 1};
+  // The interval of P(success) this run reports and [expect] gates (see IntervalMethod).
+  Interval p_success_ci95{0, 1};
+  IntervalMethod p_success_ci95_method = IntervalMethod::wilson;
+  uint64_t replicates = 1;
+  std::vector<uint64_t> replicate_successes, replicate_trials;  // [replicate]
   std::array<uint64_t, kStatusCount> status_counts{};
   std::array<uint64_t, kFailureBitCount> failure_counts{};
   std::vector<OutputStatistics> outputs;
@@ -52,6 +75,12 @@ struct RunResult {
   uint64_t completed = 0;
   bool interrupted = false;
   uint64_t resumed_from = 0;
+  // study.stop: the run stopped at `completed` < samples because its target was met
+  // (stop_met), or ran all samples without meeting it (stop_needed: about how many it needs).
+  bool adaptive = false;
+  bool stop_met = false;
+  uint64_t stop_needed = 0;
+  std::vector<ConvergencePoint> convergence;
   bool has_nominal = false;
   SizingResult nominal{};   // reliability: the nominal design
   double p_success() const { return trials ? static_cast<double>(successes) / static_cast<double>(trials) : 0.0; }
@@ -86,12 +115,22 @@ class RunSink {
   virtual void continue_at(uint64_t first) = 0;
 };
 
+// The 95 % interval of output k's mean (Student t; over replicates for latin_hypercube, sobol),
+// of its q-quantile (order statistics), and of failure mode `bit`'s share of the flights (Wilson).
+Interval output_mean_interval(const RunResult& r, int k);
+Interval output_quantile_interval(const RunResult& r, int k, double q);
+Interval failure_share_interval(const RunResult& r, int bit);
+double failure_share(const RunResult& r, int bit);
+// The index of the summarised output `name` in r.outputs, or -1.
+int find_output(const RunResult& r, const std::string& name);
+
 // Runs the study. Throws InputError for a study that cannot run (kind sizing, a nominal design
 // that does not converge, bad options), or for a resumed file whose rows this build does not
 // reproduce (its last stored row is evaluated again and compared bit for bit).
 RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink = nullptr);
 
-// Whether the study's [expect] holds for the result (message says what failed).
+// Whether the study's [expect] holds (P(success) by p_success_ci95, [[expect.output]] by the
+// output statistic's interval) for the result (message says what failed).
 bool check_expectations(const Study& study, const RunResult& result, std::string* message);
 
 }  // namespace h2vtol

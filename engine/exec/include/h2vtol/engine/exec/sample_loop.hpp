@@ -34,6 +34,13 @@ class SampleLoop {
   uint64_t run(uint64_t samples, uint64_t block, const BlockFunction& compute,
                const BlockFunction& consume, uint64_t begin = 0,
                const std::atomic<bool>* stop = nullptr) const;
+  // The same with the blocks given by `block_end(first)`: the end (> first, <= samples) of the
+  // block that starts at `first`. `halt` (set by a consume, e.g. an adaptive stop) also stops
+  // the loop; blocks already in flight are still consumed.
+  using BlockEnd = std::function<uint64_t(uint64_t first)>;
+  uint64_t run(uint64_t samples, const BlockEnd& block_end, const BlockFunction& compute,
+               const BlockFunction& consume, uint64_t begin, const std::atomic<bool>* stop,
+               const std::atomic<bool>* halt) const;
 
   // Runs `f` inside this loop's arena (its thread count), e.g. a parallel pre-draw.
   void execute(const std::function<void()>& f) const;

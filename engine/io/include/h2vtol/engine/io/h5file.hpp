@@ -72,13 +72,17 @@ class H5ResultWriter {
   void root_uint64_attribute(const std::string& name, uint64_t value);  // creates or rewrites
   // A float64 dataset at an absolute path ("/summary/p_success"), groups created as needed,
   // with optional string attributes {name, value, ...} and an optional float64 array attribute.
+  // `columns` > 0: a 2-D dataset [values.size() / columns][columns] (row-major).
   void dataset(const std::string& path, const std::vector<double>& values,
                const std::vector<std::string>& string_attrs = {},
                const std::string& array_attr_name = "",
-               const std::vector<double>& array_attr = {});
+               const std::vector<double>& array_attr = {}, size_t columns = 0);
   void dataset_u64(const std::string& path, const std::vector<uint64_t>& values,
                    const std::vector<std::string>& names_attr = {});
 
+  // An adaptive run that stopped early: writes the staged rows, then shrinks every row dataset
+  // to `rows` (<= samples) rows and records them in /progress/completed_rows.
+  void truncate_rows(uint64_t rows);
   // Closes the file and renames it onto the final path. Throws on failure.
   void commit();
   // Writes the staged rows and the checkpoint, closes the temporary and keeps it (an
@@ -126,6 +130,9 @@ class H5FileWriter {
   void attr(const std::string& object, const std::string& name, double value);
   void attr_u64(const std::string& object, const std::string& name, uint64_t value);
 
+  // An adaptive run that stopped early: writes the staged rows, then shrinks every row dataset
+  // to `rows` (<= samples) rows and records them in /progress/completed_rows.
+  void truncate_rows(uint64_t rows);
   // Closes the file and renames it onto the final path. Throws on failure.
   void commit();
 

@@ -33,6 +33,8 @@ enum class StudyKind { sizing, design_space, reliability, nested, transition };
 // or the aircraft as built ([as_built], models/analysis.hpp).
 enum class NominalDesignChoice { sized, as_built };
 
+enum class StopStatistic { mean, quantile };
+
 struct RunParams {
   StudyKind kind = StudyKind::sizing;
   NominalDesignChoice nominal_design = NominalDesignChoice::sized;
@@ -40,6 +42,13 @@ struct RunParams {
   int seed = 1;
   SamplerKind sampler = SamplerKind::monte_carlo;
   int inner_samples = 1000;  // nested: reliability samples per design
+  // [study.stop]: adaptive stopping (study.samples is then the most samples a run takes). The run
+  // stops at the first checkpoint (every stop_every samples) where every target given holds.
+  double stop_p_success_half_width = 0.0;  // 0: none
+  double stop_relative_half_width = 0.0;   // of study_stop_output's statistic; 0: none
+  StopStatistic stop_statistic = StopStatistic::mean;
+  double stop_probability = 0.5;           // the quantile's probability (statistic quantile)
+  int stop_every = 4096;
 };
 
 // Coefficients of eq. (52): a preset's published fit (the AeroStak 200 W, or the Horizon H-series
@@ -154,7 +163,21 @@ struct RankCorrelation {
 };
 
 // [expect]: checks `h2vtol run` makes against the 95 % interval of the probability of success.
+// [[expect.output]]: a statistic of an output whose 95 % interval must lie within [min, max]
+// (a lower end >= min, an upper end <= max).
+struct OutputExpectation {
+  std::string output;
+  StopStatistic statistic = StopStatistic::mean;
+  double probability = 0.5;  // statistic quantile
+  bool has_min = false;
+  double min = 0.0;
+  bool has_max = false;
+  double max = 0.0;
+  int line = 0;
+};
+
 struct Expectations {
+  std::vector<OutputExpectation> outputs;
   bool has_p_success_min = false;
   double p_success_min = 0.0;  // passes when the interval's lower end is >= this
   bool has_p_success_max = false;
@@ -167,6 +190,7 @@ struct Study : ModelParams {
   std::vector<SampledField> sampled;        // in file order
   std::vector<RankCorrelation> correlations;
   Expectations expect;
+  std::string stop_output;                  // study.stop.output ("" when none)
   OptimizeSpec optimize;                    // [optimize] (h2vtol optimize)
   // storage.gravimetric_density was not given: it follows the (possibly sampled) preset.
   bool gravimetric_density_from_preset = true;

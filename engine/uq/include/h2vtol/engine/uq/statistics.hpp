@@ -43,6 +43,9 @@ class QuantileSketch {
   // q in [0, 1]; for an empty sketch returns 0. The value v with rank ceil(q n) (q = 0: min,
   // q = 1: max), to within the relative accuracy above, clamped into [min, max].
   double quantile(double q) const;
+  // The value of the order statistic of rank r in [1, count()], to within
+  // the relative accuracy above: quantile(q) is at_rank(max(1, ceil(q n))).
+  double at_rank(uint64_t rank) const;
 
  private:
   // Counts of magnitude keys (bits of |x| >> 43) over the dense range [lo, lo + size).
@@ -69,5 +72,27 @@ struct Interval {
 };
 Interval wilson_interval(uint64_t successes, uint64_t n, double confidence = 0.95);
 Interval clopper_pearson_interval(uint64_t successes, uint64_t n, double confidence = 0.95);
+
+// Student t interval of a mean (central limit theorem): mean +- t_{n-1, 1-alpha/2} s / sqrt(n).
+// Fewer than two values: (-inf, +inf) (no spread, no interval).
+Interval mean_interval(const Moments& m, double confidence = 0.95);
+// The same from R estimates (replicates, designs): their mean +- t_{R-1} s / sqrt(R).
+Interval t_interval(double mean, double std, uint64_t count, double confidence = 0.95);
+
+// Distribution-free interval of the q-quantile from order statistics: ranks [lo, hi] (1-based)
+// such that P(X_(lo) <= xi_q <= X_(hi)) >= confidence for any continuous distribution, from
+// B ~ Binomial(n, q): lo the largest rank with P(B <= lo - 1) <= alpha / 2, hi the smallest with
+// P(B <= hi - 1) >= 1 - alpha / 2. lo = 0 (no lower bound) or hi = n + 1 (no upper bound) when n
+// is too small for the tail.
+struct RankInterval {
+  uint64_t lo;
+  uint64_t hi;
+};
+RankInterval quantile_rank_interval(uint64_t n, double q, double confidence = 0.95);
+// Those order statistics' values in the sketch; a missing end is -inf / +inf.
+Interval quantile_interval(const QuantileSketch& sketch, double q, double confidence = 0.95);
+
+// P(B <= k) for B ~ Binomial(n, p) (0 for k < 0, 1 for k >= n).
+double binomial_cdf(int64_t k, uint64_t n, double p);
 
 }  // namespace h2vtol
