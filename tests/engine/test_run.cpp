@@ -157,23 +157,32 @@ TEST(Run, LatinHypercubeAndSobolBeatMonteCarloOnASmoothMean) {
 }
 
 TEST(Run, LatinHypercubeStratifiesEveryDimension) {
+  // study.replicates = 8 (the default): sample i is point i / 8 of replicate i % 8, each
+  // replicate a Latin hypercube of n = 1000 / 8 = 125 points, hitting each of its 125 strata
+  // once in every dimension.
   const Study s = seed_study("kind = \"reliability\"\nsampler = \"latin_hypercube\"\n",
                              "[fuel_cell]\nefficiency = { dist = \"uniform\", min = 0.01, max = 1 }\n"
                              "[rotor]\nfigure_of_merit = { dist = \"uniform\", min = 0.01, max = 1 }\n");
   const uint64_t n = 1000;
   const StudySampler sampler(s, {0, 1}, n, 5);
-  std::vector<int> hits0(n, 0), hits1(n, 0);
+  ASSERT_EQ(sampler.replicates(), 8u);
+  const uint64_t r = sampler.replicates(), points = n / r;
+  std::vector<std::vector<int>> hits0(r, std::vector<int>(points, 0)), hits1 = hits0;
   for (uint64_t i = 0; i < n; ++i) {
     double v[2];
     sampler.draw(i, v);
-    // uniform(a, 1) with a ~ 0: stratum = floor((v - a) / (1 - a) * n)
-    const auto stratum = [&](double x) { return static_cast<size_t>((x - 0.01) / (1 - 0.01) * n); };
-    ++hits0[std::min<size_t>(stratum(v[0]), n - 1)];
-    ++hits1[std::min<size_t>(stratum(v[1]), n - 1)];
+    // uniform(a, 1) with a ~ 0: stratum = floor((v - a) / (1 - a) * points)
+    const auto stratum = [&](double x) {
+      return std::min<size_t>(static_cast<size_t>((x - 0.01) / (1 - 0.01) * points), points - 1);
+    };
+    ++hits0[i % r][stratum(v[0])];
+    ++hits1[i % r][stratum(v[1])];
   }
-  for (uint64_t k = 0; k < n; ++k) {
-    EXPECT_EQ(hits0[k], 1) << k;
-    EXPECT_EQ(hits1[k], 1) << k;
+  for (uint64_t q = 0; q < r; ++q) {
+    for (uint64_t k = 0; k < points; ++k) {
+      EXPECT_EQ(hits0[q][k], 1) << "replicate " << q << " stratum " << k;
+      EXPECT_EQ(hits1[q][k], 1) << "replicate " << q << " stratum " << k;
+    }
   }
 }
 

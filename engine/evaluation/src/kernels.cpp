@@ -155,7 +155,7 @@ class NestedKernel final : public SampleKernel {
     if (flown(r.status)) {
       NominalDesign design{p, {}, r.outputs[static_cast<int>(Output::hydrogen_loaded_kg)]};
       const StudySampler sampler(study_, flight_fields_, inner,
-                                 stream_key(seed_, kStreamInner, index));
+                                 stream_key(seed_, kStreamInner, index), 1);
       ScratchValues scratch(sampler.dimensions());
       double* v = scratch.data();
       for (uint64_t i = 0; i < inner; ++i) {

@@ -5,16 +5,24 @@
 
 #include "h2vtol/engine/study/fields.hpp"
 #include "h2vtol/engine/uq/distributions.hpp"
+#include "h2vtol/models/error.hpp"
 #include "h2vtol/models/storage.hpp"
 
 namespace h2vtol {
+namespace {
 
-StudySampler::StudySampler(const Study& study, std::vector<int> fields, uint64_t samples,
-                           uint64_t seed)
-    : study_(study),
-      fields_(std::move(fields)),
-      sampler_(study.run.sampler, seed, samples, static_cast<int>(fields_.size())) {
-  // Correlated fields among those drawn here.
+std::string source_of(const Study& study) {
+  return study.source_path.empty() ? std::string("study") : study.source_path;
+}
+
+struct Correlated {
+  GaussianCopula copula;           // over the positions, among `fields`, of the correlated ones
+  std::vector<std::string> names;  // their paths
+};
+
+// The correlated fields among `fields` and the Pearson correlation of their normal scores,
+// r = 2 sin(pi rho_s / 6) for each rank correlation rho_s of the study (copula.hpp).
+Correlated correlated_fields(const Study& study, const std::vector<int>& fields) {
   std::vector<std::string> names;
   for (const RankCorrelation& c : study.correlations) {
     for (const std::string& n : {c.a, c.b}) {
@@ -22,15 +30,19 @@ StudySampler::StudySampler(const Study& study, std::vector<int> fields, uint64_t
     }
   }
   auto local_index = [&](const std::string& path) {
-    for (size_t k = 0; k < fields_.size(); ++k) {
-      if (study.sampled[fields_[k]].path == path) return static_cast<int>(k);
+    for (size_t k = 0; k < fields.size(); ++k) {
+      if (study.sampled[static_cast<size_t>(fields[k])].path == path) return static_cast<int>(k);
     }
     return -1;
   };
+  Correlated out;
   std::vector<int> correlated;
   for (const std::string& n : names) {
     const int k = local_index(n);
-    if (k >= 0) correlated.push_back(k);
+    if (k >= 0) {
+      correlated.push_back(k);
+      out.names.push_back(n);
+    }
   }
   const int m = static_cast<int>(correlated.size());
   if (m > 1) {
@@ -45,8 +57,46 @@ StudySampler::StudySampler(const Study& study, std::vector<int> fields, uint64_t
                                       correlated.begin());
       r(ia, ib) = r(ib, ia) = spearman_to_pearson(c.rank);
     }
-    copula_ = GaussianCopula(std::move(correlated), r);  // positive definite: the loader checks
+    out.copula = GaussianCopula(std::move(correlated), r);  // positive definite: the loader checks
+  } else {
+    out.names.clear();
   }
+  return out;
+}
+
+Sampler make_sampler(const Study& study, const std::vector<int>& fields, uint64_t samples,
+                     uint64_t seed, uint64_t replicates) {
+  const Correlated c = correlated_fields(study, fields);
+  const uint64_t r = replicates == StudySampler::kStudyReplicates
+                         ? static_cast<uint64_t>(std::max(study.run.replicates, 1))
+                         : replicates;
+  const uint64_t m = static_cast<uint64_t>(c.names.size());
+  if (study.run.sampler == SamplerKind::latin_hypercube && m > 0 &&
+      std::max<uint64_t>(samples, 1) > Sampler::kMaxStratumTable / m) {
+    std::string list;
+    for (const std::string& n : c.names) list += (list.empty() ? "" : ", ") + n;
+    throw InputError("study.samples",
+                     source_of(study) + ": study.sampler = \"latin_hypercube\" with the " +
+                         std::to_string(m) + " correlated fields " + list +
+                         " stores an Iman-Conover stratum table of study.samples x " +
+                         std::to_string(m) + " entries, at most 2^27 = " +
+                         std::to_string(Sampler::kMaxStratumTable) + " (study.samples = " +
+                         std::to_string(samples) + "): lower study.samples or use sobol");
+  }
+  try {
+    return Sampler(study.run.sampler, seed, samples, static_cast<int>(fields.size()), r, c.copula);
+  } catch (const InputError& e) {
+    throw InputError(e.field(), source_of(study) + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+StudySampler::StudySampler(const Study& study, std::vector<int> fields, uint64_t samples,
+                           uint64_t seed, uint64_t replicates)
+    : study_(study),
+      fields_(std::move(fields)),
+      sampler_(make_sampler(study, fields_, samples, seed, replicates)) {
   for (size_t k = 0; k < fields_.size(); ++k) {
     if (study.sampled[fields_[k]].path == "storage.preset") preset_field_ = static_cast<int>(k);
   }
@@ -56,8 +106,7 @@ void StudySampler::draw(uint64_t index, double* values) const {
   const int d = dimensions();
   ScratchValues scratch(d);
   double* point = scratch.data();
-  sampler_.uniforms(index, point);
-  copula_.apply(point);
+  sampler_.uniforms(index, point);  // correlated already
   for (int k = 0; k < d; ++k) values[k] = quantile(study_.sampled[fields_[k]].distribution, point[k]);
 }
 

@@ -75,6 +75,9 @@ const std::vector<FieldSpec>& table() {
                 "plain Monte Carlo (Boost.Random), Latin hypercube, or scrambled Sobol"),
       H2_INT("study.inner_samples", run.inner_samples, range(1, false, 100000000, false),
              "nested: reliability samples flown per sampled design"),
+      H2_INT("study.replicates", run.replicates, range(2, false, 1024, false),
+             "latin_hypercube, sobol: independent randomisations whose spread gives the interval "
+             "(sample i belongs to replicate i mod R)"),
       H2_CHOICE("study.nominal_design", run.nominal_design, NominalDesignChoice,
                 (SV{"sized", "as_built"}),
                 "reliability, transition: the nominal design sized from the mission, or the "

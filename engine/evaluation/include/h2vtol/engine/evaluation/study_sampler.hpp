@@ -1,7 +1,8 @@
 #pragma once
-// A study's sampled fields drawn for a sample index: the uniform point of the study's sampler,
-// the Gaussian copula of its rank correlations, the inverse CDFs, and the values applied to a
-// parameter copy.
+// A study's sampled fields drawn for a sample index: the uniform point of the study's sampler
+// (with its rank correlations: a Gaussian copula for monte_carlo and sobol, an Iman-Conover
+// rearrangement of the strata for latin_hypercube), the inverse CDFs, and the values applied to
+// a parameter copy.
 #include <cstdint>
 #include <vector>
 
@@ -11,15 +12,24 @@
 
 namespace h2vtol {
 
-// The sampled fields of a study, their sampler, their rank correlations (Gaussian copula), and
-// the mapping from a sample index to field values.
+// The sampled fields of a study, their sampler, their rank correlations, and the mapping from a
+// sample index to field values.
 class StudySampler {
  public:
+  static constexpr uint64_t kStudyReplicates = 0;
+
   // `fields`: indices into study.sampled that this sampler draws (e.g. only the design stage).
-  // `seed_stream` separates the streams of a nested study's outer and inner samples.
-  StudySampler(const Study& study, std::vector<int> fields, uint64_t samples, uint64_t seed);
+  // `seed`: the stream (a nested study's inner samples take a key of the outer index).
+  // `replicates`: R of the sampler (kStudyReplicates: study.run.replicates; a nested study's
+  // inner sampler, whose p_success takes a Wilson interval, passes 1). Throws InputError naming
+  // study.source_path when the sampler cannot be built (a Latin hypercube whose `samples` is not
+  // a multiple of R, or whose stratum table would be too large).
+  StudySampler(const Study& study, std::vector<int> fields, uint64_t samples, uint64_t seed,
+               uint64_t replicates = kStudyReplicates);
 
   int dimensions() const { return static_cast<int>(fields_.size()); }
+  // Sample i belongs to replicate i % replicates() (1 for monte_carlo: iid samples).
+  uint64_t replicates() const { return sampler_.replicates(); }
   // values[k] = the k-th field's value for sample `index` (a choice field: the choice index).
   void draw(uint64_t index, double* values) const;
   // Applies drawn values to a parameter copy. Returns false when a value lies outside its
@@ -30,9 +40,7 @@ class StudySampler {
  private:
   const Study& study_;
   std::vector<int> fields_;
-  Sampler sampler_;
-  // The Gaussian copula of the correlated fields among those drawn here.
-  GaussianCopula copula_;
+  Sampler sampler_;  // with the correlations of the fields drawn here
   int preset_field_ = -1;  // index into fields_ of storage.preset, when sampled
 };
 

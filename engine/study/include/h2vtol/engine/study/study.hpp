@@ -40,6 +40,7 @@ struct RunParams {
   int seed = 1;
   SamplerKind sampler = SamplerKind::monte_carlo;
   int inner_samples = 1000;  // nested: reliability samples per design
+  int replicates = 8;        // sobol, latin_hypercube: sample i belongs to replicate i % R
 };
 
 // Coefficients of eq. (52): a preset's published fit (the AeroStak 200 W, or the Horizon H-series

@@ -22,6 +22,10 @@ class GaussianCopula {
   GaussianCopula(std::vector<int> dimensions, const Eigen::MatrixXd& pearson);
 
   bool empty() const { return dimensions_.empty(); }
+  // The positions of the correlated coordinates, and L with L L^T = the Pearson matrix (the
+  // target of the Iman-Conover rearrangement of a Latin hypercube, iman_conover.hpp).
+  const std::vector<int>& dimensions() const { return dimensions_; }
+  const Eigen::MatrixXd& cholesky() const { return cholesky_; }
   // Replaces the correlated coordinates of `point` (each in (0, 1)) by their correlated values,
   // each kept inside [2^-53, 1 - 2^-53].
   void apply(double* point) const;

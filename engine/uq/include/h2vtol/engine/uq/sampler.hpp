@@ -1,7 +1,14 @@
 #pragma once
 // Samplers: the d-dimensional uniform point of sample i depends only on (seed, i) -- and, for
-// Latin hypercube, on the sample count N, which is part of the study -- so a sample's values do
-// not depend on the thread count, the chunking or the process that draws it.
+// Latin hypercube, on the sample count N and the replicate count R, which are part of the study
+// -- so a sample's values do not depend on the thread count, the chunking or the process that
+// draws it.
+//
+// Randomised quasi-Monte Carlo (sobol, latin_hypercube) in R independent replicates: sample i
+// belongs to replicate r = i mod R and is point j = i / R of that replicate's own independently
+// randomised design (Owen, "Monte Carlo theory, methods and examples", ch. 17: the R replicate
+// estimates are iid and unbiased, so a Student t interval on R - 1 degrees of freedom covers the
+// mean; the spread of the samples themselves says nothing about the error of a QMC mean).
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -9,6 +16,7 @@
 #include <boost/random/sobol.hpp>
 #include <tbb/enumerable_thread_specific.h>
 
+#include "h2vtol/engine/uq/copula.hpp"
 #include "h2vtol/numerics/random.hpp"
 
 namespace h2vtol {
@@ -32,28 +40,54 @@ class ScratchValues {
 
 class Sampler {
  public:
-  // `samples`: N of the study (Latin hypercube strata); `dimensions`: sampled fields.
-  Sampler(SamplerKind kind, uint64_t seed, uint64_t samples, int dimensions);
+  // The most Iman-Conover stratum table entries (samples x correlated dimensions, 4 bytes each:
+  // 512 MiB) a Latin hypercube with correlated dimensions may store.
+  static constexpr uint64_t kMaxStratumTable = uint64_t{1} << 27;
 
-  // Fills u[0..dimensions) with the point of sample `index`, each in (0, 1).
+  // `samples`: N of the study (Latin hypercube strata); `dimensions`: sampled fields;
+  // `replicates`: R independent randomisations (sobol, latin_hypercube; ignored by monte_carlo);
+  // `correlation`: the Gaussian copula of the correlated coordinates (empty: none). Monte Carlo
+  // and Sobol apply it to each point; Latin hypercube instead rearranges its strata by
+  // Iman-Conover, so that each correlated marginal keeps one point per stratum.
+  // Throws InputError (field "study.samples") for a Latin hypercube whose N is not a multiple of
+  // R, whose N / R is below 2 (R > 1), or whose stratum table would exceed kMaxStratumTable; and
+  // (field "study.replicates") for replicates == 0.
+  Sampler(SamplerKind kind, uint64_t seed, uint64_t samples, int dimensions, uint64_t replicates,
+          const GaussianCopula& correlation = {});
+
+  // Fills u[0..dimensions) with the point of sample `index`, each in [2^-53, 1 - 2^-53], with
+  // 53 random bits (the Sobol integers carry 32, jittered below), correlated if asked.
   void uniforms(uint64_t index, double* u) const;
 
   int dimensions() const { return dimensions_; }
   SamplerKind kind() const { return kind_; }
+  // R: sample i belongs to replicate i % replicates() (1 for Monte Carlo, whose samples are iid;
+  // for sobol min(R, N), so that no replicate is empty).
+  uint64_t replicates() const { return replicates_; }
 
  private:
-  // Keyed pseudo-random permutation of [0, samples) (Feistel network with cycle walking):
-  // Latin hypercube strata without storing N indices per dimension.
-  uint64_t permute(uint64_t index, int dimension) const;
+  // Keyed pseudo-random permutation of [0, n) (Feistel network with cycle walking): Latin
+  // hypercube strata without storing n indices per dimension. `key` picks the permutation.
+  uint64_t permute(uint64_t index, uint64_t key) const;
 
   SamplerKind kind_;
   uint64_t seed_;
   uint64_t samples_;
+  uint64_t replicates_ = 1;
+  uint64_t points_ = 1;               // n = N / R: points per Latin hypercube replicate
   int dimensions_;
-  int bits_ = 1;                      // Feistel width: 2^bits_ >= N > 2^(bits_ - 1)
-  std::vector<double> sobol_shift_;   // Cranley-Patterson rotation per dimension
+  int bits_ = 1;                      // Feistel width: 2^bits_ >= n > 2^(bits_ - 1)
+  GaussianCopula copula_;             // applied by monte_carlo and sobol
+  // Latin hypercube with correlated dimensions: correlated_slot_[d] = the dimension's column in
+  // the Iman-Conover stratum table (-1: independent, by the Feistel permutation), and
+  // strata_[(r * n + j) * m + a] = the stratum of replicate r's point j in column a.
+  std::vector<int> correlated_slot_;
+  int correlated_ = 0;                // m
+  std::vector<uint32_t> strata_;
   // One Sobol engine per thread (building its direction tables per sample would dominate).
-  std::unique_ptr<tbb::enumerable_thread_specific<boost::random::sobol>> sobol_;
+  using SobolEngine = boost::random::sobol_engine<uint32_t, 32, boost::random::default_sobol_table>;
+  std::unique_ptr<tbb::enumerable_thread_specific<SobolEngine>> sobol_;
+  std::vector<uint32_t> owen_keys_;   // Sobol: per (replicate, dimension)
 };
 
 }  // namespace h2vtol
