@@ -173,7 +173,7 @@ TEST(Run, LatinHypercubeStratifiesEveryDimension) {
     sampler.draw(i, v);
     // uniform(a, 1) with a ~ 0: stratum = floor((v - a) / (1 - a) * points)
     const auto stratum = [&](double x) {
-      return std::min<size_t>(static_cast<size_t>((x - 0.01) / (1 - 0.01) * points), points - 1);
+      return std::min<size_t>(static_cast<size_t>((x - 0.01) / (1 - 0.01) * static_cast<double>(points)), points - 1);
     };
     ++hits0[i % r][stratum(v[0])];
     ++hits1[i % r][stratum(v[1])];

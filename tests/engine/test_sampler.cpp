@@ -242,7 +242,9 @@ void check_iman_conover(const std::vector<std::vector<double>>& rank, uint64_t n
       }
       // An independent dimension stays uncorrelated: sd of a rank correlation of independent
       // columns is 1 / sqrt(n - 1) = 0.022 at n = 2000; 5 of them (Iman-Conover leaves it alone).
-      if (n >= 1000) EXPECT_NEAR(pearson(strata[static_cast<size_t>(positions[a])], strata[0]), 0.0, 0.11);
+      if (n >= 1000) {
+        EXPECT_NEAR(pearson(strata[static_cast<size_t>(positions[a])], strata[0]), 0.0, 0.11);
+      }
     }
   }
 }
