@@ -49,6 +49,7 @@ struct RunParams {
   StopStatistic stop_statistic = StopStatistic::mean;
   double stop_probability = 0.5;           // the quantile's probability (statistic quantile)
   int stop_every = 4096;
+  int replicates = 8;        // sobol, latin_hypercube: sample i belongs to replicate i % R
 };
 
 // Coefficients of eq. (52): a preset's published fit (the AeroStak 200 W, or the Horizon H-series
