@@ -16,6 +16,9 @@ namespace h2vtol::cli {
 namespace {
 
 constexpr int kExitNoFeasibleDesign = 3;
+// The out-of-sample check missed the target: the pooled Wilson upper bound of the check seeds
+// lies below it (README.md, "Exit codes"). No feasible design (3) takes precedence.
+constexpr int kExitCheckFailed = 7;
 
 }  // namespace
 
@@ -33,6 +36,9 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
   c.app->add_option("--check-samples", c.check_samples,
                     "samples of the out-of-sample check (default: optimize.check_samples)")
       ->check(CLI::Range(uint64_t{1}, uint64_t{10000000}));
+  c.app->add_option("--check-seeds", c.check_seeds,
+                    "independent seeds of the out-of-sample check (default: optimize.check_seeds)")
+      ->check(CLI::Range(kCheckSeedsMin, kCheckSeedsMax));
   c.app->add_option("--out", c.out, "results file (default results/<study.name>_optimize.h5)");
   c.app->add_flag("--force", c.force, "overwrite an existing results file");
   c.app->add_flag("--no-write", c.no_write, "write no file (report only)");
@@ -62,6 +68,7 @@ int run_optimize_command(const OptimizeCommand& c) {
   options.threads = c.threads;
   options.max_evaluations = c.max_evaluations;
   options.check_samples = c.check_samples;
+  options.check_seeds = c.check_seeds;
   if (!c.quiet) {
     options.on_evaluation = [&study](const Evaluation& e) {
       std::fputs(optimize_evaluation_line(study, e).c_str(), stderr);
@@ -77,6 +84,13 @@ int run_optimize_command(const OptimizeCommand& c) {
   if (!result.feasible) {
     std::cerr << c.study_path << ": " << result.message << "\n";
     return kExitNoFeasibleDesign;
+  }
+  if (result.has_check && result.check_verdict == CheckVerdict::missed) {
+    std::cerr << c.study_path << ": the out-of-sample check missed the target: pooled P(success) "
+              << "Wilson 95 % interval [" << exact_number_text(result.check_wilson.lo) << ", "
+              << exact_number_text(result.check_wilson.hi) << "] lies below p_success min = "
+              << exact_number_text(p_success_target(study.optimize)) << "\n";
+    return kExitCheckFailed;
   }
   return 0;
 }

@@ -17,6 +17,7 @@ struct OptimizeCommand {
   int threads = 0;
   int max_evaluations = 0;
   uint64_t check_samples = 0;
+  int check_seeds = 0;       // 0: optimize.check_seeds
   std::string out;
   bool force = false;
   bool no_write = false;
@@ -27,7 +28,8 @@ struct OptimizeCommand {
 void add_optimize_command(CLI::App& app, OptimizeCommand& command);
 
 // Runs it: 0 a feasible design was found, 3 none is feasible within the bounds (the least
-// infeasible design is reported and written). Throws h2vtol::InputError for bad input (exit 2).
+// infeasible design is reported and written), 7 the design is feasible in-sample but the
+// out-of-sample check missed the target (pooled Wilson upper bound below it). Throws h2vtol::InputError for bad input (exit 2).
 int run_optimize_command(const OptimizeCommand& command);
 
 }  // namespace h2vtol::cli

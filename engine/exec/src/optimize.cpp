@@ -6,6 +6,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <boost/math/distributions/binomial.hpp>
+#include <boost/math/distributions/normal.hpp>
+
 #include <algorithm>
 #include <cstring>
 #include <unordered_map>
@@ -23,6 +26,7 @@
 #include "h2vtol/engine/exec/tsan.hpp"
 #include "h2vtol/engine/study/fields.hpp"
 #include "h2vtol/models/error.hpp"
+#include "h2vtol/numerics/random.hpp"
 
 namespace h2vtol {
 
@@ -79,7 +83,157 @@ MeanStd mean_std(const std::vector<double>& v) {
   return m;
 }
 
+// The two-sided (1 - alpha) normal quantile z of the Wilson interval (1.959963984540054 at 95 %).
+double wilson_z() {
+  static const double z =
+      boost::math::quantile(boost::math::normal_distribution<double>(), 1.0 - (1.0 - kChanceConfidence) / 2.0);
+  return z;
+}
+
+// The check seeds' stream in stream_key (numerics/random.hpp): apart from the sampler's and the
+// kernels' small stream numbers ("check" in ASCII).
+constexpr uint64_t kStreamCheckSeed = 0x636865636bull;
+
+// Rounding of 1 - target in the closed forms below (0.9 is 0.9 - 2e-17 in binary: 3 / (1 - 0.9)
+// computes as 30.000000000000007, whose ceiling would ask one sample too many).
+constexpr double kRoundingSlack = 1e-12;
+
 }  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// The chance constraint's bound
+
+// Wilson (1927): the 95 % interval is {p : (p_hat - p)^2 <= z^2 p (1 - p) / n}, whose lower root
+//   L = (p_hat + z^2 / (2n) - z sqrt(p_hat (1 - p_hat) / n + z^2 / (4 n^2))) / (1 + z^2 / n)
+// (statistics.cpp's wilson_interval, here for a real p_hat).
+double wilson_lower_bound(double p, double n) {
+  const double z = wilson_z();
+  const double z2 = z * z;
+  const double lo = (p + z2 / (2.0 * n) - z * std::sqrt(p * (1.0 - p) / n + z2 / (4.0 * n * n))) /
+                    (1.0 + z2 / n);
+  return std::clamp(lo, 0.0, 1.0);
+}
+
+// The inverse of the lower root: L = target solves (p_hat - target)^2 = z^2 target (1 - target) / n
+// with p_hat >= target, so p* = target + z sqrt(target (1 - target) / n). wilson_lower_bound is
+// increasing in p_hat, so wilson_lower(k, n) >= target exactly when k / n >= p*.
+double wilson_required_level(double target, double n) {
+  return target + wilson_z() * std::sqrt(target * (1.0 - target) / n);
+}
+
+// Order-statistic (distribution-free) bound: under H0 "P(fail) >= 1 - target" the failure count
+// F ~ Binomial(n, q >= 1 - target) has P(F <= k) <= P(Binomial(n, 1 - target) <= k) (the cdf
+// falls as q grows); so "F <= k" with that cdf <= 0.05 rejects H0 at 95 %: the true failure
+// probability is below 1 - target. k is the largest such count, found by bisection (the cdf
+// rises with k); -1 when P(F <= 0) = target^n > 0.05.
+int64_t order_statistic_failures(double target, uint64_t n) {
+  const double alpha = 1.0 - kChanceConfidence;
+  const boost::math::binomial_distribution<double> failures(static_cast<double>(n), 1.0 - target);
+  auto cdf = [&](int64_t k) { return boost::math::cdf(failures, static_cast<double>(k)); };
+  if (cdf(0) > alpha) return -1;
+  int64_t lo = 0, hi = static_cast<int64_t>(n);  // cdf(lo) <= alpha; cdf(n) = 1 > alpha
+  while (hi - lo > 1) {
+    const int64_t mid = lo + (hi - lo) / 2;
+    (cdf(mid) <= alpha ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+uint64_t chance_min_samples(double target, ChanceBound bound) {
+  const double q = 1.0 - target;
+  const double z2 = wilson_z() * wilson_z();
+  // Whether n resolves the target (zero failures suffice), and the closed-form first guess.
+  std::function<bool(double)> ok;
+  double guess = 1.0;
+  switch (bound) {
+    case ChanceBound::none:  // rule of three: zero failures in n show P(fail) <= 3 / n at 95 %
+      guess = 3.0 / q;
+      ok = [q](double n) { return 3.0 / n <= q * (1.0 + kRoundingSlack); };
+      break;
+    case ChanceBound::wilson_lower:  // wilson_lower(n, n) = n / (n + z^2) >= target
+      guess = z2 * target / q;
+      ok = [=](double n) { return n / (n + z2) >= target * (1.0 - kRoundingSlack * q); };
+      break;
+    case ChanceBound::order_statistic:  // target^n <= 0.05: n >= ln 0.05 / ln target
+      guess = std::log(1.0 - kChanceConfidence) / std::log(target);
+      ok = [=](double n) { return n * std::log(target) <= std::log(1.0 - kChanceConfidence) * (1.0 - kRoundingSlack); };
+      break;
+  }
+  if (!(guess < 1e18)) return std::numeric_limits<uint64_t>::max();
+  double n = std::max(1.0, std::ceil(guess * (1.0 - kRoundingSlack)));
+  for (int step = 0; step < 4 && !ok(n); ++step) n += 1.0;            // the smallest n that does
+  for (int step = 0; step < 4 && n > 1.0 && ok(n - 1.0); ++step) n -= 1.0;
+  return static_cast<uint64_t>(n);
+}
+
+ChanceLevel chance_level(double target, ChanceBound bound, uint64_t samples) {
+  ChanceLevel c;
+  c.bound = bound;
+  c.target = target;
+  c.samples = samples;
+  c.min_samples = chance_min_samples(target, bound);
+  c.resolvable = samples >= c.min_samples;
+  const double n = static_cast<double>(samples);
+  switch (bound) {
+    case ChanceBound::none:
+      c.required_p = target;
+      c.limit_state_probability = 1.0 - target;
+      break;
+    case ChanceBound::wilson_lower:
+      c.required_p = std::min(1.0, wilson_required_level(target, n));
+      c.limit_state_probability = 1.0 - c.required_p;
+      break;
+    case ChanceBound::order_statistic:
+      c.failures_allowed = order_statistic_failures(target, samples);
+      c.required_p = static_cast<double>(static_cast<int64_t>(samples) - std::max<int64_t>(0, c.failures_allowed)) / n;
+      // Type 7 at h = (N - 1) q = k: exactly the (k+1)-th smallest g.
+      c.limit_state_probability =
+          samples > 1 ? static_cast<double>(std::max<int64_t>(0, c.failures_allowed)) / (n - 1.0) : 0.0;
+      break;
+  }
+  return c;
+}
+
+std::string unresolvable_target_message(const Study& study, uint64_t samples) {
+  const OptimizeSpec& spec = study.optimize;
+  const OptimizeConstraint* p = p_success_constraint(spec);
+  if (!p) return "";
+  const ChanceLevel c = chance_level(p->limit, spec.chance_bound, samples);
+  if (c.resolvable) return "";
+  const std::string t = exact_number_text(p->limit);
+  const double n = static_cast<double>(samples);
+  std::string why;
+  switch (spec.chance_bound) {
+    case ChanceBound::none:
+      why = "by the rule of three, zero failures in N samples show P(fail) <= 3 / N at 95 % "
+            "confidence, here 3 / " + std::to_string(samples) + " = " + exact_number_text(3.0 / n) +
+            " > 1 - target; it needs N >= 3 / (1 - target), N >= " + std::to_string(c.min_samples);
+      break;
+    case ChanceBound::wilson_lower:
+      why = "with chance_bound = \"wilson_lower\" even zero failures give a Wilson lower 95 % bound "
+            "N / (N + z^2) = " + exact_number_text(wilson_lower_bound(1.0, n)) +
+            " < target; it needs N >= " + std::to_string(c.min_samples) +
+            " (the N at which zero failures give a Wilson lower bound >= target)";
+      break;
+    case ChanceBound::order_statistic:
+      why = "with chance_bound = \"order_statistic\" even zero failures do not show P(fail) < 1 - "
+            "target at 95 % confidence (P(no failure) = target^N = " +
+            exact_number_text(std::pow(p->limit, n)) + " > 0.05); it needs N >= " +
+            std::to_string(c.min_samples) + " (target^N <= 0.05)";
+      break;
+  }
+  const std::string file = study.source_path.empty() ? std::string("study") : study.source_path;
+  return file + ":" + std::to_string(p->line) + ": optimize.constraints p_success min = " + t +
+         ": the target cannot be resolved by N = " + std::to_string(samples) +
+         " inner samples (optimize.inner_samples / --samples): " + why +
+         (c.min_samples > 10000000u ? " (above the largest allowed, 10000000: lower the target)" : "");
+}
+
+std::string_view check_verdict_name(CheckVerdict v) {
+  static constexpr std::string_view kNames[] = {"no target", "demonstrated", "not demonstrated",
+                                                "missed"};
+  return kNames[static_cast<int>(v)];
+}
 
 // ---------------------------------------------------------------------------------------------
 // Evaluator
@@ -94,16 +248,25 @@ struct RobustEvaluator::Impl {
   std::shared_ptr<const StudySampler> sampler;
   std::vector<double> points;   // predrawn sample values [sample][dimension], when small
   double target = 0.99;         // the p_success constraint's target (0.99 without one)
+  ChanceLevel chance;           // what the chance constraint is imposed on at this N
   std::vector<int> needed;      // outputs the objective and the constraints read
   std::unique_ptr<SampleLoop> loop;
 
-  Impl(const Study& s, uint64_t n, uint64_t sd, int t) : study(s), spec(s.optimize), samples(n), seed(sd) {
+  Impl(const Study& s, uint64_t n, uint64_t sd, int t, SampleRole role)
+      : study(s), spec(s.optimize), samples(n), seed(sd) {
     if (!spec.present) {
       throw InputError((study.source_path.empty() ? std::string("study") : study.source_path) +
                        ": has no [optimize] section; `h2vtol optimize` needs one (see "
                        "studies/robust_design.toml)");
     }
     if (samples < 1) throw InputError("--samples (inner samples) must be >= 1");
+    target = p_success_target(spec);
+    // The check (and a study without a p_success constraint) reads the plain estimate.
+    const bool bounded = role == SampleRole::inner && p_success_constraint(spec) != nullptr;
+    chance = chance_level(target, bounded ? spec.chance_bound : ChanceBound::none, samples);
+    if (bounded && !chance.resolvable) {
+      throw InputError(unresolvable_target_message(study, samples));
+    }
     loop = std::make_unique<SampleLoop>(t);
     threads = loop->threads();
     base = study;
@@ -112,7 +275,6 @@ struct RobustEvaluator::Impl {
     base.sizing.tolerance_kg = std::min(study.sizing.tolerance_kg, spec.sizing_tolerance_kg);
     base.sizing.max_iterations = kMaxSizingIterations;
     sampler = std::make_shared<const StudySampler>(study, all_sampled_fields(study), samples, seed);
-    target = p_success_target(spec);
     for (const OptimizeConstraint& c : spec.constraints) {
       if (c.output >= 0) needed.push_back(c.output);
     }
@@ -265,8 +427,16 @@ struct RobustEvaluator::Impl {
     e.trials = n;
     e.p_success = static_cast<double>(e.successes) / static_cast<double>(n);
     {
+      // The limit state's statistic the chance constraint reads: the (k+1)-th smallest g
+      // (order_statistic), else the type 7 quantile at 1 - target or 1 - p* (wilson_lower).
       std::vector<double> gs = g;
-      e.limit_state_quantile = interpolated_quantile(gs, 1.0 - target);
+      if (chance.failures_allowed >= 0) {
+        const auto kth = gs.begin() + static_cast<std::ptrdiff_t>(chance.failures_allowed);
+        std::nth_element(gs.begin(), kth, gs.end());
+        e.limit_state_quantile = *kth;
+      } else {
+        e.limit_state_quantile = interpolated_quantile(gs, chance.limit_state_probability);
+      }
     }
     // Flown values of an output (the objective and output constraints read these).
     auto flown_values = [&](int output) {
@@ -330,8 +500,9 @@ struct RobustEvaluator::Impl {
       switch (c.kind) {
         case ConstraintKind::p_success:
           value = e.p_success;
+          // quantile form: -Q(g) at the bound's level; indicator: the required fraction - p.
           violation = spec.chance_form == ChanceForm::quantile ? -e.limit_state_quantile
-                                                               : c.limit - e.p_success;
+                                                               : chance.required_p - e.p_success;
           break;
         case ConstraintKind::quantile:
         case ConstraintKind::mean: {
@@ -364,19 +535,20 @@ struct RobustEvaluator::Impl {
     }
     e.feasible = std::all_of(e.violations.begin(), e.violations.end(),
                              [](double c) { return c <= kFeasibilityTolerance; });
-    // The chance constraint holds in-sample only when the indicator estimate reaches the target:
-    // failures without a continuous margin (-kMarginlessFailure) lie within the tolerance of the
-    // quantile form and must not pass as feasible.
+    // The chance constraint holds in-sample only when the indicator estimate reaches the
+    // required fraction (the target, p*, or (N - k) / N): failures without a continuous margin
+    // (-kMarginlessFailure) lie within the tolerance of the quantile form and must not pass.
     for (size_t j = 0; j < n_con; ++j) {
       const OptimizeConstraint& c = spec.constraints[j];
-      if (c.kind == ConstraintKind::p_success && e.p_success < c.limit) e.feasible = false;
+      if (c.kind == ConstraintKind::p_success && e.p_success < chance.required_p) e.feasible = false;
     }
     return finish();
   }
 };
 
-RobustEvaluator::RobustEvaluator(const Study& study, uint64_t samples, uint64_t seed, int threads)
-    : impl_(std::make_unique<Impl>(study, samples, seed, threads)) {}
+RobustEvaluator::RobustEvaluator(const Study& study, uint64_t samples, uint64_t seed, int threads,
+                                 SampleRole role)
+    : impl_(std::make_unique<Impl>(study, samples, seed, threads, role)) {}
 RobustEvaluator::~RobustEvaluator() = default;
 
 Evaluation RobustEvaluator::evaluate(std::span<const double> x) const {
@@ -388,6 +560,7 @@ DetailedEvaluation RobustEvaluator::evaluate_detailed(std::span<const double> x)
 uint64_t RobustEvaluator::samples() const { return impl_->samples; }
 uint64_t RobustEvaluator::seed() const { return impl_->seed; }
 int RobustEvaluator::threads() const { return impl_->threads; }
+const ChanceLevel& RobustEvaluator::chance() const { return impl_->chance; }
 
 // ---------------------------------------------------------------------------------------------
 // The NLopt driver
@@ -494,6 +667,7 @@ class Driver {
     result_.inner_samples = evaluator_.samples();
     result_.seed = evaluator_.seed();
     result_.threads = evaluator_.threads();
+    result_.chance = evaluator_.chance();
     start_time_ = std::chrono::steady_clock::now();
   }
 
@@ -805,6 +979,14 @@ std::string number_text(double v) {
   return buf;
 }
 
+// The verdict on the pooled check: missed when the Wilson interval lies below the target,
+// demonstrated when it lies at or above it, not demonstrated when it contains it.
+CheckVerdict verdict_of(const Interval& pooled, double target) {
+  if (pooled.hi < target) return CheckVerdict::missed;
+  if (pooled.lo >= target) return CheckVerdict::demonstrated;
+  return CheckVerdict::not_demonstrated;
+}
+
 }  // namespace
 
 OptimizeResult optimize_study(const Study& study, const OptimizeOptions& options) {
@@ -844,7 +1026,7 @@ OptimizeResult optimize_study(const Study& study, const OptimizeOptions& options
       for (size_t j = 0; j < spec.constraints.size(); ++j) {
         if (best.violations[j] > kFeasibilityTolerance) {
           violated += (violated.empty() ? "" : ", ") + spec.constraints[j].name + " (limit " +
-                      number_text(spec.constraints[j].limit) + ", value " +
+                      exact_number_text(spec.constraints[j].limit) + ", value " +
                       number_text(best.constraint_values[j]) + ")";
         }
       }
@@ -862,14 +1044,41 @@ OptimizeResult optimize_study(const Study& study, const OptimizeOptions& options
     result.best_detail.evaluation.phase = best.phase;
   }
   if (options.check) {
+    // check_seeds fresh samples, each seed derived by stream_key from the check base (the
+    // study's optimize.check_seed, else the inner seed): independent of the inner sample and of
+    // one another. The first is kept in detail (outputs, failure modes).
     const auto t0 = std::chrono::steady_clock::now();
-    result.check_seed = spec.has_check_seed ? static_cast<uint64_t>(spec.check_seed)
-                                            : (result.seed + 1) % 2147483648ull;
+    const uint64_t base = spec.has_check_seed ? static_cast<uint64_t>(spec.check_seed) : result.seed;
     const uint64_t n = options.check_samples ? options.check_samples
                                              : static_cast<uint64_t>(spec.check_samples);
-    const RobustEvaluator fresh(study, n, result.check_seed, options.threads);
-    result.check = fresh.evaluate_detailed(best.x);
-    result.check.evaluation.phase = OptimizePhase::check;
+    const int seeds = options.check_seeds > 0 ? options.check_seeds : spec.check_seeds;
+    if (seeds < kCheckSeedsMin || seeds > kCheckSeedsMax) {
+      throw InputError("--check-seeds = " + std::to_string(seeds) + ": must be in [" +
+                       std::to_string(kCheckSeedsMin) + ", " + std::to_string(kCheckSeedsMax) + "]");
+    }
+    for (int j = 0; j < seeds; ++j) {
+      const auto tj = std::chrono::steady_clock::now();
+      OptimizeResult::CheckRun run;
+      run.seed = stream_key(base, kStreamCheckSeed, static_cast<uint64_t>(j));
+      const RobustEvaluator fresh(study, n, run.seed, options.threads, SampleRole::check);
+      DetailedEvaluation d = fresh.evaluate_detailed(best.x);
+      run.successes = d.evaluation.successes;
+      run.trials = d.evaluation.trials;
+      run.wilson = d.wilson;
+      run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tj).count();
+      result.check_successes += run.successes;
+      result.check_trials += run.trials;
+      if (j == 0) {
+        result.check = std::move(d);
+        result.check.evaluation.phase = OptimizePhase::check;
+        result.check_seed = run.seed;
+      }
+      result.checks.push_back(run);
+    }
+    result.check_wilson = wilson_interval(result.check_successes, result.check_trials);
+    result.check_verdict = p_success_constraint(spec)
+                               ? verdict_of(result.check_wilson, p_success_target(spec))
+                               : CheckVerdict::no_target;
     result.has_check = true;
     result.check_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -19,8 +19,10 @@ std::vector<std::string> bit_names() {
 }
 
 // /optimization/best and /optimization/check: one evaluated design with its statistics.
+// `level`: the probability of the limit-state quantile (the bound's level in-sample, 1 - target
+// on a check sample).
 void write_design(H5FileWriter& h5, const std::string& g, const OptimizeSpec& spec,
-                  const DetailedEvaluation& d) {
+                  const DetailedEvaluation& d, double level) {
   const Evaluation& e = d.evaluation;
   h5.group(g);
   for (size_t k = 0; k < spec.variables.size(); ++k) {
@@ -46,7 +48,7 @@ void write_design(H5FileWriter& h5, const std::string& g, const OptimizeSpec& sp
   h5.u64(g + "/successes", e.successes);
   h5.u64(g + "/trials", e.trials);
   h5.f64(g + "/limit_state_quantile", e.limit_state_quantile, {"units", "-"});
-  h5.attr(g + "/limit_state_quantile", "probability", 1.0 - p_success_target(spec));
+  h5.attr(g + "/limit_state_quantile", "probability", level);
   h5.f64(g + "/nominal_takeoff_mass_kg", e.nominal_takeoff_mass_kg, {"units", "kg"});
   h5.f64(g + "/hydrogen_loaded_kg", e.hydrogen_loaded_kg, {"units", "kg"});
   std::vector<uint64_t> sc(d.status_counts.begin(), d.status_counts.end());
@@ -87,6 +89,15 @@ void write_optimize_h5(const std::string& path, const Study& study, const Optimi
   h5.attr(o, "local_algorithm", std::string(optimize_algorithm_name(spec.local_algorithm)));
   h5.attr(o, "constraint_handling", r.constraint_handling);
   h5.attr(o, "chance_form", std::string(chance_form_name(spec.chance_form)));
+  // The chance constraint's bound at the inner N (optimize.hpp, ChanceLevel).
+  h5.attr(o, "chance_bound", std::string(chance_bound_name(r.chance.bound)));
+  h5.attr(o, "p_success_target", r.chance.target);
+  h5.attr(o, "chance_required_p_success", r.chance.required_p);
+  h5.attr(o, "chance_limit_state_probability", r.chance.limit_state_probability);
+  h5.attr_u64(o, "chance_min_samples", r.chance.min_samples);
+  if (r.chance.failures_allowed >= 0) {
+    h5.attr_u64(o, "chance_failures_allowed", static_cast<uint64_t>(r.chance.failures_allowed));
+  }
   h5.attr(o, "objective", objective_description(spec.objective));
   h5.attr(o, "objective_output", std::string(output_name(spec.objective.output)));
   h5.attr(o, "objective_statistic", std::string(objective_statistic_name(spec.objective.statistic)));
@@ -158,7 +169,7 @@ void write_optimize_h5(const std::string& path, const Study& study, const Optimi
   h5.u64(h + "/trials", trials, {"units", "-"});
   h5.f64(h + "/limit_state_quantile", column([](const Evaluation& e) { return e.limit_state_quantile; }),
          {"units", "-"});
-  h5.attr(h + "/limit_state_quantile", "probability", 1.0 - p_success_target(spec));
+  h5.attr(h + "/limit_state_quantile", "probability", r.chance.limit_state_probability);
   h5.f64(h + "/nominal_takeoff_mass_kg", column([](const Evaluation& e) { return e.nominal_takeoff_mass_kg; }),
          {"units", "kg"});
   h5.f64(h + "/hydrogen_loaded_kg", column([](const Evaluation& e) { return e.hydrogen_loaded_kg; }),
@@ -188,15 +199,49 @@ void write_optimize_h5(const std::string& path, const Study& study, const Optimi
     h5.attr(runs, "termination", run_term);
   }
 
-  write_design(h5, o + "/best", spec, r.best_detail);
+  write_design(h5, o + "/best", spec, r.best_detail, r.chance.limit_state_probability);
   h5.attr_u64(o + "/best", "evaluation", static_cast<uint64_t>(r.best_evaluation().index));
   h5.attr_u64(o + "/best", "samples", r.inner_samples);
   h5.attr_u64(o + "/best", "seed", r.seed);
   if (r.has_check) {
-    write_design(h5, o + "/check", spec, r.check);
+    // The first check seed in detail ...
+    write_design(h5, o + "/check", spec, r.check, 1.0 - p_success_target(spec));
     h5.attr_u64(o + "/check", "samples", r.check.evaluation.trials);
     h5.attr_u64(o + "/check", "seed", r.check_seed);
-    h5.attr(o + "/check", "seconds", r.check_seconds);
+    h5.attr(o + "/check", "seconds", r.checks.empty() ? r.check_seconds : r.checks.front().seconds);
+    // ... and every check seed with the pooled estimate and the verdict.
+    const std::string cs = o + "/check_seeds";
+    h5.group(cs);
+    const size_t s = r.checks.size();
+    std::vector<uint64_t> seed(s), succ(s), n_trials(s);
+    std::vector<double> p(s), lo(s), hi(s), secs(s);
+    for (size_t j = 0; j < s; ++j) {
+      const OptimizeResult::CheckRun& k = r.checks[j];
+      seed[j] = k.seed;
+      succ[j] = k.successes;
+      n_trials[j] = k.trials;
+      p[j] = k.trials ? static_cast<double>(k.successes) / static_cast<double>(k.trials) : 0.0;
+      lo[j] = k.wilson.lo;
+      hi[j] = k.wilson.hi;
+      secs[j] = k.seconds;
+    }
+    h5.u64(cs + "/seed", seed, {"units", "-"});
+    h5.u64(cs + "/successes", succ, {"units", "-"});
+    h5.u64(cs + "/trials", n_trials, {"units", "-"});
+    h5.f64(cs + "/p_success", p, {"units", "-"});
+    h5.f64(cs + "/p_success_ci95_lo", lo, {"units", "-", "method", "wilson"});
+    h5.f64(cs + "/p_success_ci95_hi", hi, {"units", "-", "method", "wilson"});
+    h5.f64(cs + "/seconds", secs, {"units", "s"});
+    h5.u64(cs + "/pooled_successes", r.check_successes);
+    h5.u64(cs + "/pooled_trials", r.check_trials);
+    h5.f64(cs + "/pooled_p_success",
+           r.check_trials ? static_cast<double>(r.check_successes) / static_cast<double>(r.check_trials) : 0.0,
+           {"units", "-"});
+    h5.f64(cs + "/pooled_p_success_ci95", std::vector<double>{r.check_wilson.lo, r.check_wilson.hi},
+           {"units", "-", "method", "wilson"});
+    h5.attr(cs, "verdict", std::string(check_verdict_name(r.check_verdict)));
+    h5.attr(cs, "target", p_success_target(spec));
+    h5.attr(cs, "seconds", r.check_seconds);
   }
   h5.commit();
 }

@@ -1,5 +1,7 @@
 #include "h2vtol/engine/report/optimize_report.hpp"
 
+#include <algorithm>
+
 #include "h2vtol/engine/report/format.hpp"
 #include "h2vtol/engine/study/fields.hpp"
 
@@ -10,13 +12,46 @@ std::string unit_suffix(std::string_view unit) {
   return unit == "-" ? std::string() : " " + std::string(unit);
 }
 
+// Limits with all their digits (a target of 0.99999 is never "1").
 std::string bound_text(const OptimizeConstraint& c) {
-  return format_printf("%s %.6g", c.is_max ? "<=" : ">=", c.limit);
+  return std::string(c.is_max ? "<= " : ">= ") + exact_number_text(c.limit);
+}
+
+// What the chance constraint is imposed on, in words.
+std::string chance_text(const OptimizeSpec& spec, const ChanceLevel& c, const Evaluation& b) {
+  std::string s;
+  if (spec.chance_form == ChanceForm::quantile) {
+    s = c.failures_allowed >= 0
+            ? format_printf("g_(%lld), the %lld-th smallest limit state of N = %llu, = %+.5g >= 0",
+                            static_cast<long long>(c.failures_allowed + 1),
+                            static_cast<long long>(c.failures_allowed + 1),
+                            static_cast<unsigned long long>(c.samples), b.limit_state_quantile)
+            : "Q_" + exact_number_text(c.limit_state_probability) +
+                  format_printf("(limit state) = %+.5g >= 0", b.limit_state_quantile);
+  } else {
+    s = format_printf("successes / N = %.5f >= ", b.p_success) + exact_number_text(c.required_p);
+  }
+  switch (c.bound) {
+    case ChanceBound::none:
+      s += "; bound none: the in-sample estimate itself reaches the target (no guarantee)";
+      break;
+    case ChanceBound::wilson_lower:
+      s += "; bound wilson_lower: successes / N >= p* = " + exact_number_text(c.required_p) +
+           " puts the Wilson 95 % lower bound at or above " + exact_number_text(c.target);
+      break;
+    case ChanceBound::order_statistic:
+      s += format_printf("; bound order_statistic: at most k = %lld of N = %llu fail, so "
+                         "P(fail) < 1 - ", static_cast<long long>(c.failures_allowed),
+                         static_cast<unsigned long long>(c.samples)) +
+           exact_number_text(c.target) + " at 95 % confidence (P(Binomial(N, 1 - target) <= k) <= 0.05)";
+      break;
+  }
+  return s;
 }
 
 std::string p_line(const char* label, const DetailedEvaluation& d, uint64_t seed, bool with_cp) {
   const Evaluation& e = d.evaluation;
-  std::string s = format_printf("  %-14s N = %-9llu seed %-11llu P(success) = %.5f  95%% CI [%.5f, %.5f] (Wilson)",
+  std::string s = format_printf("  %-14s N = %-9llu seed %-20llu P(success) = %.5f  95%% CI [%.5f, %.5f] (Wilson)",
                       label, static_cast<unsigned long long>(e.trials),
                       static_cast<unsigned long long>(seed), e.p_success, d.wilson.lo, d.wilson.hi);
   if (with_cp) s += format_printf(", [%.5f, %.5f] (Clopper-Pearson)", d.clopper_pearson.lo, d.clopper_pearson.hi);
@@ -104,9 +139,7 @@ std::string optimize_summary_text(const Study& study, const OptimizeResult& r) {
                  b.violations[j] <= kFeasibilityTolerance ? "ok" : "VIOLATED");
       if (c.kind == ConstraintKind::p_success) {
         out += format_printf("    the optimiser's form (%s): %s\n", std::string(chance_form_name(spec.chance_form)).c_str(),
-                   spec.chance_form == ChanceForm::quantile
-                       ? format_printf("Q_%.4g(limit state) = %+.5g >= 0", 1.0 - c.limit, b.limit_state_quantile).c_str()
-                       : format_printf("successes / N = %.5f >= %.4g", b.p_success, c.limit).c_str());
+                   chance_text(spec, r.chance, b).c_str());
       }
     }
   }
@@ -114,18 +147,39 @@ std::string optimize_summary_text(const Study& study, const OptimizeResult& r) {
   out += "\nProbability of success of the best design\n";
   out += p_line("in-sample", r.best_detail, r.seed, false);
   if (r.has_check) {
-    out += p_line("out-of-sample", r.check, r.check_seed, true);
+    out += p_line("check 1", r.check, r.check_seed, true);
+    for (size_t j = 1; j < r.checks.size(); ++j) {
+      const OptimizeResult::CheckRun& k = r.checks[j];
+      out += format_printf("  %-14s N = %-9llu seed %-20llu P(success) = %.5f  95%% CI [%.5f, %.5f] (Wilson), %llu of %llu\n",
+                           format_printf("check %zu", j + 1).c_str(), static_cast<unsigned long long>(k.trials),
+                           static_cast<unsigned long long>(k.seed),
+                           static_cast<double>(k.successes) / static_cast<double>(k.trials), k.wilson.lo,
+                           k.wilson.hi, static_cast<unsigned long long>(k.successes),
+                           static_cast<unsigned long long>(k.trials));
+    }
+    out += format_printf("  %-14s N = %-9llu %2zu seed%s %-13s P(success) = %.5f  95%% CI [%.5f, %.5f] (Wilson), %llu of %llu\n",
+                         "pooled check", static_cast<unsigned long long>(r.check_trials), r.checks.size(),
+                         r.checks.size() == 1 ? " " : "s", "",
+                         static_cast<double>(r.check_successes) / static_cast<double>(std::max<uint64_t>(1, r.check_trials)),
+                         r.check_wilson.lo, r.check_wilson.hi, static_cast<unsigned long long>(r.check_successes),
+                         static_cast<unsigned long long>(r.check_trials));
     out += format_printf("  (in-sample: the optimiser's own sample, which the search can flatter; out-of-sample: "
-               "a fresh independent sample, %.2f s)\n", r.check_seconds);
-    const double target = p_success_target(spec);
-    bool has_target = false;
-    for (const OptimizeConstraint& c : spec.constraints) has_target |= c.kind == ConstraintKind::p_success;
-    if (has_target) {
-      out += format_printf("  target %.4g: out-of-sample estimate %s the target; its 95 %% interval %s it\n", target,
-                 r.check.evaluation.p_success >= target ? "meets" : "falls short of",
-                 r.check.wilson.lo >= target  ? "lies above"
-                 : r.check.wilson.hi < target ? "lies below"
-                                              : "contains");
+               "%zu fresh independent samples, %.2f s)\n", r.checks.size(), r.check_seconds);
+    if (r.check_verdict != CheckVerdict::no_target) {
+      const std::string t = exact_number_text(p_success_target(spec));
+      switch (r.check_verdict) {
+        case CheckVerdict::demonstrated:
+          out += "  target " + t + ": DEMONSTRATED, the pooled 95 % interval lies at or above it\n";
+          break;
+        case CheckVerdict::not_demonstrated:
+          out += "  target " + t + ": NOT DEMONSTRATED, the pooled 95 % interval contains it (neither "
+                 "met nor missed at this check size; more check_samples or check_seeds can tell)\n";
+          break;
+        case CheckVerdict::missed:
+          out += "  target " + t + ": MISSED, the pooled 95 % interval lies below it (exit 7)\n";
+          break;
+        case CheckVerdict::no_target: break;
+      }
     }
     const DetailedEvaluation& c = r.check;
     out += "  failure modes (out-of-sample):";

@@ -1,5 +1,6 @@
 // [optimize]: parser, checks against the study, and TOML output.
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -21,12 +22,10 @@ std::string where(const std::string& source, int line) {
   return line > 0 ? source + ":" + std::to_string(line) + ": " : source + ": ";
 }
 
-std::string number_text(double v) {
-  std::ostringstream out;
-  out.precision(10);
-  out << v;
-  return out.str();
-}
+std::string number_text(double v) { return exact_number_text(v); }
+
+constexpr std::string_view kChanceBoundNames[kChanceBoundCount] = {"none", "wilson_lower",
+                                                                   "order_statistic"};
 
 std::string output_list() {
   std::string list;
@@ -430,7 +429,7 @@ void parse_optimize_table(const toml::node& node, const std::string& source, Opt
   spec.line = line_of(node);
   const TableReader r(*t, source, "optimize", spec.line);
   r.only({"algorithm", "local_algorithm", "polish_runs", "multistart", "inner_samples", "seed", "check_samples",
-          "check_seed", "max_evaluations", "max_time_s", "relative_tolerance", "objective_tolerance",
+          "check_seeds", "check_seed", "chance_bound", "max_evaluations", "max_time_s", "relative_tolerance", "objective_tolerance",
           "initial_step",
           "chance_form", "penalty_weight", "sizing_tolerance_kg", "variables", "objective",
           "constraints"});
@@ -451,6 +450,7 @@ void parse_optimize_table(const toml::node& node, const std::string& source, Opt
     spec.has_seed = true;
   }
   if (r.has("check_samples")) spec.check_samples = r.integer("check_samples", 1, 10000000);
+  if (r.has("check_seeds")) spec.check_seeds = r.integer("check_seeds", kCheckSeedsMin, kCheckSeedsMax);
   if (r.has("check_seed")) {
     spec.check_seed = r.integer("check_seed", 0, 2147483647);
     spec.has_check_seed = true;
@@ -466,6 +466,10 @@ void parse_optimize_table(const toml::node& node, const std::string& source, Opt
   if (r.has("initial_step")) spec.initial_step = r.number("initial_step", 0.0, true, 1.0, false, "(0, 1]");
   if (r.has("chance_form")) {
     spec.chance_form = static_cast<ChanceForm>(r.choice("chance_form", {"quantile", "indicator"}));
+  }
+  if (r.has("chance_bound")) {
+    spec.chance_bound = static_cast<ChanceBound>(
+        r.choice("chance_bound", {kChanceBoundNames[0], kChanceBoundNames[1], kChanceBoundNames[2]}));
   }
   if (r.has("penalty_weight")) {
     spec.penalty_weight = r.number("penalty_weight", 0.0, true, 1e12, false, "(0, 1e12]");
@@ -530,6 +534,7 @@ std::string optimize_spec_toml(const OptimizeSpec& spec) {
   key("inner_samples", std::to_string(spec.inner_samples));
   if (spec.has_seed) key("seed", std::to_string(spec.seed));
   key("check_samples", std::to_string(spec.check_samples));
+  key("check_seeds", std::to_string(spec.check_seeds));
   if (spec.has_check_seed) key("check_seed", std::to_string(spec.check_seed));
   key("max_evaluations", std::to_string(spec.max_evaluations));
   key("max_time_s", toml_number(spec.max_time_s));
@@ -537,6 +542,7 @@ std::string optimize_spec_toml(const OptimizeSpec& spec) {
   key("objective_tolerance", toml_number(spec.objective_tolerance));
   key("initial_step", toml_number(spec.initial_step));
   key("chance_form", quoted(spec.chance_form == ChanceForm::quantile ? "quantile" : "indicator"));
+  key("chance_bound", quoted(chance_bound_name(spec.chance_bound)));
   key("penalty_weight", toml_number(spec.penalty_weight));
   key("sizing_tolerance_kg", toml_number(spec.sizing_tolerance_kg));
   const OptimizeObjective& o = spec.objective;
@@ -568,6 +574,15 @@ std::string_view chance_form_name(ChanceForm f) {
   return f == ChanceForm::quantile ? "quantile" : "indicator";
 }
 
+std::string_view chance_bound_name(ChanceBound b) { return kChanceBoundNames[static_cast<int>(b)]; }
+
+std::string exact_number_text(double v) {
+  // std::to_chars without a precision: the shortest representation that round-trips (C++17).
+  char buf[64];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  return std::string(buf, end);
+}
+
 std::string_view objective_statistic_name(ObjectiveStatistic s) {
   switch (s) {
     case ObjectiveStatistic::mean: return "mean";
@@ -577,11 +592,16 @@ std::string_view objective_statistic_name(ObjectiveStatistic s) {
   return "";
 }
 
-double p_success_target(const OptimizeSpec& spec) {
+const OptimizeConstraint* p_success_constraint(const OptimizeSpec& spec) {
   for (const OptimizeConstraint& c : spec.constraints) {
-    if (c.kind == ConstraintKind::p_success) return c.limit;
+    if (c.kind == ConstraintKind::p_success) return &c;
   }
-  return 0.99;
+  return nullptr;
+}
+
+double p_success_target(const OptimizeSpec& spec) {
+  const OptimizeConstraint* c = p_success_constraint(spec);
+  return c ? c->limit : 0.99;
 }
 
 }  // namespace h2vtol

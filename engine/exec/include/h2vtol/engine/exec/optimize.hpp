@@ -22,6 +22,11 @@
 //    fails (a failure without a continuous margin, the fuel cell curve, counts as g = -1e-6).
 //    Under common random numbers g is continuous in x, so the constraint is too;
 //  - deterministic constraints on the nominal sized design's metrics.
+//
+// The chance constraint's bound (optimize.chance_bound, ChanceLevel below): "none" imposes the
+// target on the in-sample estimate; "wilson_lower" on the lower end of its 95 % Wilson interval,
+// "order_statistic" on a distribution-free count of failures; both turn into a stricter
+// required success fraction and a lower quantile level of g, so the constraint stays continuous.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -83,6 +88,52 @@ struct Evaluation {
 
 inline constexpr double kFeasibilityTolerance = 1e-6;
 
+// ---- the chance constraint's bound (formulas in optimize.cpp) ---------------------------------
+
+// The confidence of the bounds and of the check's verdict: 95 %.
+inline constexpr double kChanceConfidence = 0.95;
+
+// The lower end of the 95 % Wilson interval at the success fraction p (continuous in p; equal to
+// wilson_interval(k, n).lo at p = k / n).
+double wilson_lower_bound(double p, double n);
+// p* solving wilson_lower_bound(p*, n) = target: p* = target + z sqrt(target (1 - target) / n)
+// (may exceed 1: the target is then out of reach at this n).
+double wilson_required_level(double target, double n);
+// The largest k with P(Binomial(n, 1 - target) <= k) <= 0.05; -1 when even k = 0 is too many
+// (target^n > 0.05).
+int64_t order_statistic_failures(double target, uint64_t n);
+// The smallest N at which the target can be shown with this bound: none, the rule of three
+// N >= 3 / (1 - target); wilson_lower, N / (N + z^2) >= target (zero failures); order_statistic,
+// target^N <= 0.05.
+uint64_t chance_min_samples(double target, ChanceBound bound);
+
+// What the optimiser constrains at N samples.
+struct ChanceLevel {
+  ChanceBound bound = ChanceBound::none;
+  double target = 0.99;
+  uint64_t samples = 0;
+  bool resolvable = true;               // samples >= chance_min_samples(target, bound)
+  uint64_t min_samples = 0;
+  double required_p = 0.99;             // successes / N must reach it: target, p*, (N - k) / N
+  double limit_state_probability = 0.01;  // g's quantile level: 1 - target, 1 - p*, k / (N - 1)
+  int64_t failures_allowed = -1;        // order_statistic: k (g's (k+1)-th smallest is constrained)
+};
+ChanceLevel chance_level(double target, ChanceBound bound, uint64_t samples);
+
+// Why N samples cannot resolve the study's p_success target, and how many it needs ("" when
+// they can, or there is no p_success constraint): names the file, the constraint's line and
+// optimize.inner_samples / --samples.
+std::string unresolvable_target_message(const Study& study, uint64_t samples);
+
+// The out-of-sample check's verdict on the pooled Wilson interval of the check seeds.
+enum class CheckVerdict : uint8_t {
+  no_target = 0,         // no p_success constraint
+  demonstrated = 1,      // pooled Wilson lower bound >= target
+  not_demonstrated = 2,  // the pooled interval contains the target: more check samples needed
+  missed = 3,            // pooled Wilson upper bound < target: the design misses it (exit 7)
+};
+std::string_view check_verdict_name(CheckVerdict verdict);
+
 // Summary statistics of one output over the flown samples of an evaluation.
 struct OutputSummary {
   std::string name;
@@ -102,11 +153,17 @@ struct DetailedEvaluation {
   std::vector<OutputSummary> outputs;  // every output, flown samples
 };
 
+// Which sample an evaluator flies: the optimiser's inner sample (the chance constraint at
+// optimize.chance_bound; an unresolvable target is an InputError) or a check sample (the plain
+// estimate against the target: its feasible and violations say whether p_hat >= target).
+enum class SampleRole { inner, check };
+
 // The objective and constraints of a study's [optimize] section over a fixed sample set.
 class RobustEvaluator {
  public:
   // `samples` inner samples drawn from `seed` (the common random numbers); `threads` 0: all.
-  RobustEvaluator(const Study& study, uint64_t samples, uint64_t seed, int threads = 0);
+  RobustEvaluator(const Study& study, uint64_t samples, uint64_t seed, int threads = 0,
+                  SampleRole role = SampleRole::inner);
   ~RobustEvaluator();
   RobustEvaluator(const RobustEvaluator&) = delete;
   RobustEvaluator& operator=(const RobustEvaluator&) = delete;
@@ -119,6 +176,7 @@ class RobustEvaluator {
   uint64_t samples() const;
   uint64_t seed() const;
   int threads() const;
+  const ChanceLevel& chance() const;
 
  private:
   struct Impl;
@@ -132,6 +190,7 @@ struct OptimizeOptions {
   int threads = 0;              // 0: all cores
   int max_evaluations = 0;      // 0: optimize.max_evaluations
   uint64_t check_samples = 0;   // 0: optimize.check_samples
+  int check_seeds = 0;          // 0: optimize.check_seeds
   bool check = true;            // run the out-of-sample check
   // Called after each new evaluation (progress).
   std::function<void(const Evaluation&)> on_evaluation;
@@ -159,10 +218,26 @@ struct OptimizeResult {
   int threads = 1;
   double seconds = 0.0;                  // the search (without the check)
   DetailedEvaluation best_detail;        // the best design, in-sample
+  ChanceLevel chance;                    // the chance constraint at the inner N
   bool has_check = false;
-  uint64_t check_seed = 0;
-  DetailedEvaluation check;              // the best design on a fresh, independent sample
-  double check_seconds = 0.0;
+  // The out-of-sample check: the best design flown on check_seeds fresh samples of
+  // check_samples each, seed j = stream_key(check base, kStreamCheckSeed, j), the base
+  // optimize.check_seed or else the inner seed (independent of the inner sample either way).
+  uint64_t check_seed = 0;               // the first check seed ...
+  DetailedEvaluation check;              // ... and the best design on it, in detail
+  struct CheckRun {
+    uint64_t seed = 0;
+    uint64_t successes = 0;
+    uint64_t trials = 0;
+    Interval wilson{0, 1};
+    double seconds = 0.0;
+  };
+  std::vector<CheckRun> checks;          // every check seed
+  uint64_t check_successes = 0;          // pooled over the check seeds
+  uint64_t check_trials = 0;
+  Interval check_wilson{0, 1};           // Wilson 95 % of the pooled estimate
+  CheckVerdict check_verdict = CheckVerdict::no_target;
+  double check_seconds = 0.0;            // all check seeds
   Study best_study;                      // the study with the best design's values
   const Evaluation& best_evaluation() const { return history.at(static_cast<size_t>(best)); }
 };

@@ -38,6 +38,30 @@ enum class ChanceForm {
   indicator,
 };
 
+// What the chance constraint P(success) >= target is imposed on (optimize.chance_bound). The
+// bounds' arithmetic (the stricter level, the failures allowed, the samples needed) lives in
+// engine/exec (optimize.hpp: chance_level, chance_min_samples).
+enum class ChanceBound {
+  // The in-sample estimate itself: successes / N >= target (quantile form: Q_{1-target}(g) >= 0).
+  // The optimum sits on its in-sample boundary, so its true P(success) falls below the target
+  // about as often as not: no guarantee.
+  none,
+  // The lower end of the 95 % Wilson interval of successes / N >= target (a one-sided 97.5 %
+  // bound); the quantile form constrains Q_{1-p*}(g) >= 0 at the level p* solving
+  // wilson_lower(p* N, N) = target.
+  wilson_lower,
+  // Distribution-free: at most k of the N samples fail, k the largest with
+  // P(Binomial(N, 1 - target) <= k) <= 0.05; the quantile form constrains the (k+1)-th smallest
+  // g >= 0. At 95 % confidence the true failure probability is below 1 - target.
+  order_statistic,
+};
+inline constexpr int kChanceBoundCount = 3;
+
+// optimize.check_seeds: the out-of-sample check repeated on this many fresh seeds.
+inline constexpr int kCheckSeedsDefault = 4;
+inline constexpr int kCheckSeedsMin = 1;
+inline constexpr int kCheckSeedsMax = 64;
+
 enum class ObjectiveStatistic { mean, quantile, mean_plus_k_std };
 enum class OptimizeSense { minimize, maximize };
 
@@ -94,8 +118,9 @@ struct OptimizeSpec {
   int inner_samples = 2000;        // N of the sample-average approximation
   bool has_seed = false;           // false: study.seed
   int seed = 0;                    // the common random numbers of every candidate
-  int check_samples = 100000;      // out-of-sample check of the best design
-  bool has_check_seed = false;     // false: seed + 1
+  int check_samples = 100000;      // out-of-sample check of the best design, per check seed
+  int check_seeds = kCheckSeedsDefault;  // independent check samples (each check_samples)
+  bool has_check_seed = false;     // false: the inner seed; the check seeds derive from it
   int check_seed = 0;
   int max_evaluations = 400;       // all phases together
   double max_time_s = 0.0;         // 0: no limit
@@ -107,6 +132,7 @@ struct OptimizeSpec {
   double objective_tolerance = 1e-9;
   double initial_step = 0.1;       // first step of local runs, share of each variable's range
   ChanceForm chance_form = ChanceForm::quantile;
+  ChanceBound chance_bound = ChanceBound::wilson_lower;
   double penalty_weight = 100.0;   // exact penalty (direct_l, esch, crs2) per unit violation
   double sizing_tolerance_kg = 1e-9;  // the nominal sizing of every candidate (see optimize.hpp)
   std::vector<DesignVariable> variables;
@@ -118,11 +144,19 @@ struct OptimizeSpec {
 // Names as written in study files and results: "quantile" / "indicator"; "mean", "quantile",
 // "mean_plus_k_std".
 std::string_view chance_form_name(ChanceForm form);
+// "none" / "wilson_lower" / "order_statistic".
+std::string_view chance_bound_name(ChanceBound bound);
+
+// A number as the shortest text that reads back to the same double (targets, limits: a
+// target of 0.99999 is never printed as 1).
+std::string exact_number_text(double v);
 std::string_view objective_statistic_name(ObjectiveStatistic statistic);
 
 // The target of the p_success constraint, 0.99 when there is none (the limit-state quantile
 // Q_{1-target}(g) is reported at it).
 double p_success_target(const OptimizeSpec& spec);
+// The p_success constraint, nullptr when there is none.
+const OptimizeConstraint* p_success_constraint(const OptimizeSpec& spec);
 
 // The names of the objective (e.g. "mean takeoff_mass_kg", "q0.95 hydrogen_used_kg").
 std::string objective_description(const OptimizeObjective& objective);
