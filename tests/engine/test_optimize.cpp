@@ -178,15 +178,18 @@ TEST(RobustEvaluator, SmoothChanceConstraintAgreesWithTheIndicator) {
   const Study s = parse(two_variable_study(kUncertain, 0.9, 0.1, 0.8));
   const uint64_t n = 500;
   const RobustEvaluator ev(s, n, 7, 2);
+  // The fraction the constraint requires: p* of wilson_lower (the default bound).
+  const double p_req = ev.chance().required_p;
+  ASSERT_EQ(p_req, wilson_required_level(0.9, static_cast<double>(n)));
   int both_signs = 0;
   for (double r = 0.1; r <= 0.4; r += 0.01) {
     const Evaluation e = ev.evaluate(std::vector<double>{17.0, r});
     ASSERT_EQ(e.status, CandidateStatus::evaluated);
     if (e.limit_state_quantile > 0.0) {
-      EXPECT_GE(e.p_success, 0.9 - 1.0 / n) << r;
+      EXPECT_GE(e.p_success, p_req - 1.0 / n) << r;
     }
     if (e.limit_state_quantile < 0.0) {
-      EXPECT_LE(e.p_success, 0.9 + 1.0 / n) << r;
+      EXPECT_LE(e.p_success, p_req + 1.0 / n) << r;
     }
     both_signs |= e.limit_state_quantile > 0.0 ? 1 : 2;
   }
@@ -249,7 +252,7 @@ TEST(Optimize, TwoVariableOptimumMatchesAGridScanWithTheSameSamples) {
   EXPECT_LE(std::abs(best.x[0] - grid_v), dv) << best.x[0] << " vs " << grid_v;
   EXPECT_LE(std::abs(best.x[1] - grid_r), dr) << best.x[1] << " vs " << grid_r;
   // The constraint is active: the mass grows with the reserve, so the optimum sits on the
-  // boundary Q_{0.1}(g) = 0 (to the optimiser's tolerance).
+  // boundary g_(m+1) = 0 (to the optimiser's tolerance), m the failures wilson_lower allows.
   EXPECT_NEAR(best.limit_state_quantile, 0.0, 1e-5);
 }
 
@@ -369,6 +372,223 @@ TEST(Optimize, OutOfSampleCheckUsesAFreshLargerSample) {
   EXPECT_EQ(r.best_detail.evaluation.successes, r.best_evaluation().successes);
 }
 
+TEST(Optimize, CheckRunsOnSeveralIndependentSeedsAndPoolsThem) {
+  const Study s = parse(two_variable_study(kUncertain, 0.9, 0.1, 0.8, "check_seeds = 3\n"));
+  OptimizeOptions o = quick();
+  o.check = true;
+  const OptimizeResult r = optimize_study(s, o);
+  ASSERT_EQ(r.checks.size(), 3u);
+  uint64_t successes = 0, trials = 0;
+  for (size_t j = 0; j < r.checks.size(); ++j) {
+    EXPECT_EQ(r.checks[j].trials, 2000u);  // each seed: optimize.check_samples
+    EXPECT_NE(r.checks[j].seed, r.seed);
+    for (size_t i = 0; i < j; ++i) EXPECT_NE(r.checks[i].seed, r.checks[j].seed);
+    successes += r.checks[j].successes;
+    trials += r.checks[j].trials;
+  }
+  EXPECT_EQ(r.checks.front().seed, r.check_seed);  // the detailed check is the first seed
+  EXPECT_EQ(r.checks.front().successes, r.check.evaluation.successes);
+  EXPECT_EQ(r.check_successes, successes);
+  EXPECT_EQ(r.check_trials, trials);
+  const Interval pooled = wilson_interval(successes, trials);
+  EXPECT_EQ(r.check_wilson.lo, pooled.lo);
+  // The verdict from the pooled interval against the target 0.9.
+  const CheckVerdict expected = pooled.hi < 0.9    ? CheckVerdict::missed
+                                : pooled.lo >= 0.9 ? CheckVerdict::demonstrated
+                                                   : CheckVerdict::not_demonstrated;
+  EXPECT_EQ(r.check_verdict, expected);
+}
+
+// ---- the chance constraint's bound (optimize.chance_bound) -------------------------------------
+
+// z of the two-sided 95 % normal interval, Phi^-1(0.975).
+constexpr double kZ = 1.959963984540054;
+
+TEST(ChanceBound, WilsonLevelIsTheInverseOfTheWilsonLowerBound) {
+  // Wilson: the lower bound L of p_hat solves (p_hat - L)^2 = z^2 L (1 - L) / N, so the level
+  // whose bound is the target is p* = t + z sqrt(t (1 - t) / N); successes >= ceil(p* N) is
+  // then exactly the set of counts whose wilson_interval lower end reaches t.
+  for (const auto& [n, t] : std::vector<std::pair<uint64_t, double>>{
+           {500, 0.95}, {1000, 0.99}, {4000, 0.999}, {100000, 0.99}, {381, 0.99}}) {
+    SCOPED_TRACE(std::to_string(n) + " " + std::to_string(t));
+    const double p_star = wilson_required_level(t, static_cast<double>(n));
+    EXPECT_NEAR(p_star, t + kZ * std::sqrt(t * (1.0 - t) / static_cast<double>(n)), 1e-15);
+    EXPECT_NEAR(wilson_lower_bound(p_star, static_cast<double>(n)), t, 1e-12);
+    const uint64_t k = static_cast<uint64_t>(std::ceil(p_star * static_cast<double>(n)));
+    ASSERT_LE(k, n);
+    EXPECT_GE(wilson_interval(k, n).lo, t - 1e-12);
+    EXPECT_LT(wilson_interval(k - 1, n).lo, t);
+    // The level the quantile form constrains: Q_{1 - p*}(g) >= 0.
+    // The quantile form constrains g_(m+1), m = N - k the failures allowed: the type 7 quantile
+    // at m / (N - 1), at or below the level 1 - p*.
+    const ChanceLevel c = chance_level(t, ChanceBound::wilson_lower, n);
+    EXPECT_EQ(c.required_p, p_star);
+    EXPECT_EQ(c.failures_allowed, static_cast<int64_t>(n - k));
+    EXPECT_EQ(c.limit_state_probability, static_cast<double>(n - k) / static_cast<double>(n - 1));
+    EXPECT_LE(c.limit_state_probability, 1.0 - p_star + 1e-12);
+    EXPECT_TRUE(c.resolvable);
+  }
+}
+
+// P(Binomial(n, q) <= k) summed term by term in long double (the direct computation).
+long double binomial_cdf(uint64_t n, double q, int64_t k) {
+  long double sum = 0.0L;
+  for (int64_t j = 0; j <= k; ++j) {
+    const long double jj = static_cast<long double>(j), nn = static_cast<long double>(n);
+    const long double log_term = std::lgamma(nn + 1) - std::lgamma(jj + 1) - std::lgamma(nn - jj + 1) +
+                                 jj * std::log(static_cast<long double>(q)) +
+                                 (nn - jj) * std::log1p(-static_cast<long double>(q));
+    sum += std::exp(log_term);
+  }
+  return sum;
+}
+
+TEST(ChanceBound, OrderStatisticAllowsTheLargestFailureCountWithBinomialCdfAtMostFivePercent) {
+  // k = max{k : P(Binomial(N, 1 - t) <= k) <= 0.05}: "at most k of N fail" rejects
+  // P(fail) >= 1 - t at 95 %.
+  for (const auto& [n, t] : std::vector<std::pair<uint64_t, double>>{
+           {300, 0.99}, {1000, 0.99}, {500, 0.95}, {10000, 0.999}, {2000, 0.9}}) {
+    SCOPED_TRACE(std::to_string(n) + " " + std::to_string(t));
+    const int64_t k = order_statistic_failures(t, n);
+    ASSERT_GE(k, 0);
+    EXPECT_LE(binomial_cdf(n, 1.0 - t, k), 0.05L);
+    EXPECT_GT(binomial_cdf(n, 1.0 - t, k + 1), 0.05L);
+    const ChanceLevel c = chance_level(t, ChanceBound::order_statistic, n);
+    EXPECT_EQ(c.failures_allowed, k);
+    EXPECT_EQ(c.required_p, static_cast<double>(static_cast<int64_t>(n) - k) / static_cast<double>(n));
+  }
+  // Hand values: N = 1000, t = 0.99 (mean 10 failures): P(F <= 4) = 0.0287, P(F <= 5) = 0.0661.
+  EXPECT_EQ(order_statistic_failures(0.99, 1000), 4);
+  // Zero failures need t^N <= 0.05: N >= ln 0.05 / ln 0.99 = 298.07, so 298 cannot, 299 can.
+  EXPECT_EQ(order_statistic_failures(0.99, 298), -1);
+  EXPECT_EQ(order_statistic_failures(0.99, 299), 0);
+}
+
+TEST(ChanceBound, SamplesNeededToResolveATarget) {
+  // none: the rule of three, N >= 3 / (1 - t).
+  EXPECT_EQ(chance_min_samples(0.99, ChanceBound::none), 300u);
+  EXPECT_EQ(chance_min_samples(0.9, ChanceBound::none), 30u);  // 3 / (1 - 0.9) rounds to 30.000000000000007
+  EXPECT_EQ(chance_min_samples(0.99999, ChanceBound::none), 300000u);
+  // wilson_lower: zero failures give L = N / (N + z^2) >= t, N >= z^2 t / (1 - t): 380.3 -> 381 at 0.99.
+  for (double t : {0.9, 0.99, 0.999, 0.99999}) {
+    const uint64_t n = chance_min_samples(t, ChanceBound::wilson_lower);
+    EXPECT_EQ(n, static_cast<uint64_t>(std::ceil(kZ * kZ * t / (1.0 - t)))) << t;
+    EXPECT_GE(wilson_interval(n, n).lo, t) << t;
+    EXPECT_LT(wilson_interval(n - 1, n - 1).lo, t) << t;
+  }
+  EXPECT_EQ(chance_min_samples(0.99, ChanceBound::wilson_lower), 381u);
+  // order_statistic: t^N <= 0.05.
+  EXPECT_EQ(chance_min_samples(0.99, ChanceBound::order_statistic), 299u);
+  EXPECT_EQ(chance_min_samples(0.95, ChanceBound::order_statistic), 59u);  // ln 0.05 / ln 0.95 = 58.4
+  EXPECT_FALSE(chance_level(0.99, ChanceBound::wilson_lower, 380).resolvable);
+  EXPECT_TRUE(chance_level(0.99, ChanceBound::wilson_lower, 381).resolvable);
+}
+
+TEST(ChanceBound, UnresolvableTargetIsAnInputErrorSayingHowManySamplesItNeeds) {
+  // 0.99999 with N = 500: wilson_lower needs z^2 0.99999 / 1e-5 = 384142.04 -> 384143 samples;
+  // none, the rule of three 3 / 1e-5 = 300000.
+  for (const auto& [bound, needs] : std::vector<std::pair<std::string, std::string>>{
+           {"wilson_lower", "N >= 384143"}, {"none", "N >= 300000"}, {"order_statistic", "N >= 299572"}}) {
+    SCOPED_TRACE(bound);
+    const Study s = parse(two_variable_study(kUncertain, 0.99999, 0.1, 0.8,
+                                             "chance_bound = \"" + bound + "\"\n"));
+    try {
+      optimize_study(s, quick());
+      ADD_FAILURE() << "no InputError";
+    } catch (const InputError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("opt_test.toml:"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("optimize.constraints p_success min = 0.99999:"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("N = 500 inner samples (optimize.inner_samples / --samples)"), std::string::npos) << msg;
+      EXPECT_NE(msg.find(needs), std::string::npos) << msg;
+    }
+  }
+  // ln 0.05 / ln 0.99999 = 299571.7 -> 299572 (the order_statistic case above).
+  EXPECT_EQ(chance_min_samples(0.99999, ChanceBound::order_statistic),
+            static_cast<uint64_t>(std::ceil(std::log(0.05) / std::log(0.99999))));
+}
+
+// The guarantee. One design variable (the hydrogen reserve) against a uniform stack efficiency:
+// minimise the mean takeoff mass subject to P(success) >= 0.95 with N = 400 inner samples, over
+// 40 inner seeds; each optimum's true P(success) estimated on 100 000 fresh samples (standard
+// error 0.0007 near 0.95, far below the margins compared). The success probability rises with
+// the reserve, so the optimum is the smallest reserve whose in-sample count passes: its true
+// P(success) is below 0.95 exactly when the design x_t with true P = 0.95 passes, which for
+// wilson_lower happens with P(Binomial(400, 0.95) >= ceil(400 p*)) = 2.6 % (p* = 0.97136, 389 of
+// 400), for order_statistic with P(Binomial(400, 0.05) <= k) <= 5 %, and for none with
+// P(Binomial(400, 0.95) >= 380) = 56 %.
+// The assertion is a binomial test of "the miss rate is at most 5 %": with 40 seeds, 6 or more
+// misses have probability 1.4 % under a 5 % miss rate, so at most 5 misses (>= 35 of 40 seeds
+// meeting the target) is required; none (about half the seeds miss) must fail it.
+// Measured (this build): wilson_lower 37 of 40, order_statistic 36 of 40, none 17 of 40 (13 s).
+std::string guarantee_study(const std::string& bound) {
+  return R"(
+[study]
+name = "guarantee"
+kind = "reliability"
+seed = 1
+[wing]
+lift_coefficient_mode = "required"
+[sizing]
+tolerance_kg = 1e-9
+max_iterations = 200
+[fuel_cell]
+efficiency = { dist = "uniform", min = 0.45, max = 0.60, nominal = 0.55 }
+[optimize]
+inner_samples = 400
+max_evaluations = 40
+relative_tolerance = 1e-7
+chance_bound = ")" + bound + R"("
+[optimize.objective]
+output = "takeoff_mass_kg"
+statistic = "mean"
+[[optimize.variables]]
+path = "mission.reserve_fraction"
+min = 0.0
+max = 0.8
+start = 0.8
+[[optimize.constraints]]
+type = "p_success"
+min = 0.95
+)";
+}
+
+int seeds_meeting_the_target(const std::string& bound, int seeds, std::vector<double>& truth) {
+  const Study s = parse(guarantee_study(bound));
+  int met = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    OptimizeOptions o = quick();
+    o.has_seed = true;
+    o.seed = static_cast<uint64_t>(seed);
+    const OptimizeResult r = optimize_study(s, o);
+    EXPECT_TRUE(r.feasible) << bound << " seed " << seed << ": " << r.message;
+    const RobustEvaluator fresh(s, 100000, 1000003, 2, SampleRole::check);
+    truth.push_back(fresh.evaluate(r.best_evaluation().x).p_success);
+    if (truth.back() >= 0.95) ++met;
+  }
+  return met;
+}
+
+TEST(ChanceBound, BoundedOptimaMeetTheTrueTargetInAtLeast95PercentOfSeeds) {
+  constexpr int kSeeds = 40;
+  constexpr int kMaxMisses = 5;  // P(Binomial(40, 0.05) >= 6) = 0.014
+  std::vector<double> wilson_truth, order_truth, none_truth;
+  const int wilson = seeds_meeting_the_target("wilson_lower", kSeeds, wilson_truth);
+  const int order = seeds_meeting_the_target("order_statistic", kSeeds, order_truth);
+  const int none = seeds_meeting_the_target("none", kSeeds, none_truth);
+  std::string table = "true P(success): wilson_lower / order_statistic / none\n";
+  for (size_t j = 0; j < static_cast<size_t>(kSeeds); ++j) {
+    table += std::to_string(wilson_truth[j]) + " / " + std::to_string(order_truth[j]) + " / " +
+             std::to_string(none_truth[j]) + "\n";
+  }
+  EXPECT_GE(wilson, kSeeds - kMaxMisses) << table;
+  EXPECT_GE(order, kSeeds - kMaxMisses) << table;
+  // The contrast: the in-sample constraint gives no such guarantee.
+  EXPECT_LT(none, kSeeds - kMaxMisses) << table;
+  std::printf("true P(success) >= 0.95 in %d seeds: wilson_lower %d, order_statistic %d, none %d\n",
+              kSeeds, wilson, order, none);
+}
+
 // ---- HDF5 and the command line ------------------------------------------------------------------
 
 template <class T>
@@ -430,7 +650,7 @@ TEST(Optimize, CandidateThatFailsValidationIsInvalidNotAnAbortedSearch) {
   Study s = parse_study(text, "opt_test.toml", {parse_override("mission.transition_model=\"simulated\""),
                                                 parse_override("transition.step_s=0.01")});
   // One candidate above the limit: invalid, with the validator's message, and no exception.
-  const RobustEvaluator evaluator(s, 20, 7, 2);
+  const RobustEvaluator evaluator(s, 40, 7, 2);  // 35 resolve the target 0.9 (wilson_lower)
   const std::vector<double> too_fast{120.0, 0.5};
   Evaluation e;
   ASSERT_NO_THROW(e = evaluator.evaluate(too_fast));
@@ -439,7 +659,7 @@ TEST(Optimize, CandidateThatFailsValidationIsInvalidNotAnAbortedSearch) {
   EXPECT_FALSE(e.feasible);
   // The global search over [12, 150] m/s goes on past such candidates to its budget.
   OptimizeOptions o = quick();
-  o.inner_samples = 20;
+  o.inner_samples = 40;
   o.max_evaluations = 12;
   const OptimizeResult r = optimize_study(s, o);
   EXPECT_GE(r.history.size(), 10u);  // the main search's share and the polish (it was 3)

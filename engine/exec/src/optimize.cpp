@@ -94,9 +94,10 @@ double wilson_z() {
 // kernels' small stream numbers ("check" in ASCII).
 constexpr uint64_t kStreamCheckSeed = 0x636865636bull;
 
-// Rounding of 1 - target in the closed forms below (0.9 is 0.9 - 2e-17 in binary: 3 / (1 - 0.9)
-// computes as 30.000000000000007, whose ceiling would ask one sample too many).
-constexpr double kRoundingSlack = 1e-12;
+// A target written in decimal is its binary double, off by at most half an ulp of 1 (0.9 is
+// 0.9 - 2e-17: 3 / (1 - 0.9) computes as 30.000000000000007, 3 / (1 - 0.99999) as 300000.0000014,
+// whose ceilings would ask for one sample too many): the tests of N allow this much.
+constexpr double kTargetSlack = 4e-16;
 
 }  // namespace
 
@@ -148,21 +149,21 @@ uint64_t chance_min_samples(double target, ChanceBound bound) {
   switch (bound) {
     case ChanceBound::none:  // rule of three: zero failures in n show P(fail) <= 3 / n at 95 %
       guess = 3.0 / q;
-      ok = [q](double n) { return 3.0 / n <= q * (1.0 + kRoundingSlack); };
+      ok = [q](double n) { return 3.0 / n <= q + kTargetSlack; };
       break;
     case ChanceBound::wilson_lower:  // wilson_lower(n, n) = n / (n + z^2) >= target
       guess = z2 * target / q;
-      ok = [=](double n) { return n / (n + z2) >= target * (1.0 - kRoundingSlack * q); };
+      ok = [=](double n) { return n / (n + z2) >= target - kTargetSlack; };
       break;
     case ChanceBound::order_statistic:  // target^n <= 0.05: n >= ln 0.05 / ln target
       guess = std::log(1.0 - kChanceConfidence) / std::log(target);
-      ok = [=](double n) { return n * std::log(target) <= std::log(1.0 - kChanceConfidence) * (1.0 - kRoundingSlack); };
+      ok = [=](double n) { return std::pow(target, n) <= 1.0 - kChanceConfidence; };
       break;
   }
-  if (!(guess < 1e18)) return std::numeric_limits<uint64_t>::max();
-  double n = std::max(1.0, std::ceil(guess * (1.0 - kRoundingSlack)));
-  for (int step = 0; step < 4 && !ok(n); ++step) n += 1.0;            // the smallest n that does
-  for (int step = 0; step < 4 && n > 1.0 && ok(n - 1.0); ++step) n -= 1.0;
+  if (!(guess < 1e15)) return std::numeric_limits<uint64_t>::max();
+  double n = std::max(1.0, std::ceil(guess));
+  for (int step = 0; step < 8 && !ok(n); ++step) n += 1.0;  // the smallest n that does
+  for (int step = 0; step < 8 && n > 1.0 && ok(n - 1.0); ++step) n -= 1.0;
   return static_cast<uint64_t>(n);
 }
 
@@ -179,10 +180,18 @@ ChanceLevel chance_level(double target, ChanceBound bound, uint64_t samples) {
       c.required_p = target;
       c.limit_state_probability = 1.0 - target;
       break;
-    case ChanceBound::wilson_lower:
+    case ChanceBound::wilson_lower: {
+      // successes / N >= p*: at most m = N - ceil(p* N) failures. The quantile form constrains
+      // Q_{1-p*}(g) rounded down to the order statistic the count allows, g_(m+1) (the type 7
+      // quantile at (N - 1) q = m): its interpolation between g_(m+1) and g_(m+2) would accept
+      // m + 1 failures, which p_hat >= p* then rejects, and the optimum would stop short of the
+      // boundary. Still continuous in x under common random numbers.
       c.required_p = std::min(1.0, wilson_required_level(target, n));
-      c.limit_state_probability = 1.0 - c.required_p;
+      const double needed = std::min(n, std::ceil(c.required_p * n));
+      c.failures_allowed = static_cast<int64_t>(n - needed);
+      c.limit_state_probability = samples > 1 ? static_cast<double>(c.failures_allowed) / (n - 1.0) : 0.0;
       break;
+    }
     case ChanceBound::order_statistic:
       c.failures_allowed = order_statistic_failures(target, samples);
       c.required_p = static_cast<double>(static_cast<int64_t>(samples) - std::max<int64_t>(0, c.failures_allowed)) / n;

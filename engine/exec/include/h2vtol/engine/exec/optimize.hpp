@@ -115,8 +115,11 @@ struct ChanceLevel {
   bool resolvable = true;               // samples >= chance_min_samples(target, bound)
   uint64_t min_samples = 0;
   double required_p = 0.99;             // successes / N must reach it: target, p*, (N - k) / N
-  double limit_state_probability = 0.01;  // g's quantile level: 1 - target, 1 - p*, k / (N - 1)
-  int64_t failures_allowed = -1;        // order_statistic: k (g's (k+1)-th smallest is constrained)
+  // g's quantile level: 1 - target (none); m / (N - 1) (wilson_lower, m = N - ceil(p* N) the
+  // failures p* allows) or k / (N - 1) (order_statistic): the type 7 quantile that is exactly
+  // the (m+1)-th / (k+1)-th smallest g.
+  double limit_state_probability = 0.01;
+  int64_t failures_allowed = -1;        // wilson_lower m, order_statistic k; -1 for none
 };
 ChanceLevel chance_level(double target, ChanceBound bound, uint64_t samples);
 
