@@ -71,6 +71,42 @@ TEST(OptimizeCli, ExitCodesFilesAndMessages) {
   for (const std::string& p : {good, infeasible, bad, out, out3}) std::filesystem::remove(p);
 }
 
+TEST(OptimizeCli, ACheckThatMissesTheTargetExitsSeven) {
+  // With chance_bound = "none" the optimum sits on its in-sample boundary (300 inner samples,
+  // the rule-of-three minimum for 0.99), so its true P(success) is below 0.99 for about half of
+  // the inner seeds; 4 x 50 000 check samples put the pooled Wilson interval within +-0.0005 of
+  // the truth, below the target for such a seed: exit 7. Seeds are tried in order until one
+  // misses (each misses with probability about 1/2: ten in a row all pass with 0.1 %).
+  const std::string path = write_study(
+      "miss.toml", two_variable_study(kUncertain, 0.99, 0.0, 0.8,
+                                      "chance_bound = \"none\"\n"));
+  bool missed = false;
+  for (int seed = 1; seed <= 10 && !missed; ++seed) {
+    const CliRun r = run_cli("optimize " + path + " --quiet --no-write --threads 2 --max-evaluations 80 --samples 300 "
+                             "--check-samples 50000 --seed " +
+                             std::to_string(seed));
+    ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 7) << r.output;
+    if (r.exit_code == 7) {
+      missed = true;
+      EXPECT_NE(r.output.find("MISSED, the pooled 95 % interval lies below it (exit 7)"), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find("the out-of-sample check missed the target"), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find("p_success min = 0.99"), std::string::npos) << r.output;
+    } else {
+      EXPECT_NE(r.output.find("DEMONSTRATED"), std::string::npos) << r.output;  // or NOT DEMONSTRATED
+    }
+  }
+  EXPECT_TRUE(missed);
+  // A target the inner sample cannot resolve: exit 2, the file, the constraint, the samples needed.
+  const std::string fine = write_study("fine.toml", two_variable_study(kUncertain, 0.99999, 0.0, 0.8));
+  const CliRun r = run_cli("optimize " + fine + " --quiet --no-write --samples 4000");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("fine.toml:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("optimize.constraints p_success min = 0.99999"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("N = 4000 inner samples (optimize.inner_samples / --samples)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("it needs N >= 384143"), std::string::npos) << r.output;
+  for (const std::string& p : {path, fine}) std::filesystem::remove(p);
+}
+
 TEST(OptimizeCli, RobustDesignStudyLoadsAndRunsAsAReliabilityStudy) {
   // The shipped study: its start design is an ordinary reliability study for `h2vtol run`.
   const Study s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/robust_design.toml");
