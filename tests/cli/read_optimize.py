@@ -30,6 +30,18 @@ with h5py.File(path, "r") as f:
         assert set(d["variables"]) == set(h["variables"])
     assert o["check"].attrs["samples"] == o["check/trials"][()]
     assert o["check"].attrs["seed"] != o.attrs["seed"]
+    c = o["check_seeds"]
+    s = len(c["seed"])
+    assert s >= 1
+    for name in ("successes", "trials", "p_success", "p_success_ci95_lo", "p_success_ci95_hi"):
+        assert c[name].shape == (s,), name
+    assert c["seed"][0] == o["check"].attrs["seed"]
+    assert c["pooled_successes"][()] == c["successes"][:].sum()
+    assert c["pooled_trials"][()] == c["trials"][:].sum()
+    lo, hi = c["pooled_p_success_ci95"][:]
+    assert lo <= c["pooled_p_success"][()] <= hi
+    assert c.attrs["verdict"] in ("demonstrated", "not demonstrated", "missed", "no target")
+    assert o.attrs["chance_bound"] in ("none", "wilson_lower", "order_statistic")
     best = int(o["best"].attrs["evaluation"]) - 1
     assert h["objective"][best] == o["best/objective"][()]
     print(f"{path}: {n} evaluations; best p_success {o['best/p_success'][()]:.5f} in-sample, "
