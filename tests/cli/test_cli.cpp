@@ -170,7 +170,7 @@ TEST(CliRun, NestedAndDesignSpaceStudiesRun) {
   EXPECT_EQ(n.exit_code, 0) << n.output;
   EXPECT_TRUE(has(n.output, "p_success")) << n.output;
   const CliRun d = run_cli("run " + std::string(H2VTOL_SOURCE_DIR) +
-                       "/studies/design_space.toml --samples 500 --no-write");
+                       "/studies/design_space.toml --samples 512 --no-write");
   EXPECT_EQ(d.exit_code, 0) << d.output;
 }
 

@@ -52,7 +52,7 @@ TEST(CliFaults, AStaleLockIsTakenOver) {
   const std::string out = dir + "/r.h5";
   std::ofstream(out + ".lock") << 2147483647 << "\n";  // no such process
   std::ofstream(out + ".partial") << "left by a killed run";
-  const CliRun r = run_cli("run " + kBaseline + " --samples 100 --out " + out);
+  const CliRun r = run_cli("run " + kBaseline + " --samples 2000 --out " + out);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(std::filesystem::is_regular_file(out));
   EXPECT_FALSE(std::filesystem::exists(out + ".lock"));

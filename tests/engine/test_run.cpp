@@ -328,8 +328,9 @@ TEST(Run, StoppedRunResumesToTheUninterruptedStatistics) {
       EXPECT_EQ(file->partial().completed_rows, second.completed);
       const RunResult last = run_study(s, o, file.get());
       EXPECT_FALSE(last.interrupted);
-      EXPECT_EQ(last.resumed_from, second.completed / (std::string(name) == "nested" ? 4 : 1000) *
-                                       (std::string(name) == "nested" ? 4 : 1000));
+      // Resumed at the last whole reduction leaf (1024 rows; a nested design is its own leaf).
+      const uint64_t leaf = std::string(name) == "nested" ? 1 : 1024;
+      EXPECT_EQ(last.resumed_from, second.completed / leaf * leaf);
       expect_same_statistics(reference, last);
     } else {
       expect_same_statistics(reference, second);  // the machine outran the stopper
@@ -399,6 +400,154 @@ std::string error_of(const std::string& extra) {
     return e.what();
   }
   return "";
+}
+
+// ---- Issue 12: honest intervals, chunk-independent summaries, adaptive stopping -------------
+
+// The nested P(success) is the mean over designs of each design's p; its interval is the
+// Student t of the designs' p. Coverage over repeated seeds of a small nested run (40 designs x
+// 200 inner flights) against the mean of a large run (4000 designs x 1000 flights: its own
+// standard error ~0.004, a twentieth of the small runs' half width): near 95 %. The pooled Wilson
+// interval, which treats the 8000 grouped flights as independent, is several times too narrow
+// and covers far less often.
+TEST(Run, NestedIntervalCoversOverSeedsWherePooledWilsonDoesNot) {
+  Study s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/nested.toml",
+                       {{"study.sampler", "monte_carlo"}, {"study.inner_samples", "1000"}});
+  RunOptions big;
+  big.samples = 4000;
+  big.has_seed = true;
+  big.seed = 999;
+  const double truth = run_study(s, big).p_success();
+  s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/nested.toml",
+                 {{"study.sampler", "monte_carlo"}, {"study.inner_samples", "200"}});
+  int covered = 0, pooled = 0;
+  const int seeds = 60;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    RunOptions o;
+    o.samples = 40;
+    o.has_seed = true;
+    o.seed = static_cast<uint64_t>(seed);
+    const RunResult r = run_study(s, o);
+    EXPECT_EQ(r.p_success_ci95_method, IntervalMethod::student_t_over_designs);
+    if (r.p_success_ci95.lo <= truth && truth <= r.p_success_ci95.hi) ++covered;
+    if (r.wilson.lo <= truth && truth <= r.wilson.hi) ++pooled;
+  }
+  // Binomial(60, 0.95): 57 expected, sd 1.7; >= 52 is 3 sd below.
+  EXPECT_GE(covered, 52) << "truth " << truth;
+  EXPECT_LE(pooled, 40) << "truth " << truth;
+}
+
+// A nested study counts failure modes over its inner flights: every failed inner flight has at
+// least one mode, and the counts are the sums of the designs' inner_failures_<mode> columns.
+TEST(Run, NestedFailureModesAreCountedOverInnerFlights) {
+  const Study s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/nested.toml",
+                             {{"study.inner_samples", "100"}});
+  RunOptions o;
+  o.samples = 16;
+  const RunResult r = run_study(s, o);
+  ASSERT_LT(r.successes, r.trials);
+  uint64_t modes = 0;
+  for (uint64_t c : r.failure_counts) modes += c;
+  EXPECT_GE(modes, r.trials - r.successes);
+  for (int f = 0; f < kFailureBitCount; ++f) {
+    const Interval ci = failure_share_interval(r, f);
+    EXPECT_LE(ci.lo, failure_share(r, f));
+    EXPECT_GE(ci.hi, failure_share(r, f));
+  }
+}
+
+// Blocks are whole reduction leaves: the summary's floating-point merges follow the sample
+// index, so the moments are bit-identical at any --chunk (and thread count).
+TEST(Run, SummaryIsBitIdenticalAtAnyChunk) {
+  const Study s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline.toml");
+  RunOptions o;
+  o.samples = 20000;
+  o.chunk = 4096;
+  const RunResult reference = run_study(s, o);
+  for (uint64_t chunk : {1u, 1000u, 3000u, 8192u, 50000u}) {
+    for (int threads : {1, 2}) {
+      o.chunk = chunk;
+      o.threads = threads;
+      expect_same_statistics(reference, run_study(s, o));
+    }
+  }
+}
+
+// study.stop: checkpoints every `every` samples, fixed by the index; the stop point, the
+// statistics and the convergence record are the same at 1 and 2 threads and at any chunk. The
+// file holds exactly the samples of the run and its /convergence record.
+TEST(Run, AdaptiveStopIsTheSameAtAnyThreadCountAndChunk) {
+  const Study s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline.toml",
+                             {{"study.samples", "400000"},
+                              {"study.stop.p_success_half_width", "0.002"},
+                              {"study.stop.every", "2048"}});
+  RunOptions o;
+  o.threads = 1;
+  const RunResult one = run_study(s, o);
+  ASSERT_TRUE(one.stop_met);
+  EXPECT_LT(one.completed, 400000u);
+  EXPECT_EQ(one.completed % 2048, 0u);
+  EXPECT_LE(0.5 * (one.p_success_ci95.hi - one.p_success_ci95.lo), 0.002);
+  // The previous checkpoint did not meet the target (the run stops at the first that does).
+  ASSERT_GE(one.convergence.size(), 2u);
+  const ConvergencePoint& before = one.convergence[one.convergence.size() - 2];
+  EXPECT_GT(0.5 * (before.p_success_ci95.hi - before.p_success_ci95.lo), 0.002);
+  EXPECT_EQ(one.convergence.back().samples, one.completed);
+  const std::string path = temp_path("adaptive.h5");
+  std::remove(path.c_str());
+  for (uint64_t chunk : {1000u, 4096u, 65536u}) {
+    o.threads = 2;
+    o.chunk = chunk;
+    const RunResult two = chunk == 65536u ? run_study_to_file(s, o, path) : run_study(s, o);
+    EXPECT_EQ(two.completed, one.completed);
+    EXPECT_TRUE(two.stop_met);
+    expect_same_statistics(one, two);
+    ASSERT_EQ(two.convergence.size(), one.convergence.size());
+    for (size_t k = 0; k < one.convergence.size(); ++k) {
+      EXPECT_EQ(two.convergence[k].samples, one.convergence[k].samples);
+      EXPECT_EQ(two.convergence[k].p_success, one.convergence[k].p_success);
+    }
+  }
+  EXPECT_EQ(read_dataset<uint8_t>(path, "/status", H5T_NATIVE_UINT8).size(), one.completed);
+  const std::vector<uint64_t> cs = read_dataset<uint64_t>(path, "/convergence/samples", H5T_NATIVE_UINT64);
+  EXPECT_EQ(cs.size(), one.convergence.size());
+  EXPECT_EQ(cs.back(), one.completed);
+  std::remove(path.c_str());
+  // A target the maximum cannot meet: all samples run, and the run says how many it would need
+  // (half width ~ 1 / sqrt(n): (achieved / target)^2 n).
+  const Study hard = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline.toml",
+                                {{"study.samples", "8192"},
+                                 {"study.stop.p_success_half_width", "0.0005"},
+                                 {"study.stop.every", "4096"}});
+  const RunResult r = run_study(hard, RunOptions{});
+  EXPECT_FALSE(r.stop_met);
+  EXPECT_EQ(r.completed, 8192u);
+  const double half = 0.5 * (r.p_success_ci95.hi - r.p_success_ci95.lo);
+  EXPECT_NEAR(static_cast<double>(r.stop_needed), std::pow(half / 0.0005, 2) * 8192.0, 1.0);
+}
+
+// [[expect.output]] gates a statistic by its interval: the 1 % quantile of the hydrogen margin.
+TEST(Run, ExpectOutputGatesAQuantileByItsInterval) {
+  const std::string extra =
+      "\n[[expect.output]]\noutput = \"hydrogen_margin_kg\"\nstatistic = \"quantile\"\n"
+      "probability = 0.01\nmin = ";
+  const Study base = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline.toml");
+  RunOptions o;
+  o.samples = 5000;
+  const RunResult r = run_study(base, o);
+  const int k = find_output(r, "hydrogen_margin_kg");
+  ASSERT_GE(k, 0);
+  const Interval ci = output_quantile_interval(r, k, 0.01);
+  ASSERT_LT(ci.lo, ci.hi);
+  for (const double limit : {ci.lo - 1e-6, ci.lo + 1e-6}) {
+    std::string text = study_to_toml(base) + extra + exact_number_text(limit) + "\n";
+    const Study s = parse_study(text, "expect.toml");
+    ASSERT_EQ(s.expect.outputs.size(), 1u);
+    std::string message;
+    const bool ok = check_expectations(s, run_study(s, o), &message);
+    EXPECT_EQ(ok, limit < ci.lo) << message;
+    if (!ok) EXPECT_NE(message.find("0.01 quantile of hydrogen_margin_kg"), std::string::npos) << message;
+  }
 }
 
 TEST(RunBadInput, UnknownDistribution) {

@@ -598,11 +598,21 @@ TEST(MeanInterval, HandValueAndDegenerateCases) {
   const double half = 3.182446305284263 * std::sqrt(5.0 / 3.0) / 2.0;
   EXPECT_NEAR(ci.lo, 2.5 - half, 1e-9);
   EXPECT_NEAR(ci.hi, 2.5 + half, 1e-9);
+  // One value: no spread, [x, x] (finite: results files hold no infinities); the t interval of
+  // fewer than two estimates is unbounded.
   Moments one;
   one.add(3.0);
-  EXPECT_TRUE(std::isinf(mean_interval(one).lo) && std::isinf(mean_interval(one).hi));
+  EXPECT_EQ(mean_interval(one).lo, 3.0);
+  EXPECT_EQ(mean_interval(one).hi, 3.0);
+  EXPECT_TRUE(std::isinf(t_interval(3.0, 0.0, 1).lo));
   const Interval empty = quantile_interval(QuantileSketch{}, 0.5);
-  EXPECT_TRUE(std::isinf(empty.lo) && std::isinf(empty.hi));
+  EXPECT_EQ(empty.lo, 0.0);
+  EXPECT_EQ(empty.hi, 0.0);
+  // n = 20, q = 0.05: no lower rank (see above): the lower end is the sample minimum.
+  QuantileSketch s20;
+  for (int i = 1; i <= 20; ++i) s20.add(static_cast<double>(i));
+  EXPECT_EQ(quantile_interval(s20, 0.05).lo, s20.at_rank(1));
+  EXPECT_EQ(quantile_interval(s20, 0.05).hi, s20.at_rank(4));
 }
 }  // namespace
 }  // namespace h2vtol

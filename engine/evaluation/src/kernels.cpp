@@ -57,6 +57,7 @@ class DesignSpaceKernel final : public SampleKernel {
   const std::vector<int>& input_fields() const override { return sampler_.fields(); }
   const std::vector<OutputColumn>& outputs() const override { return outputs_; }
   int flown_outputs() const override { return kOutputCount; }
+  uint64_t replicates() const override { return sampler_.replicates(); }
   SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override {
     sampler_.draw(index, inputs);
     ModelParams p = study_;
@@ -90,6 +91,7 @@ class TransitionKernel final : public SampleKernel {
   int flown_outputs() const override { return kTransitionOutputCount; }
   const NominalDesign* nominal() const override { return &design_; }
   uint64_t reduction_leaf() const override { return 1; }
+  uint64_t replicates() const override { return sampler_.replicates(); }
   uint64_t block_size(uint64_t chunk) const override {
     // A transition is ~10^4 RK4 steps (tens of milliseconds, 3x longer when it never reaches
     // cruise): one sample per block at the default chunk (chunk / 4096) keeps the threads
@@ -138,6 +140,7 @@ class NestedKernel final : public SampleKernel {
     }
   }
   int summarised_outputs() const override { return kSummarised; }
+  uint64_t replicates() const override { return outer_->replicates(); }
   uint64_t reduction_leaf() const override { return 1; }
   void add_failures(SampleStatus status, uint32_t failures, const double* outputs, size_t stride,
                     uint64_t* counts) const override {

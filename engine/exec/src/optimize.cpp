@@ -283,7 +283,8 @@ struct RobustEvaluator::Impl {
     // objective a staircase of the design variables.
     base.sizing.tolerance_kg = std::min(study.sizing.tolerance_kg, spec.sizing_tolerance_kg);
     base.sizing.max_iterations = kMaxSizingIterations;
-    sampler = std::make_shared<const StudySampler>(study, all_sampled_fields(study), samples, seed);
+    // One randomisation (the optimiser's estimates are over the whole inner sample).
+    sampler = std::make_shared<const StudySampler>(study, all_sampled_fields(study), samples, seed, 1);
     for (const OptimizeConstraint& c : spec.constraints) {
       if (c.output >= 0) needed.push_back(c.output);
     }

@@ -169,7 +169,7 @@ StopRule stop_rule(const Study& study, const RunLayout& layout, int k_sum, uint6
     }
   } else if (rule.relative_half_width > 0.0) {
     throw InputError(study.source_path + ": study.stop.relative_half_width = " +
-                     std::to_string(rule.relative_half_width) +
+                     exact_number_text(rule.relative_half_width) +
                      " needs study.stop.output (the output whose statistic it resolves)");
   }
   rule.active = rule.p_half_width > 0.0 || rule.output >= 0;
@@ -272,6 +272,7 @@ Interval output_mean_interval(const RunResult& r, int k) {
   for (const Moments& rep : o.replicate_moments) {
     if (rep.count > 0) m.add(rep.mean);
   }
+  if (m.count < 2) return mean_interval(o.moments);  // one replicate flew: no spread to measure
   return t_interval(o.moments.mean, m.std(), m.count);
 }
 
@@ -506,18 +507,18 @@ bool check_expectations(const Study& study, const RunResult& r, std::string* mes
   const char* method = interval_method_name(r.p_success_ci95_method);
   if (study.expect.has_p_success_min && r.p_success_ci95.lo < study.expect.p_success_min) {
     std::snprintf(buf, sizeof buf,
-                  "expect.p_success_min = %.17g not demonstrated: p_success = %.6g, 95 %% interval "
+                  "expect.p_success_min = %s not demonstrated: p_success = %.6g, 95 %% interval "
                   "[%.6g, %.6g] (%s)\n",
-                  study.expect.p_success_min, r.p_success(), r.p_success_ci95.lo,
+                  exact_number_text(study.expect.p_success_min).c_str(), r.p_success(), r.p_success_ci95.lo,
                   r.p_success_ci95.hi, method);
     *message += buf;
     ok = false;
   }
   if (study.expect.has_p_success_max && r.p_success_ci95.hi > study.expect.p_success_max) {
     std::snprintf(buf, sizeof buf,
-                  "expect.p_success_max = %.17g not demonstrated: p_success = %.6g, 95 %% interval "
+                  "expect.p_success_max = %s not demonstrated: p_success = %.6g, 95 %% interval "
                   "[%.6g, %.6g] (%s)\n",
-                  study.expect.p_success_max, r.p_success(), r.p_success_ci95.lo,
+                  exact_number_text(study.expect.p_success_max).c_str(), r.p_success(), r.p_success_ci95.lo,
                   r.p_success_ci95.hi, method);
     *message += buf;
     ok = false;
@@ -537,18 +538,18 @@ bool check_expectations(const Study& study, const RunResult& r, std::string* mes
     }
     if (x.has_min && !(ci.lo >= x.min)) {
       std::snprintf(buf, sizeof buf,
-                    "expect.output (line %d): %s >= %.17g not demonstrated: %.6g %s, 95 %% "
+                    "expect.output (line %d): %s >= %s not demonstrated: %.6g %s, 95 %% "
                     "interval [%.6g, %.6g] over %llu samples\n",
-                    x.line, what, x.min, value, o.unit.c_str(), ci.lo, ci.hi,
+                    x.line, what, exact_number_text(x.min).c_str(), value, o.unit.c_str(), ci.lo, ci.hi,
                     static_cast<unsigned long long>(o.moments.count));
       *message += buf;
       ok = false;
     }
     if (x.has_max && !(ci.hi <= x.max)) {
       std::snprintf(buf, sizeof buf,
-                    "expect.output (line %d): %s <= %.17g not demonstrated: %.6g %s, 95 %% "
+                    "expect.output (line %d): %s <= %s not demonstrated: %.6g %s, 95 %% "
                     "interval [%.6g, %.6g] over %llu samples\n",
-                    x.line, what, x.max, value, o.unit.c_str(), ci.lo, ci.hi,
+                    x.line, what, exact_number_text(x.max).c_str(), value, o.unit.c_str(), ci.lo, ci.hi,
                     static_cast<unsigned long long>(o.moments.count));
       *message += buf;
       ok = false;

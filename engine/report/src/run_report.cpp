@@ -110,8 +110,8 @@ std::string run_summary_text(const Study& study, const RunResult& r) {
                   o.sketch.quantile(0.95), o.sketch.quantile(0.99));
     out += buf;
   }
-  out += "95% intervals (mean: Student t; quantiles: order statistics; -inf / inf: too few "
-         "samples for that end)\n";
+  out += "95% intervals (mean: Student t; quantiles: order statistics, an end that too few "
+         "samples cannot bound is the sample min / max)\n";
   for (size_t k = 0; k < r.outputs.size(); ++k) {
     const OutputStatistics& o = r.outputs[k];
     const Interval m = output_mean_interval(r, static_cast<int>(k));

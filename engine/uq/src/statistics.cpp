@@ -324,6 +324,7 @@ Interval t_interval(double mean, double std, uint64_t count, double confidence) 
 }
 
 Interval mean_interval(const Moments& m, double confidence) {
+  if (m.count < 2) return {m.mean, m.mean};  // results files hold no infinities: see the header
   return t_interval(m.mean, m.std(), m.count, confidence);
 }
 
@@ -359,11 +360,10 @@ RankInterval quantile_rank_interval(uint64_t n, double q, double confidence) {
 }
 
 Interval quantile_interval(const QuantileSketch& sketch, double q, double confidence) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
   const uint64_t n = sketch.count();
-  if (n == 0) return {-kInf, kInf};
+  if (n == 0) return {0.0, 0.0};
   const RankInterval r = quantile_rank_interval(n, q, confidence);
-  return {r.lo == 0 ? -kInf : sketch.at_rank(r.lo), r.hi > n ? kInf : sketch.at_rank(r.hi)};
+  return {sketch.at_rank(std::max<uint64_t>(r.lo, 1)), sketch.at_rank(std::min(r.hi, n))};
 }
 
 }  // namespace h2vtol

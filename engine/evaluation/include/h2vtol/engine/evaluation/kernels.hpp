@@ -108,6 +108,7 @@ class ReliabilityKernel final : public SampleKernel {
   const std::vector<OutputColumn>& outputs() const override { return outputs_; }
   int flown_outputs() const override { return kOutputCount; }
   const NominalDesign* nominal() const override { return &design_; }
+  uint64_t replicates() const override { return sampler_->replicates(); }
   SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override;
 
  private:

@@ -74,9 +74,10 @@ Interval wilson_interval(uint64_t successes, uint64_t n, double confidence = 0.9
 Interval clopper_pearson_interval(uint64_t successes, uint64_t n, double confidence = 0.95);
 
 // Student t interval of a mean (central limit theorem): mean +- t_{n-1, 1-alpha/2} s / sqrt(n).
-// Fewer than two values: (-inf, +inf) (no spread, no interval).
+// Fewer than two values: [mean, mean] (no spread to measure; results files hold no infinities).
 Interval mean_interval(const Moments& m, double confidence = 0.95);
-// The same from R estimates (replicates, designs): their mean +- t_{R-1} s / sqrt(R).
+// The same from R estimates (replicates, designs): their mean +- t_{R-1} s / sqrt(R); fewer
+// than two: (-inf, +inf).
 Interval t_interval(double mean, double std, uint64_t count, double confidence = 0.95);
 
 // Distribution-free interval of the q-quantile from order statistics: ranks [lo, hi] (1-based)
@@ -89,7 +90,9 @@ struct RankInterval {
   uint64_t hi;
 };
 RankInterval quantile_rank_interval(uint64_t n, double q, double confidence = 0.95);
-// Those order statistics' values in the sketch; a missing end is -inf / +inf.
+// Those order statistics' values in the sketch. An end the sample is too small to bound (rank 0
+// or n + 1) is the sample's min / max: finite, but covering with less than `confidence` (an
+// empty sketch: [0, 0]).
 Interval quantile_interval(const QuantileSketch& sketch, double q, double confidence = 0.95);
 
 // P(B <= k) for B ~ Binomial(n, p) (0 for k < 0, 1 for k >= n).
