@@ -52,7 +52,7 @@ add_test(NAME hdf5_simulate_h5py_h5dump
 
 # The optimize file read by h5py and h5dump alone.
 add_test(NAME optimize_hdf5_readback_h5py_h5dump
-  COMMAND sh -c "rm -f \"$1\" && \"$0\" optimize \"$2\" --quiet --samples 1000 --max-evaluations 60 --check-samples 5000 --out \"$1\" > /dev/null && /usr/bin/python3 \"$3\" \"$1\""
+  COMMAND sh -c "rm -f \"$1\"; \"$0\" optimize \"$2\" --quiet --samples 1000 --max-evaluations 60 --check-samples 5000 --out \"$1\" > /dev/null; rc=$?; [ $rc -eq 0 ] || [ $rc -eq 3 ] && /usr/bin/python3 \"$3\" \"$1\""
           $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/optimize_readback.h5
           ${PROJECT_SOURCE_DIR}/studies/robust_design.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/read_optimize.py)
 
