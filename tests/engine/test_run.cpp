@@ -339,9 +339,21 @@ TEST(Run, StoppedRunResumesToTheUninterruptedStatistics) {
     EXPECT_FALSE(std::filesystem::exists(cut + ".partial"));
     EXPECT_EQ(read_dataset<uint8_t>(full, "/status", H5T_NATIVE_UINT8),
               read_dataset<uint8_t>(cut, "/status", H5T_NATIVE_UINT8));
-    const std::string out0 = "/outputs/" + std::string(output_name(0));
-    EXPECT_EQ(read_dataset<double>(full, out0, H5T_NATIVE_DOUBLE),
-              read_dataset<double>(cut, out0, H5T_NATIVE_DOUBLE));
+    // Every output column of the kernel is stored, also those without summary statistics (a
+    // nested design's inner_failures_<mode>), and the resumed file holds the same rows.
+    const auto kernel = make_kernel(s, o.samples, static_cast<uint64_t>(s.run.seed));
+    for (const OutputColumn& c : kernel->outputs()) {
+      const std::string p = "/outputs/" + c.name;
+      for (const std::string& file : {full, cut}) {
+        const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+        const bool there = f >= 0 && H5Lexists(f, p.c_str(), H5P_DEFAULT) > 0;
+        if (f >= 0) H5Fclose(f);
+        ASSERT_TRUE(there) << file << ": no " << p;
+      }
+      const auto want = read_dataset<double>(full, p, H5T_NATIVE_DOUBLE);
+      EXPECT_EQ(want.size(), o.samples) << name << " " << p;
+      EXPECT_EQ(want, read_dataset<double>(cut, p, H5T_NATIVE_DOUBLE)) << name << " " << p;
+    }
   }
 }
 
@@ -546,7 +558,9 @@ TEST(Run, ExpectOutputGatesAQuantileByItsInterval) {
     std::string message;
     const bool ok = check_expectations(s, run_study(s, o), &message);
     EXPECT_EQ(ok, limit < ci.lo) << message;
-    if (!ok) EXPECT_NE(message.find("0.01 quantile of hydrogen_margin_kg"), std::string::npos) << message;
+    if (!ok) {
+      EXPECT_NE(message.find("0.01 quantile of hydrogen_margin_kg"), std::string::npos) << message;
+    }
   }
 }
 

@@ -37,7 +37,7 @@ ResultsFile::~ResultsFile() = default;
 
 namespace {
 
-void columns_of(const Study& study, const RunLayout& layout, const RunResult& result,
+void columns_of(const Study& study, const RunLayout& layout,
                 std::vector<H5Column>* inputs, std::vector<H5Column>* outputs) {
   for (int k : layout.input_fields) {
     const SampledField& sf = study.sampled[k];
@@ -54,14 +54,18 @@ void columns_of(const Study& study, const RunLayout& layout, const RunResult& re
     }
     inputs->push_back(std::move(c));
   }
-  for (const OutputStatistics& o : result.outputs) outputs->push_back({o.name, o.unit, {}});
+  // Every output column of the kernel, also those without summary statistics (a nested
+  // design's inner_failures_<mode>, past SampleKernel::summarised_outputs()): the run's rows
+  // hold them all, and a resumed run reads them all back (RunResult::outputs has only the
+  // summarised ones).
+  for (const OutputColumn& o : layout.outputs) outputs->push_back({o.name, o.unit, {}});
 }
 
 }  // namespace
 
 uint64_t ResultsFile::begin(const Study& study, const RunLayout& layout, const RunResult& result) {
   std::vector<H5Column> inputs, outputs;
-  columns_of(study, layout, result, &inputs, &outputs);
+  columns_of(study, layout, &inputs, &outputs);
   if (writer_) {  // resumed: the file must hold this run's columns
     const PartialRun& p = writer_->partial();
     if (p.samples != layout.samples || p.chunk != layout.chunk) {
