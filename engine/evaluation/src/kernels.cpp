@@ -30,7 +30,6 @@ SampleOutcome outcome_of(const SampleResult& r) {
   o.status = r.status;
   o.failures = r.failures;
   o.limit_state = r.limit_state;
-  o.successes = r.status == SampleStatus::success ? 1 : 0;
   return o;
 }
 
@@ -142,18 +141,6 @@ class NestedKernel final : public SampleKernel {
   int summarised_outputs() const override { return kSummarised; }
   uint64_t replicates() const override { return outer_->replicates(); }
   uint64_t reduction_leaf() const override { return 1; }
-  void add_failures(SampleStatus status, uint32_t failures, const double* outputs, size_t stride,
-                    uint64_t* counts) const override {
-    const uint64_t inner = static_cast<uint64_t>(study_.run.inner_samples);
-    for (int bit = 0; bit < kFailureBitCount; ++bit) {
-      if (!flown(status)) {
-        if (failures & (1u << bit)) counts[bit] += inner;
-      } else {
-        counts[bit] += static_cast<uint64_t>(
-            std::llround(outputs[static_cast<size_t>(kSummarised + bit) * stride]));
-      }
-    }
-  }
   const std::vector<int>& input_fields() const override { return outer_->fields(); }
   const std::vector<OutputColumn>& outputs() const override { return outputs_; }
   int flown_outputs() const override { return kOutputCount; }
@@ -161,9 +148,18 @@ class NestedKernel final : public SampleKernel {
     return std::max<uint64_t>(1, chunk / static_cast<uint64_t>(study_.run.inner_samples));
   }
   // p_success (outputs[kOutputCount]) is successes / inner_samples, so the count is its product
-  // rounded (exact for any inner sample below 2^52).
-  RowCounts row_counts(SampleStatus, const double* outputs, size_t stride) const override {
+  // rounded (exact for any inner sample below 2^52); the modes are the inner_failures columns.
+  RowCounts count_flights(SampleStatus status, uint32_t failures, const double* outputs,
+                          size_t stride, uint64_t* failure_counts) const override {
     const uint64_t inner = static_cast<uint64_t>(study_.run.inner_samples);
+    if (!flown(status)) {
+      add_failure_bits(failures, inner, failure_counts);
+    } else {
+      for (int bit = 0; bit < kFailureBitCount; ++bit) {
+        failure_counts[bit] += static_cast<uint64_t>(
+            std::llround(outputs[static_cast<size_t>(kSummarised + bit) * stride]));
+      }
+    }
     const double p = outputs[static_cast<size_t>(kOutputCount) * stride];
     return {inner, static_cast<uint64_t>(std::llround(p * static_cast<double>(inner)))};
   }
@@ -172,7 +168,7 @@ class NestedKernel final : public SampleKernel {
     ModelParams p = study_;
     const SampleResult r = outer_->apply(inputs, p) ? size_design(p, air_of(p)) : out_of_range_sample();
     copy_outputs(r, kOutputCount, outputs);
-    SampleOutcome o = outcome_of(r);
+    const SampleOutcome o = outcome_of(r);
     const uint64_t inner = static_cast<uint64_t>(study_.run.inner_samples);
     uint64_t ok = 0;
     uint64_t failed[kFailureBitCount] = {};
@@ -188,13 +184,9 @@ class NestedKernel final : public SampleKernel {
         const SampleResult f =
             sampler.apply(v, q) ? fly_design(q, design, air_of(q)) : out_of_range_sample();
         if (f.status == SampleStatus::success) ++ok;
-        for (int bit = 0; bit < kFailureBitCount; ++bit) {
-          if (f.failures & (1u << bit)) ++failed[bit];
-        }
+        add_failure_bits(f.failures, 1, failed);
       }
     }
-    o.trials = inner;
-    o.successes = ok;
     const Interval ci = wilson_interval(ok, inner);
     outputs[kOutputCount] = static_cast<double>(ok) / static_cast<double>(inner);
     outputs[kOutputCount + 1] = ci.lo;

@@ -27,9 +27,7 @@ struct Block {
   std::vector<Moments> moments;            // [leaf][summarised output]
   std::vector<Moments> replicate_moments;  // [leaf][replicate][summarised output] (R > 1)
   std::vector<QuantileSketch> sketches;    // [summarised output]
-  std::vector<uint64_t> replicate_successes, replicate_trials;  // [replicate]
-  uint64_t successes = 0;
-  uint64_t trials = 0;
+  std::vector<uint64_t> replicate_successes, replicate_trials;  // [replicate] (R = 1: all)
   std::array<uint64_t, kStatusCount> status_counts{};
   std::array<uint64_t, kFailureBitCount> failure_counts{};
 
@@ -58,7 +56,6 @@ void reduce_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block&
   for (QuantileSketch& sk : b.sketches) sk.clear();
   b.replicate_successes.assign(reps, 0);
   b.replicate_trials.assign(reps, 0);
-  b.successes = b.trials = 0;
   b.status_counts.fill(0);
   b.failure_counts.fill(0);
   for (uint64_t j = 0; j < n; ++j) {
@@ -67,13 +64,11 @@ void reduce_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block&
     const uint64_t rep = index % reps;
     const auto status = static_cast<SampleStatus>(b.status[j]);
     const double* out = b.outputs.data() + j;  // output k at out[k * n]
-    const SampleKernel::RowCounts c = kernel.row_counts(status, out, n);
-    b.trials += c.trials;
-    b.successes += c.successes;
+    const SampleKernel::RowCounts c =
+        kernel.count_flights(status, b.failures[j], out, n, b.failure_counts.data());
     b.replicate_trials[rep] += c.trials;
     b.replicate_successes[rep] += c.successes;
     ++b.status_counts[b.status[j]];
-    kernel.add_failures(status, b.failures[j], out, n, b.failure_counts.data());
     Moments* leaf_m = b.moments.data() + l * k_sum;
     Moments* rep_m = reps > 1 ? b.replicate_moments.data() + (l * reps + rep) * k_sum : nullptr;
     for (int k = 0; k < k_sum; ++k) {
@@ -202,6 +197,7 @@ void set_p_success_interval(RunResult& r, int nested_p_output) {
     }
     // Replicates that all agree (every flight a success) carry no spread: Wilson then.
     if (m.count >= 2 && m.m2 > 0.0) {
+      // The symmetric t interval can pass 0 or 1; a probability's interval stops there.
       const Interval t = t_interval(r.p_success(), m.std(), m.count);
       r.p_success_ci95 = {std::clamp(t.lo, 0.0, 1.0), std::clamp(t.hi, 0.0, 1.0)};
       r.p_success_ci95_method = IntervalMethod::student_t_over_replicates;
@@ -218,18 +214,6 @@ void set_p_success_interval(RunResult& r, int nested_p_output) {
   }
 }
 
-// The watched statistic of study.stop and its interval.
-void watched_statistic(const RunResult& r, const StopRule& rule, double* value, Interval* ci) {
-  const OutputStatistics& o = r.outputs[static_cast<size_t>(rule.output)];
-  if (rule.statistic == StopStatistic::mean) {
-    *value = o.moments.mean;
-    *ci = output_mean_interval(r, rule.output);
-  } else {
-    *value = o.sketch.quantile(rule.probability);
-    *ci = output_quantile_interval(r, rule.output, rule.probability);
-  }
-}
-
 // Whether every target of the rule holds; `factor`: the largest (achieved / target)^2 of the
 // half widths, the samples it would take relative to now (1 / sqrt(n) convergence).
 bool stop_reached(const RunResult& r, const StopRule& rule, double* factor) {
@@ -243,7 +227,7 @@ bool stop_reached(const RunResult& r, const StopRule& rule, double* factor) {
   if (rule.output >= 0) {
     double v = 0.0;
     Interval ci{};
-    watched_statistic(r, rule, &v, &ci);
+    statistic_with_interval(r, rule.output, rule.statistic, rule.probability, &v, &ci);
     const double rel = 0.5 * (ci.hi - ci.lo) / std::abs(v);
     const bool ok = std::isfinite(rel) && rel <= rule.relative_half_width;
     met = met && ok;
@@ -294,6 +278,7 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
   RunResult result;
   result.kind = study.run.kind;
   result.samples = options.samples ? options.samples : static_cast<uint64_t>(study.run.samples);
+  result.max_samples = result.samples;
   result.seed = options.has_seed ? options.seed : static_cast<uint64_t>(study.run.seed);
   if (options.chunk < 1) throw InputError("--chunk must be >= 1");
 
@@ -372,11 +357,11 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
       }
     }
     for (int k = 0; k < k_sum; ++k) result.outputs[static_cast<size_t>(k)].sketch.merge(b.sketches[k]);
-    result.successes += b.successes;
-    result.trials += b.trials;
     for (uint64_t rep = 0; rep < result.replicates; ++rep) {
       result.replicate_successes[rep] += b.replicate_successes[rep];
       result.replicate_trials[rep] += b.replicate_trials[rep];
+      result.successes += b.replicate_successes[rep];
+      result.trials += b.replicate_trials[rep];
     }
     for (int s = 0; s < kStatusCount; ++s) result.status_counts[s] += b.status_counts[s];
     for (int f = 0; f < kFailureBitCount; ++f) result.failure_counts[f] += b.failure_counts[f];
@@ -393,7 +378,7 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
     c.samples = end;
     c.p_success = result.p_success();
     c.p_success_ci95 = result.p_success_ci95;
-    if (rule.output >= 0) watched_statistic(result, rule, &c.watched, &c.watched_ci95);
+    if (rule.output >= 0) statistic_with_interval(result, rule.output, rule.statistic, rule.probability, &c.watched, &c.watched_ci95);
     result.convergence.push_back(c);
     if (rule.active) {
       if (stop_reached(result, rule, &need_factor)) {
@@ -504,58 +489,54 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
 bool check_expectations(const Study& study, const RunResult& r, std::string* message) {
   bool ok = true;
   char buf[512];
-  const char* method = interval_method_name(r.p_success_ci95_method);
-  if (study.expect.has_p_success_min && r.p_success_ci95.lo < study.expect.p_success_min) {
-    std::snprintf(buf, sizeof buf,
-                  "expect.p_success_min = %s not demonstrated: p_success = %.6g, 95 %% interval "
-                  "[%.6g, %.6g] (%s)\n",
-                  exact_number_text(study.expect.p_success_min).c_str(), r.p_success(), r.p_success_ci95.lo,
-                  r.p_success_ci95.hi, method);
+  // One line per bound that the interval [lo, hi] of `what` (value `value`) does not clear.
+  auto gate = [&](bool has, const char* field, const std::string& what, const char* relation,
+                  double limit, bool holds, double value, const std::string& unit, Interval ci,
+                  const std::string& over) {
+    if (!has || holds) return;
+    std::snprintf(buf, sizeof buf, "%s%s %s %s not demonstrated: %.6g%s%s, 95 %% interval [%.6g, %.6g] %s\n",
+                  field, what.c_str(), relation, exact_number_text(limit).c_str(), value,
+                  unit.empty() ? "" : " ", unit.c_str(), ci.lo, ci.hi, over.c_str());
     *message += buf;
     ok = false;
-  }
-  if (study.expect.has_p_success_max && r.p_success_ci95.hi > study.expect.p_success_max) {
-    std::snprintf(buf, sizeof buf,
-                  "expect.p_success_max = %s not demonstrated: p_success = %.6g, 95 %% interval "
-                  "[%.6g, %.6g] (%s)\n",
-                  exact_number_text(study.expect.p_success_max).c_str(), r.p_success(), r.p_success_ci95.lo,
-                  r.p_success_ci95.hi, method);
-    *message += buf;
-    ok = false;
-  }
-  for (const OutputExpectation& x : study.expect.outputs) {
+  };
+  const Expectations& e = study.expect;
+  const std::string method = std::string("(") + interval_method_name(r.p_success_ci95_method) + ")";
+  gate(e.has_p_success_min, "expect.p_success_min", "", "=", e.p_success_min,
+       r.p_success_ci95.lo >= e.p_success_min, r.p_success(), "", r.p_success_ci95, method);
+  gate(e.has_p_success_max, "expect.p_success_max", "", "=", e.p_success_max,
+       r.p_success_ci95.hi <= e.p_success_max, r.p_success(), "", r.p_success_ci95, method);
+  for (const OutputExpectation& x : e.outputs) {
     const int k = find_output(r, x.output);
     if (k < 0) continue;  // checked before the run (run_study)
     const OutputStatistics& o = r.outputs[static_cast<size_t>(k)];
-    const bool mean = x.statistic == StopStatistic::mean;
-    const double value = mean ? o.moments.mean : o.sketch.quantile(x.probability);
-    const Interval ci = mean ? output_mean_interval(r, k) : output_quantile_interval(r, k, x.probability);
-    char what[128];
-    if (mean) {
-      std::snprintf(what, sizeof what, "mean of %s", x.output.c_str());
+    double value = 0.0;
+    Interval ci{};
+    statistic_with_interval(r, k, x.statistic, x.probability, &value, &ci);
+    char what[160];
+    if (x.statistic == StopStatistic::mean) {
+      std::snprintf(what, sizeof what, " (line %d): mean of %s", x.line, x.output.c_str());
     } else {
-      std::snprintf(what, sizeof what, "%.6g quantile of %s", x.probability, x.output.c_str());
+      std::snprintf(what, sizeof what, " (line %d): %.6g quantile of %s", x.line, x.probability,
+                    x.output.c_str());
     }
-    if (x.has_min && !(ci.lo >= x.min)) {
-      std::snprintf(buf, sizeof buf,
-                    "expect.output (line %d): %s >= %s not demonstrated: %.6g %s, 95 %% "
-                    "interval [%.6g, %.6g] over %llu samples\n",
-                    x.line, what, exact_number_text(x.min).c_str(), value, o.unit.c_str(), ci.lo, ci.hi,
-                    static_cast<unsigned long long>(o.moments.count));
-      *message += buf;
-      ok = false;
-    }
-    if (x.has_max && !(ci.hi <= x.max)) {
-      std::snprintf(buf, sizeof buf,
-                    "expect.output (line %d): %s <= %s not demonstrated: %.6g %s, 95 %% "
-                    "interval [%.6g, %.6g] over %llu samples\n",
-                    x.line, what, exact_number_text(x.max).c_str(), value, o.unit.c_str(), ci.lo, ci.hi,
-                    static_cast<unsigned long long>(o.moments.count));
-      *message += buf;
-      ok = false;
-    }
+    const std::string over = "over " + std::to_string(o.moments.count) + " samples";
+    gate(x.has_min, "expect.output", what, ">=", x.min, ci.lo >= x.min, value, o.unit, ci, over);
+    gate(x.has_max, "expect.output", what, "<=", x.max, ci.hi <= x.max, value, o.unit, ci, over);
   }
   return ok;
+}
+
+void statistic_with_interval(const RunResult& r, int k, StopStatistic statistic, double probability,
+                             double* value, Interval* ci) {
+  const OutputStatistics& o = r.outputs[static_cast<size_t>(k)];
+  if (statistic == StopStatistic::mean) {
+    *value = o.moments.mean;
+    *ci = output_mean_interval(r, k);
+  } else {
+    *value = o.sketch.quantile(probability);
+    *ci = output_quantile_interval(r, k, probability);
+  }
 }
 
 int find_output(const RunResult& r, const std::string& name) {

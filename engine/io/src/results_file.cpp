@@ -75,11 +75,9 @@ uint64_t ResultsFile::begin(const Study& study, const RunLayout& layout, const R
                        std::to_string(layout.chunk));
     }
     writer_->open_columns(inputs, outputs);
-    max_samples_ = layout.samples;
     return p.completed_rows;
   }
   // HDF5 chunks of 65536 rows (512 KiB of float64), whatever the block size.
-  max_samples_ = layout.samples;
   writer_ = std::make_unique<H5ResultWriter>(path_, layout.samples, uint64_t{1} << 16, compress_,
                                              inputs, outputs, status_names_, bit_names_);
   writer_->set_checkpoint_interval(checkpoint_s_);
@@ -125,9 +123,9 @@ void ResultsFile::finish(const Study& study, const RunResult& result) {
   try {
     if (result.adaptive) {
       // study.stop: the run is the samples [0, completed); study.samples was its maximum.
-      if (result.completed < max_samples_) writer_->truncate_rows(result.completed);
+      if (result.completed < result.max_samples) writer_->truncate_rows(result.completed);
       writer_->root_uint64_attribute("samples", result.completed);
-      writer_->root_uint64_attribute("max_samples", max_samples_);
+      writer_->root_uint64_attribute("max_samples", result.max_samples);
       writer_->root_uint64_attribute("stop_met", result.stop_met ? 1 : 0);
     }
     write_summary(study, result);
@@ -194,7 +192,7 @@ void ResultsFile::write_summary(const Study& study, const RunResult& result) {
     if (!study.stop_output.empty()) {
       const int k = find_output(result, study.stop_output);
       const std::string what = study.run.stop_statistic == StopStatistic::mean
-                                   ? "mean" : "quantile " + std::to_string(study.run.stop_probability);
+                                   ? "mean" : "quantile " + exact_number_text(study.run.stop_probability);
       const std::string unit = k >= 0 ? result.outputs[static_cast<size_t>(k)].unit : "-";
       writer_->dataset("/convergence/watched", w,
                       {"units", unit, "output", study.stop_output, "statistic", what});
@@ -203,7 +201,8 @@ void ResultsFile::write_summary(const Study& study, const RunResult& result) {
     }
   }
   const std::vector<double> probs(kSummaryQuantiles.begin(), kSummaryQuantiles.end());
-  for (const OutputStatistics& o : result.outputs) {
+  for (size_t k = 0; k < result.outputs.size(); ++k) {
+    const OutputStatistics& o = result.outputs[k];
     const std::string g = "/summary/outputs/" + o.name + "/";
     writer_->dataset(g + "count", {static_cast<double>(o.moments.count)}, {"units", "-"});
     writer_->dataset(g + "mean", {o.moments.mean}, {"units", o.unit});
@@ -213,14 +212,14 @@ void ResultsFile::write_summary(const Study& study, const RunResult& result) {
     std::vector<double> q;
     for (double p : probs) q.push_back(o.sketch.quantile(p));
     writer_->dataset(g + "quantiles", q, {"units", o.unit}, "probabilities", probs);
-    const Interval mean_ci = output_mean_interval(result, static_cast<int>(&o - result.outputs.data()));
+    const Interval mean_ci = output_mean_interval(result, static_cast<int>(k));
     writer_->dataset(g + "mean_ci95", {mean_ci.lo, mean_ci.hi},
                     {"units", o.unit, "method",
                      result.replicates > 1 ? "Student t over the replicates' means, 95 %"
                                            : "Student t, 95 %"});
     std::vector<double> q_ci;
     for (double p : probs) {
-      const Interval ci = quantile_interval(o.sketch, p);
+      const Interval ci = output_quantile_interval(result, static_cast<int>(k), p);
       q_ci.push_back(ci.lo);
       q_ci.push_back(ci.hi);
     }

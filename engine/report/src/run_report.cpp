@@ -60,9 +60,10 @@ std::string run_summary_text(const Study& study, const RunResult& r) {
   }
   if (r.adaptive) {
     if (r.stop_met) {
-      std::snprintf(buf, sizeof buf, "study.stop: targets met at %llu %s (at most %d)\n",
+      std::snprintf(buf, sizeof buf, "study.stop: targets met at %llu %s (at most %llu)\n",
                     static_cast<unsigned long long>(r.completed),
-                    r.kind == StudyKind::nested ? "designs" : "samples", study.run.samples);
+                    r.kind == StudyKind::nested ? "designs" : "samples",
+                    static_cast<unsigned long long>(r.max_samples));
     } else if (r.stop_needed > 0) {
       std::snprintf(buf, sizeof buf,
                     "study.stop: targets NOT met at %llu %s (study.samples, the maximum): about "

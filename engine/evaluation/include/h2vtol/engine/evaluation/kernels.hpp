@@ -25,9 +25,14 @@ struct SampleOutcome {
   SampleStatus status = SampleStatus::success;
   uint32_t failures = 0;
   double limit_state = 1.0;  // SampleResult::limit_state
-  uint64_t trials = 1;       // flights judged (a nested design: its inner flights)
-  uint64_t successes = 0;    // of them, successes
 };
+
+// counts[bit] += flights for every failure bit set in `failures`.
+inline void add_failure_bits(uint32_t failures, uint64_t flights, uint64_t* counts) {
+  for (int bit = 0; bit < kFailureBitCount; ++bit) {
+    if (failures & (1u << bit)) counts[bit] += flights;
+  }
+}
 
 inline bool flown(SampleStatus s) {
   return s == SampleStatus::success || s == SampleStatus::criteria_failed;
@@ -53,30 +58,22 @@ class SampleKernel {
   // outputs()[k]: every one is written (0 where not computed).
   virtual SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const = 0;
 
-  // The flights a stored row stands for (SampleOutcome::trials, successes) from its status and
-  // its outputs (outputs[k * stride] for outputs()[k]): what the statistics of a run count, so
-  // that the statistics of stored rows (a resumed run) are those of evaluated ones. One flight
-  // each, a success when the status is; a nested design: its inner flights.
+  // The flights a stored row stands for, from its status, failure bits and outputs
+  // (outputs[k * stride] for outputs()[k]): what the statistics of a run count, so that the
+  // statistics of stored rows (a resumed run) are those of evaluated ones. One flight each, a
+  // success when the status is, failing in the modes of its bits; a nested design: its inner
+  // flights (a design that did not size fails all of them in its own modes). Adds the modes to
+  // failure_counts[kFailureBitCount].
   struct RowCounts {
     uint64_t trials;
     uint64_t successes;
   };
-  virtual RowCounts row_counts(SampleStatus status, const double* outputs, size_t stride) const {
+  virtual RowCounts count_flights(SampleStatus status, uint32_t failures, const double* outputs,
+                                  size_t stride, uint64_t* failure_counts) const {
     (void)outputs;
     (void)stride;
+    add_failure_bits(failures, 1, failure_counts);
     return {1, status == SampleStatus::success ? uint64_t{1} : uint64_t{0}};
-  }
-  // Adds the failure modes of the flights a stored row stands for to counts[kFailureBitCount]:
-  // the row's own bits (one flight), or a nested design's inner flights (its count columns; a
-  // design that did not size fails every one of its inner flights with its own modes).
-  virtual void add_failures(SampleStatus status, uint32_t failures, const double* outputs,
-                            size_t stride, uint64_t* counts) const {
-    (void)status;
-    (void)outputs;
-    (void)stride;
-    for (int bit = 0; bit < kFailureBitCount; ++bit) {
-      if (failures & (1u << bit)) ++counts[bit];
-    }
   }
   // Outputs [0, summarised_outputs()) get summary statistics; the rest (a nested design's inner
   // failure counts) are stored columns only.

@@ -78,6 +78,7 @@ struct RunResult {
   // study.stop: the run stopped at `completed` < samples because its target was met
   // (stop_met), or ran all samples without meeting it (stop_needed: about how many it needs).
   bool adaptive = false;
+  uint64_t max_samples = 0;  // the samples asked for (study.samples or --samples)
   bool stop_met = false;
   uint64_t stop_needed = 0;
   std::vector<ConvergencePoint> convergence;
@@ -121,6 +122,9 @@ Interval output_mean_interval(const RunResult& r, int k);
 Interval output_quantile_interval(const RunResult& r, int k, double q);
 Interval failure_share_interval(const RunResult& r, int bit);
 double failure_share(const RunResult& r, int bit);
+// Output k's mean or `probability`-quantile and its 95 % interval (the two above).
+void statistic_with_interval(const RunResult& r, int k, StopStatistic statistic, double probability,
+                             double* value, Interval* ci);
 // The index of the summarised output `name` in r.outputs, or -1.
 int find_output(const RunResult& r, const std::string& name);
 

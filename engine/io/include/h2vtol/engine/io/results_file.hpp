@@ -44,7 +44,6 @@ class ResultsFile final : public RunSink {
   double checkpoint_s_;
   std::vector<std::string> status_names_, bit_names_;
   std::unique_ptr<H5ResultWriter> writer_;
-  uint64_t max_samples_ = 0;  // the rows the file was created with
 };
 
 // run_study writing its results file: `path` ("" writes none).
