@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -416,22 +417,81 @@ std::string error_of(const std::string& extra) {
 
 // ---- Issue 12: honest intervals, chunk-independent summaries, adaptive stopping -------------
 
-// The nested P(success) is the mean over designs of each design's p; its interval is the
-// Student t of the designs' p. Coverage over repeated seeds of a small nested run (40 designs x
-// 200 inner flights) against the mean of a large run (4000 designs x 1000 flights: its own
-// standard error ~0.004, a twentieth of the small runs' half width): near 95 %. The pooled Wilson
-// interval, which treats the 8000 grouped flights as independent, is several times too narrow
-// and covers far less often.
+// A nested study whose per-design probability is analytic. Design stage: the hydrogen reserve
+// r ~ U(0, 0.3), sized at the nominal stack efficiency eta0 = 0.55; flight stage: the efficiency
+// eta ~ U(a, b) = U(0.45, 0.60), nothing else. The constant-efficiency stack's hydrogen flow is
+// P / (eta LHV) (eq. 55-56) at powers that do not depend on eta (the mass is the design's), so
+// a flight uses H(eta) = H0 eta0 / eta, H0 the design's hydrogen_used_kg. It succeeds (the other
+// criteria do not depend on eta) when usable >= H(eta) (1 + landing reserve), usable = loaded x
+// usable fraction, i.e. eta >= eta* = eta0 H0 (1 + landing) / usable: p_d = clamp((b - eta*) /
+// (b - a), 0, 1).
+Study analytic_nested_study() {
+  return seed_study("kind = \"nested\"\nsampler = \"monte_carlo\"\nseed = 3",
+                    "[mission]\nreserve_fraction = { dist = \"uniform\", min = 0.0, max = 0.3, "
+                    "stage = \"design\" }\n[fuel_cell]\nefficiency = { dist = \"uniform\", "
+                    "min = 0.45, max = 0.60, nominal = 0.55 }\n");
+}
+
+// Each design's analytic p from its stored row (the formula above).
+std::vector<double> analytic_design_p(const Study& s, const std::string& file) {
+  const std::vector<double> used = read_dataset<double>(file, "/outputs/hydrogen_used_kg", H5T_NATIVE_DOUBLE);
+  const std::vector<double> loaded = read_dataset<double>(file, "/outputs/hydrogen_loaded_kg", H5T_NATIVE_DOUBLE);
+  const double eta0 = 0.55, a = 0.45, b = 0.60;
+  std::vector<double> p;
+  for (size_t d = 0; d < used.size(); ++d) {
+    const double usable = loaded[d] * s.aircraft.storage.usable_fraction;
+    const double eta_star = eta0 * used[d] * (1.0 + s.requirements.landing_reserve_fraction) / usable;
+    p.push_back(std::clamp((b - eta_star) / (b - a), 0.0, 1.0));
+  }
+  return p;
+}
+
+TEST(Run, NestedDesignProbabilitiesMatchTheirAnalyticValues) {
+  Study s = analytic_nested_study();
+  s.run.inner_samples = 4000;
+  RunOptions o;
+  o.samples = 100;
+  const std::string path = temp_path("analytic_nested.h5");
+  std::remove(path.c_str());
+  const RunResult r = run_study_to_file(s, o, path);
+  const std::vector<double> exact = analytic_design_p(s, path);
+  const std::vector<double> p = read_dataset<double>(path, "/outputs/p_success", H5T_NATIVE_DOUBLE);
+  ASSERT_EQ(p.size(), exact.size());
+  double mean_exact = 0.0;
+  int interior = 0;
+  for (size_t d = 0; d < p.size(); ++d) {
+    // Binomial(4000, p_d) / 4000: within 4.5 standard deviations (each design 7e-6 to miss).
+    const double sd = std::sqrt(exact[d] * (1.0 - exact[d]) / 4000.0);
+    EXPECT_LE(std::abs(p[d] - exact[d]), 4.5 * sd + 1e-12) << "design " << d;
+    mean_exact += exact[d] / static_cast<double>(p.size());
+    if (exact[d] > 0.05 && exact[d] < 0.95) ++interior;
+  }
+  EXPECT_GE(interior, 30);  // the designs span the range of p, not only 0 and 1
+  // The overall P(success) is the mean of the designs' p.
+  EXPECT_NEAR(r.p_success(), mean_exact, 4.5 * 0.5 / std::sqrt(400000.0));
+  std::remove(path.c_str());
+}
+
+// The nested interval's coverage over repeated seeds (40 designs x 200 flights each) of the
+// true P(success), the mean of the analytic p over designs (20 000 designs: standard error
+// ~0.002, a twentieth of the small runs' half width): near 95 %. The pooled Wilson interval,
+// which treats the 8000 grouped flights as independent, is several times too narrow and covers
+// far less often.
 TEST(Run, NestedIntervalCoversOverSeedsWherePooledWilsonDoesNot) {
-  Study s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/nested.toml",
-                       {{"study.sampler", "monte_carlo"}, {"study.inner_samples", "1000"}});
+  Study s = analytic_nested_study();
+  s.run.inner_samples = 1;  // the designs' rows only
   RunOptions big;
-  big.samples = 4000;
+  big.samples = 20000;
   big.has_seed = true;
   big.seed = 999;
-  const double truth = run_study(s, big).p_success();
-  s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/nested.toml",
-                 {{"study.sampler", "monte_carlo"}, {"study.inner_samples", "200"}});
+  const std::string path = temp_path("analytic_truth.h5");
+  std::remove(path.c_str());
+  run_study_to_file(s, big, path);
+  double truth = 0.0;
+  const std::vector<double> exact = analytic_design_p(s, path);
+  for (double p : exact) truth += p / static_cast<double>(exact.size());
+  std::remove(path.c_str());
+  s.run.inner_samples = 200;
   int covered = 0, pooled = 0;
   const int seeds = 60;
   for (int seed = 1; seed <= seeds; ++seed) {
@@ -447,6 +507,8 @@ TEST(Run, NestedIntervalCoversOverSeedsWherePooledWilsonDoesNot) {
   // Binomial(60, 0.95): 57 expected, sd 1.7; >= 52 is 3 sd below.
   EXPECT_GE(covered, 52) << "truth " << truth;
   EXPECT_LE(pooled, 40) << "truth " << truth;
+  RecordProperty("covered", covered);
+  RecordProperty("pooled_wilson_covered", pooled);
 }
 
 // A nested study counts failure modes over its inner flights: every failed inner flight has at
