@@ -70,23 +70,17 @@ Sampler make_sampler(const Study& study, const std::vector<int>& fields, uint64_
   const uint64_t r = replicates == StudySampler::kStudyReplicates
                          ? static_cast<uint64_t>(std::max(study.run.replicates, 1))
                          : replicates;
-  const uint64_t m = static_cast<uint64_t>(c.names.size());
-  if (study.run.sampler == SamplerKind::latin_hypercube && m > 0 &&
-      std::max<uint64_t>(samples, 1) > Sampler::kMaxStratumTable / m) {
-    std::string list;
-    for (const std::string& n : c.names) list += (list.empty() ? "" : ", ") + n;
-    throw InputError("study.samples",
-                     source_of(study) + ": study.sampler = \"latin_hypercube\" with the " +
-                         std::to_string(m) + " correlated fields " + list +
-                         " stores an Iman-Conover stratum table of study.samples x " +
-                         std::to_string(m) + " entries, at most 2^27 = " +
-                         std::to_string(Sampler::kMaxStratumTable) + " (study.samples = " +
-                         std::to_string(samples) + "): lower study.samples or use sobol");
-  }
   try {
     return Sampler(study.run.sampler, seed, samples, static_cast<int>(fields.size()), r, c.copula);
   } catch (const InputError& e) {
-    throw InputError(e.field(), source_of(study) + ": " + e.what());
+    // The sampler checks its sizes; the file, and for its Iman-Conover stratum table the
+    // correlated fields, are named here.
+    std::string named;
+    if (std::string_view(e.what()).find("stratum table") != std::string_view::npos) {
+      for (const std::string& n : c.names) named += (named.empty() ? " (correlated fields: " : ", ") + n;
+      if (!named.empty()) named += ")";
+    }
+    throw InputError(e.field(), source_of(study) + ": " + e.what() + named);
   }
 }
 
