@@ -17,7 +17,7 @@ import sys
 
 # Wall-clock values: differ between any two runs.
 VOLATILE_ATTRS = {"created_utc", "seconds"}
-VOLATILE_DATASETS = {"/optimization/history/seconds"}
+VOLATILE_DATASETS = {"/optimization/history/seconds", "/optimization/check_seeds/seconds"}
 # Sample counts small enough for a quick capture, large enough to exercise every path.
 RUN_SAMPLES = {"transition": "60", "nested": "20"}
 
