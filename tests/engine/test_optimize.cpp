@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "h2vtol/engine/evaluation/design.hpp"
 #include "h2vtol/engine/exec/optimize.hpp"
 #include "h2vtol/engine/io/optimize_file.hpp"
 #include "h2vtol/engine/report/optimize_report.hpp"
@@ -510,8 +511,9 @@ TEST(ChanceBound, UnresolvableTargetIsAnInputErrorSayingHowManySamplesItNeeds) {
 
 // The guarantee. One design variable (the hydrogen reserve) against a uniform stack efficiency:
 // minimise the mean takeoff mass subject to P(success) >= 0.95 with N = 400 inner samples, over
-// 40 inner seeds; each optimum's true P(success) estimated on 100 000 fresh samples (standard
-// error 0.0007 near 0.95, far below the margins compared). The success probability rises with
+// 40 inner seeds; each optimum's true P(success) is analytic (below), and 100 000 fresh samples
+// confirm it (an estimate alone, standard error 0.0007 from one common sample, turned designs at
+// 0.9500-0.9505 into misses). The success probability rises with
 // the reserve, so the optimum is the smallest reserve whose in-sample count passes: its true
 // P(success) is below 0.95 exactly when the design x_t with true P = 0.95 passes, which for
 // wilson_lower happens with P(Binomial(400, 0.95) >= ceil(400 p*)) = 2.6 % (p* = 0.97136, 389 of
@@ -520,7 +522,8 @@ TEST(ChanceBound, UnresolvableTargetIsAnInputErrorSayingHowManySamplesItNeeds) {
 // The assertion is a binomial test of "the miss rate is at most 5 %": with 40 seeds, 6 or more
 // misses have probability 1.4 % under a 5 % miss rate, so at most 5 misses (>= 35 of 40 seeds
 // meeting the target) is required; none (about half the seeds miss) must fail it.
-// Measured (this build): wilson_lower 37 of 40, order_statistic 36 of 40, none 17 of 40 (13 s).
+// Measured (this build): wilson_lower 38 of 40 (95 %), order_statistic 36 of 40, none 17 of 40
+// (12 s).
 std::string guarantee_study(const std::string& bound) {
   return R"(
 [study]
@@ -562,8 +565,17 @@ int seeds_meeting_the_target(const std::string& bound, int seeds, std::vector<do
     o.seed = static_cast<uint64_t>(seed);
     const OptimizeResult r = optimize_study(s, o);
     EXPECT_TRUE(r.feasible) << bound << " seed " << seed << ": " << r.message;
+    // The true P(success), analytic (test_support.hpp).
+    const NominalDesign d = size_nominal(r.best_study);
+    truth.push_back(test::uniform_efficiency_p_success(
+        d.sizing.mission.hydrogen_kg,
+        d.hydrogen_loaded_kg * r.best_study.aircraft.storage.usable_fraction,
+        r.best_study.requirements.landing_reserve_fraction, 0.55, 0.45, 0.60));
+    // ... which 100 000 fresh samples confirm (within 4.5 standard errors).
     const RobustEvaluator fresh(s, 100000, 1000003, 2, SampleRole::check);
-    truth.push_back(fresh.evaluate(r.best_evaluation().x).p_success);
+    const double estimate = fresh.evaluate(r.best_evaluation().x).p_success;
+    EXPECT_NEAR(estimate, truth.back(), 4.5 * std::sqrt(truth.back() * (1.0 - truth.back()) / 1e5) + 1e-9)
+        << bound << " seed " << seed;
     if (truth.back() >= 0.95) ++met;
   }
   return met;

@@ -20,6 +20,7 @@
 #include "h2vtol/engine/study/study.hpp"
 #include "h2vtol/models/constants.hpp"
 #include "h2vtol/models/error.hpp"
+#include "test_support.hpp"
 
 namespace h2vtol {
 namespace {
@@ -417,14 +418,9 @@ std::string error_of(const std::string& extra) {
 
 // ---- Issue 12: honest intervals, chunk-independent summaries, adaptive stopping -------------
 
-// A nested study whose per-design probability is analytic. Design stage: the hydrogen reserve
-// r ~ U(0, 0.3), sized at the nominal stack efficiency eta0 = 0.55; flight stage: the efficiency
-// eta ~ U(a, b) = U(0.45, 0.60), nothing else. The constant-efficiency stack's hydrogen flow is
-// P / (eta LHV) (eq. 55-56) at powers that do not depend on eta (the mass is the design's), so
-// a flight uses H(eta) = H0 eta0 / eta, H0 the design's hydrogen_used_kg. It succeeds (the other
-// criteria do not depend on eta) when usable >= H(eta) (1 + landing reserve), usable = loaded x
-// usable fraction, i.e. eta >= eta* = eta0 H0 (1 + landing) / usable: p_d = clamp((b - eta*) /
-// (b - a), 0, 1).
+// A nested study whose per-design probability is analytic (test::uniform_efficiency_p_success):
+// design stage the hydrogen reserve r ~ U(0, 0.3), sized at the nominal stack efficiency 0.55;
+// flight stage the efficiency ~ U(0.45, 0.60), nothing else.
 Study analytic_nested_study() {
   return seed_study("kind = \"nested\"\nsampler = \"monte_carlo\"\nseed = 3",
                     "[mission]\nreserve_fraction = { dist = \"uniform\", min = 0.0, max = 0.3, "
@@ -436,12 +432,11 @@ Study analytic_nested_study() {
 std::vector<double> analytic_design_p(const Study& s, const std::string& file) {
   const std::vector<double> used = read_dataset<double>(file, "/outputs/hydrogen_used_kg", H5T_NATIVE_DOUBLE);
   const std::vector<double> loaded = read_dataset<double>(file, "/outputs/hydrogen_loaded_kg", H5T_NATIVE_DOUBLE);
-  const double eta0 = 0.55, a = 0.45, b = 0.60;
   std::vector<double> p;
   for (size_t d = 0; d < used.size(); ++d) {
-    const double usable = loaded[d] * s.aircraft.storage.usable_fraction;
-    const double eta_star = eta0 * used[d] * (1.0 + s.requirements.landing_reserve_fraction) / usable;
-    p.push_back(std::clamp((b - eta_star) / (b - a), 0.0, 1.0));
+    p.push_back(test::uniform_efficiency_p_success(
+        used[d], loaded[d] * s.aircraft.storage.usable_fraction,
+        s.requirements.landing_reserve_fraction, 0.55, 0.45, 0.60));
   }
   return p;
 }

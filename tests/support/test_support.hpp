@@ -2,6 +2,7 @@
 // Helpers shared by the tests of every layer (models tests use only these and h2vtol::models).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -41,6 +42,20 @@ inline WingParams seed_wing() {
   w.lift_coefficient_mode = LiftCoefficientMode::fixed;
   w.cruise_lift_coefficient = 0.6;
   return w;
+}
+
+// The analytic P(success) of a design flown with a uniformly distributed stack efficiency
+// eta ~ U(eta_lo, eta_hi) and nothing else sampled (the tests of issue 12). The constant-efficiency
+// stack's hydrogen flow is P / (eta LHV) (eq. 55-56) at powers that do not depend on eta (the
+// mass is the design's), so a flight uses H(eta) = H0 eta0 / eta, H0 the design's mission
+// hydrogen at its nominal efficiency eta0, and succeeds (no other criterion depends on eta) when
+// the usable hydrogen covers it with the landing reserve: eta >= eta* = eta0 H0 (1 + landing) /
+// usable, P = clamp((eta_hi - eta*) / (eta_hi - eta_lo), 0, 1).
+inline double uniform_efficiency_p_success(double hydrogen_used_kg, double usable_kg,
+                                           double landing_reserve_fraction, double eta0,
+                                           double eta_lo, double eta_hi) {
+  const double eta_star = eta0 * hydrogen_used_kg * (1.0 + landing_reserve_fraction) / usable_kg;
+  return std::clamp((eta_hi - eta_star) / (eta_hi - eta_lo), 0.0, 1.0);
 }
 
 }  // namespace h2vtol::test
