@@ -19,6 +19,23 @@ endif()
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# Floating point: no contraction of a * b + c into a fused multiply-add (a build for a machine
+# with FMA then gives the same doubles as a portable one, and a loop the compiler vectorises the
+# same doubles as its scalar form), and libm calls that need not set errno (sqrt becomes one
+# instruction and vectorises; nothing in h2vtol reads errno). Neither changes a result.
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off> $<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)
+# The batch (structure-of-arrays) sample path is written for the compiler to vectorise: built
+# for this machine's vector units (-march=native: AVX2 / AVX-512 where present) by default; OFF
+# gives a portable x86-64 (SSE2) binary with the same results, slower (README, "Speed").
+option(H2VTOL_NATIVE "Build for the vector units of the building machine (-march=native)" ON)
+if(H2VTOL_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native H2VTOL_HAS_MARCH_NATIVE)
+  if(H2VTOL_HAS_MARCH_NATIVE)
+    add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native>)
+  endif()
+endif()
+
 include(CheckIPOSupported)
 check_ipo_supported(RESULT H2VTOL_IPO OUTPUT H2VTOL_IPO_MSG LANGUAGES CXX)
 if(H2VTOL_IPO AND CMAKE_BUILD_TYPE STREQUAL "Release")
