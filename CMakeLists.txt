@@ -22,8 +22,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # Floating point: no contraction of a * b + c into a fused multiply-add (a build for a machine
 # with FMA then gives the same doubles as a portable one, and a loop the compiler vectorises the
 # same doubles as its scalar form), and libm calls that need not set errno (sqrt becomes one
-# instruction and vectorises; nothing in h2vtol reads errno). Neither changes a result.
+# instruction and vectorises; nothing in h2vtol reads errno). Neither changes a result. The
+# batch sources add -fno-trapping-math (H2VTOL_BATCH_FLAGS): no floating-point traps, so both
+# sides of a select may be computed, the if-conversion their vectorised loops need (h2vtol never
+# enables traps; every operation stays IEEE-754, so that changes no result either).
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off> $<$<COMPILE_LANGUAGE:CXX>:-fno-math-errno>)
+set(H2VTOL_BATCH_FLAGS -fno-trapping-math)
 # The batch (structure-of-arrays) sample path is written for the compiler to vectorise: built
 # for this machine's vector units (-march=native: AVX2 / AVX-512 where present) by default; OFF
 # gives a portable x86-64 (SSE2) binary with the same results, slower (README, "Speed").

@@ -10,6 +10,7 @@ add_library(h2vtol_models
   src/mass.cpp
   src/components.cpp
   src/mission.cpp
+  src/mission_batch.cpp
   src/sizing.cpp
   src/analysis.cpp
   src/metrics.cpp
@@ -23,6 +24,7 @@ add_library(h2vtol_models
   src/wind.cpp
 )
 add_library(h2vtol::models ALIAS h2vtol_models)
+set_source_files_properties(src/mission_batch.cpp PROPERTIES COMPILE_OPTIONS "${H2VTOL_BATCH_FLAGS}")
 set_target_properties(h2vtol_models PROPERTIES EXPORT_NAME models)
 target_include_directories(h2vtol_models PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -380,6 +380,57 @@ TEST(QuantileSketch, MergeEqualsSketchOfConcatenation) {
   EXPECT_EQ(quantile_grid(plus_empty), quantile_grid(whole));
 }
 
+TEST(QuantileSketch, BlockInsertionCountsLikeOneByOne) {
+  // add_block(x, n) keeps the same buckets as n calls of add(): every quantile and the extremes
+  // agree exactly, for one sign, both signs with zeros, a single value, and a block with a value
+  // that is not finite (skipped either way).
+  std::vector<double> mixed = lognormal(20000, 1.5, 21);
+  for (size_t i = 0; i < mixed.size(); i += 3) mixed[i] = -mixed[i];
+  for (size_t i = 0; i < mixed.size(); i += 101) mixed[i] = 0.0;
+  std::vector<double> with_inf = lognormal(1000, 0.5, 22);
+  with_inf[17] = std::numeric_limits<double>::infinity();
+  with_inf[400] = std::numeric_limits<double>::quiet_NaN();
+  for (const std::vector<double>& xs :
+       {lognormal(20000, 1.0, 20), mixed, std::vector<double>{3.25}, with_inf}) {
+    const QuantileSketch one = sketch_of(xs);
+    QuantileSketch block;
+    // In uneven blocks, as a run's blocks of flown rows are.
+    for (size_t first = 0; first < xs.size(); first += 4093) {
+      block.add_block(xs.data() + first, std::min<size_t>(4093, xs.size() - first));
+    }
+    EXPECT_EQ(block.count(), one.count());
+    EXPECT_EQ(quantile_grid(block), quantile_grid(one));
+    EXPECT_EQ(block.quantile(0.0), one.quantile(0.0));
+    EXPECT_EQ(block.quantile(1.0), one.quantile(1.0));
+  }
+}
+
+TEST(Moments, BlockMomentsMatchTheStreamAndDependOnTheValuesOnly) {
+  // moments_of(x, n): two passes with eight partial sums; against Welford's add() to 1e-12 on the
+  // cancellation-prone offset series, exact for count, min, max; the same bits for the same
+  // values (it is what makes a run's leaves independent of the chunking).
+  for (size_t n : {size_t{1}, size_t{2}, size_t{7}, size_t{8}, size_t{9}, size_t{1001}, size_t{4096}}) {
+    const std::vector<double> xs = offset_series(n);
+    const Moments stream = moments_of(xs, 0, n);
+    const Moments block = h2vtol::moments_of(xs.data(), n);
+    EXPECT_EQ(block.count, stream.count);
+    EXPECT_NEAR(block.mean, stream.mean, rel(stream.mean)) << n;
+    EXPECT_NEAR(block.m2, stream.m2, 1e-9 * std::max(stream.m2, 1e-300) + 1e-12) << n;
+    EXPECT_EQ(block.min, stream.min);
+    EXPECT_EQ(block.max, stream.max);
+    const std::vector<double> copy = xs;
+    const Moments again = h2vtol::moments_of(copy.data(), n);
+    EXPECT_EQ(again.mean, block.mean);
+    EXPECT_EQ(again.m2, block.m2);
+  }
+  EXPECT_EQ(h2vtol::moments_of(nullptr, 0).count, 0u);
+  // One value: its mean, no spread.
+  const double x = 2.5;
+  const Moments one = h2vtol::moments_of(&x, 1);
+  EXPECT_EQ(one.mean, 2.5);
+  EXPECT_EQ(one.m2, 0.0);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Binomial intervals
 // ---------------------------------------------------------------------------------------------

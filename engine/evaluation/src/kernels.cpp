@@ -1,6 +1,7 @@
 #include "h2vtol/engine/evaluation/kernels.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "h2vtol/engine/uq/statistics.hpp"
@@ -23,6 +24,16 @@ std::vector<OutputColumn> mission_outputs() {
 
 void copy_outputs(const SampleResult& r, int n, double* outputs) {
   for (int k = 0; k < n; ++k) outputs[k] = r.outputs[k];
+}
+
+// The sampled values of samples [first, first + n) as columns: values[k * stride + j].
+void draw_columns(const StudySampler& sampler, uint64_t first, uint64_t n, double* values,
+                  size_t stride) {
+  ScratchValues scratch(sampler.dimensions());  // TODO(draw_block): the sampler's block form
+  for (uint64_t j = 0; j < n; ++j) {
+    sampler.draw(first + j, scratch.data());
+    for (int k = 0; k < sampler.dimensions(); ++k) values[static_cast<size_t>(k) * stride + j] = scratch.data()[k];
+  }
 }
 
 SampleOutcome outcome_of(const SampleResult& r) {
@@ -139,6 +150,7 @@ class NestedKernel final : public SampleKernel {
     }
   }
   int summarised_outputs() const override { return kSummarised; }
+  bool one_flight_per_row() const override { return false; }
   uint64_t replicates() const override { return outer_->replicates(); }
   uint64_t reduction_leaf() const override { return 1; }
   const std::vector<int>& input_fields() const override { return outer_->fields(); }
@@ -176,15 +188,36 @@ class NestedKernel final : public SampleKernel {
       NominalDesign design{p, {}, r.outputs[static_cast<int>(Output::hydrogen_loaded_kg)]};
       const StudySampler sampler(study_, flight_fields_, inner,
                                  stream_key(seed_, kStreamInner, index), 1);
-      ScratchValues scratch(sampler.dimensions());
-      double* v = scratch.data();
-      for (uint64_t i = 0; i < inner; ++i) {
-        sampler.draw(i, v);
-        ModelParams q = p;
-        const SampleResult f =
-            sampler.apply(v, q) ? fly_design(q, design, air_of(q)) : out_of_range_sample();
-        if (f.status == SampleStatus::success) ++ok;
-        add_failure_bits(f.failures, 1, failed);
+      std::string why;
+      const std::unique_ptr<ReliabilityBatch> batch =
+          atmosphere_sampled_ ? nullptr : ReliabilityBatch::make(study_, design, flight_fields_, &why);
+      if (batch) {
+        // The inner flights in blocks, as columns (bit-identical to the loop below).
+        constexpr uint64_t kInnerBlock = 1024;
+        const size_t dims = static_cast<size_t>(sampler.dimensions());
+        std::vector<double> values(dims * kInnerBlock), flights(kOutputCount * kInnerBlock);
+        std::vector<uint8_t> status(kInnerBlock);
+        std::vector<uint32_t> bits(kInnerBlock);
+        for (uint64_t first = 0; first < inner; first += kInnerBlock) {
+          const uint64_t n = std::min(kInnerBlock, inner - first);
+          draw_columns(sampler, first, n, values.data(), n);
+          batch->evaluate(values.data(), n, n, flights.data(), status.data(), bits.data(), nullptr);
+          for (uint64_t i = 0; i < n; ++i) {
+            ok += status[i] == static_cast<uint8_t>(SampleStatus::success) ? 1 : 0;
+            for (uint32_t f = bits[i]; f != 0; f &= f - 1) ++failed[std::countr_zero(f)];
+          }
+        }
+      } else {
+        ScratchValues scratch(sampler.dimensions());
+        double* v = scratch.data();
+        for (uint64_t i = 0; i < inner; ++i) {
+          sampler.draw(i, v);
+          ModelParams q = p;
+          const SampleResult f =
+              sampler.apply(v, q) ? fly_design(q, design, air_of(q)) : out_of_range_sample();
+          if (f.status == SampleStatus::success) ++ok;
+          add_failure_bits(f.failures, 1, failed);
+        }
       }
     }
     const Interval ci = wilson_interval(ok, inner);
@@ -211,6 +244,23 @@ class NestedKernel final : public SampleKernel {
 
 }  // namespace
 
+void SampleKernel::evaluate_block(uint64_t first, uint64_t n, double* inputs, double* outputs,
+                                  size_t stride, uint8_t* status, uint32_t* failures) const {
+  const int d = static_cast<int>(input_fields().size());
+  const int k_out = static_cast<int>(this->outputs().size());
+  ScratchValues in_scratch(d);
+  ScratchValues out_scratch(k_out);
+  double* in = in_scratch.data();
+  double* out = out_scratch.data();
+  for (uint64_t j = 0; j < n; ++j) {
+    const SampleOutcome r = evaluate(first + j, in, out);
+    for (int k = 0; k < d; ++k) inputs[static_cast<size_t>(k) * stride + j] = in[k];
+    for (int k = 0; k < k_out; ++k) outputs[static_cast<size_t>(k) * stride + j] = out[k];
+    status[j] = static_cast<uint8_t>(r.status);
+    failures[j] = r.failures;
+  }
+}
+
 std::vector<int> all_sampled_fields(const Study& study) {
   std::vector<int> fields;
   for (size_t k = 0; k < study.sampled.size(); ++k) fields.push_back(static_cast<int>(k));
@@ -232,7 +282,48 @@ ReliabilityKernel::ReliabilityKernel(const Study& study, NominalDesign design,
       sampler_(std::move(sampler)),
       points_(points),
       atmosphere_sampled_(atmosphere_sampled(study)),
-      air_(study_air(study)) {}
+      air_(study_air(study)) {
+  if (atmosphere_sampled_) {
+    unbatched_reason_ = "a sampled atmosphere";
+  } else {
+    batch_ = ReliabilityBatch::make(study, design_, sampler_->fields(), &unbatched_reason_);
+  }
+}
+
+void ReliabilityKernel::evaluate_block(uint64_t first, uint64_t n, double* inputs,
+                                       double* outputs, size_t stride, uint8_t* status,
+                                       uint32_t* failures) const {
+  evaluate_block(first, n, inputs, outputs, stride, status, failures, nullptr);
+}
+
+void ReliabilityKernel::evaluate_block(uint64_t first, uint64_t n, double* inputs,
+                                       double* outputs, size_t stride, uint8_t* status,
+                                       uint32_t* failures, double* limit_state) const {
+  if (!batch_) {
+    const int d = static_cast<int>(input_fields().size());
+    ScratchValues in_scratch(d);
+    double out[kOutputCount];
+    for (uint64_t j = 0; j < n; ++j) {
+      const SampleOutcome r = evaluate(first + j, in_scratch.data(), out);
+      for (int k = 0; k < d; ++k) inputs[static_cast<size_t>(k) * stride + j] = in_scratch.data()[k];
+      for (int k = 0; k < kOutputCount; ++k) outputs[static_cast<size_t>(k) * stride + j] = out[k];
+      status[j] = static_cast<uint8_t>(r.status);
+      failures[j] = r.failures;
+      if (limit_state) limit_state[j] = r.limit_state;
+    }
+    return;
+  }
+  const int d = sampler_->dimensions();
+  if (points_ != nullptr && !points_->empty()) {
+    for (uint64_t j = 0; j < n; ++j) {
+      const double* point = points_->data() + (first + j) * static_cast<uint64_t>(d);
+      for (int k = 0; k < d; ++k) inputs[static_cast<size_t>(k) * stride + j] = point[k];
+    }
+  } else {
+    draw_columns(*sampler_, first, n, inputs, stride);
+  }
+  batch_->evaluate(inputs, stride, n, outputs, status, failures, limit_state);
+}
 
 SampleOutcome ReliabilityKernel::evaluate(uint64_t index, double* inputs, double* outputs) const {
   const int d = sampler_->dimensions();

@@ -388,30 +388,25 @@ struct RobustEvaluator::Impl {
     struct Slot {
       std::vector<double> outputs;    // [output][row], detailed only
       std::vector<uint32_t> failures;
+      std::vector<double> inputs;     // [input][row]
+      std::vector<double> columns;    // [output][row]
     };
     std::vector<Slot> slots(static_cast<size_t>(loop->slots()));
     loop->run(
         n, kBlock,
         [&](int slot, uint64_t first, uint64_t rows) {
           Slot& b = slots[static_cast<size_t>(slot)];
-          if (detailed) {
-            b.outputs.assign(static_cast<size_t>(kOutputCount) * rows, 0.0);
-            b.failures.assign(rows, 0);
+          // The block in columns (the kernel's batch form where it has one).
+          b.inputs.resize(static_cast<size_t>(d) * rows);
+          b.columns.resize(static_cast<size_t>(kOutputCount) * rows);
+          b.failures.resize(rows);
+          kernel.evaluate_block(first, rows, b.inputs.data(), b.columns.data(), rows,
+                                status.data() + first, b.failures.data(), g.data() + first);
+          for (size_t k = 0; k < needed.size(); ++k) {
+            const double* column = b.columns.data() + static_cast<size_t>(needed[k]) * rows;
+            std::copy(column, column + rows, values[k].data() + first);
           }
-          ScratchValues in(d);
-          double out_values[kOutputCount];
-          for (uint64_t i = first; i != first + rows; ++i) {
-            const SampleOutcome r = kernel.evaluate(i, in.data(), out_values);
-            status[i] = static_cast<uint8_t>(r.status);
-            g[i] = r.limit_state;
-            for (size_t k = 0; k < needed.size(); ++k) values[k][i] = out_values[needed[k]];
-            if (detailed) {
-              for (int k = 0; k < kOutputCount; ++k) {
-                b.outputs[static_cast<size_t>(k) * rows + (i - first)] = out_values[k];
-              }
-              b.failures[i - first] = r.failures;
-            }
-          }
+          if (detailed) b.outputs.assign(b.columns.begin(), b.columns.end());
         },
         [&](int slot, uint64_t first, uint64_t rows) {
           if (!detailed) return;

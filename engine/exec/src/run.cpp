@@ -1,6 +1,7 @@
 #include "h2vtol/engine/exec/run.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -30,19 +31,23 @@ struct Block {
   std::vector<uint64_t> replicate_successes, replicate_trials;  // [replicate] (R = 1: all)
   std::array<uint64_t, kStatusCount> status_counts{};
   std::array<uint64_t, kFailureBitCount> failure_counts{};
+  std::vector<uint32_t> flown_rows;  // reduce_block's scratch: the rows flown
+  std::vector<double> gathered;      // and an output's values on them
 
-  // Sizes the columns for `rows` rows (the statistics are sized by reduce_block).
+  // Sizes the columns for `rows` rows (every entry is then written by the kernel or read from
+  // the file; the statistics are sized by reduce_block).
   void reset(uint64_t rows, int n_inputs, int n_outputs) {
-    inputs.assign(static_cast<size_t>(n_inputs) * rows, 0.0);
-    outputs.assign(static_cast<size_t>(n_outputs) * rows, 0.0);
-    status.assign(rows, 0);
-    failures.assign(rows, 0);
+    inputs.resize(static_cast<size_t>(n_inputs) * rows);
+    outputs.resize(static_cast<size_t>(n_outputs) * rows);
+    status.resize(rows);
+    failures.resize(rows);
   }
 };
 
-// The block [first, first + n)'s statistics from its columns, row by row in index order: the
-// same for rows just evaluated and for rows read back from a resumed file. Leaves are the
-// aligned ranges [m leaf, (m + 1) leaf) of sample indices.
+// The block [first, first + n)'s statistics from its columns: the same for rows just evaluated
+// and for rows read back from a resumed file. Leaves are the aligned ranges [m leaf, (m + 1) leaf)
+// of sample indices, each inside one block; a leaf's moments come from its rows at once
+// (moments_of: a fixed association), the sketches from the block's column at once (add_block).
 void reduce_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block& b) {
   const int k_sum = kernel.summarised_outputs();
   const int k_flown = kernel.flown_outputs();
@@ -58,26 +63,60 @@ void reduce_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block&
   b.replicate_trials.assign(reps, 0);
   b.status_counts.fill(0);
   b.failure_counts.fill(0);
+
+  // Flights, successes and failure modes.
+  const bool single = kernel.one_flight_per_row();
+  b.flown_rows.clear();
   for (uint64_t j = 0; j < n; ++j) {
-    const uint64_t index = first + j;
-    const uint64_t l = index / leaf - leaf0;
-    const uint64_t rep = index % reps;
+    const uint64_t rep = reps > 1 ? (first + j) % reps : 0;
     const auto status = static_cast<SampleStatus>(b.status[j]);
-    const double* out = b.outputs.data() + j;  // output k at out[k * n]
-    const SampleKernel::RowCounts c =
-        kernel.count_flights(status, b.failures[j], out, n, b.failure_counts.data());
-    b.replicate_trials[rep] += c.trials;
-    b.replicate_successes[rep] += c.successes;
     ++b.status_counts[b.status[j]];
-    Moments* leaf_m = b.moments.data() + l * k_sum;
-    Moments* rep_m = reps > 1 ? b.replicate_moments.data() + (l * reps + rep) * k_sum : nullptr;
-    for (int k = 0; k < k_sum; ++k) {
-      // Outputs [0, k_flown) over flown samples; the rest (a nested design's p_success) over all.
-      if (k < k_flown && !flown(status)) continue;
-      const double x = out[static_cast<size_t>(k) * n];
-      leaf_m[k].add(x);
-      if (rep_m) rep_m[k].add(x);
-      b.sketches[k].add(x);
+    if (flown(status)) b.flown_rows.push_back(static_cast<uint32_t>(j));
+    if (single) {
+      ++b.replicate_trials[rep];
+      b.replicate_successes[rep] += status == SampleStatus::success ? 1 : 0;
+      for (uint32_t f = b.failures[j]; f != 0; f &= f - 1) ++b.failure_counts[std::countr_zero(f)];
+    } else {
+      const SampleKernel::RowCounts c = kernel.count_flights(
+          status, b.failures[j], b.outputs.data() + j, n, b.failure_counts.data());
+      b.replicate_trials[rep] += c.trials;
+      b.replicate_successes[rep] += c.successes;
+    }
+  }
+
+  // Outputs [0, k_flown) over the flown rows, the rest (a nested design's p_success) over all.
+  const bool all_flown = b.flown_rows.size() == n;
+  b.gathered.resize(n);
+  for (int k = 0; k < k_sum; ++k) {
+    const double* column = b.outputs.data() + static_cast<size_t>(k) * n;
+    const bool every_row = k >= k_flown || all_flown;
+    const double* x = column;
+    size_t count = n;
+    if (!every_row) {
+      count = b.flown_rows.size();
+      for (size_t i = 0; i < count; ++i) b.gathered[i] = column[b.flown_rows[i]];
+      x = b.gathered.data();
+    }
+    b.sketches[static_cast<size_t>(k)].add_block(x, count);
+    // Rows [pos(l), pos(l + 1)) of x are leaf l's.
+    size_t pos = 0;
+    for (uint64_t l = 0; l < b.leaves; ++l) {
+      const uint64_t leaf_end = std::min(first + n, (leaf0 + l + 1) * leaf) - first;  // row
+      size_t end = pos;
+      if (every_row) {
+        end = static_cast<size_t>(leaf_end);
+      } else {
+        while (end < count && b.flown_rows[end] < leaf_end) ++end;
+      }
+      b.moments[static_cast<size_t>(l * k_sum + k)] = moments_of(x + pos, end - pos);
+      if (reps > 1) {
+        Moments* rep_m = b.replicate_moments.data() + l * reps * k_sum;
+        for (size_t i = pos; i < end; ++i) {
+          const uint64_t row = every_row ? i : b.flown_rows[i];
+          rep_m[((first + row) % reps) * k_sum + k].add(x[i]);
+        }
+      }
+      pos = end;
     }
   }
 }
@@ -87,17 +126,8 @@ void compute_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block
   const int d = static_cast<int>(kernel.input_fields().size());
   const int k_out = static_cast<int>(kernel.outputs().size());
   b.reset(n, d, k_out);
-  ScratchValues in_scratch(d);
-  ScratchValues out_scratch(k_out);
-  double* in = in_scratch.data();
-  double* out = out_scratch.data();
-  for (uint64_t j = 0; j < n; ++j) {
-    const SampleOutcome r = kernel.evaluate(first + j, in, out);
-    for (int k = 0; k < d; ++k) b.inputs[static_cast<size_t>(k) * n + j] = in[k];
-    for (int k = 0; k < k_out; ++k) b.outputs[static_cast<size_t>(k) * n + j] = out[k];
-    b.status[j] = static_cast<uint8_t>(r.status);
-    b.failures[j] = r.failures;
-  }
+  kernel.evaluate_block(first, n, b.inputs.data(), b.outputs.data(), n, b.status.data(),
+                        b.failures.data());
   reduce_block(kernel, first, n, b);
 }
 

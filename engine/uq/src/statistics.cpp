@@ -2,6 +2,8 @@
 // Wilson and Clopper-Pearson binomial intervals.
 #include "h2vtol/engine/uq/statistics.hpp"
 
+#include <cstdint>
+
 #include "math_policy.hpp"
 
 #include <algorithm>
@@ -58,6 +60,54 @@ void Moments::merge(const Moments& other) {
   count += other.count;
   min = std::min(min, other.min);
   max = std::max(max, other.max);
+}
+
+Moments moments_of(const double* x, size_t n) {
+  Moments m;
+  if (n == 0) return m;
+  constexpr size_t kLanes = 8;
+  auto combine = [](const double* a) {
+    return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
+  };
+  double sum[kLanes] = {};
+  double lo[kLanes], hi[kLanes];
+  for (size_t l = 0; l < kLanes; ++l) lo[l] = hi[l] = x[0];
+  const size_t whole = n / kLanes * kLanes;
+  for (size_t j = 0; j < whole; j += kLanes) {
+    for (size_t l = 0; l < kLanes; ++l) {
+      const double v = x[j + l];
+      sum[l] += v;
+      lo[l] = v < lo[l] ? v : lo[l];
+      hi[l] = hi[l] < v ? v : hi[l];
+    }
+  }
+  for (size_t j = whole; j < n; ++j) {
+    const size_t l = j - whole;
+    sum[l] += x[j];
+    lo[l] = x[j] < lo[l] ? x[j] : lo[l];
+    hi[l] = hi[l] < x[j] ? x[j] : hi[l];
+  }
+  m.count = n;
+  m.mean = combine(sum) / static_cast<double>(n);
+  m.min = lo[0];
+  m.max = hi[0];
+  for (size_t l = 1; l < kLanes; ++l) {
+    m.min = std::min(m.min, lo[l]);
+    m.max = std::max(m.max, hi[l]);
+  }
+  double sq[kLanes] = {};
+  for (size_t j = 0; j < whole; j += kLanes) {
+    for (size_t l = 0; l < kLanes; ++l) {
+      const double d = x[j + l] - m.mean;
+      sq[l] += d * d;
+    }
+  }
+  for (size_t j = whole; j < n; ++j) {
+    const double d = x[j] - m.mean;
+    sq[j - whole] += d * d;
+  }
+  m.m2 = combine(sq);
+  return m;
 }
 
 double Moments::variance() const {
@@ -190,6 +240,52 @@ void QuantileSketch::add(double x) {
     max_ = std::max(max_, x);
   }
   ++count_;
+}
+
+void QuantileSketch::add_block(const double* x, size_t n) {
+  // Pass 1 (vectorised): the range of the magnitudes of each sign, the zeros, the extremes;
+  // a value that is not finite sends the block through add() (it is skipped there).
+  int64_t pos_lo = INT64_MAX, pos_hi = -1, neg_lo = INT64_MAX, neg_hi = -1;
+  uint64_t bad = 0;
+  for (size_t j = 0; j < n; ++j) {
+    const uint64_t bits = std::bit_cast<uint64_t>(x[j]);
+    bad += (bits & kExponentMask) == kExponentMask ? 1 : 0;
+    const int64_t mag = static_cast<int64_t>((bits & ~kSignBit) >> kDropBits);
+    const bool negative = (bits & kSignBit) != 0 && mag != 0;
+    const bool positive = (bits & kSignBit) == 0 && mag != 0;
+    pos_lo = positive && mag < pos_lo ? mag : pos_lo;
+    pos_hi = positive && mag > pos_hi ? mag : pos_hi;
+    neg_lo = negative && mag < neg_lo ? mag : neg_lo;
+    neg_hi = negative && mag > neg_hi ? mag : neg_hi;
+  }
+  if (bad != 0 || n == 0) {
+    for (size_t j = 0; j < n; ++j) add(x[j]);
+    return;
+  }
+  if (pos_hi >= 0) positive_.cover(pos_lo, pos_hi);
+  if (neg_hi >= 0) negative_.cover(neg_lo, neg_hi);
+  // Pass 2: count (a magnitude folded below the kept range counts in the lowest bucket).
+  double lo = x[0], hi = x[0];
+  for (size_t j = 0; j < n; ++j) {
+    const uint64_t bits = std::bit_cast<uint64_t>(x[j]);
+    const int64_t mag = static_cast<int64_t>((bits & ~kSignBit) >> kDropBits);
+    if (mag == 0) {
+      ++zeros_;
+    } else {
+      Store& s = (bits & kSignBit) ? negative_ : positive_;
+      ++s.counts[static_cast<size_t>(std::max<int64_t>(mag, s.lo) - s.lo)];
+    }
+    lo = std::min(lo, x[j]);
+    hi = std::max(hi, x[j]);
+  }
+  if (count_ == 0) {
+    min_ = lo;
+    max_ = hi;
+  } else {
+    min_ = std::min(min_, lo);
+    max_ = std::max(max_, hi);
+  }
+  count_ += n;
 }
 
 void QuantileSketch::merge(const QuantileSketch& other) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "h2vtol/engine/evaluation/design.hpp"
+#include "h2vtol/engine/evaluation/reliability_batch.hpp"
 #include "h2vtol/engine/evaluation/sample.hpp"
 #include "h2vtol/engine/evaluation/study_sampler.hpp"
 #include "h2vtol/engine/study/study.hpp"
@@ -57,6 +58,11 @@ class SampleKernel {
   // Sample `index`: inputs[k] for input_fields()[k] (a choice: its index), outputs[k] for
   // outputs()[k]: every one is written (0 where not computed).
   virtual SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const = 0;
+  // Samples [first, first + n) into columns: inputs[k * stride + j], outputs[k * stride + j],
+  // status[j], failures[j] for sample first + j, each bit-identical to evaluate(first + j). The
+  // default calls evaluate per sample; a kernel with a batch form (reliability) overrides it.
+  virtual void evaluate_block(uint64_t first, uint64_t n, double* inputs, double* outputs,
+                              size_t stride, uint8_t* status, uint32_t* failures) const;
 
   // The flights a stored row stands for, from its status, failure bits and outputs
   // (outputs[k * stride] for outputs()[k]): what the statistics of a run count, so that the
@@ -75,6 +81,9 @@ class SampleKernel {
     add_failure_bits(failures, 1, failure_counts);
     return {1, status == SampleStatus::success ? uint64_t{1} : uint64_t{0}};
   }
+  // Whether count_flights is the default (one flight per row, from its status and bits): the
+  // run then counts a block's rows without calling it.
+  virtual bool one_flight_per_row() const { return true; }
   // Outputs [0, summarised_outputs()) get summary statistics; the rest (a nested design's inner
   // failure counts) are stored columns only.
   virtual int summarised_outputs() const { return static_cast<int>(outputs().size()); }
@@ -107,6 +116,14 @@ class ReliabilityKernel final : public SampleKernel {
   const NominalDesign* nominal() const override { return &design_; }
   uint64_t replicates() const override { return sampler_->replicates(); }
   SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override;
+  void evaluate_block(uint64_t first, uint64_t n, double* inputs, double* outputs, size_t stride,
+                      uint8_t* status, uint32_t* failures) const override;
+  // The same with each sample's limit state in limit_state[j] (optimize's chance constraint).
+  void evaluate_block(uint64_t first, uint64_t n, double* inputs, double* outputs, size_t stride,
+                      uint8_t* status, uint32_t* failures, double* limit_state) const;
+  // Whether blocks take the batch form (reliability_batch.hpp), and if not, why not.
+  bool batched() const { return batch_ != nullptr; }
+  const std::string& unbatched_reason() const { return unbatched_reason_; }
 
  private:
   std::vector<OutputColumn> outputs_;
@@ -115,6 +132,8 @@ class ReliabilityKernel final : public SampleKernel {
   const std::vector<double>* points_;
   bool atmosphere_sampled_ = false;
   Air air_{};
+  std::unique_ptr<ReliabilityBatch> batch_;
+  std::string unbatched_reason_;
 };
 
 // Every sampled field of `study` (in file order) for the reliability kind.

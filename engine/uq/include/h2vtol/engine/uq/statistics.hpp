@@ -3,6 +3,7 @@
 // quantile sketch, and binomial confidence intervals. Merging partial statistics of sample
 // ranges in a fixed order gives the same result whatever the thread count.
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -22,6 +23,12 @@ struct Moments {
   double std() const;
 };
 
+// The moments of x[0..n) at once (a block of a run): two passes, the mean of the sum, then the
+// sum of squared deviations, each summed in eight interleaved partial sums (x[j] into sum
+// j mod 8, combined pairwise) -- a fixed association, so the result depends on the values only,
+// and a loop the compiler vectorises. The same statistics as n calls of add(), to rounding.
+Moments moments_of(const double* x, size_t n);
+
 // Quantile sketch with relative accuracy: a value's bucket is given by the top bits of its
 // IEEE-754 representation (exponent and kMantissaBits mantissa bits of |x|), so a bucket spans a
 // relative width of 2^-kMantissaBits and a quantile is returned within 2^-10 (~0.1 %) of the
@@ -36,6 +43,9 @@ class QuantileSketch {
   static constexpr int64_t kMaxBuckets = int64_t{1} << 14;
 
   void add(double x);  // NaN and +-inf are ignored (not counted)
+  // x[0..n) at once: the keys in one pass, the stores grown once for the block's range, then
+  // counted (the same counts as n calls of add(), but where more than 32 binades are folded).
+  void add_block(const double* x, size_t n);
   void merge(const QuantileSketch& other);
   // Empties the sketch, keeping its memory (a block of a run reuses its sketches).
   void clear();
