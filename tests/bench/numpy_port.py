@@ -628,31 +628,37 @@ def study_path(study):
     return os.path.normpath(os.path.join(here, "..", "..", "studies", study + ".toml"))
 
 
-def run_port(study, samples, seed, block=1_000_000, h2vtol=None, threads_note=True):
-    """Runs the port; returns (summary dict, seconds of the vectorised evaluation incl. draws)."""
+def run_port(study, samples, seed, block=65536, h2vtol=None):
+    """Runs the port; returns its summary with the seconds of the blocks (draws, evaluation and
+    reduction, each also on its own)."""
     c = fixed_config(study)
     rng = np.random.default_rng(seed)
     acc = Accumulator()
     nominal = baseline_nominal(c, h2vtol) if study == "baseline" else None
     closures = dict(fixed_point=0, bracketed=0, no_closure=0, infeasible=0)
-    seconds = 0.0
+    seconds = draw_s = reduce_s = 0.0
     done = 0
     while done < samples:
         n = min(block, samples - done)
         t0 = time.perf_counter()
+        x = draw_baseline(rng, n) if study == "baseline" else draw_design_space(rng, n)
+        t1 = time.perf_counter()
         if study == "baseline":
-            x = draw_baseline(rng, n)
             status, fail, out = evaluate_baseline(x, c, nominal)
         else:
-            x = draw_design_space(rng, n)
             status, fail, out, counts = evaluate_design_space(x, c)
             for k in closures:
                 closures[k] += counts[k]
-        seconds += time.perf_counter() - t0
+        t2 = time.perf_counter()
         acc.add(status, fail, out)
+        t3 = time.perf_counter()
+        seconds += t3 - t0
+        draw_s += t1 - t0
+        reduce_s += t3 - t2
         done += n
     res = acc.summary()
-    res.update(study=study, seed=seed, block=block, seconds=seconds,
+    res.update(study=study, seed=seed, block=block, seconds=seconds, draw_seconds=draw_s,
+               evaluate_seconds=seconds - draw_s - reduce_s, reduce_seconds=reduce_s,
                samples_per_s=samples / seconds if seconds > 0 else 0.0)
     if nominal:
         res["nominal"] = nominal
@@ -729,7 +735,9 @@ def main(argv=None):
     ap.add_argument("--study", choices=["baseline", "design_space"], default="baseline")
     ap.add_argument("--samples", type=int, default=100_000)
     ap.add_argument("--seed", type=int, default=20261214)
-    ap.add_argument("--block", type=int, default=1_000_000, help="samples per vectorised block")
+    ap.add_argument("--block", type=int, default=65536,
+                    help="samples per vectorised block (default 65536: 2x faster than 10^6 here, the
+                    arrays stay in cache; memory is bounded by the block either way)")
     ap.add_argument("--h2vtol", help="h2vtol binary: cross-check the nominal design with `size --json`")
     ap.add_argument("--check", metavar="FILE.h5", help="compare with an h2vtol results file")
     ap.add_argument("--tol-z", type=float, default=4.5)
@@ -750,8 +758,9 @@ def main(argv=None):
     for k, s in res["outputs"].items():
         print(f"  {k:<24} mean {s['mean']:.9g}  std {s['std']:.6g}  [{s['min']:.6g}, {s['max']:.6g}]")
     if args.time:
-        print(f"time: {res['seconds']:.3f} s, {res['samples_per_s']:.4g} samples/s "
-              f"(blocks of {args.block}, draws included)")
+        print(f"time: {res['seconds']:.3f} s, {res['samples_per_s']:.4g} samples/s (blocks of "
+              f"{args.block}: draws {res['draw_seconds']:.3f} s, evaluation "
+              f"{res['evaluate_seconds']:.3f} s, reduction {res['reduce_seconds']:.3f} s)")
     ok = True
     if args.check:
         ref = read_h5(args.check)

@@ -159,7 +159,7 @@ def main():
     ap.add_argument("--samples-baseline", type=int, default=2_000_000)
     ap.add_argument("--samples-design-space", type=int, default=500_000)
     ap.add_argument("--studies", default="baseline,design_space")
-    ap.add_argument("--block", type=int, default=1_000_000, help="numpy/OpenTURNS block size")
+    ap.add_argument("--block", type=int, default=65536, help="numpy/OpenTURNS block size")
     ap.add_argument("--no-openturns", action="store_true")
     ap.add_argument("--json", metavar="FILE")
     ap.add_argument("--worker", choices=["numpy", "openturns"], help=argparse.SUPPRESS)
