@@ -1,3 +1,14 @@
+# Issue 13: the numpy port of the baseline and design-space studies (numpy_port.py) agrees with
+# h2vtol: P(success), each failure mode's share and every output's mean within 4.5 combined
+# standard errors on 200 000 samples each (a constant column to 1e-12), the nominal design's
+# hydrogen to 1e-12. Needs no Google Benchmark: registered before the return below.
+if(H2VTOL_BUILD_TESTS)
+  add_test(NAME numpy_port_agrees_with_h2vtol
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_numpy_port.py $<TARGET_FILE:h2vtol>
+            --samples 200000 --study baseline --study design_space)
+  set_tests_properties(numpy_port_agrees_with_h2vtol PROPERTIES TIMEOUT 600)
+endif()
+
 # Google Benchmark is optional: without it the benchmark targets are skipped, not an error.
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
