@@ -7,7 +7,9 @@ Runs `H2VTOL run studies/<study>.toml --samples N` into a temporary file, runs t
 samples of its own (numpy's generator, fixed seed), and asserts that P(success), every failure
 mode's share and every output's mean (over the samples that flew) agree within 4.5 combined
 standard errors; a column constant in both must agree to 1e-12 relative. For the baseline the
-nominal design's loaded hydrogen is also compared with `H2VTOL size --json` (1e-12 relative).
+nominal design's loaded hydrogen is also compared with `H2VTOL size --json` (1e-9 relative:
+the JSON prints 10 digits; the results file's constant column hydrogen_loaded_kg holds it in
+full and is held to 1e-12).
 design_space.toml runs a Latin hypercube in h2vtol and plain Monte Carlo in the port: the
 standard errors are the iid ones, which only overstates h2vtol's.
 Exit 0 when everything agrees, 1 otherwise (ctest: tests/bench/CMakeLists.txt).

@@ -533,7 +533,9 @@ def baseline_nominal(c, h2vtol=None):
             d["h2vtol_takeoff_mass_kg"] = j["takeoff_mass_kg"]
             rel = abs(j["hydrogen_mass_kg"] - d["hydrogen_loaded_kg"]) / j["hydrogen_mass_kg"]
             d["relative_difference"] = rel
-            if rel > 1e-12:
+            # `size --json` prints 10 significant digits; the results file's constant column
+            # hydrogen_loaded_kg carries the full value (compared to 1e-12 by --check).
+            if rel > 1e-9:
                 raise SystemExit(f"nominal hydrogen differs: numpy {d['hydrogen_loaded_kg']!r} "
                                  f"h2vtol {j['hydrogen_mass_kg']!r}")
         _NOMINAL_CACHE["baseline"] = d
@@ -736,8 +738,8 @@ def main(argv=None):
     ap.add_argument("--samples", type=int, default=100_000)
     ap.add_argument("--seed", type=int, default=20261214)
     ap.add_argument("--block", type=int, default=65536,
-                    help="samples per vectorised block (default 65536: 2x faster than 10^6 here, the
-                    arrays stay in cache; memory is bounded by the block either way)")
+                    help="samples per vectorised block (default 65536: 2x faster than 10^6 here, "
+                         "the arrays stay in cache; memory is bounded by the block either way)")
     ap.add_argument("--h2vtol", help="h2vtol binary: cross-check the nominal design with `size --json`")
     ap.add_argument("--check", metavar="FILE.h5", help="compare with an h2vtol results file")
     ap.add_argument("--tol-z", type=float, default=4.5)
