@@ -6,7 +6,9 @@
 Runs `H2VTOL run studies/<study>.toml --samples N` into a temporary file, runs the port with N
 samples of its own (numpy's generator, fixed seed), and asserts that P(success), every failure
 mode's share and every output's mean (over the samples that flew) agree within 4.5 combined
-standard errors; a column constant in both must agree to 1e-12 relative. For the baseline the
+standard errors; a column constant in both must agree to 1e-12 relative. The port is also run
+on the file's own sampled inputs (/inputs/*): every sample's status and failure bits must be
+equal and every output equal to 1e-12 relative. For the baseline the
 nominal design's loaded hydrogen is also compared with `H2VTOL size --json` (1e-9 relative:
 the JSON prints 10 digits; the results file's constant column hydrogen_loaded_kg holds it in
 full and is held to 1e-12).
@@ -23,6 +25,9 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import numpy_port  # noqa: E402
 
+# Per-sample agreement of the replay: the port follows the C++'s order of operations, so the
+# outputs agree to a few ulps (libm's pow/sqrt/log may differ in the last bit).
+REPLAY_REL = 1e-12
 PORT_SEEDS = {"baseline": 12345, "design_space": 54321}
 
 
@@ -38,6 +43,7 @@ def check(h2vtol, study, samples, tol_z):
             print(r.stdout, r.stderr, file=sys.stderr)
             raise SystemExit(f"{' '.join(cmd)} wrote no file (exit {r.returncode})")
         ref = numpy_port.read_h5(out)
+        rp = numpy_port.replay(out, study)
     port = numpy_port.run_port(study, samples, PORT_SEEDS[study], h2vtol=h2vtol if study == "baseline" else None)
     rows, ok = numpy_port.compare(port, ref, tol_z)
     print(f"== {study}: {samples} samples each (h2vtol {ref['sampler']}, numpy Monte Carlo)")
@@ -46,6 +52,14 @@ def check(h2vtol, study, samples, tol_z):
         print(f"nominal hydrogen loaded: numpy {n['hydrogen_loaded_kg']!r} kg, h2vtol size "
               f"{n['h2vtol_hydrogen_loaded_kg']!r} kg (rel. diff. {n['relative_difference']:.2g})")
     numpy_port.print_rows(rows)
+    # The file's own inputs through the port: statuses and bits equal, outputs to rounding.
+    rp_ok = (rp["status_mismatches"] == 0 and rp["failure_mismatches"] == 0
+             and max(rp["max_rel_diff"].values()) <= REPLAY_REL)
+    print(f"replay of h2vtol's {rp['samples']} sampled inputs through the port: "
+          f"{rp['status_mismatches']} status, {rp['failure_mismatches']} failure-mode mismatches, "
+          f"largest relative output difference {max(rp['max_rel_diff'].values()):.3g} "
+          f"(limit {REPLAY_REL:g}): " + ("OK" if rp_ok else "FAILED"))
+    ok = ok and rp_ok
     worst = max((abs(r[3]) for r in rows if not r[0].endswith("(constant, rel. diff.)")), default=0.0)
     print(f"largest |z| = {worst:.3g} (limit {tol_z}); " + ("OK" if ok else "FAILED"))
     return ok

@@ -524,21 +524,24 @@ def baseline_nominal(c, h2vtol=None):
         x.update(BASELINE_FIXED)
         status, total, hydrogen, tank, mission, m_design, iters, _ = sized_design(x, c, 1)
         assert status[0] == 0, "nominal design does not size"
-        d = dict(hydrogen_loaded_kg=float(hydrogen[0]), takeoff_mass_kg=float(total[0]),
-                 iterations=int(iters[0]), source="numpy")
-        if h2vtol:
-            j = json.loads(subprocess.run([h2vtol, "size", study_path("baseline"), "--json"],
-                                          check=True, capture_output=True, text=True).stdout)
-            d["h2vtol_hydrogen_loaded_kg"] = j["hydrogen_mass_kg"]
-            d["h2vtol_takeoff_mass_kg"] = j["takeoff_mass_kg"]
-            rel = abs(j["hydrogen_mass_kg"] - d["hydrogen_loaded_kg"]) / j["hydrogen_mass_kg"]
-            d["relative_difference"] = rel
-            # `size --json` prints 10 significant digits; the results file's constant column
-            # hydrogen_loaded_kg carries the full value (compared to 1e-12 by --check).
-            if rel > 1e-9:
-                raise SystemExit(f"nominal hydrogen differs: numpy {d['hydrogen_loaded_kg']!r} "
-                                 f"h2vtol {j['hydrogen_mass_kg']!r}")
-        _NOMINAL_CACHE["baseline"] = d
+        _NOMINAL_CACHE["baseline"] = dict(hydrogen_loaded_kg=float(hydrogen[0]),
+                                          takeoff_mass_kg=float(total[0]),
+                                          iterations=int(iters[0]), source="numpy")
+    d = _NOMINAL_CACHE["baseline"]
+    if h2vtol and "h2vtol_hydrogen_loaded_kg" not in d:
+        j = json.loads(subprocess.run([h2vtol, "size", study_path("baseline"), "--json"],
+                                      check=True, capture_output=True, text=True).stdout)
+        d["h2vtol_hydrogen_loaded_kg"] = j["hydrogen_mass_kg"]
+        d["h2vtol_takeoff_mass_kg"] = j["takeoff_mass_kg"]
+        d["h2vtol_iterations"] = j["iterations"]
+        rel = abs(j["hydrogen_mass_kg"] - d["hydrogen_loaded_kg"]) / j["hydrogen_mass_kg"]
+        d["relative_difference"] = rel
+        # `size --json` prints 10 significant digits; the results file's constant column
+        # hydrogen_loaded_kg carries the full value (compared to 1e-12 by --check).
+        if rel > 1e-9 or j["iterations"] != d["iterations"]:
+            raise SystemExit(f"nominal design differs: numpy {d['hydrogen_loaded_kg']!r} kg in "
+                             f"{d['iterations']} iterations, h2vtol {j['hydrogen_mass_kg']!r} kg "
+                             f"in {j['iterations']}")
     return _NOMINAL_CACHE["baseline"]
 
 
@@ -621,7 +624,7 @@ class Accumulator:
             m = self.s1[k] / self.flown
             var = max(self.s2[k] / self.flown - m * m, 0.0) * self.flown / max(self.flown - 1, 1)
             res["outputs"][k] = dict(mean=self.ref[k] + m, std=math.sqrt(var), min=self.lo[k],
-                                     max=self.hi[k])
+                                     max=self.hi[k], constant=self.lo[k] == self.hi[k])
         return res
 
 
@@ -688,7 +691,39 @@ def read_h5(path):
             ref = col[0]
             d = col - ref
             res["outputs"][k] = dict(mean=float(ref + d.mean()), std=float(col.std(ddof=1)),
+                                     constant=bool(col.min() == col.max()),
                                      summary_mean=float(f[f"summary/outputs/{k}/mean"][()]))
+    return res
+
+
+def replay(path, study, block=65536):
+    """The port evaluated on the h2vtol file's own sampled inputs (/inputs/*): per sample, the
+    status and failure bits must be equal and each output equal to rounding. Returns a dict:
+    samples, status_mismatches, failure_mismatches, max_rel_diff per output (relative to
+    max(|h2vtol|, 1e-300); absolute where h2vtol stores 0)."""
+    import h5py
+    c = fixed_config(study)
+    nominal = baseline_nominal(c) if study == "baseline" else None
+    res = dict(samples=0, status_mismatches=0, failure_mismatches=0,
+               max_rel_diff={k: 0.0 for k in OUTPUTS})
+    with h5py.File(path, "r") as f:
+        names = list(f["inputs"])
+        n = f["status"].shape[0]
+        for first in range(0, n, block):
+            last = min(n, first + block)
+            x = {k: f["inputs"][k][first:last] for k in names}
+            if study == "baseline":
+                status, fail, out = evaluate_baseline(x, c, nominal)
+            else:
+                status, fail, out, _ = evaluate_design_space(x, c)
+            res["samples"] += last - first
+            res["status_mismatches"] += int(np.count_nonzero(status != f["status"][first:last]))
+            res["failure_mismatches"] += int(np.count_nonzero(fail != f["failure_modes"][first:last]))
+            for k in OUTPUTS:
+                ref = f["outputs"][k][first:last]
+                d = np.abs(out[k] - ref) / np.maximum(np.abs(ref), 1e-300)
+                d = np.where(ref == 0.0, np.abs(out[k]), d)
+                res["max_rel_diff"][k] = max(res["max_rel_diff"][k], float(d.max()))
     return res
 
 
@@ -715,7 +750,7 @@ def compare(port, ref, tol_z=4.5, const_rel=1e-12):
     for k in OUTPUTS:
         a, b = port["outputs"][k], ref["outputs"][k]
         se = math.sqrt(a["std"] ** 2 / port["flown"] + b["std"] ** 2 / ref["flown"])
-        if a["std"] == 0.0 and b["std"] == 0.0:
+        if a["constant"] and b["constant"]:
             rel = abs(a["mean"] - b["mean"]) / max(abs(b["mean"]), 1e-300)
             rows.append((f"mean {k} (constant, rel. diff.)", a["mean"], b["mean"], rel, rel <= const_rel))
         else:
@@ -770,8 +805,14 @@ def main(argv=None):
         print(f"\ncheck against {args.check} ({ref['samples']} samples, sampler {ref['sampler']}):")
         print_rows(rows)
         print("agreement: " + ("all within tolerance" if ok else "FAILED"))
+        rp = replay(args.check, args.study, args.block)
+        print(f"replay of the file's own inputs through the port: {rp['samples']} samples, "
+              f"{rp['status_mismatches']} status and {rp['failure_mismatches']} failure-mode "
+              f"mismatches; largest relative output difference "
+              f"{max(rp['max_rel_diff'].values()):.3g}")
         res["check"] = dict(file=args.check, rows=[dict(quantity=r[0], port=r[1], h2vtol=r[2],
-                                                         z=r[3], ok=bool(r[4])) for r in rows], ok=ok)
+                                                         z=r[3], ok=bool(r[4])) for r in rows], ok=ok,
+                            replay=rp)
     if args.json:
         with open(args.json, "w") as f:
             json.dump(res, f, indent=1)
