@@ -23,7 +23,7 @@ Rates are samples per second:
     the first block to the last; the study's parsing, the nominal sizing and the file's
     summary, flush and close are outside it.
   h2vtol "wall": the samples over (the process's wall time minus the wall time of the same
-    command with --samples 1 --no-write, measured in the same round): everything but startup.
+    command with --samples 16 --no-write, measured in the same round): everything but startup.
   numpy / OpenTURNS: the samples over the seconds of drawing + evaluating + reducing the blocks
     (Python's perf_counter in the child; interpreter start and imports excluded).
 Medians over the rounds with min and max; a Markdown table on stdout, everything in --json.
@@ -197,7 +197,8 @@ def main():
             for s in studies:
                 toml = os.path.join(HERE, "..", "..", "studies", s + ".toml")
                 n = samples[s]
-                startup = {t: h2vtol_run(h2vtol, toml, 1, t, None)["wall"] for t in (1, 2)}
+                # 16 samples: a Latin hypercube study needs a multiple of its 8 replicates, 2 points each.
+                startup = {t: h2vtol_run(h2vtol, toml, 16, t, None)["wall"] for t in (1, 2)}
                 for name, threads, write in ((methods[0], 1, False), (methods[1], 2, False),
                                              (methods[2], 1, True), (methods[3], 2, True)):
                     out = os.path.join(tmpdir, s + ".h5") if write else None
