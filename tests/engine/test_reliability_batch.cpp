@@ -6,13 +6,18 @@
 // C_L, the Oswald K, a per-litre tank with a volume limit, sized components and the download.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cstring>
+#include <limits>
+#include <random>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "h2vtol/engine/evaluation/kernels.hpp"
+#include "h2vtol/engine/evaluation/reliability_batch.hpp"
+#include "h2vtol/engine/evaluation/sample.hpp"
 #include "h2vtol/engine/study/study.hpp"
 
 namespace h2vtol {
@@ -99,15 +104,15 @@ TEST(ReliabilityBatch, EveryBranchIsBitIdenticalToTheScalarPath) {
   std::string t = study_file("baseline.toml");
   t = replace(t, "samples = 100000", "samples = 30000");
   t = replace(t, "mass_kg = { dist = \"triangular\", min = 1.8, mode = 2.0, max = 2.4, nominal = 2.0 }",
-              "mass_kg = { dist = \"normal\", mean = 2.0, std = 1.2, nominal = 2.0 }");
+              "mass_kg = { dist = \"uniform\", min = 0.0, max = 6.0, nominal = 2.0 }");
   t = replace(t, "power_W = 20.0", "power_W = { dist = \"uniform\", min = 5.0, max = 60.0, nominal = 20.0 }");
   t = replace(t, "mass_kg = 0.5\nspecific_energy_Wh_kg = 150.0",
-              "mass_kg = 0.8\nspecific_energy_Wh_kg = 150.0\nrecharge_power_W = 150.0\nmax_power_W = 1500.0");
+              "mass_kg = 0.3\nspecific_energy_Wh_kg = 150.0\nrecharge_power_W = 150.0\nmax_power_W = 1000.0");
   t = replace(t, "rated_power_W = 2000.0", "rated_power_W = 900.0\nparasitic_fraction = 0.05\ndegradation_factor = 0.95");
   t = replace(t, "efficiency = { dist = \"truncated_normal\", mean = 0.55, std = 0.02, min = 0.48, max = 0.60, nominal = 0.55 }",
               "efficiency = { dist = \"uniform\", min = 0.3, max = 0.7, nominal = 0.55 }");
   t = replace(t, "propulsive_efficiency = 0.75", "propulsive_efficiency = { dist = \"uniform\", min = 0.6, max = 0.85, nominal = 0.75 }");
-  t = replace(t, "induced_drag_factor = 0.05", "induced_drag_factor = { dist = \"uniform\", min = 0.03, max = 0.08, nominal = 0.05 }");
+  t = replace(t, "induced_drag_factor = 0.05", "induced_drag_factor = { dist = \"uniform\", min = 0.03, max = 0.08, nominal = 0.05 }\nmax_lift_coefficient = 1.2");
   t = replace(t, "cruise_speed_m_s = 20.0", "cruise_speed_m_s = { dist = \"uniform\", min = 9.0, max = 30.0, nominal = 20.0 }\nclimb_transition_s = 30.0\nclimb_rate_m_s = 2.0\nloiter_s = 120.0\ntransition_landing_s = 30.0");
   t = replace(t, "speed_m_s = { dist = \"weibull\", shape = 2.0, scale = 4.0, nominal = 0.0 }",
               "speed_m_s = { dist = \"weibull\", shape = 1.5, scale = 9.0, nominal = 0.0 }");
@@ -115,13 +120,74 @@ TEST(ReliabilityBatch, EveryBranchIsBitIdenticalToTheScalarPath) {
   const Study s = parse_study(t, "stress.toml");
   const Counts c = expect_batch_equals_scalar(s, 30000, 1000);
   for (SampleStatus st : {SampleStatus::success, SampleStatus::criteria_failed,
-                          SampleStatus::mission_infeasible, SampleStatus::input_out_of_range}) {
+                          SampleStatus::mission_infeasible}) {
     EXPECT_GT(c.status[static_cast<int>(st)], 0u) << status_name(static_cast<int>(st));
   }
   for (uint32_t bit : {kFailHydrogen, kFailPower, kFailBatteryEnergy, kFailThrustToWeight,
-                       kFailStall, kFailWind, kFailInput}) {
-    EXPECT_TRUE(c.bits & bit) << "failure bit " << bit << " never reached";
+                       kFailStall, kFailWind}) {
+    EXPECT_TRUE(c.bits & bit) << "failure bit " << std::countr_zero(bit) << " never reached";
   }
+}
+
+TEST(ReliabilityBatch, ArbitraryValuesOutOfRangeAndNotFiniteMatchTheScalarPath) {
+  // The batch form fed values no distribution of a valid study draws: each field's nominal
+  // times a factor in [-0.5, 2.5] (negative masses and efficiencies above 1: out of range),
+  // some NaN and infinite, against StudySampler::apply + fly_design (or out_of_range_sample)
+  // per sample, limit state included.
+  std::string t = study_file("baseline.toml");
+  t = replace(t, "mass_kg = 0.5\nspecific_energy_Wh_kg = 150.0",
+              "mass_kg = 0.8\nspecific_energy_Wh_kg = 150.0\nrecharge_power_W = 150.0");
+  t = replace(t, "rated_power_W = 2000.0", "rated_power_W = 900.0");
+  t = replace(t, "cruise_speed_m_s = 20.0", "cruise_speed_m_s = { dist = \"uniform\", min = 12.0, max = 28.0, nominal = 20.0 }\nloiter_s = 60.0");
+  t = replace(t, "power_W = 20.0", "power_W = { dist = \"uniform\", min = 5.0, max = 60.0, nominal = 20.0 }");
+  const Study s = parse_study(t, "arbitrary.toml");
+  const NominalDesign design = size_nominal(s);
+  const std::vector<int> fields = all_sampled_fields(s);
+  std::string why;
+  const std::unique_ptr<ReliabilityBatch> batch = ReliabilityBatch::make(s, design, fields, &why);
+  ASSERT_NE(batch, nullptr) << why;
+  const StudySampler sampler(s, fields, 1000, 3);
+  const size_t d = fields.size(), n = 5000;
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> factor(-0.5, 2.5);
+  std::vector<double> values(d * n);
+  for (size_t k = 0; k < d; ++k) {
+    const SampledField& f = s.sampled[static_cast<size_t>(fields[k])];
+    const double base = f.nominal != 0.0 ? f.nominal : 5.0;  // the wind's nominal is 0
+    for (size_t j = 0; j < n; ++j) {
+      double x = base * factor(rng);
+      if (j % 97 == 3) x = std::numeric_limits<double>::quiet_NaN();
+      if (j % 89 == 5) x = -std::numeric_limits<double>::infinity();
+      values[k * n + j] = x;
+    }
+  }
+  std::vector<double> outputs(kOutputCount * n), g(n);
+  std::vector<uint8_t> status(n);
+  std::vector<uint32_t> failures(n);
+  batch->evaluate(values.data(), n, n, outputs.data(), status.data(), failures.data(), g.data());
+  std::vector<uint64_t> seen(kStatusCount, 0);
+  std::vector<double> row(d);
+  for (size_t j = 0; j < n; ++j) {
+    for (size_t k = 0; k < d; ++k) row[k] = values[k * n + j];
+    ModelParams p = design.params;
+    const SampleResult r =
+        sampler.apply(row.data(), p) ? fly_design(p, design, study_air(p)) : out_of_range_sample();
+    ++seen[static_cast<size_t>(r.status)];
+    ASSERT_EQ(status[j], static_cast<uint8_t>(r.status)) << "row " << j;
+    ASSERT_EQ(failures[j], r.failures) << "row " << j;
+    ASSERT_EQ(std::memcmp(&g[j], &r.limit_state, sizeof(double)), 0)
+        << "row " << j << ": " << g[j] << " vs " << r.limit_state;
+    for (int k = 0; k < kOutputCount; ++k) {
+      ASSERT_EQ(std::memcmp(&outputs[static_cast<size_t>(k) * n + j], &r.outputs[k], sizeof(double)), 0)
+          << "row " << j << " " << output_name(k) << ": " << outputs[static_cast<size_t>(k) * n + j]
+          << " vs " << r.outputs[k];
+    }
+  }
+  EXPECT_GT(seen[static_cast<int>(SampleStatus::input_out_of_range)], 0u);
+  EXPECT_GT(seen[static_cast<int>(SampleStatus::success)] +
+                seen[static_cast<int>(SampleStatus::criteria_failed)] +
+                seen[static_cast<int>(SampleStatus::mission_infeasible)],
+            0u);
 }
 
 TEST(ReliabilityBatch, PerLegWindsFixedLiftAndOswaldAreBitIdentical) {
@@ -148,8 +214,7 @@ TEST(ReliabilityBatch, SizedComponentsPerLitreTankAndDownloadAreBitIdentical) {
   t = replace(t, "efficiency = 0.5", "efficiency = { dist = \"uniform\", min = 0.40, max = 0.60, nominal = 0.5 }");
   t = replace(t, "figure_of_merit = 0.7", "figure_of_merit = { dist = \"uniform\", min = 0.6, max = 0.8, nominal = 0.7 }");
   t = replace(t, "zero_lift_drag_coefficient = 0.03", "zero_lift_drag_coefficient = { dist = \"lognormal\", mu = -3.5, sigma = 0.2, nominal = 0.03 }");
-  t = replace(t, "[mission]\n", "[mission]\nloiter_s = 300.0\n");
-  t += "\n[storage.gravimetric_density]\ndist = \"uniform\"\nmin = 0.03\nmax = 0.06\nnominal = 0.048\n";
+  t += "\n[storage.gravimetric_density]\ndist = \"uniform\"\nmin = 0.03\nmax = 0.05\nnominal = 0.04\n";
   const Study s = parse_study(t, "components_reliability.toml");
   expect_batch_equals_scalar(s, 8192, 4096);
 }
