@@ -36,7 +36,7 @@ h2vtol_engine_layer(exec exec/src/sample_loop.cpp exec/src/run.cpp exec/src/opti
 target_link_libraries(h2vtol_exec PUBLIC h2vtol::evaluation PRIVATE ${H2VTOL_NLOPT})
 
 h2vtol_engine_layer(io io/src/output_path.cpp io/src/h5file.cpp io/src/json.cpp io/src/results_file.cpp
-                    io/src/optimize_file.cpp io/src/history_file.cpp)
+                    io/src/optimize_file.cpp io/src/history_file.cpp io/src/inputs_file.cpp)
 target_link_libraries(h2vtol_io PUBLIC h2vtol::exec PRIVATE HDF5::HDF5)
 
 h2vtol_engine_layer(report report/src/format.cpp report/src/sizing_report.cpp

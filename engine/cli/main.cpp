@@ -1,4 +1,5 @@
-// h2vtol command line: size, analyze, run, bench, optimize, trim, stability, simulate, fields, audit.
+// h2vtol command line: size, analyze, run, bench, inputs, optimize, trim, stability, simulate,
+// fields, audit.
 #include <CLI/CLI.hpp>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -20,6 +21,7 @@
 #include "h2vtol/engine/exec/run.hpp"
 #include "h2vtol/engine/io/h5file.hpp"
 #include "h2vtol/engine/io/history_file.hpp"
+#include "h2vtol/engine/io/inputs_file.hpp"
 #include "h2vtol/engine/io/json.hpp"
 #include "h2vtol/engine/io/results_file.hpp"
 #include "h2vtol/engine/report/analysis_report.hpp"
@@ -141,6 +143,8 @@ struct RunFlags {
   std::string out;
   bool force = false;
   bool compress = false;
+  bool no_inputs = false;
+  bool float32 = false;
   bool no_write = false;
   double checkpoint_s = h2vtol::kDefaultCheckpointSeconds;
 };
@@ -206,8 +210,9 @@ int run_run(const std::string& path, const std::vector<std::string>& sets, const
     h2vtol::check_output_path(out_path, flags.force);
     h2vtol::check_no_interrupted_run(out_path, flags.force);
   }
+  const h2vtol::H5RowLayout layout{flags.compress, !flags.no_inputs, flags.float32};
   const h2vtol::RunResult result =
-      h2vtol::run_study_to_file(study, options, out_path, flags.compress, flags.checkpoint_s);
+      h2vtol::run_study_to_file(study, options, out_path, layout, flags.checkpoint_s);
   return finish_run(path, study, options, result, out_path);
 }
 
@@ -244,17 +249,20 @@ long peak_rss_kb() {
 // Samples per second of the study: one thread and all threads, without and with the HDF5
 // write (to a temporary file removed afterwards).
 int run_bench(const std::string& path, const std::vector<std::string>& sets, uint64_t samples,
-              int repeats) {
+              int repeats, const h2vtol::H5RowLayout& layout) {
   const h2vtol::Study study = h2vtol::load_study(path, overrides_of(sets));
   const int all = static_cast<int>(std::thread::hardware_concurrency());
   const std::string tmp =
       (std::filesystem::temp_directory_path() / ("h2vtol_bench_" + std::to_string(getpid()) + ".h5"))
           .string();
-  std::printf("h2vtol bench: %s (%s), %llu samples per run, median of %d runs\n",
+  std::printf("h2vtol bench: %s (%s), %llu samples per run, median of %d runs%s%s%s\n",
               study.name.c_str(), h2vtol::study_kind_name(study.run.kind),
-              static_cast<unsigned long long>(samples), repeats);
+              static_cast<unsigned long long>(samples), repeats,
+              layout.compress ? ", --compress" : "", layout.store_inputs ? "" : ", --no-inputs",
+              layout.float32_outputs ? ", --float32" : "");
   std::printf("%-8s %-10s %14s %12s\n", "threads", "hdf5", "samples/s", "seconds");
   double single_write = 0.0;
+  uintmax_t file_bytes = 0;
   for (const bool write : {false, true}) {
     for (const int threads : {1, all}) {
       std::vector<double> rates;
@@ -264,8 +272,10 @@ int run_bench(const std::string& path, const std::vector<std::string>& sets, uin
         options.threads = threads;
         std::filesystem::remove(tmp);
         const h2vtol::RunResult result =
-            h2vtol::run_study_to_file(study, options, write ? tmp : std::string());
+            h2vtol::run_study_to_file(study, options, write ? tmp : std::string(), layout);
         rates.push_back(static_cast<double>(result.samples) / result.seconds);
+        std::error_code ec;
+        if (write) file_bytes = std::filesystem::file_size(tmp, ec);
       }
       std::filesystem::remove(tmp);
       std::sort(rates.begin(), rates.end());
@@ -278,7 +288,31 @@ int run_bench(const std::string& path, const std::vector<std::string>& sets, uin
       }
     }
   }
+  std::printf("file: %.1f bytes per sample (%.1f MB)\n",
+              static_cast<double>(file_bytes) / static_cast<double>(samples),
+              static_cast<double>(file_bytes) / 1e6);
   std::printf("peak resident memory: %.1f MB\n", static_cast<double>(peak_rss_kb()) / 1024.0);
+  return 0;
+}
+
+// h2vtol inputs FILE.h5: the inputs of rows of a results file (one written with --no-inputs, or
+// any) drawn again from its study and seed, as CSV on stdout or an HDF5 file.
+int run_inputs(const std::string& path, const std::string& range, const std::string& out,
+               bool csv, bool force) {
+  const h2vtol::StoredInputs inputs(path);
+  uint64_t first = 0, end = inputs.samples();
+  if (!range.empty()) h2vtol::parse_row_range(range, inputs.samples(), path, &first, &end);
+  if (inputs.samples() == 0) throw h2vtol::InputError(path + ": has no rows");
+  if (!out.empty()) {
+    h2vtol::check_output_path(out, force);
+    h2vtol::write_inputs_file(inputs, first, end, out);
+    std::fprintf(stderr, "h2vtol inputs: rows %llu to %llu of %s written to %s\n",
+                 static_cast<unsigned long long>(first), static_cast<unsigned long long>(end - 1),
+                 path.c_str(), out.c_str());
+    return 0;
+  }
+  (void)csv;  // the default
+  h2vtol::write_inputs_csv(inputs, first, end, std::cout);
   return 0;
 }
 
@@ -386,6 +420,12 @@ int main(int argc, char** argv) {
                 "overwrite an existing results file (or an interrupted run of it)");
   CLI::Option* run_compress = run->add_flag("--compress", run_flags.compress, "shuffle + deflate the datasets");
   CLI::Option* run_no_write = run->add_flag("--no-write", run_flags.no_write, "write no file (summary only)");
+  CLI::Option* run_no_inputs = run->add_flag(
+      "--no-inputs", run_flags.no_inputs,
+      "store no input columns (`h2vtol inputs FILE` draws them again, bit for bit)");
+  CLI::Option* run_float32 = run->add_flag(
+      "--float32", run_flags.float32,
+      "store the outputs as float32 (rounded; the summary is of the doubles)");
   CLI::Option* run_set = run->add_option("--set", sets, "override a field: --set path=value (repeatable)");
   run->add_option("--checkpoint", run_flags.checkpoint_s,
                   "seconds between checkpoints of the results file at most, besides one per "
@@ -394,7 +434,8 @@ int main(int argc, char** argv) {
   run->add_option("--resume", run_flags.resume,
                   "continue the run interrupted (SIGINT, SIGTERM, killed) while writing FILE, "
                   "from FILE.partial; its study, samples, seed and chunk are in it")
-      ->excludes(run_samples, run_seed, run_chunk, run_out, run_compress, run_no_write, run_set);
+      ->excludes(run_samples, run_seed, run_chunk, run_out, run_compress, run_no_write, run_set,
+                 run_no_inputs, run_float32);
 
   uint64_t bench_samples = 2000000;
   int bench_repeats = 3;
@@ -405,6 +446,22 @@ int main(int argc, char** argv) {
   bench->add_option("--repeats", bench_repeats, "runs per configuration; the median is shown")
       ->check(CLI::Range(1, 100));
   bench->add_option("--set", sets, "override a field: --set path=value (repeatable)");
+  h2vtol::H5RowLayout bench_layout;
+  bool bench_no_inputs = false;
+  bench->add_flag("--compress", bench_layout.compress, "the file as run --compress writes it");
+  bench->add_flag("--no-inputs", bench_no_inputs, "the file as run --no-inputs writes it");
+  bench->add_flag("--float32", bench_layout.float32_outputs, "the file as run --float32 writes it");
+
+  std::string inputs_file, inputs_range, inputs_out;
+  bool inputs_csv = false, inputs_force = false;
+  CLI::App* inputs = app.add_subcommand(
+      "inputs", "the sampled inputs of a results file's rows, drawn again from its study and seed");
+  inputs->add_option("file", inputs_file, "results file of h2vtol run (HDF5)")->required();
+  inputs->add_option("--range", inputs_range, "rows START:END (END excluded; default all)");
+  CLI::Option* inputs_out_opt =
+      inputs->add_option("--out", inputs_out, "write an HDF5 file (/index, /inputs/<field>)");
+  inputs->add_flag("--csv", inputs_csv, "print CSV on stdout (the default)")->excludes(inputs_out_opt);
+  inputs->add_flag("--force", inputs_force, "overwrite an existing --out file");
 
   h2vtol::cli::OptimizeCommand optimize;
   h2vtol::cli::add_optimize_command(app, optimize);
@@ -461,7 +518,11 @@ int main(int argc, char** argv) {
     if (*size) return run_size(study_path, sets, json, as_built_out, size_force);
     if (*analyze) return run_analyze(study_path, sets, json);
     if (*run) return run_run(study_path, sets, run_flags);
-    if (*bench) return run_bench(study_path, sets, bench_samples, bench_repeats);
+    if (*bench) {
+      bench_layout.store_inputs = !bench_no_inputs;
+      return run_bench(study_path, sets, bench_samples, bench_repeats, bench_layout);
+    }
+    if (*inputs) return run_inputs(inputs_file, inputs_range, inputs_out, inputs_csv, inputs_force);
     if (*optimize.app) return h2vtol::cli::run_optimize_command(optimize);
     if (*trim) return run_trim(study_path, sets, json);
     if (*stability) return run_stability(study_path, sets, json);

@@ -102,10 +102,13 @@ void compute_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block
 }
 
 // Whether the stored row `index` (read into `stored`, one row) is what the kernel evaluates now,
-// bit for bit: a resumed file must come from this build and this study.
-bool row_reproduces(const SampleKernel& kernel, uint64_t index, const Block& stored) {
+// bit for bit as `sink` stores it (RunSink::as_stored): a resumed file must come from this build
+// and this study.
+bool row_reproduces(const SampleKernel& kernel, uint64_t index, const Block& stored,
+                    const RunSink& sink) {
   Block fresh;
   compute_block(kernel, index, 1, fresh);
+  sink.as_stored(1, fresh.inputs.data(), fresh.outputs.data());
   auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
     return a.size() == b.size() &&
            (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
@@ -400,7 +403,7 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
       last.reset(1, n_in, n_out);
       sink->read_rows(begin - 1, 1, last.inputs.data(), last.outputs.data(), last.status.data(),
                       last.failures.data());
-      if (!row_reproduces(*kernel, begin - 1, last)) {
+      if (!row_reproduces(*kernel, begin - 1, last, *sink)) {
         throw InputError(study.source_path + ": the stored sample " + std::to_string(begin - 1) +
                          " is not what this build computes for it (another h2vtol version, or a "
                          "damaged file): cannot resume; run the study again");

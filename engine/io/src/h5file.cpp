@@ -8,6 +8,7 @@
 #include <memory>
 #include <ctime>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
@@ -97,13 +98,13 @@ void double_array_attribute(hid_t object, const std::string& name, const std::ve
 }
 
 // The file access of a results file: no sieve buffer, so that each raw write (a chunk of rows,
-// then the checkpoint) reaches the file in the order it is made; for a compressed file (whose
-// chunks are allocated as they are written) the metadata cache never evicts, so HDF5 metadata
-// reaches the file only at the checkpoints' flushes.
-hid_t results_fapl(bool compressed) {
+// then the checkpoint) reaches the file in the order it is made; the metadata cache never evicts
+// (a compressed file's chunks, a constant column's, are allocated as they are written), so HDF5
+// metadata reaches the file only at the checkpoints' flushes.
+hid_t results_fapl() {
   const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   H5Pset_sieve_buf_size(fapl, 0);
-  if (compressed) {
+  {
     H5AC_cache_config_t config{};
     config.version = H5AC__CURR_CACHE_CONFIG_VERSION;
     if (H5Pget_mdc_config(fapl, &config) >= 0) {
@@ -174,7 +175,7 @@ bool read_partial_run(const std::string& partial, PartialRun* run) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(partial, ec)) return false;
   if (H5Fis_hdf5(partial.c_str()) <= 0) return false;
-  const hid_t fapl = results_fapl(false);
+  const hid_t fapl = results_fapl();
   const hid_t file = H5Fopen(partial.c_str(), H5F_ACC_RDONLY, fapl);
   H5Pclose(fapl);
   if (file < 0) return false;
@@ -197,22 +198,152 @@ bool read_partial_run(const std::string& partial, PartialRun* run) {
       H5Pclose(dcpl);
       H5Dclose(d);
     }
+    // Format 1.3: run --no-inputs, --float32 (attributes of the groups; absent before).
+    uint64_t flag = 0;
+    const hid_t gi = H5Lexists(file, "inputs", H5P_DEFAULT) > 0 ? H5Gopen2(file, "inputs", H5P_DEFAULT) : -1;
+    if (gi >= 0) {
+      if (read_uint64_attribute(gi, "stored", &flag)) r.inputs_stored = flag != 0;
+      H5Gclose(gi);
+    }
+    const hid_t go = H5Lexists(file, "outputs", H5P_DEFAULT) > 0 ? H5Gopen2(file, "outputs", H5P_DEFAULT) : -1;
+    if (go >= 0) {
+      if (read_uint64_attribute(go, "float32", &flag)) r.outputs_float32 = flag != 0;
+      H5Gclose(go);
+    }
   }
   H5Fclose(file);
   if (ok) *run = std::move(r);
   return ok;
 }
 
+namespace {
+// A float64 array attribute of `object`, or false.
+bool read_double_array_attribute(hid_t object, const char* name, std::vector<double>* values) {
+  if (H5Aexists(object, name) <= 0) return false;
+  const hid_t attr = H5Aopen(object, name, H5P_DEFAULT);
+  if (attr < 0) return false;
+  const hid_t ftype = H5Aget_type(attr);
+  const hid_t space = H5Aget_space(attr);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  bool ok = H5Tget_class(ftype) == H5T_FLOAT && n >= 0;
+  if (ok) {
+    values->assign(static_cast<size_t>(n), 0.0);
+    ok = n == 0 || H5Aread(attr, H5T_NATIVE_DOUBLE, values->data()) >= 0;
+  }
+  H5Sclose(space);
+  H5Tclose(ftype);
+  H5Aclose(attr);
+  return ok;
+}
+}  // namespace
+
+StoredRun read_stored_run(const std::string& path) {
+  quiet_hdf5();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
+  if (!std::filesystem::is_regular_file(path, ec) || H5Fis_hdf5(path.c_str()) <= 0) {
+    throw InputError(path + ": not an HDF5 file (a results file of `h2vtol run` is)");
+  }
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) throw InputError(path + ": cannot open it (a damaged HDF5 file?)");
+  StoredRun r;
+  std::string missing;
+  auto need = [&](bool ok, const char* name) {
+    if (!ok && missing.empty()) missing = name;
+  };
+  need(read_string_attribute(file, "h2vtol_version", &r.h2vtol_version), "h2vtol_version");
+  need(read_string_attribute(file, "study_toml", &r.study_toml), "study_toml");
+  need(read_string_attribute(file, "study_kind", &r.study_kind), "study_kind");
+  need(read_uint64_attribute(file, "samples", &r.samples), "samples");
+  need(read_uint64_attribute(file, "seed", &r.seed), "seed");
+  if (!read_uint64_attribute(file, "max_samples", &r.max_samples)) r.max_samples = r.samples;
+  const hid_t gi = H5Lexists(file, "inputs", H5P_DEFAULT) > 0 ? H5Gopen2(file, "inputs", H5P_DEFAULT) : -1;
+  need(gi >= 0, "/inputs");
+  if (gi >= 0) {
+    uint64_t stored = 1;
+    if (read_uint64_attribute(gi, "stored", &stored)) r.inputs_stored = stored != 0;
+    read_double_array_attribute(gi, "check_first_row", &r.check_first_row);
+    read_double_array_attribute(gi, "check_last_row", &r.check_last_row);
+    H5Gclose(gi);
+  }
+  H5Fclose(file);
+  if (!missing.empty()) {
+    throw InputError(path + ": has no " + missing + (missing[0] == '/' ? " group" : " attribute") +
+                     ": not a results file of `h2vtol run`");
+  }
+  return r;
+}
+
+std::vector<double> read_f64_rows(const std::string& path, const std::string& dataset,
+                                  uint64_t first, uint64_t n) {
+  quiet_hdf5();
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) throw InputError(path + ": cannot open it");
+  const hid_t d = H5Lexists(file, dataset.c_str(), H5P_DEFAULT) > 0 ? H5Dopen2(file, dataset.c_str(), H5P_DEFAULT) : -1;
+  std::vector<double> v(n);
+  bool ok = d >= 0;
+  if (ok) {
+    const hid_t file_space = H5Dget_space(d);
+    const hsize_t start = first, count = n;
+    ok = H5Sget_simple_extent_ndims(file_space) == 1 &&
+         static_cast<uint64_t>(H5Sget_simple_extent_npoints(file_space)) >= first + n &&
+         H5Sselect_hyperslab(file_space, H5S_SELECT_SET, &start, nullptr, &count, nullptr) >= 0;
+    const hid_t mem_space = H5Screate_simple(1, &count, nullptr);
+    ok = ok && H5Dread(d, H5T_NATIVE_DOUBLE, mem_space, file_space, H5P_DEFAULT, v.data()) >= 0;
+    H5Sclose(mem_space);
+    H5Sclose(file_space);
+    H5Dclose(d);
+  }
+  H5Fclose(file);
+  if (!ok) throw InputError(path + ": cannot read rows of " + dataset);
+  return v;
+}
+
+namespace {
+
+// One row dataset of a results file: created with the first rows written (Impl::create_columns).
+struct RowColumn {
+  std::string path;              // "inputs/x", "outputs/y", "status", "failure_modes"
+  hid_t file_type = -1;
+  hid_t mem_type = -1;           // as staged for the write (float32 outputs: converted first)
+  size_t bytes = 0;              // of one value in memory
+  std::vector<std::string> string_attrs;  // {name, value, ...}
+  std::string names_attr;        // code_names / bit_names (a string array), or ""
+  std::vector<std::string> names;
+  hid_t id = -1;
+  // Chunks allocated when first written, HDF5 fill value `fill` (its bytes): a chunk whose rows
+  // all equal it is never written. Else (uncompressed) allocated whole at creation.
+  bool late = false;
+  unsigned char fill[8] = {};
+};
+
+// Whether the n values at `data` (each `bytes` long) all equal `value` bit for bit.
+bool all_equal(const unsigned char* data, uint64_t n, size_t bytes, const unsigned char* value) {
+  for (uint64_t j = 0; j < n; ++j) {
+    if (std::memcmp(data + j * bytes, value, bytes) != 0) return false;
+  }
+  return true;
+}
+
+// A column is stored as constant only when its first rows are at least this many (or the whole
+// first HDF5 chunk): a checkpoint of a slow study after its first few rows says little.
+constexpr uint64_t kConstantDecisionRows = 1024;
+
+}  // namespace
+
 struct H5ResultWriter::Impl {
   std::unique_ptr<OutputLock> lock;
   std::string final_path;
   std::string temp_path;
   hid_t file = -1;
-  std::vector<hid_t> inputs, outputs;
-  hid_t status = -1, failures = -1;
+  H5RowLayout layout;
+  size_t n_inputs = 0;             // input columns of a row (stored or not)
+  std::vector<RowColumn> columns;  // stored inputs, outputs, status, failure_modes (in order)
+  size_t first_output = 0, status_col = 0;  // indices into columns
+  bool created = false;            // the row datasets exist (a resumed file: always)
+  bool metadata_dirty = false;     // a late chunk was written since the last flush
   hid_t progress = -1;  // /progress/completed_rows
   uint64_t samples = 0;
-  bool compressed = false;
   bool committed = false;
   bool kept = false;     // suspended, or a resumed file: never removed
   PartialRun partial;    // a resumed file
@@ -227,28 +358,52 @@ struct H5ResultWriter::Impl {
   std::vector<std::vector<double>> stage_in, stage_out;
   std::vector<uint8_t> stage_status;
   std::vector<uint32_t> stage_failures;
+  std::vector<float> stage_f32;  // one float32 output column, converted for its write
+  // --no-inputs: the inputs of row 0 and of the last row seen (attributes check_first_row,
+  // check_last_row of /inputs, which `h2vtol inputs` compares with what it draws).
+  std::vector<double> last_inputs;
+  uint64_t last_input_row = UINT64_MAX;
+
+  // Column k's staged values as written (a float32 output converted into stage_f32).
+  const unsigned char* staged_data(size_t k) {
+    if (k < first_output) return reinterpret_cast<const unsigned char*>(stage_in[k].data());
+    if (k < status_col) {
+      const std::vector<double>& v = stage_out[k - first_output];
+      if (!layout.float32_outputs) return reinterpret_cast<const unsigned char*>(v.data());
+      for (uint64_t j = 0; j < staged; ++j) stage_f32[j] = static_cast<float>(v[j]);
+      return reinterpret_cast<const unsigned char*>(stage_f32.data());
+    }
+    if (k == status_col) return stage_status.data();
+    return reinterpret_cast<const unsigned char*>(stage_failures.data());
+  }
 
   void flush() {
+    if (!created) create_columns();
     if (staged == 0) return;
-    for (size_t k = 0; k < inputs.size(); ++k) {
-      write_rows(inputs[k], H5T_NATIVE_DOUBLE, staged_first, staged, stage_in[k].data());
+    for (size_t k = 0; k < columns.size(); ++k) {
+      RowColumn& c = columns[k];
+      const unsigned char* data = staged_data(k);
+      if (c.late) {
+        // Rows equal to the fill value: the chunk holds them already (allocated or not).
+        if (all_equal(data, staged, c.bytes, c.fill)) continue;
+        metadata_dirty = true;
+      }
+      write_rows(c.id, c.mem_type, staged_first, staged, data);
     }
-    for (size_t k = 0; k < outputs.size(); ++k) {
-      write_rows(outputs[k], H5T_NATIVE_DOUBLE, staged_first, staged, stage_out[k].data());
-    }
-    write_rows(status, H5T_NATIVE_UINT8, staged_first, staged, stage_status.data());
-    write_rows(failures, H5T_NATIVE_UINT32, staged_first, staged, stage_failures.data());
     staged_first += staged;
     staged = 0;
     checkpoint();
   }
 
-  // Rows [0, staged_first) are in the file: /progress/completed_rows says so, after them.
+  // Rows [0, staged_first) are in the file: /progress/completed_rows says so, after them (and
+  // after the metadata of chunks they allocated: flushed first, so the file is whole on disk).
   void checkpoint() {
+    if (metadata_dirty) {
+      check(H5Fflush(file, H5F_SCOPE_LOCAL), "flush");
+      metadata_dirty = false;
+    }
     check(H5Dwrite(progress, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, &staged_first),
           "write /progress");
-    // A compressed file's chunks changed its metadata: flushed, so the file is whole on disk.
-    if (compressed) check(H5Fflush(file, H5F_SCOPE_LOCAL), "flush");
     last_checkpoint = std::chrono::steady_clock::now();
   }
   bool checkpoint_due() const {
@@ -279,18 +434,63 @@ struct H5ResultWriter::Impl {
     return checked(g, "group " + path);
   }
 
-  hid_t column(hid_t parent, const std::string& name, hid_t file_type, uint64_t chunk,
-               bool compress) {
+  void add_column(std::string path, hid_t file_type, hid_t mem_type, size_t bytes,
+                  std::vector<std::string> string_attrs, std::string names_attr = "",
+                  std::vector<std::string> names = {}) {
+    RowColumn c;
+    c.path = std::move(path);
+    c.file_type = file_type;
+    c.mem_type = mem_type;
+    c.bytes = bytes;
+    c.string_attrs = std::move(string_attrs);
+    c.names_attr = std::move(names_attr);
+    c.names = std::move(names);
+    columns.push_back(std::move(c));
+  }
+
+  // The row datasets, decided by the rows staged now (the first rows of the run).
+  void create_columns() {
+    const uint64_t decide = std::min(stage_rows, kConstantDecisionRows);
+    for (size_t k = 0; k < columns.size(); ++k) {
+      RowColumn& c = columns[k];
+      const unsigned char* data = staged_data(k);
+      const bool constant = staged >= decide && all_equal(data, staged, c.bytes, data);
+      c.late = layout.compress || constant;
+      if (c.late && staged > 0) std::memcpy(c.fill, data, c.bytes);
+      c.id = column(c.path, c.file_type, c.mem_type, c.late ? c.fill : nullptr);
+      for (size_t a = 0; a + 1 < c.string_attrs.size(); a += 2) {
+        string_attribute(c.id, c.string_attrs[a], c.string_attrs[a + 1]);
+      }
+      if (!c.names_attr.empty()) string_array_attribute(c.id, c.names_attr, c.names);
+    }
+    if (!layout.store_inputs && staged_first == 0 && staged > 0) {
+      std::vector<double> first(n_inputs);
+      for (size_t k = 0; k < n_inputs; ++k) first[k] = stage_in[k][0];
+      const hid_t g = checked(H5Gopen2(file, "inputs", H5P_DEFAULT), "group inputs");
+      double_array_attribute(g, "check_first_row", first);
+      H5Gclose(g);
+    }
+    created = true;
+    // The datasets reach the disk before any row or checkpoint that refers to them.
+    check(H5Fflush(file, H5F_SCOPE_LOCAL), "flush");
+  }
+
+  // `fill`: the fill value (in mem_type), chunks allocated as written; null: allocated now.
+  hid_t column(const std::string& path, hid_t file_type, hid_t mem_type, const void* fill) {
     const hsize_t dims = samples;
     const hid_t space = H5Screate_simple(1, &dims, nullptr);
     const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
-    const hsize_t c = std::max<hsize_t>(1, std::min<hsize_t>(chunk, samples));
-    stage_rows = c;
+    const hsize_t c = std::max<hsize_t>(1, std::min<hsize_t>(stage_rows, samples));
     H5Pset_chunk(dcpl, 1, &c);
-    if (compress) {
+    if (layout.compress) {
       H5Pset_shuffle(dcpl);
       H5Pset_deflate(dcpl, 4);
-    } else {
+    }
+    if (fill != nullptr) {
+      H5Pset_fill_value(dcpl, mem_type, fill);
+      H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_INCR);
+      H5Pset_fill_time(dcpl, H5D_FILL_TIME_IFSET);
+    } else if (!layout.compress) {
       // Every chunk allocated now (the file's space, not its bytes: nothing is written until the
       // rows are), so writing rows later changes no metadata.
       H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY);
@@ -299,11 +499,11 @@ struct H5ResultWriter::Impl {
     // Whole chunks are written once each, in order: no chunk cache, HDF5 writes them through.
     const hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
     H5Pset_chunk_cache(dapl, 0, 0, 1.0);
-    const hid_t d = H5Dcreate2(parent, name.c_str(), file_type, space, H5P_DEFAULT, dcpl, dapl);
+    const hid_t d = H5Dcreate2(file, path.c_str(), file_type, space, H5P_DEFAULT, dcpl, dapl);
     H5Pclose(dapl);
     H5Pclose(dcpl);
     H5Sclose(space);
-    return checked(d, "dataset " + name);
+    return checked(d, "dataset " + path);
   }
 
   void write_rows(hid_t dataset, hid_t mem_type, uint64_t first, uint64_t n, const void* data) {
@@ -317,26 +517,75 @@ struct H5ResultWriter::Impl {
     check(rc, "write");
   }
 
+  void size_stage() {
+    const size_t rows = static_cast<size_t>(stage_rows);
+    stage_in.assign(n_inputs, std::vector<double>(rows));
+    stage_out.assign(status_col - first_output, std::vector<double>(rows));
+    stage_status.assign(rows, 0);
+    stage_failures.assign(rows, 0);
+    stage_f32.assign(layout.float32_outputs ? rows : 0, 0.0f);
+  }
+
+  // A column that is stored as its fill value alone: attribute constant = 1 (the finished file).
+  void mark_constant_columns() {
+    for (RowColumn& c : columns) {
+      if (!c.late || c.id < 0 || H5Dget_storage_size(c.id) != 0 || H5Aexists(c.id, "constant") > 0) {
+        continue;
+      }
+      const hid_t space = H5Screate(H5S_SCALAR);
+      const hid_t a = checked(H5Acreate2(c.id, "constant", H5T_STD_U64LE, space, H5P_DEFAULT,
+                                         H5P_DEFAULT), "attribute constant");
+      const uint64_t one = 1;
+      check(H5Awrite(a, H5T_NATIVE_UINT64, &one), "attribute constant");
+      H5Aclose(a);
+      H5Sclose(space);
+    }
+  }
+
   // Closes every object and the file; false when a close failed (the data did not reach the
   // file: never renamed then).
   bool close_all() {
     bool ok = true;
-    for (hid_t d : inputs) ok = H5Dclose(d) >= 0 && ok;
-    for (hid_t d : outputs) ok = H5Dclose(d) >= 0 && ok;
-    inputs.clear();
-    outputs.clear();
-    if (status >= 0) ok = H5Dclose(status) >= 0 && ok;
-    if (failures >= 0) ok = H5Dclose(failures) >= 0 && ok;
+    for (RowColumn& c : columns) {
+      if (c.id >= 0) ok = H5Dclose(c.id) >= 0 && ok;
+      c.id = -1;
+    }
     if (progress >= 0) ok = H5Dclose(progress) >= 0 && ok;
-    status = failures = progress = -1;
+    progress = -1;
     if (file >= 0) ok = H5Fclose(file) >= 0 && ok;
     file = -1;
     return ok;
   }
 };
 
+namespace {
+std::vector<std::string> flat_attrs(const H5Column& c) {
+  std::vector<std::string> a{"units", c.unit};
+  a.insert(a.end(), c.extra_string_attrs.begin(), c.extra_string_attrs.end());
+  return a;
+}
+// The attribute `name` of c.extra_string_attrs, or "".
+std::string extra_attr(const H5Column& c, const std::string& name) {
+  for (size_t k = 0; k + 1 < c.extra_string_attrs.size(); k += 2) {
+    if (c.extra_string_attrs[k] == name) return c.extra_string_attrs[k + 1];
+  }
+  return "";
+}
+void uint64_attribute(hid_t object, const std::string& name, uint64_t value) {
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t attr = checked(
+      H5Aexists(object, name.c_str()) > 0
+          ? H5Aopen(object, name.c_str(), H5P_DEFAULT)
+          : H5Acreate2(object, name.c_str(), H5T_STD_U64LE, space, H5P_DEFAULT, H5P_DEFAULT),
+      name);
+  check(H5Awrite(attr, H5T_NATIVE_UINT64, &value), "attribute " + name);
+  H5Aclose(attr);
+  H5Sclose(space);
+}
+}  // namespace
+
 H5ResultWriter::H5ResultWriter(const std::string& path, uint64_t samples, uint64_t chunk,
-                               bool compress, const std::vector<H5Column>& inputs,
+                               const H5RowLayout& layout, const std::vector<H5Column>& inputs,
                                const std::vector<H5Column>& outputs,
                                const std::vector<std::string>& status_names,
                                const std::vector<std::string>& failure_bit_names)
@@ -344,10 +593,10 @@ H5ResultWriter::H5ResultWriter(const std::string& path, uint64_t samples, uint64
   impl_->final_path = path;
   impl_->temp_path = partial_path(path);
   impl_->samples = samples;
-  impl_->compressed = compress;
+  impl_->layout = layout;
   try {
     impl_->lock = std::make_unique<OutputLock>(path);
-    const hid_t fapl = results_fapl(compress);
+    const hid_t fapl = results_fapl();
     try {
       impl_->file = create_exclusive(impl_->temp_path, path, fapl);
     } catch (...) {
@@ -360,52 +609,66 @@ H5ResultWriter::H5ResultWriter(const std::string& path, uint64_t samples, uint64
     throw;
   }
   try {
-    const hid_t gi = impl_->group("inputs");
-    for (const H5Column& c : inputs) {
-      const hid_t d = impl_->column(gi, c.name, H5T_IEEE_F64LE, chunk, compress);
-      string_attribute(d, "units", c.unit);
-      for (size_t k = 0; k + 1 < c.extra_string_attrs.size(); k += 2) {
-        string_attribute(d, c.extra_string_attrs[k], c.extra_string_attrs[k + 1]);
+    Impl& w = *impl_;
+    w.stage_rows = std::max<uint64_t>(1, std::min<uint64_t>(chunk, samples));
+    w.n_inputs = inputs.size();
+    const hid_t gi = w.group("inputs");
+    uint64_attribute(gi, "stored", layout.store_inputs ? 1 : 0);
+    if (layout.store_inputs) {
+      for (const H5Column& c : inputs) {
+        w.add_column("inputs/" + c.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, sizeof(double),
+                     flat_attrs(c));
       }
-      impl_->inputs.push_back(d);
+    } else {
+      // The columns described, in order, without their values.
+      std::vector<std::string> names, units, distributions, choices;
+      for (const H5Column& c : inputs) {
+        names.push_back(c.name);
+        units.push_back(c.unit);
+        distributions.push_back(extra_attr(c, "distribution"));
+        choices.push_back(extra_attr(c, "choices"));
+      }
+      string_array_attribute(gi, "fields", names);
+      string_array_attribute(gi, "units", units);
+      string_array_attribute(gi, "distributions", distributions);
+      string_array_attribute(gi, "choices", choices);
     }
     H5Gclose(gi);
-    const hid_t go = impl_->group("outputs");
-    for (const H5Column& c : outputs) {
-      const hid_t d = impl_->column(go, c.name, H5T_IEEE_F64LE, chunk, compress);
-      string_attribute(d, "units", c.unit);
-      impl_->outputs.push_back(d);
-    }
+    w.first_output = w.columns.size();
+    const hid_t go = w.group("outputs");
+    uint64_attribute(go, "float32", layout.float32_outputs ? 1 : 0);
     H5Gclose(go);
-    impl_->status = impl_->column(impl_->file, "status", H5T_STD_U8LE, chunk, compress);
-    string_array_attribute(impl_->status, "code_names", status_names);
-    string_attribute(impl_->status, "units", "-");
-    impl_->failures = impl_->column(impl_->file, "failure_modes", H5T_STD_U32LE, chunk, compress);
-    string_array_attribute(impl_->failures, "bit_names", failure_bit_names);
-    string_attribute(impl_->failures, "units", "-");
+    for (const H5Column& c : outputs) {
+      if (layout.float32_outputs) {
+        w.add_column("outputs/" + c.name, H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, sizeof(float), flat_attrs(c));
+      } else {
+        w.add_column("outputs/" + c.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, sizeof(double), flat_attrs(c));
+      }
+    }
+    w.status_col = w.columns.size();
+    w.add_column("status", H5T_STD_U8LE, H5T_NATIVE_UINT8, 1, {"units", "-"}, "code_names",
+                 status_names);
+    w.add_column("failure_modes", H5T_STD_U32LE, H5T_NATIVE_UINT32, 4, {"units", "-"},
+                 "bit_names", failure_bit_names);
     {
       // The checkpoint: a scalar, contiguous and allocated now (its writes are raw writes).
-      const hid_t gp = impl_->group("progress");
+      const hid_t gp = w.group("progress");
       const hid_t space = H5Screate(H5S_SCALAR);
       const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
       H5Pset_layout(dcpl, H5D_CONTIGUOUS);
       H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY);
-      impl_->progress = checked(H5Dcreate2(gp, "completed_rows", H5T_STD_U64LE, space,
-                                           H5P_DEFAULT, dcpl, H5P_DEFAULT),
-                                "dataset /progress/completed_rows");
+      w.progress = checked(H5Dcreate2(gp, "completed_rows", H5T_STD_U64LE, space,
+                                      H5P_DEFAULT, dcpl, H5P_DEFAULT),
+                           "dataset /progress/completed_rows");
       H5Pclose(dcpl);
       H5Sclose(space);
       H5Gclose(gp);
-      string_attribute(impl_->progress, "units", "-");
-      string_attribute(impl_->progress, "meaning",
+      string_attribute(w.progress, "units", "-");
+      string_attribute(w.progress, "meaning",
                        "rows [0, completed_rows) are written; samples when the run is complete");
-      impl_->checkpoint();
+      w.checkpoint();
     }
-    const size_t rows = static_cast<size_t>(impl_->stage_rows);
-    impl_->stage_in.assign(inputs.size(), std::vector<double>(rows));
-    impl_->stage_out.assign(outputs.size(), std::vector<double>(rows));
-    impl_->stage_status.assign(rows, 0);
-    impl_->stage_failures.assign(rows, 0);
+    w.size_stage();
   } catch (...) {
     impl_->close_all();
     std::remove(impl_->temp_path.c_str());
@@ -428,10 +691,13 @@ H5ResultWriter::H5ResultWriter(const std::string& path, Resume) : impl_(new Impl
                                  " does not exist");
     }
     impl_->samples = impl_->partial.samples;
-    impl_->compressed = impl_->partial.compressed;
+    impl_->layout.compress = impl_->partial.compressed;
+    impl_->layout.store_inputs = impl_->partial.inputs_stored;
+    impl_->layout.float32_outputs = impl_->partial.outputs_float32;
+    impl_->created = true;
     impl_->kept = true;  // from here on the interrupted run is never removed by a failure
     quiet_hdf5();
-    const hid_t fapl = results_fapl(impl_->compressed);
+    const hid_t fapl = results_fapl();
     errno = 0;
     impl_->file = H5Fopen(impl_->temp_path.c_str(), H5F_ACC_RDWR, fapl);
     H5Pclose(fapl);
@@ -446,6 +712,7 @@ H5ResultWriter::H5ResultWriter(const std::string& path, Resume) : impl_(new Impl
 }
 
 const PartialRun& H5ResultWriter::partial() const { return impl_->partial; }
+const H5RowLayout& H5ResultWriter::row_layout() const { return impl_->layout; }
 
 void H5ResultWriter::open_columns(const std::vector<H5Column>& inputs,
                                   const std::vector<H5Column>& outputs) {
@@ -453,37 +720,67 @@ void H5ResultWriter::open_columns(const std::vector<H5Column>& inputs,
   quiet_hdf5();
   const hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
   H5Pset_chunk_cache(dapl, 0, 0, 1.0);
-  auto open = [&](const std::string& name) {
-    const std::string where = w.temp_path + ": dataset " + name;
-    const hid_t d = H5Lexists(w.file, name.c_str(), H5P_DEFAULT) > 0
-                        ? H5Dopen2(w.file, name.c_str(), dapl)
+  // Opens column `path`, which must have `samples` rows of a float (of `float_bytes`) or integer
+  // type, and restores how it was created (late, its fill value).
+  auto open = [&](const std::string& path, hid_t mem_type, size_t bytes, bool is_float) {
+    const std::string where = w.temp_path + ": dataset " + path;
+    const hid_t d = H5Lexists(w.file, path.c_str(), H5P_DEFAULT) > 0
+                        ? H5Dopen2(w.file, path.c_str(), dapl)
                         : -1;
     if (d < 0) throw InputError(where + " is missing; the file does not hold this study's run");
     const hid_t space = H5Dget_space(d);
     const bool rows_ok = H5Sget_simple_extent_ndims(space) == 1 &&
                          H5Sget_simple_extent_npoints(space) == static_cast<hssize_t>(w.samples);
     H5Sclose(space);
-    if (!rows_ok) {
+    const hid_t type = H5Dget_type(d);
+    const bool type_ok = (H5Tget_class(type) == H5T_FLOAT) == is_float && H5Tget_size(type) == bytes;
+    H5Tclose(type);
+    if (!rows_ok || !type_ok) {
       H5Dclose(d);
-      throw InputError(where + " does not have " + std::to_string(w.samples) + " rows");
+      throw InputError(where + (rows_ok ? " is not of the type this run stores"
+                                        : " does not have " + std::to_string(w.samples) + " rows"));
     }
-    return d;
+    RowColumn c;
+    c.path = path;
+    c.mem_type = mem_type;
+    c.bytes = bytes;
+    c.id = d;
+    const hid_t dcpl = H5Dget_create_plist(d);
+    H5D_alloc_time_t alloc{};
+    H5D_fill_value_t defined{};
+    c.late = H5Pget_alloc_time(dcpl, &alloc) >= 0 && alloc != H5D_ALLOC_TIME_EARLY &&
+             H5Pfill_value_defined(dcpl, &defined) >= 0 && defined != H5D_FILL_VALUE_UNDEFINED &&
+             H5Pget_fill_value(dcpl, mem_type, c.fill) >= 0;
+    H5Pclose(dcpl);
+    w.columns.push_back(std::move(c));
   };
   auto count_links = [&](const char* group) {
     H5G_info_t info{};
     return H5Gget_info_by_name(w.file, group, &info, H5P_DEFAULT) >= 0 ? info.nlinks : hsize_t{0};
   };
   try {
-    if (count_links("inputs") != inputs.size() || count_links("outputs") != outputs.size()) {
+    const size_t stored_inputs = w.layout.store_inputs ? inputs.size() : 0;
+    if (count_links("inputs") != stored_inputs || count_links("outputs") != outputs.size()) {
       throw InputError(w.temp_path + ": its columns are not this study's (" +
                        std::to_string(count_links("inputs")) + " inputs, " +
                        std::to_string(count_links("outputs")) + " outputs)");
     }
-    for (const H5Column& c : inputs) w.inputs.push_back(open("inputs/" + c.name));
-    for (const H5Column& c : outputs) w.outputs.push_back(open("outputs/" + c.name));
-    w.status = open("status");
-    w.failures = open("failure_modes");
-    const hid_t dcpl = H5Dget_create_plist(w.status);
+    w.n_inputs = inputs.size();
+    for (size_t k = 0; k < stored_inputs; ++k) {
+      open("inputs/" + inputs[k].name, H5T_NATIVE_DOUBLE, sizeof(double), true);
+    }
+    w.first_output = w.columns.size();
+    for (const H5Column& c : outputs) {
+      if (w.layout.float32_outputs) {
+        open("outputs/" + c.name, H5T_NATIVE_FLOAT, sizeof(float), true);
+      } else {
+        open("outputs/" + c.name, H5T_NATIVE_DOUBLE, sizeof(double), true);
+      }
+    }
+    w.status_col = w.columns.size();
+    open("status", H5T_NATIVE_UINT8, 1, false);
+    open("failure_modes", H5T_NATIVE_UINT32, 4, false);
+    const hid_t dcpl = H5Dget_create_plist(w.columns[w.status_col].id);
     hsize_t chunk = 0;
     const bool chunked = H5Pget_layout(dcpl) == H5D_CHUNKED && H5Pget_chunk(dcpl, 1, &chunk) == 1;
     H5Pclose(dcpl);
@@ -494,11 +791,7 @@ void H5ResultWriter::open_columns(const std::vector<H5Column>& inputs,
     throw;
   }
   H5Pclose(dapl);
-  const size_t rows = static_cast<size_t>(w.stage_rows);
-  w.stage_in.assign(inputs.size(), std::vector<double>(rows));
-  w.stage_out.assign(outputs.size(), std::vector<double>(rows));
-  w.stage_status.assign(rows, 0);
-  w.stage_failures.assign(rows, 0);
+  w.size_stage();
 }
 
 void H5ResultWriter::start() {
@@ -519,6 +812,8 @@ void H5ResultWriter::read_rows(uint64_t first, uint64_t n, double* inputs, doubl
   if (first + n > w.samples) throw std::logic_error("read_rows past the end");
   // Whole HDF5 chunks are read into the staging buffers (unused until continue_at), so that a
   // compressed chunk is decompressed once, whatever the run's block size.
+  const size_t stored_inputs = w.first_output;
+  const size_t n_outputs = w.status_col - w.first_output;
   uint64_t done = 0;
   while (done < n) {
     const uint64_t row = first + done;
@@ -526,23 +821,29 @@ void H5ResultWriter::read_rows(uint64_t first, uint64_t n, double* inputs, doubl
     const uint64_t window_rows = std::min(w.stage_rows, w.samples - window);
     if (w.window_first != window) {
       w.window_first = UINT64_MAX;
-      for (size_t k = 0; k < w.inputs.size(); ++k) {
-        w.read_rows(w.inputs[k], H5T_NATIVE_DOUBLE, window, window_rows, w.stage_in[k].data());
+      for (size_t k = 0; k < stored_inputs; ++k) {
+        w.read_rows(w.columns[k].id, H5T_NATIVE_DOUBLE, window, window_rows, w.stage_in[k].data());
       }
-      for (size_t k = 0; k < w.outputs.size(); ++k) {
-        w.read_rows(w.outputs[k], H5T_NATIVE_DOUBLE, window, window_rows, w.stage_out[k].data());
+      for (size_t k = 0; k < n_outputs; ++k) {
+        w.read_rows(w.columns[w.first_output + k].id, H5T_NATIVE_DOUBLE, window, window_rows,
+                    w.stage_out[k].data());
       }
-      w.read_rows(w.status, H5T_NATIVE_UINT8, window, window_rows, w.stage_status.data());
-      w.read_rows(w.failures, H5T_NATIVE_UINT32, window, window_rows, w.stage_failures.data());
+      w.read_rows(w.columns[w.status_col].id, H5T_NATIVE_UINT8, window, window_rows, w.stage_status.data());
+      w.read_rows(w.columns[w.status_col + 1].id, H5T_NATIVE_UINT32, window, window_rows,
+                  w.stage_failures.data());
       w.window_first = window;
     }
     const uint64_t at = row - window;
     const uint64_t take = std::min(n - done, window_rows - at);
     const auto off = static_cast<std::ptrdiff_t>(at);
-    for (size_t k = 0; k < w.inputs.size(); ++k) {
-      std::copy_n(w.stage_in[k].begin() + off, take, inputs + k * n + done);
+    for (size_t k = 0; k < w.n_inputs; ++k) {
+      if (k < stored_inputs) {
+        std::copy_n(w.stage_in[k].begin() + off, take, inputs + k * n + done);
+      } else {
+        std::fill_n(inputs + k * n + done, take, 0.0);
+      }
     }
-    for (size_t k = 0; k < w.outputs.size(); ++k) {
+    for (size_t k = 0; k < n_outputs; ++k) {
       std::copy_n(w.stage_out[k].begin() + off, take, outputs + k * n + done);
     }
     std::copy_n(w.stage_status.begin() + off, take, status + done);
@@ -589,6 +890,11 @@ void H5ResultWriter::write_block(uint64_t first, uint64_t n, const double* input
   quiet_hdf5();
   if (first != w.staged_first + w.staged) throw std::logic_error("HDF5 blocks out of order");
   try {
+    if (!w.layout.store_inputs && n > 0 && w.n_inputs > 0) {
+      w.last_inputs.resize(w.n_inputs);
+      for (size_t k = 0; k < w.n_inputs; ++k) w.last_inputs[k] = inputs[k * n + n - 1];
+      w.last_input_row = first + n - 1;
+    }
     stage_rows(w, n, inputs, outputs, status, failures);
     if (w.checkpoint_due()) w.flush();
   } catch (const OutputError& e) {
@@ -599,19 +905,21 @@ void H5ResultWriter::write_block(uint64_t first, uint64_t n, const double* input
 void H5ResultWriter::stage_rows(Impl& w, uint64_t n, const double* inputs, const double* outputs,
                                 const uint8_t* status, const uint32_t* failures) {
   uint64_t done = 0;
+  const size_t n_outputs = w.status_col - w.first_output;
   while (done < n) {
     // Staged up to the end of the current HDF5 chunk (a resumed run may start inside one).
     const uint64_t pos = w.staged_first + w.staged;
     const uint64_t end = std::min(w.samples, (pos / w.stage_rows + 1) * w.stage_rows);
     const uint64_t take = std::min(n - done, end - pos);
-    for (size_t k = 0; k < w.inputs.size(); ++k) {
-      std::copy_n(inputs + k * n + done, take, w.stage_in[k].begin() + static_cast<std::ptrdiff_t>(w.staged));
+    const auto at = static_cast<std::ptrdiff_t>(w.staged);
+    for (size_t k = 0; k < w.n_inputs; ++k) {
+      std::copy_n(inputs + k * n + done, take, w.stage_in[k].begin() + at);
     }
-    for (size_t k = 0; k < w.outputs.size(); ++k) {
-      std::copy_n(outputs + k * n + done, take, w.stage_out[k].begin() + static_cast<std::ptrdiff_t>(w.staged));
+    for (size_t k = 0; k < n_outputs; ++k) {
+      std::copy_n(outputs + k * n + done, take, w.stage_out[k].begin() + at);
     }
-    std::copy_n(status + done, take, w.stage_status.begin() + static_cast<std::ptrdiff_t>(w.staged));
-    std::copy_n(failures + done, take, w.stage_failures.begin() + static_cast<std::ptrdiff_t>(w.staged));
+    std::copy_n(status + done, take, w.stage_status.begin() + at);
+    std::copy_n(failures + done, take, w.stage_failures.begin() + at);
     w.staged += take;
     done += take;
     if (w.staged_first + w.staged == end) w.flush();
@@ -623,15 +931,7 @@ void H5ResultWriter::root_string_attribute(const std::string& name, const std::s
 }
 
 void H5ResultWriter::root_uint64_attribute(const std::string& name, uint64_t value) {
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = checked(
-      H5Aexists(impl_->file, name.c_str()) > 0
-          ? H5Aopen(impl_->file, name.c_str(), H5P_DEFAULT)
-          : H5Acreate2(impl_->file, name.c_str(), H5T_STD_U64LE, space, H5P_DEFAULT, H5P_DEFAULT),
-      name);
-  check(H5Awrite(attr, H5T_NATIVE_UINT64, &value), "attribute " + name);
-  H5Aclose(attr);
-  H5Sclose(space);
+  uint64_attribute(impl_->file, name, value);
 }
 
 void H5ResultWriter::dataset(const std::string& path, const std::vector<double>& values,
@@ -678,31 +978,35 @@ void H5ResultWriter::truncate_rows(uint64_t rows) {
   quiet_hdf5();
   impl_->flush();
   const hsize_t dims = rows;
-  std::vector<hid_t> all = impl_->inputs;
-  all.insert(all.end(), impl_->outputs.begin(), impl_->outputs.end());
-  all.push_back(impl_->status);
-  all.push_back(impl_->failures);
-  for (hid_t d : all) check(H5Dset_extent(d, &dims), "shrink a row dataset");
+  for (const RowColumn& c : impl_->columns) check(H5Dset_extent(c.id, &dims), "shrink a row dataset");
   impl_->samples = rows;
   impl_->staged_first = rows;
+  impl_->metadata_dirty = true;
   impl_->checkpoint();
 }
 
 void H5ResultWriter::commit() {
   quiet_hdf5();
+  Impl& w = *impl_;
   try {
-    impl_->flush();
+    w.flush();
+    w.mark_constant_columns();
+    if (!w.layout.store_inputs && w.last_input_row + 1 == w.samples) {
+      const hid_t g = checked(H5Gopen2(w.file, "inputs", H5P_DEFAULT), "group inputs");
+      double_array_attribute(g, "check_last_row", w.last_inputs);
+      H5Gclose(g);
+    }
   } catch (const OutputError& e) {
-    throw OutputError(impl_->final_path + ": " + e.what() + "; nothing was written to it");
+    throw OutputError(w.final_path + ": " + e.what() + "; nothing was written to it");
   }
-  impl_->committed = true;  // from here the temporary is this function's to remove
-  if (!impl_->close_all()) {
-    if (!impl_->kept) std::remove(impl_->temp_path.c_str());
+  w.committed = true;  // from here the temporary is this function's to remove
+  if (!w.close_all()) {
+    if (!w.kept) std::remove(w.temp_path.c_str());
     errno = 0;
-    throw OutputError(impl_->final_path + ": the results file could not be closed (disk full or "
-                      "I/O error); nothing was written to " + impl_->final_path);
+    throw OutputError(w.final_path + ": the results file could not be closed (disk full or "
+                      "I/O error); nothing was written to " + w.final_path);
   }
-  durable_rename(impl_->temp_path, impl_->final_path);
+  durable_rename(w.temp_path, w.final_path);
 }
 
 // ---- H5FileWriter ----------------------------------------------------------------------------

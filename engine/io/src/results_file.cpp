@@ -1,16 +1,22 @@
 #include "h2vtol/engine/io/results_file.hpp"
 
+#include <algorithm>
+
 #include "h2vtol/engine/study/fields.hpp"
 #include "h2vtol/models/error.hpp"
 
 namespace h2vtol {
 namespace {
-// results/README.md: 1.1 added the root attributes chunk and complete and /progress.
-constexpr const char* kResultsFormatVersion = "1.2";
+// results/README.md: 1.1 added the root attributes chunk and complete and /progress; 1.3 the
+// row layouts of run --no-inputs and --float32 and constant columns stored as a fill value.
+constexpr const char* kResultsFormatVersion = "1.3";
 }  // namespace
 
 ResultsFile::ResultsFile(std::string path, bool compress, double checkpoint_s)
-    : path_(std::move(path)), compress_(compress), checkpoint_s_(checkpoint_s) {
+    : ResultsFile(std::move(path), H5RowLayout{compress, true, false}, checkpoint_s) {}
+
+ResultsFile::ResultsFile(std::string path, const H5RowLayout& layout, double checkpoint_s)
+    : path_(std::move(path)), layout_(layout), checkpoint_s_(checkpoint_s) {
   // The names of /status codes and /failure_modes bits (index = code, bit).
   for (int s = 0; s < kStatusCount; ++s) status_names_.emplace_back(status_name(s));
   for (int b = 0; b < kFailureBitCount; ++b) bit_names_.emplace_back(failure_bit_name(b));
@@ -18,7 +24,7 @@ ResultsFile::ResultsFile(std::string path, bool compress, double checkpoint_s)
 
 ResultsFile::ResultsFile(std::string path, std::unique_ptr<H5ResultWriter> resumed,
                          double checkpoint_s)
-    : ResultsFile(std::move(path), resumed->partial().compressed, checkpoint_s) {
+    : ResultsFile(std::move(path), resumed->row_layout(), checkpoint_s) {
   writer_ = std::move(resumed);
 }
 
@@ -39,7 +45,19 @@ namespace {
 
 void columns_of(const Study& study, const RunLayout& layout,
                 std::vector<H5Column>* inputs, std::vector<H5Column>* outputs) {
-  for (int k : layout.input_fields) {
+  *inputs = input_columns(study, layout.input_fields);
+  // Every output column of the kernel, also those without summary statistics (a nested
+  // design's inner_failures_<mode>, past SampleKernel::summarised_outputs()): the run's rows
+  // hold them all, and a resumed run reads them all back (RunResult::outputs has only the
+  // summarised ones).
+  for (const OutputColumn& o : layout.outputs) outputs->push_back({o.name, o.unit, {}});
+}
+
+}  // namespace
+
+std::vector<H5Column> input_columns(const Study& study, const std::vector<int>& fields) {
+  std::vector<H5Column> columns;
+  for (int k : fields) {
     const SampledField& sf = study.sampled[k];
     H5Column c{sf.path, std::string(sf.field->unit), {}};
     c.extra_string_attrs = {"distribution", distribution_kind_name(sf.distribution.kind)};
@@ -52,20 +70,16 @@ void columns_of(const Study& study, const RunLayout& layout,
       c.extra_string_attrs.push_back("choices");
       c.extra_string_attrs.push_back(names);
     }
-    inputs->push_back(std::move(c));
+    columns.push_back(std::move(c));
   }
-  // Every output column of the kernel, also those without summary statistics (a nested
-  // design's inner_failures_<mode>, past SampleKernel::summarised_outputs()): the run's rows
-  // hold them all, and a resumed run reads them all back (RunResult::outputs has only the
-  // summarised ones).
-  for (const OutputColumn& o : layout.outputs) outputs->push_back({o.name, o.unit, {}});
+  return columns;
 }
-
-}  // namespace
 
 uint64_t ResultsFile::begin(const Study& study, const RunLayout& layout, const RunResult& result) {
   std::vector<H5Column> inputs, outputs;
   columns_of(study, layout, &inputs, &outputs);
+  input_columns_ = inputs.size();
+  output_columns_ = outputs.size();
   if (writer_) {  // resumed: the file must hold this run's columns
     const PartialRun& p = writer_->partial();
     if (p.samples != layout.samples || p.chunk != layout.chunk) {
@@ -78,7 +92,7 @@ uint64_t ResultsFile::begin(const Study& study, const RunLayout& layout, const R
     return p.completed_rows;
   }
   // HDF5 chunks of 65536 rows (512 KiB of float64), whatever the block size.
-  writer_ = std::make_unique<H5ResultWriter>(path_, layout.samples, uint64_t{1} << 16, compress_,
+  writer_ = std::make_unique<H5ResultWriter>(path_, layout.samples, uint64_t{1} << 16, layout_,
                                              inputs, outputs, status_names_, bit_names_);
   writer_->set_checkpoint_interval(checkpoint_s_);
   // What the run is, written first: an interrupted run is resumed from these.
@@ -116,6 +130,15 @@ void ResultsFile::read_rows(uint64_t first, uint64_t n, double* inputs, double* 
 }
 
 void ResultsFile::continue_at(uint64_t first) { writer_->continue_at(first); }
+
+void ResultsFile::as_stored(uint64_t n, double* inputs, double* outputs) const {
+  if (!layout_.store_inputs) std::fill_n(inputs, n * input_columns_, 0.0);
+  if (layout_.float32_outputs) {
+    for (uint64_t j = 0; j < n * output_columns_; ++j) {
+      outputs[j] = static_cast<double>(static_cast<float>(outputs[j]));
+    }
+  }
+}
 
 void ResultsFile::suspend(const Study&, const RunResult&) { writer_->suspend(); }
 
@@ -240,8 +263,13 @@ void check_no_interrupted_run(const std::string& path, bool force) {
 
 RunResult run_study_to_file(const Study& study, const RunOptions& options, const std::string& path,
                             bool compress, double checkpoint_s) {
+  return run_study_to_file(study, options, path, H5RowLayout{compress, true, false}, checkpoint_s);
+}
+
+RunResult run_study_to_file(const Study& study, const RunOptions& options, const std::string& path,
+                            const H5RowLayout& layout, double checkpoint_s) {
   if (path.empty()) return run_study(study, options);
-  ResultsFile file(path, compress, checkpoint_s);
+  ResultsFile file(path, layout, checkpoint_s);
   return run_study(study, options, &file);
 }
 

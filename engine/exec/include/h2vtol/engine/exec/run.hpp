@@ -114,6 +114,14 @@ class RunSink {
   virtual void read_rows(uint64_t first, uint64_t n, double* inputs, double* outputs,
                          uint8_t* status, uint32_t* failures) = 0;
   virtual void continue_at(uint64_t first) = 0;
+  // Rows [0, n) of freshly evaluated columns (inputs[k * n + j], outputs[k * n + j]) made what
+  // read_rows would give back once stored (inputs not stored: 0; outputs stored as float32:
+  // rounded), so that a resumed run compares its fresh last row with the stored one bit for bit.
+  virtual void as_stored(uint64_t n, double* inputs, double* outputs) const {
+    (void)n;
+    (void)inputs;
+    (void)outputs;
+  }
 };
 
 // The 95 % interval of output k's mean (Student t; over replicates for latin_hypercube, sobol),

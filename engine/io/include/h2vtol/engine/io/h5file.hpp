@@ -16,6 +16,15 @@ struct H5Column {
   std::vector<std::string> extra_string_attrs;  // name=value pairs, flattened: {name, value, ...}
 };
 
+// How a results file stores its rows (results/README.md "What a file stores").
+struct H5RowLayout {
+  bool compress = false;         // shuffle + deflate level 4
+  // false (run --no-inputs): /inputs holds the columns' description (attribute stored = 0, the
+  // fields, units, distributions, choices) and no datasets: `h2vtol inputs` draws them again.
+  bool store_inputs = true;
+  bool float32_outputs = false;  // run --float32: /outputs as float32 (rounded to nearest)
+};
+
 // The identity of an interrupted run kept in its temporary (root attributes and /progress).
 struct PartialRun {
   std::string h2vtol_version;
@@ -25,16 +34,23 @@ struct PartialRun {
   uint64_t chunk = 0;           // the run's --chunk (its blocks follow from it)
   uint64_t completed_rows = 0;  // /progress/completed_rows: rows [0, n) are on disk
   bool compressed = false;
+  bool inputs_stored = true;     // /inputs attribute stored (absent: 1)
+  bool outputs_float32 = false;  // /outputs attribute float32 (absent: 0)
 };
 
 class H5ResultWriter {
  public:
-  // Creates the temporary file with /inputs/<inputs[k].name> and /outputs/<outputs[k].name>
-  // (float64 [samples]), /status (uint8), /failure_modes (uint32) and /progress/completed_rows,
-  // chunked by `chunk`, with shuffle + deflate level 4 when `compress`. Uncompressed datasets are
-  // allocated whole at creation, so that writing rows changes no HDF5 metadata: after start(),
-  // the file on disk is a valid HDF5 file at every instant, whatever kills the run.
-  H5ResultWriter(const std::string& path, uint64_t samples, uint64_t chunk, bool compress,
+  // Creates the temporary file with the groups /inputs, /outputs and /progress/completed_rows.
+  // The row datasets, /inputs/<inputs[k].name> (float64 [samples]; none when
+  // !layout.store_inputs), /outputs/<outputs[k].name> (float64, or float32), /status (uint8) and
+  // /failure_modes (uint32), chunked by `chunk`, are created with the first rows written (their
+  // first checkpoint): a column whose first rows (at least min(chunk, 1024) of them) all hold one
+  // value gets that value as its HDF5 fill value and its chunks allocated when written, and a
+  // chunk equal to the fill value is never written (a constant column takes no space; readers
+  // see the value); the other columns, when not compressed, are allocated whole then, so that
+  // writing their rows changes no HDF5 metadata. Metadata that changed (a chunk allocated) is
+  // flushed at the checkpoint, before /progress says the rows are there.
+  H5ResultWriter(const std::string& path, uint64_t samples, uint64_t chunk, const H5RowLayout& layout,
                  const std::vector<H5Column>& inputs, const std::vector<H5Column>& outputs,
                  const std::vector<std::string>& status_names,
                  const std::vector<std::string>& failure_bit_names);
@@ -49,6 +65,7 @@ class H5ResultWriter {
   // A resumed file: its identity; open_columns() opens its datasets, which must be exactly
   // these columns of `samples` rows (InputError otherwise).
   const PartialRun& partial() const;
+  const H5RowLayout& row_layout() const;
   void open_columns(const std::vector<H5Column>& inputs, const std::vector<H5Column>& outputs);
 
   // Writes everything so far to disk: the first checkpoint (a new file, after its attributes).
@@ -62,8 +79,8 @@ class H5ResultWriter {
   // chunk followed by /progress/completed_rows (the checkpoint a resume starts from).
   void write_block(uint64_t first, uint64_t n, const double* inputs, const double* outputs,
                    const uint8_t* status, const uint32_t* failures);
-  // A resumed file: reads rows back (same layout as write_block), then continue_at(first) before
-  // the first write_block.
+  // A resumed file: reads rows back (same layout as write_block; inputs not stored read as 0,
+  // float32 outputs as their double value), then continue_at(first) before the first write_block.
   void read_rows(uint64_t first, uint64_t n, double* inputs, double* outputs, uint8_t* status,
                  uint32_t* failures);
   void continue_at(uint64_t first);
@@ -99,6 +116,26 @@ class H5ResultWriter {
 // The identity of the interrupted run whose temporary is `partial`, or false when it is not one
 // (missing, not HDF5, not a results file of h2vtol run, written before its first checkpoint).
 bool read_partial_run(const std::string& partial, PartialRun* run);
+
+// What a results file of h2vtol run (complete or not) ran, from its root attributes and /inputs:
+// what `h2vtol inputs` draws its inputs again from.
+struct StoredRun {
+  std::string h2vtol_version;
+  std::string study_toml;
+  std::string study_kind;
+  uint64_t samples = 0;      // rows
+  uint64_t max_samples = 0;  // an adaptive run's maximum (the N its sampler was built for); else samples
+  uint64_t seed = 0;
+  bool inputs_stored = true;
+  // --no-inputs: the inputs of row 0 and of row samples - 1 as the run drew them (empty: none).
+  std::vector<double> check_first_row, check_last_row;
+};
+// Throws InputError naming `path` and what is missing when it is not a results file of h2vtol run.
+StoredRun read_stored_run(const std::string& path);
+// Rows [first, first + n) of the float64 dataset `dataset` of the file `path` (InputError when
+// it cannot be read).
+std::vector<double> read_f64_rows(const std::string& path, const std::string& dataset,
+                                  uint64_t first, uint64_t n);
 
 // A small HDF5 file written whole (h2vtol optimize, h2vtol simulate): created as
 // "<path>.partial", renamed onto <path> by commit(); destroyed before that, it removes the

@@ -19,6 +19,9 @@ class ResultsFile final : public RunSink {
   // A new results file; `compress`: shuffle + deflate; a checkpoint at least every
   // `checkpoint_s` seconds (H5ResultWriter::set_checkpoint_interval).
   ResultsFile(std::string path, bool compress, double checkpoint_s = kDefaultCheckpointSeconds);
+  // The same with the rows stored as `layout` says (run --no-inputs, --float32, --compress).
+  ResultsFile(std::string path, const H5RowLayout& layout,
+              double checkpoint_s = kDefaultCheckpointSeconds);
   // The interrupted run of `path` (its temporary "<path>.partial"), to continue: takes the
   // output's lock; partial() says what the run was. Throws InputError when there is none.
   static std::unique_ptr<ResultsFile> resume(const std::string& path,
@@ -35,20 +38,29 @@ class ResultsFile final : public RunSink {
   void read_rows(uint64_t first, uint64_t n, double* inputs, double* outputs, uint8_t* status,
                  uint32_t* failures) override;
   void continue_at(uint64_t first) override;
+  void as_stored(uint64_t n, double* inputs, double* outputs) const override;
 
  private:
   ResultsFile(std::string path, std::unique_ptr<H5ResultWriter> resumed, double checkpoint_s);
   void write_summary(const Study& study, const RunResult& result);
   std::string path_;
-  bool compress_;
+  H5RowLayout layout_;
   double checkpoint_s_;
+  size_t input_columns_ = 0, output_columns_ = 0;  // of a row (begin)
   std::vector<std::string> status_names_, bit_names_;
   std::unique_ptr<H5ResultWriter> writer_;
 };
 
+// The /inputs columns of the sampled fields `fields` (indices into study.sampled): name (the
+// dotted path), units, distribution, choices.
+std::vector<H5Column> input_columns(const Study& study, const std::vector<int>& fields);
+
 // run_study writing its results file: `path` ("" writes none).
 RunResult run_study_to_file(const Study& study, const RunOptions& options,
                             const std::string& path, bool compress = false,
+                            double checkpoint_s = kDefaultCheckpointSeconds);
+RunResult run_study_to_file(const Study& study, const RunOptions& options,
+                            const std::string& path, const H5RowLayout& layout,
                             double checkpoint_s = kDefaultCheckpointSeconds);
 
 // Before a new run onto `path`: its temporary holds an interrupted run (resumable) -> InputError
