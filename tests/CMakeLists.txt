@@ -44,6 +44,18 @@ add_test(NAME hdf5_readback_h5py_pandas_h5dump
           $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/readback.h5
           ${PROJECT_SOURCE_DIR}/studies/baseline.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/read_results.py)
 
+# The same for a file of run --no-inputs --float32 (constant columns as fill values).
+add_test(NAME hdf5_readback_no_inputs_float32
+  COMMAND sh -c "rm -f \"$1\" && \"$0\" run \"$2\" --samples 5000 --no-inputs --float32 --out \"$1\" > /dev/null && /usr/bin/python3 \"$3\" \"$1\""
+          $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/readback_no_inputs_float32.h5
+          ${PROJECT_SOURCE_DIR}/studies/baseline.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/read_results.py)
+
+# Issue 13: run --no-inputs with `h2vtol inputs` (every kind with inputs, bit for bit), --float32
+# (the double run rounded), constant columns read back whole, resume with both, the refusals.
+add_test(NAME run_storage_options
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/storage_options.py $<TARGET_FILE:h2vtol>)
+set_tests_properties(run_storage_options PROPERTIES TIMEOUT 900)
+
 # The transition time history read by h5py, numpy and h5dump alone.
 add_test(NAME hdf5_simulate_h5py_h5dump
   COMMAND sh -c "rm -f \"$1\" && \"$0\" simulate \"$2\" --out \"$1\" --set transition.step_s=0.005 > /dev/null && /usr/bin/python3 \"$3\" \"$1\""

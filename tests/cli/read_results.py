@@ -19,14 +19,24 @@ assert isinstance(f.attrs["study_toml"], str) and "[study]" in f.attrs["study_to
 required = ["takeoff_mass_kg", "hydrogen_loaded_kg", "hydrogen_used_kg", "hydrogen_margin_kg",
             "mission_energy_Wh", "hover_power_W", "cruise_power_W", "battery_energy_used_Wh",
             "thrust_to_weight"]
+# Format 1.3: /outputs attribute float32 (run --float32), /inputs attribute stored (0: run
+# --no-inputs, the columns described by attributes, `h2vtol inputs FILE` draws them again).
+float_type = np.float32 if int(f["outputs"].attrs.get("float32", 0)) else np.float64
 for name in required:
     d = f["outputs"][name]
-    assert d.shape == (n,) and d.dtype == np.float64, name
+    assert d.shape == (n,) and d.dtype == float_type, name
     assert "units" in d.attrs, name
     assert np.all(np.isfinite(d[:])), f"{name} has non-finite values"
-assert len(f["inputs"]) > 0
-for name, d in f["inputs"].items():
-    assert d.shape == (n,) and "units" in d.attrs, name
+    # A constant column is stored as its fill value alone; h5py reads it whole.
+    if int(d.attrs.get("constant", 0)):
+        assert d.id.get_storage_size() == 0 and np.all(d[:] == d.fillvalue), name
+if int(f["inputs"].attrs.get("stored", 1)):
+    assert len(f["inputs"]) > 0
+    for name, d in f["inputs"].items():
+        assert d.shape == (n,) and d.dtype == np.float64 and "units" in d.attrs, name
+else:
+    g = f["inputs"]
+    assert len(g) == 0 and len(g.attrs["fields"]) == len(g.attrs["units"]) == len(g.attrs["distributions"]) > 0
 
 status = f["status"][:]
 modes = f["failure_modes"][:]
@@ -54,7 +64,8 @@ assert len(df) == n
 # The summary's moments are over the samples that flew (status 0 or 1).
 flown = df[df["status"] <= 1]
 mean = float(f["summary/outputs/takeoff_mass_kg/mean"][()])
-assert abs(flown["takeoff_mass_kg"].mean() - mean) <= 1e-9 * abs(mean), (flown["takeoff_mass_kg"].mean(), mean)
+tol = 1e-6 if float_type == np.float32 else 1e-9  # the summary is of the doubles
+assert abs(flown["takeoff_mass_kg"].astype(np.float64).mean() - mean) <= tol * abs(mean), (flown["takeoff_mass_kg"].mean(), mean)
 
 # h5dump reads the header.
 out = subprocess.run(["h5dump", "-H", path], capture_output=True, text=True, check=True).stdout
