@@ -1,9 +1,13 @@
 // Probability distributions of sampled study fields: validation, inverse CDFs, moments and CDFs.
 //
 // quantile() is in the sampling hot loop (about ten calls per sample, millions of samples per
-// second), so it allocates nothing, throws nothing and uses Boost.Math with a policy that neither
-// throws nor promotes double to long double. Everything that can be precomputed is done once in
-// prepare().
+// second), so it allocates nothing and throws nothing. Its continuous kinds are written with the
+// branch-free functions of h2vtol/numerics/vmath.hpp and inverse_normal.hpp (AS 241 for Phi^-1,
+// about 1e-16 relative; log, log1p, exp, pow within 1 ulp), one inline kernel per kind that
+// quantile() calls once and quantile_block() calls in a loop, which GCC vectorises: the two give
+// the same bits. Boost.Math (with a policy that neither throws nor promotes double to long
+// double) remains for what prepare(), cdf() and the beta table need. Everything that can be
+// precomputed is done once in prepare().
 #include "h2vtol/engine/uq/distributions.hpp"
 
 #include <algorithm>
@@ -27,6 +31,8 @@
 #include <vector>
 
 #include "h2vtol/models/error.hpp"
+#include "h2vtol/numerics/inverse_normal.hpp"
+#include "h2vtol/numerics/vmath.hpp"
 
 namespace h2vtol {
 namespace {
@@ -34,9 +40,8 @@ namespace {
 using detail::FastPolicy;  // math_policy.hpp: no throwing, no long double
 using detail::StdNormal;
 
-// Standard normal Phi and Phi^-1 in double.
+// Standard normal Phi in double (Phi^-1 is vm::inverse_normal).
 inline double Phi(double z) { return boost::math::cdf(StdNormal(), z); }
-inline double Phi_inv(double p) { return boost::math::quantile(StdNormal(), p); }
 // Standard normal density phi(z) = exp(-z^2/2) / sqrt(2 pi).
 inline double phi(double z) {
   constexpr double kInvSqrt2Pi = 0.398942280401432677939946059934;
@@ -326,28 +331,27 @@ void build_beta_table(Distribution& d, const Checker& check) {
   fill_hermite_half(d.table_.data() + kBetaHeader + kBetaHalf, upper.complement, upper.slope);
 }
 
-// Evaluates one half of the table at grid coordinate r = s / h_s (or t / h_t), r in [0, n].
-inline double eval_half(const double* half, double r, bool increasing) {
+// The table at u: the lower half at r = u^(1/c_a) / h_s, or the upper half at r = (1-u)^(1/c_b) / h_t,
+// r in [0, n]; on interval j = floor(r) the cubic at w = r - j, bounded by the interval's node
+// values. Branch-light: the half is selected (its exponent, step and offset), not branched to,
+// so that quantile_block's loop over u vectorises (the table reads become gathers).
+inline double beta_quantile01(const double* t, double u) {
   const double n = static_cast<double>(kBetaIntervals);
-  if (!(r > 0.0)) r = 0.0;  // also a NaN (u outside (0, 1)), which must not reach the cast below
-  if (r > n) r = n;
+  const bool lower = u <= t[4];
+  const double base = lower ? u : 1.0 - u;
+  const double s = vm::pow(base, lower ? t[0] : t[1]);
+  double r = s * (lower ? t[2] : t[3]);
+  r = r > 0.0 ? r : 0.0;  // also a NaN (u outside (0, 1)), which must not reach the cast below
+  r = r > n ? n : r;
   std::size_t j = static_cast<std::size_t>(r);
-  if (j >= kBetaIntervals) j = kBetaIntervals - 1;
+  j = j < kBetaIntervals ? j : kBetaIntervals - 1;
   const double w = r - static_cast<double>(j);
-  const double* c = half + 4 * j;
+  const double* c = t + kBetaHeader + (lower ? 0 : kBetaHalf) + 4 * j;
   const double x = c[0] + w * (c[1] + w * (c[2] + w * c[3]));
   const double x1 = c[4];  // next node (or the closing x_n)
-  return increasing ? std::min(std::max(x, c[0]), x1) : std::min(std::max(x, x1), c[0]);
-}
-
-double beta_quantile01(const Distribution& d, double u) {
-  const double* t = d.table_.data();
-  if (u <= t[4]) {
-    const double s = std::pow(u, t[0]);
-    return eval_half(t + kBetaHeader, s * t[2], true);
-  }
-  const double tt = std::pow(1.0 - u, t[1]);
-  return eval_half(t + kBetaHeader + kBetaHalf, tt * t[3], false);
+  // x increases with s on the lower half and decreases with t on the upper one.
+  const double bound_lo = lower ? c[0] : x1, bound_hi = lower ? x1 : c[0];
+  return std::min(std::max(x, bound_lo), bound_hi);
 }
 
 // Choice weights as given, or equal ones when none are (mean, variance and cdf also work on a
@@ -505,66 +509,170 @@ void prepare(Distribution& d, const std::string& field) {
   }
 }
 
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Quantile kernels, one per kind: the parameters are copied out of the Distribution (so that the
+// block loops read no memory that x[] might alias), and each kernel is straight-line code that
+// quantile() calls once and quantile_block() calls in its loop (the same inline code in both,
+// hence the same bits). The kernels of the continuous kinds vectorise.
+
+struct UniformKernel {
+  double min, width;
+  explicit UniformKernel(const Distribution& d) : min(d.min), width(d.max - d.min) {}
+  H2VTOL_VM_INLINE double operator()(double u) const { return min + u * width; }
+};
+
+struct NormalKernel {
+  double mean, std;
+  explicit NormalKernel(const Distribution& d) : mean(d.mean), std(d.std) {}
+  H2VTOL_VM_INLINE double operator()(double u) const { return mean + std * vm::inverse_normal(u); }
+};
+
+// z = Phi^-1(Phi(alpha) + u (Phi(beta) - Phi(alpha))), or mirrored, z = -Phi^-1(Q(alpha) -
+// u (Q(alpha) - Q(beta))) (see truncated_bounds above); prepare() stored the two ends.
+struct TruncatedNormalKernel {
+  double mean, std, min, max, cdf_min, delta;
+  bool mirrored;
+  explicit TruncatedNormalKernel(const Distribution& d)
+      : mean(d.mean), std(d.std), min(d.min), max(d.max), cdf_min(d.cdf_min_),
+        delta(truncated_is_mirrored(d) ? d.cdf_min_ - d.cdf_max_ : d.cdf_max_ - d.cdf_min_),
+        mirrored(truncated_is_mirrored(d)) {}
+  H2VTOL_VM_INLINE double operator()(double u) const {
+    const double p = mirrored ? cdf_min - u * delta : cdf_min + u * delta;
+    const double z_p = vm::inverse_normal(p);
+    const double z = mirrored ? -z_p : z_p;
+    // Rounding can put Phi^-1's argument at 0 or 1 (z = -inf or inf): bound to the support, as
+    // fmin(fmax(x, min), max) would (the selects also map a NaN to min).
+    const double x = mean + std * z;
+    const double above_min = x > min ? x : min;
+    return above_min < max ? above_min : max;
+  }
+};
+
+struct LognormalKernel {
+  double mu, sigma;
+  explicit LognormalKernel(const Distribution& d) : mu(d.mu), sigma(d.sigma) {}
+  H2VTOL_VM_INLINE double operator()(double u) const {
+    return vm::exp(mu + sigma * vm::inverse_normal(u));
+  }
+};
+
+// With w = max - min: F(mode) = (mode - min)/w; below the mode F(x) = (x - min)^2 / (w (mode -
+// min)), above it 1 - F(x) = (max - x)^2 / (w (max - mode)). Both roots are taken and one kept.
+struct TriangularKernel {
+  double min, max, width, below, above, f_mode;
+  explicit TriangularKernel(const Distribution& d)
+      : min(d.min), max(d.max), width(d.max - d.min), below(d.mode - d.min),
+        above(d.max - d.mode), f_mode((d.mode - d.min) / (d.max - d.min)) {}
+  H2VTOL_VM_INLINE double operator()(double u) const {
+    const double lower = min + std::sqrt(u * width * below);
+    const double upper = max - std::sqrt((1.0 - u) * width * above);
+    return u < f_mode ? lower : upper;
+  }
+};
+
+// F(x) = 1 - exp(-((x - min)/lambda)^k): x = min + lambda (-ln(1 - u))^(1/k), with
+// -ln(1 - u) = -log1p(-u), which keeps its digits at small u.
+struct WeibullKernel {
+  double min, scale, inv_shape;
+  explicit WeibullKernel(const Distribution& d)
+      : min(d.min), scale(d.scale), inv_shape(1.0 / d.shape) {}
+  H2VTOL_VM_INLINE double operator()(double u) const {
+    return min + scale * vm::pow(-vm::log1p(-u), inv_shape);
+  }
+};
+
+struct BetaKernel {
+  double min, width;
+  const double* table;
+  explicit BetaKernel(const Distribution& d)
+      : min(d.min), width(d.max - d.min), table(d.table_.data()) {}
+  H2VTOL_VM_INLINE double operator()(double u) const {
+    return min + width * beta_quantile01(table, u);
+  }
+};
+
+// values[i] for the first i with u < cumulative_[i]. As the cumulative weights do not decrease,
+// i is the count of c_k <= u; cumulative_.back() = 1 > u, so only the first n - 1 need counting.
+// Branch-free: the u are random, so a branch would mispredict half the time.
+double choice_quantile(const Distribution& d, double u) {
+  const std::size_t n = d.cumulative_.size();
+  const double* c = d.cumulative_.data();
+  std::size_t i;
+  if (n <= 16) {
+    i = 0;
+    for (std::size_t k = 0; k + 1 < n; ++k) i += c[k] <= u ? 1 : 0;
+  } else {
+    // Branch-free binary search for the same count: the answer stays in
+    // [base - c, base - c + len].
+    const double* base = c;
+    std::size_t len = n;
+    while (len > 1) {
+      const std::size_t half = len / 2;
+      base += half * static_cast<std::size_t>(base[half - 1] <= u);
+      len -= half;
+    }
+    i = std::min(static_cast<std::size_t>(base - c) + (*base <= u ? 1 : 0), n - 1);
+  }
+  return d.values[i];
+}
+
+template <class Kernel>
+void apply_kernel(const Kernel kernel, const double* u, double* x, std::size_t n) {
+  for (std::size_t j = 0; j < n; ++j) x[j] = kernel(u[j]);
+}
+
+}  // namespace
+
 double quantile(const Distribution& d, double u) {
   switch (d.kind) {
     case DistributionKind::fixed:
       return d.value;
     case DistributionKind::uniform:
-      return d.min + u * (d.max - d.min);
+      return UniformKernel(d)(u);
     case DistributionKind::normal:
-      return d.mean + d.std * Phi_inv(u);
-    case DistributionKind::truncated_normal: {
-      double z;
-      if (truncated_is_mirrored(d)) {
-        z = -Phi_inv(d.cdf_min_ - u * (d.cdf_min_ - d.cdf_max_));
-      } else {
-        z = Phi_inv(d.cdf_min_ + u * (d.cdf_max_ - d.cdf_min_));
-      }
-      // Rounding can put Phi^-1's argument at 0 or 1 (z = -inf or inf): bound to the support.
-      // fmax/fmin also map a NaN to the bound.
-      return std::fmin(std::fmax(d.mean + d.std * z, d.min), d.max);
-    }
+      return NormalKernel(d)(u);
+    case DistributionKind::truncated_normal:
+      return TruncatedNormalKernel(d)(u);
     case DistributionKind::lognormal:
-      return std::exp(d.mu + d.sigma * Phi_inv(u));
-    case DistributionKind::triangular: {
-      // With w = max - min: F(mode) = (mode - min)/w; below the mode
-      // F(x) = (x - min)^2 / (w (mode - min)), above it 1 - F(x) = (max - x)^2 / (w (max - mode)).
-      const double width = d.max - d.min;
-      const double f_mode = (d.mode - d.min) / width;
-      if (u < f_mode) return d.min + std::sqrt(u * width * (d.mode - d.min));
-      return d.max - std::sqrt((1.0 - u) * width * (d.max - d.mode));
-    }
+      return LognormalKernel(d)(u);
+    case DistributionKind::triangular:
+      return TriangularKernel(d)(u);
     case DistributionKind::beta:
-      return d.min + (d.max - d.min) * beta_quantile01(d, u);
+      return BetaKernel(d)(u);
     case DistributionKind::weibull:
-      // F(x) = 1 - exp(-((x - min)/lambda)^k);  -ln(1 - u) = -log1p(-u) keeps digits at small u.
-      return d.min + d.scale * std::pow(-std::log1p(-u), 1.0 / d.shape);
-    case DistributionKind::choice: {
-      // values[i] for the first i with u < cumulative_[i]. As the cumulative weights do not
-      // decrease, i is the count of c_k <= u; cumulative_.back() = 1 > u, so only the first n - 1
-      // need counting. Branch-free: the u are random, so a branch would mispredict half the time.
-      const std::size_t n = d.cumulative_.size();
-      const double* c = d.cumulative_.data();
-      std::size_t i;
-      if (n <= 16) {
-        i = 0;
-        for (std::size_t k = 0; k + 1 < n; ++k) i += c[k] <= u ? 1 : 0;
-      } else {
-        // Branch-free binary search for the same count: the answer stays in
-        // [base - c, base - c + len].
-        const double* base = c;
-        std::size_t len = n;
-        while (len > 1) {
-          const std::size_t half = len / 2;
-          base += half * static_cast<std::size_t>(base[half - 1] <= u);
-          len -= half;
-        }
-        i = std::min(static_cast<std::size_t>(base - c) + (*base <= u ? 1 : 0), n - 1);
-      }
-      return d.values[i];
-    }
+      return WeibullKernel(d)(u);
+    case DistributionKind::choice:
+      return choice_quantile(d, u);
   }
   return std::numeric_limits<double>::quiet_NaN();
+}
+
+void quantile_block(const Distribution& d, const double* u, double* x, std::size_t n) {
+  switch (d.kind) {
+    case DistributionKind::fixed:
+      for (std::size_t j = 0; j < n; ++j) x[j] = d.value;
+      return;
+    case DistributionKind::uniform:
+      return apply_kernel(UniformKernel(d), u, x, n);
+    case DistributionKind::normal:
+      return apply_kernel(NormalKernel(d), u, x, n);
+    case DistributionKind::truncated_normal:
+      return apply_kernel(TruncatedNormalKernel(d), u, x, n);
+    case DistributionKind::lognormal:
+      return apply_kernel(LognormalKernel(d), u, x, n);
+    case DistributionKind::triangular:
+      return apply_kernel(TriangularKernel(d), u, x, n);
+    case DistributionKind::beta:
+      return apply_kernel(BetaKernel(d), u, x, n);
+    case DistributionKind::weibull:
+      return apply_kernel(WeibullKernel(d), u, x, n);
+    case DistributionKind::choice:
+      for (std::size_t j = 0; j < n; ++j) x[j] = choice_quantile(d, u[j]);
+      return;
+  }
+  for (std::size_t j = 0; j < n; ++j) x[j] = std::numeric_limits<double>::quiet_NaN();
 }
 
 double mean(const Distribution& d) {

@@ -1,6 +1,7 @@
 #pragma once
 // Probability distributions of sampled study fields. A sample is drawn by inversion: every
 // sampler (Monte Carlo, Latin hypercube, Sobol) produces u in (0, 1) and `quantile` maps it.
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,12 @@ void prepare(Distribution& d, const std::string& field);
 // Inverse CDF at u in (0, 1) (u = 0 or 1 are clamped into the open interval by the caller's
 // sampler; quantile never returns NaN or infinity for u in (0, 1)).
 double quantile(const Distribution& d, double u);
+
+// The quantiles of a block: x[j] = quantile(d, u[j]) for j < n, the same bits as the scalar
+// function for every j (the same inline kernel per kind, the switch outside the loop). The loop is
+// vectorised for the continuous kinds (uniform, normal, truncated_normal, lognormal, triangular,
+// weibull, beta). x may be u (in place); otherwise the two must not overlap.
+void quantile_block(const Distribution& d, const double* u, double* x, std::size_t n);
 
 // Analytic moments (for tests, nominal values and reports).
 double mean(const Distribution& d);

@@ -1,0 +1,111 @@
+#pragma once
+// Inverse of the standard normal CDF, Phi^-1(p), branch-free so that a loop over p vectorises.
+//
+// Algorithm: Wichura, "Algorithm AS 241: The percentage points of the normal distribution",
+// Applied Statistics 37 (1988) 477-484, function PPND16 (about 1e-16 relative accuracy):
+//   q = p - 1/2;
+//   |q| <= 0.425:  r = 0.180625 - q^2,              z = q A(r) / B(r);
+//   otherwise:     r = sqrt(-log(min(p, 1 - p))),
+//                  r <= 5:  z = C(r - 1.6) / D(r - 1.6),
+//                  r > 5:   z = E(r - 5) / F(r - 5),   z = -z for q < 0,
+// A..F degree-7 polynomials with the coefficients printed in the paper. PPND16 branches between
+// the three rationals; here all three are evaluated and the numerator and denominator selected
+// before the one division, so there is no branch and each lane divides once. 1 - p is exact for
+// p >= 1/2 (Sterbenz), so the upper tail keeps its digits down to 1 - p = 2^-53.
+//
+// Domain: p in (0, 1), subnormal p included (p = 4.9e-324 gives -38.47); p <= 0 gives -inf,
+// p >= 1 +inf, NaN NaN. Accuracy against Boost.Math's quantile(normal) (the test
+// InverseNormal.MatchesBoost, tests/engine/test_inverse_cdf.cpp): see the measured maximum
+// relative error stated there.
+#include <cmath>
+
+#include "h2vtol/numerics/vmath.hpp"
+
+namespace h2vtol::vm {
+
+namespace detail {
+
+// AS 241 coefficients (PPND16), a0..a7, b1..b7 etc.: Wichura (1988), p. 481.
+inline constexpr double a0 = 3.3871328727963666080e0, a1 = 1.3314166789178437745e+2,
+                        a2 = 1.9715909503065514427e+3, a3 = 1.3731693765509461125e+4,
+                        a4 = 4.5921953931549871457e+4, a5 = 6.7265770927008700853e+4,
+                        a6 = 3.3430575583588128105e+4, a7 = 2.5090809287301226727e+3;
+inline constexpr double b1 = 4.2313330701600911252e+1, b2 = 6.8718700749205790830e+2,
+                        b3 = 5.3941960214247511077e+3, b4 = 2.1213794301586595867e+4,
+                        b5 = 3.9307895800092710610e+4, b6 = 2.8729085735721942674e+4,
+                        b7 = 5.2264952788528545610e+3;
+inline constexpr double c0 = 1.42343711074968357734e0, c1 = 4.63033784615654529590e0,
+                        c2 = 5.76949722146069140550e0, c3 = 3.64784832476320460504e0,
+                        c4 = 1.27045825245236838258e0, c5 = 2.41780725177450611770e-1,
+                        c6 = 2.27238449892691845833e-2, c7 = 7.74545014278341407640e-4;
+inline constexpr double d1 = 2.05319162663775882187e0, d2 = 1.67638483018380384940e0,
+                        d3 = 6.89767334985100004550e-1, d4 = 1.48103976427480074590e-1,
+                        d5 = 1.51986665636164571966e-2, d6 = 5.47593808499534494600e-4,
+                        d7 = 1.05075007164441684324e-9;
+inline constexpr double e0 = 6.65790464350110377720e0, e1 = 5.46378491116411436990e0,
+                        e2 = 1.78482653991729133580e0, e3 = 2.96560571828504891230e-1,
+                        e4 = 2.65321895265761230930e-2, e5 = 1.24266094738807843860e-3,
+                        e6 = 2.71155556874348757815e-5, e7 = 2.01033439929228813265e-7;
+inline constexpr double f1 = 5.99832206555887937690e-1, f2 = 1.36929880922735805310e-1,
+                        f3 = 1.48753612908506148525e-2, f4 = 7.86869131145613259100e-4,
+                        f5 = 1.84631831751005468180e-5, f6 = 1.42151175831644588870e-7,
+                        f7 = 2.04426310338993978564e-15;
+
+// The three rationals' numerators and denominators, Horner in the order PPND16 writes them.
+struct Ratio {
+  double num, den;
+};
+H2VTOL_VM_INLINE constexpr Ratio as241_central(double q) {
+  const double r = 0.180625 - q * q;
+  return {q * (((((((a7 * r + a6) * r + a5) * r + a4) * r + a3) * r + a2) * r + a1) * r + a0),
+          ((((((b7 * r + b6) * r + b5) * r + b4) * r + b3) * r + b2) * r + b1) * r + 1.0};
+}
+H2VTOL_VM_INLINE constexpr Ratio as241_intermediate(double r) {
+  const double t = r - 1.6;
+  return {((((((c7 * t + c6) * t + c5) * t + c4) * t + c3) * t + c2) * t + c1) * t + c0,
+          ((((((d7 * t + d6) * t + d5) * t + d4) * t + d3) * t + d2) * t + d1) * t + 1.0};
+}
+H2VTOL_VM_INLINE constexpr Ratio as241_far(double r) {
+  const double t = r - 5.0;
+  return {((((((e7 * t + e6) * t + e5) * t + e4) * t + e3) * t + e2) * t + e1) * t + e0,
+          ((((((f7 * t + f6) * t + f5) * t + f4) * t + f3) * t + f2) * t + f1) * t + 1.0};
+}
+
+// The seams' values: |z| of the central rational at |q| = 0.425 (1.43953...) and of the
+// intermediate one at r = 5 (the same IEEE operations as at run time, folded by the compiler).
+// The rationals disagree at their seams by an ulp or two, which would make z step back there
+// (PPND16 at p = 0.075 - 2^-56 gives -1.4395314709384555, at p = 0.075 -1.4395314709384557), so
+// a tail value is raised to at least the seam value of the region it adjoins: z stays monotone,
+// and moves by at most those ulps.
+inline constexpr double kCentralSeam = -(as241_central(-0.425).num / as241_central(-0.425).den);
+inline constexpr double kFarSeam = as241_intermediate(5.0).num / as241_intermediate(5.0).den;
+
+}  // namespace detail
+
+H2VTOL_VM_INLINE double inverse_normal(double p) {
+  using namespace detail;
+  const double q = p - 0.5;
+  const Ratio central = as241_central(q);
+  // Tails: r = sqrt(-log(min(p, 1 - p))); in the central region min(p, 1 - p) >= 0.075, so the
+  // unused tail value stays finite there (p <= 0 is replaced by 1/2 for the same reason).
+  const double tail_p = q < 0.0 ? p : 1.0 - p;
+  const double r = std::sqrt(-vm::log(tail_p > 0.0 ? tail_p : 0.5));
+  const Ratio intermediate = as241_intermediate(r);
+  const Ratio far = as241_far(r);
+  const bool is_central = q <= 0.425 && q >= -0.425;
+  const bool is_far = r > 5.0;
+  // One division: numerator and denominator selected first.
+  const double num = is_central ? central.num : (is_far ? far.num : intermediate.num);
+  const double den = is_central ? central.den : (is_far ? far.den : intermediate.den);
+  const double ratio = num / den;
+  // Tail magnitude, at least its seam value (see kCentralSeam), signed as q.
+  const double seam = is_far ? kFarSeam : kCentralSeam;
+  const double magnitude = ratio > seam ? ratio : seam;
+  double z = is_central ? ratio : (q < 0.0 ? -magnitude : magnitude);
+  z = p > 0.0 ? z : -kInf;
+  z = p < 1.0 ? z : kInf;
+  z = p == p ? z : kNaN;
+  return z;
+}
+
+}  // namespace h2vtol::vm
