@@ -333,14 +333,19 @@ void build_beta_table(Distribution& d, const Checker& check) {
 
 // The table at u: the lower half at r = u^(1/c_a) / h_s, or the upper half at r = (1-u)^(1/c_b) / h_t,
 // r in [0, n]; on interval j = floor(r) the cubic at w = r - j, bounded by the interval's node
-// values. Branch-light: the half is selected (its exponent, step and offset), not branched to,
-// so that quantile_block's loop over u vectorises (the table reads become gathers).
-inline double beta_quantile01(const double* t, double u) {
+// values. Branch-light: the half is selected (its exponent, step and offset), not branched to.
+struct BetaHeader {
+  double inv_c_a, inv_c_b, inv_h_s, inv_h_t, u_split;  // table_[0..4]
+};
+H2VTOL_VM_INLINE double beta_quantile01(const BetaHeader& h, const double* t, double u) {
   const double n = static_cast<double>(kBetaIntervals);
-  const bool lower = u <= t[4];
-  const double base = lower ? u : 1.0 - u;
-  const double s = vm::pow(base, lower ? t[0] : t[1]);
-  double r = s * (lower ? t[2] : t[3]);
+  const bool lower = u <= h.u_split;
+  const double one_minus_u = 1.0 - u;
+  const double base = lower ? u : one_minus_u;
+  const double exponent = lower ? h.inv_c_a : h.inv_c_b;
+  const double inv_step = lower ? h.inv_h_s : h.inv_h_t;
+  const double s = vm::pow(base, exponent);
+  double r = s * inv_step;
   r = r > 0.0 ? r : 0.0;  // also a NaN (u outside (0, 1)), which must not reach the cast below
   r = r > n ? n : r;
   std::size_t j = static_cast<std::size_t>(r);
@@ -515,7 +520,7 @@ namespace {
 // Quantile kernels, one per kind: the parameters are copied out of the Distribution (so that the
 // block loops read no memory that x[] might alias), and each kernel is straight-line code that
 // quantile() calls once and quantile_block() calls in its loop (the same inline code in both,
-// hence the same bits). The kernels of the continuous kinds vectorise.
+// hence the same bits). The kernels of the continuous kinds but beta vectorise.
 
 struct UniformKernel {
   double min, width;
@@ -539,9 +544,11 @@ struct TruncatedNormalKernel {
         delta(truncated_is_mirrored(d) ? d.cdf_min_ - d.cdf_max_ : d.cdf_max_ - d.cdf_min_),
         mirrored(truncated_is_mirrored(d)) {}
   H2VTOL_VM_INLINE double operator()(double u) const {
-    const double p = mirrored ? cdf_min - u * delta : cdf_min + u * delta;
+    const double p_down = cdf_min - u * delta, p_up = cdf_min + u * delta;
+    const double p = mirrored ? p_down : p_up;
     const double z_p = vm::inverse_normal(p);
-    const double z = mirrored ? -z_p : z_p;
+    const double minus_z_p = -z_p;
+    const double z = mirrored ? minus_z_p : z_p;
     // Rounding can put Phi^-1's argument at 0 or 1 (z = -inf or inf): bound to the support, as
     // fmin(fmax(x, min), max) would (the selects also map a NaN to min).
     const double x = mean + std * z;
@@ -585,11 +592,14 @@ struct WeibullKernel {
 
 struct BetaKernel {
   double min, width;
+  BetaHeader header;
   const double* table;
   explicit BetaKernel(const Distribution& d)
-      : min(d.min), width(d.max - d.min), table(d.table_.data()) {}
+      : min(d.min), width(d.max - d.min),
+        header{d.table_[0], d.table_[1], d.table_[2], d.table_[3], d.table_[4]},
+        table(d.table_.data()) {}
   H2VTOL_VM_INLINE double operator()(double u) const {
-    return min + width * beta_quantile01(table, u);
+    return min + width * beta_quantile01(header, table, u);
   }
 };
 

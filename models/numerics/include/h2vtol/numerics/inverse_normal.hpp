@@ -88,23 +88,29 @@ H2VTOL_VM_INLINE double inverse_normal(double p) {
   const Ratio central = as241_central(q);
   // Tails: r = sqrt(-log(min(p, 1 - p))); in the central region min(p, 1 - p) >= 0.075, so the
   // unused tail value stays finite there (p <= 0 is replaced by 1/2 for the same reason).
-  const double tail_p = q < 0.0 ? p : 1.0 - p;
+  const double one_minus_p = 1.0 - p;
+  const double tail_p = q < 0.0 ? p : one_minus_p;
   const double r = std::sqrt(-vm::log(tail_p > 0.0 ? tail_p : 0.5));
   const Ratio intermediate = as241_intermediate(r);
   const Ratio far = as241_far(r);
-  const bool is_central = q <= 0.425 && q >= -0.425;
+  const bool is_central = (q <= 0.425) & (q >= -0.425);
   const bool is_far = r > 5.0;
   // One division: numerator and denominator selected first.
-  const double num = is_central ? central.num : (is_far ? far.num : intermediate.num);
-  const double den = is_central ? central.den : (is_far ? far.den : intermediate.den);
+  const double num_tail = is_far ? far.num : intermediate.num;
+  const double den_tail = is_far ? far.den : intermediate.den;
+  const double num = is_central ? central.num : num_tail;
+  const double den = is_central ? central.den : den_tail;
   const double ratio = num / den;
   // Tail magnitude, at least its seam value (see kCentralSeam), signed as q.
   const double seam = is_far ? kFarSeam : kCentralSeam;
   const double magnitude = ratio > seam ? ratio : seam;
-  double z = is_central ? ratio : (q < 0.0 ? -magnitude : magnitude);
-  z = p > 0.0 ? z : -kInf;
-  z = p < 1.0 ? z : kInf;
-  z = p == p ? z : kNaN;
+  const double minus_magnitude = -magnitude;
+  const double tail = q < 0.0 ? minus_magnitude : magnitude;
+  double z = is_central ? ratio : tail;
+  const bool positive = p > 0.0, below_one = p < 1.0, not_nan = p == p;
+  z = positive ? z : -kInf;
+  z = below_one ? z : kInf;
+  z = not_nan ? z : kNaN;
   return z;
 }
 

@@ -3,8 +3,8 @@
 // auto-vectorises a loop that calls them over arrays (the batch inverse CDFs of
 // engine/uq/src/distributions.cpp call them over columns of 1024-4096 uniforms).
 //
-// How they vectorise: every function is straight-line code -- no branches (selects `c ? a : b`,
-// which GCC if-converts to blends), no tables (no gathers), no calls (always inlined), and the
+// How they vectorise: every function is straight-line code -- no branches (selects `c ? a : b`
+// between values computed beforehand, which GCC if-converts to blends), no tables (no gathers), no calls (always inlined), and the
 // bit manipulation goes through std::bit_cast between double and std::uint64_t with only adds,
 // ands and logical shifts of 64-bit integers (SSE2 has them; no int64 <-> double conversion,
 // which x86 has only from AVX-512DQ on: exponents are turned into doubles with the 0x1.8p52
@@ -22,8 +22,16 @@
 //   g++ -std=c++20 -O3 -march=native -ffp-contract=off -fno-math-errno
 //       -Imodels/numerics/include -c loops.cpp -fopt-info-vec-optimized
 // The same report for engine/uq/src/distributions.cpp (compiled without -flto, under which the
-// vectorisation happens at link time) lists quantile_block's loop as vectorised for all seven
-// continuous kinds (uniform, normal, truncated_normal, lognormal, triangular, beta, weibull).
+// vectorisation happens at link time) lists quantile_block's loop as vectorised for six kinds
+// (uniform, normal, truncated_normal, lognormal, triangular, weibull); beta's loop, with its
+// table reads, is reported "not vectorized: control flow in loop" (it was vectorised, with
+// gathers, before vm::pow replaced std::pow in it: left for a follow-up).
+// LIMITATION: without AVX-512 (-march=x86-64-v3, or H2VTOL_NATIVE=OFF) GCC 12 reports "not
+// vectorized: control flow in loop": its code sinking moves a value used in one arm of a select
+// into that arm, and under -ftrapping-math (the default) it if-converts a conditional FP
+// operation only with AVX-512's masked instructions. The results are the same bits either way.
+// A remedy, measured on a small loop: a select written with integer masks,
+// bit_cast((bits(a) & m) | (bits(b) & ~m)) with m = 0 - uint64(c), vectorises for AVX2 too.
 //
 // ALGORITHMS AND ACCURACY (max error in ulps of the double result, measured by the test
 // VMath.AccuracyAgainstLongDouble over dense and random sweeps against the x87 long double
@@ -139,7 +147,9 @@ H2VTOL_VM_INLINE double exp_dd(double hi, double lo) {
                    P3 = 6.61375632143793436117e-05, P4 = -1.65339022054652515390e-06,
                    P5 = 4.13813679705723846039e-08;
   // Bound the argument so that k stays in [-1077, 1025] (a NaN passes through the comparisons).
-  const double xc = hi > 710.0 ? 710.0 : (hi < -746.0 ? -746.0 : hi);
+  const bool above = hi > 710.0, below = hi < -746.0;
+  double xc = above ? 710.0 : hi;
+  xc = below ? -746.0 : xc;
   const double kd_shifted = xc * kInvLn2 + kShifter;  // round(x / ln2) in the low bits
   const double kd = kd_shifted - kShifter;
   const double r_hi = xc - kd * kLn2Hi;  // exact (Sterbenz; k ln2_hi is exact)
@@ -155,8 +165,10 @@ H2VTOL_VM_INLINE double exp_dd(double hi, double lo) {
   const double s1 = as_double((half - 1) << 52);
   const double s2 = as_double((a - half - 1) << 52);
   double result = (y * s1) * s2;
-  result = hi > 709.782712893384 ? kInf : result;    // ln(DBL_MAX) = 709.78271289338397
-  result = hi < -745.1332191019412 ? 0.0 : result;   // below ln(denorm_min / 2)
+  const bool overflow = hi > 709.782712893384;      // ln(DBL_MAX) = 709.78271289338397
+  const bool underflow = hi < -745.1332191019412;   // below ln(denorm_min / 2)
+  result = overflow ? kInf : result;
+  result = underflow ? 0.0 : result;
   return result;
 }
 
@@ -166,14 +178,17 @@ H2VTOL_VM_INLINE double exp_dd(double hi, double lo) {
 H2VTOL_VM_INLINE double log(double x) {
   using namespace detail;
   const bool subnormal = x < 0x1p-1022;
-  const double xs = subnormal ? x * 0x1p54 : x;  // subnormals scaled into the normal range
+  const double scaled = x * 0x1p54;
+  const double xs = subnormal ? scaled : x;  // subnormals scaled into the normal range
   const Reduced red = reduce_sqrt2(xs);
   const double k = red.k - (subnormal ? 54.0 : 0.0);
   const double f = red.m - 1.0;  // exact (Sterbenz)
   const double hfsq = 0.5 * f * f;
   double result = log1p_kernel(f, hfsq) + k * kLn2Lo - hfsq + f + k * kLn2Hi;
-  result = x == kInf ? kInf : result;
-  result = x > 0.0 ? result : (x == 0.0 ? -kInf : kNaN);
+  const bool infinite = x == kInf, positive = x > 0.0, zero = x == 0.0;
+  const double not_positive = zero ? -kInf : kNaN;
+  result = infinite ? kInf : result;
+  result = positive ? result : not_positive;
   return result;
 }
 
@@ -186,16 +201,21 @@ H2VTOL_VM_INLINE double log1p(double x) {
   // The rounding error of u = 1 + x, relative to u: log(1 + x) = log(u) + c to first order.
   // musl: c = 1 - (u - x) for k >= 2 (u - x exact), x - (u - 1) otherwise (u - 1 exact); none
   // from k >= 54 on (x beyond 2^53: 1 is lost entirely and c/u is below an ulp of the result).
-  double c = k >= 2.0 ? 1.0 - (u - x) : x - (u - 1.0);
-  c = k < 54.0 ? c / u : 0.0;
+  const double c_large = 1.0 - (u - x), c_small = x - (u - 1.0);
+  double c = k >= 2.0 ? c_large : c_small;
+  const double c_over_u = c / u;
+  c = k < 54.0 ? c_over_u : 0.0;
   // k = 0 (1 + x in [sqrt(2)/2, sqrt(2))): f = x itself, no correction.
   const bool central = k == 0.0;
-  const double f = central ? x : red.m - 1.0;
+  const double f_reduced = red.m - 1.0;
+  const double f = central ? x : f_reduced;
   c = central ? 0.0 : c;
   const double hfsq = 0.5 * f * f;
   double result = log1p_kernel(f, hfsq) + (k * kLn2Lo + c) - hfsq + f + k * kLn2Hi;
-  result = x == kInf ? kInf : result;
-  result = x > -1.0 ? result : (x == -1.0 ? -kInf : kNaN);
+  const bool infinite = x == kInf, inside = x > -1.0, minus_one = x == -1.0;
+  const double outside = minus_one ? -kInf : kNaN;
+  result = infinite ? kInf : result;
+  result = inside ? result : outside;
   return result;
 }
 
@@ -207,7 +227,8 @@ namespace detail {
 // log x = hi + lo to about 2^-66 absolute (plus 2^-66 |log x| relative), x > 0 finite.
 H2VTOL_VM_INLINE void log_dd(double x, double& hi, double& lo) {
   const bool subnormal = x < 0x1p-1022;
-  const double xs = subnormal ? x * 0x1p54 : x;
+  const double scaled = x * 0x1p54;
+  const double xs = subnormal ? scaled : x;
   const Reduced red = reduce_sqrt2(xs);
   const double k = red.k - (subnormal ? 54.0 : 0.0);
   const double f = red.m - 1.0;  // exact, |f| <= 0.415
@@ -259,9 +280,12 @@ H2VTOL_VM_INLINE double pow(double x, double y) {
   p_lo += y * l_lo;
   // Past |y log x| = 1e4 the result is 0 or inf whatever the tail (which may be a NaN from an
   // overflowing split of a huge y): drop it.
-  p_lo = (p_hi < 1e4 && p_hi > -1e4) ? p_lo : 0.0;
+  const bool moderate = (p_hi < 1e4) & (p_hi > -1e4);
+  p_lo = moderate ? p_lo : 0.0;
   double result = exp_dd(p_hi, p_lo);
-  result = x == 0.0 ? (y > 0.0 ? 0.0 : kInf) : result;
+  const bool zero = x == 0.0, y_positive = y > 0.0;
+  const double at_zero = y_positive ? 0.0 : kInf;
+  result = zero ? at_zero : result;
   return result;
 }
 

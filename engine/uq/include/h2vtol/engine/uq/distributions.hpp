@@ -56,8 +56,8 @@ double quantile(const Distribution& d, double u);
 
 // The quantiles of a block: x[j] = quantile(d, u[j]) for j < n, the same bits as the scalar
 // function for every j (the same inline kernel per kind, the switch outside the loop). The loop is
-// vectorised for the continuous kinds (uniform, normal, truncated_normal, lognormal, triangular,
-// weibull, beta). x may be u (in place); otherwise the two must not overlap.
+// vectorised for uniform, normal, truncated_normal, lognormal, triangular and weibull
+// (beta and choice run the same kernels one u at a time). x may be u (in place); otherwise the two must not overlap.
 void quantile_block(const Distribution& d, const double* u, double* x, std::size_t n);
 
 // Analytic moments (for tests, nominal values and reports).
