@@ -4,8 +4,9 @@
 // (the same kernels in a vectorised loop), each over the same 4096 uniforms. The counter
 // ns_per_quantile is the time of one draw.
 // Run (a shared machine is noisy: repetitions, and read the medians):
-//   ./build/tests/bench/h2vtol_bench_distributions --benchmark_repetitions=7 \
+//   ./build/tests/bench/h2vtol_bench_distributions --benchmark_repetitions=7
 //       --benchmark_report_aggregates_only=true
+// (ns_per_quantile prints with the unit "s" of an inverted rate; its value is nanoseconds.)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
