@@ -35,7 +35,8 @@ h2vtol_test_suite(models test_atmosphere_rotor test_wing_fuel_cell test_mission_
                   test_dynamics test_allocation test_trim test_linearize test_aircraft_dynamics
                   test_wind test_transition)
 h2vtol_test_suite(engine test_study test_defaults test_audit test_statistics test_distributions
-                  test_run test_sampler test_flight test_optimize test_criteria test_readme_numbers)
+                  test_run test_sampler test_counter_rng test_flight test_optimize test_criteria
+                  test_readme_numbers)
 h2vtol_test_suite(cli test_cli test_cli_flight test_cli_optimize test_cli_faults)
 
 # The results file read by h5py, pandas and h5dump alone (Debian's /usr/bin/python3).

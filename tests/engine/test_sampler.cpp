@@ -290,7 +290,7 @@ TEST(Sampler, GaussianCopulaRankCorrelationUnderSobol) {
 
 TEST(Sampler, UniformsCarry53Bits) {
   // A uniform with 53 random bits is a multiple of 2^-32 with probability 2^-21; 32-bit
-  // uniforms (the Sobol integers alone, or one taus88 word) always are. Of 3000 draws per
+  // uniforms (the Sobol integers alone, or one 32-bit Philox word) always are. Of 3000 draws per
   // sampler, none may be, nor a multiple of 2^-45 (probability 2^-8 each: expected 12 of 3000,
   // at most 60 allowed).
   for (SamplerKind kind : {SamplerKind::monte_carlo, SamplerKind::latin_hypercube, SamplerKind::sobol}) {

@@ -1,16 +1,18 @@
 #include "h2vtol/engine/uq/sampler.hpp"
 
 #include <algorithm>
-#include <boost/random/taus88.hpp>
 #include <cmath>
 #include <string>
 
 #include "h2vtol/engine/uq/iman_conover.hpp"
 #include "h2vtol/models/error.hpp"
+#include "h2vtol/numerics/philox.hpp"
 
 namespace h2vtol {
 namespace {
 
+// Streams: the last Philox counter word (kStreamSample, kStreamSobolJitter) or the stream of a
+// stream_key (the others).
 constexpr uint64_t kStreamSample = 1;       // Monte Carlo uniforms, Latin hypercube jitter
 constexpr uint64_t kStreamPermutation = 2;  // Latin hypercube strata (Feistel keys)
 constexpr uint64_t kStreamOwen = 3;         // Sobol: Owen scrambling keys
@@ -23,28 +25,68 @@ inline double open_unit(double u) {
   return std::clamp(u, kEps, 1.0 - kEps);
 }
 
-// A 53-bit uniform in [0, 1) from two 32-bit taus88 outputs: 27 bits of the first, 26 of the
-// second (the construction of Matsumoto and Nishimura's genrand_res53 for MT19937):
-// ((a >> 5) 2^26 + (b >> 6)) 2^-53, every multiple of 2^-53 in [0, 1) equally likely.
-inline double unit53(boost::random::taus88& engine) {
-  const uint64_t a = static_cast<uint32_t>(engine()) >> 5;
-  const uint64_t b = static_cast<uint32_t>(engine()) >> 6;
-  return static_cast<double>((a << 26) | b) * 0x1p-53;
+// The Philox key of a study seed: its two 32-bit halves. Philox is a keyed family whose every
+// key gives its own bijection of the counters, tested as such (Salmon et al. 2011, sec. 4: keys
+// and counters varied), so the small integer seeds of studies are used as they are.
+struct PhiloxKey {
+  uint32_t k0, k1;
+};
+inline PhiloxKey philox_key(uint64_t seed) {
+  return {static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32)};
 }
 
-// The taus88 engine (L'Ecuyer 1996, "Maximally equidistributed combined Tausworthe
-// generators", 88 bits of state) of sample `index`: its three components seeded from a hash of
-// (seed, index) alone.
-inline boost::random::taus88 sample_engine(uint64_t seed, uint64_t index) {
-  const uint64_t key = stream_key(seed, kStreamSample, index);
-  const uint64_t key2 = mix64(key);
-  uint32_t words[3] = {static_cast<uint32_t>(key), static_cast<uint32_t>(key >> 32),
-                       static_cast<uint32_t>(key2)};
-  uint32_t* first = words;
-  boost::random::taus88 engine;
-  engine.seed(first, words + 3);
-  return engine;
+// The four random words of (seed, stream, sample index, dimension pair): Philox4x32-10 of the
+// counter (index low 32 bits, index high 32 bits, pair, stream). Dimension 2 pair takes the
+// words (w0, w1), dimension 2 pair + 1 the words (w2, w3). Distinct (index, pair, stream) are
+// distinct counters, so every word of every sample is a different output of the bijection.
+inline Philox4x32Block sample_words(PhiloxKey key, uint64_t index, uint32_t pair, uint64_t stream) {
+  return philox4x32<10>({static_cast<uint32_t>(index), static_cast<uint32_t>(index >> 32), pair,
+                         static_cast<uint32_t>(stream)},
+                        key.k0, key.k1);
 }
+
+// Monte Carlo dimensions 2 pair and 2 pair + 1 (u1 == nullptr: the last dimension of an odd
+// count, only 2 pair) of the samples whose counters' low words are low + j, j < n, all with the
+// high word `high` (the caller splits a block where the index's low 32 bits wrap).
+//
+// Vectorised: GCC 12 at -O3 -march=native -ffp-contract=off on an AVX-512 host reports "loop
+// vectorized using 64 byte vectors" (and a 32-byte epilogue) for both loops below
+// (-fopt-info-vec-optimized on this file, without -flto): eight counters per vector of 64-bit
+// lanes (philox4x32_10_wide: vpmullq, vpsrlq, vpternlogq per round) and each uniform by two
+// int32 -> double conversions (vcvtdq2pd), no scalar Philox call left. With philox4x32<10>
+// instead (32-bit words) it also vectorises, but shuffles the words between 32- and 64-bit lanes
+// every round and runs at about half the speed. A loop over j with no 64-bit index arithmetic and
+// no branch is what makes either possible.
+void monte_carlo_pair_block(PhiloxKey key, uint32_t low, uint32_t high, uint32_t pair, uint32_t n,
+                            double* __restrict u0, double* __restrict u1) {
+  const uint32_t stream = static_cast<uint32_t>(kStreamSample);
+  if (u1 != nullptr) {
+    for (uint32_t j = 0; j < n; ++j) {
+      const Philox4x32Block w = philox4x32_10_wide({low + j, high, pair, stream}, key.k0, key.k1);
+      u0[j] = open_unit(philox_unit53(w.w0, w.w1));
+      u1[j] = open_unit(philox_unit53(w.w2, w.w3));
+    }
+  } else {
+    for (uint32_t j = 0; j < n; ++j) {
+      const Philox4x32Block w = philox4x32_10_wide({low + j, high, pair, stream}, key.k0, key.k1);
+      u0[j] = open_unit(philox_unit53(w.w0, w.w1));
+    }
+  }
+}
+
+// n 32-bit words, on the stack when there are few (a Sobol point).
+class ScratchWords {
+ public:
+  explicit ScratchWords(int n) {
+    if (n > kInline) heap_.resize(static_cast<size_t>(n));
+  }
+  uint32_t* data() { return heap_.empty() ? inline_ : heap_.data(); }
+
+ private:
+  static constexpr int kInline = 64;
+  uint32_t inline_[kInline];
+  std::vector<uint32_t> heap_;
+};
 
 inline uint32_t reverse_bits(uint32_t x) {
   x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
@@ -177,61 +219,162 @@ uint64_t Sampler::permute(uint64_t index, uint64_t key) const {
   return x;
 }
 
-void Sampler::uniforms(uint64_t index, double* u) const {
-  if (dimensions_ == 0) return;
+void Sampler::latin_hypercube_point(uint64_t index, double* u) const {
+  // Stratum pi_{r,d}(j) of n, jittered uniformly inside it (53-bit jitter: the Philox uniform
+  // of stream kStreamSample, the one Monte Carlo would use for this index and dimension); the
+  // correlated dimensions take their stratum from the Iman-Conover table.
   const uint64_t r = index % replicates_;  // replicate
   const uint64_t j = index / replicates_;  // point of the replicate
   const uint64_t dims = static_cast<uint64_t>(dimensions_);
+  const PhiloxKey key = philox_key(seed_);
+  const double n = static_cast<double>(points_);
+  Philox4x32Block w{};
+  for (int d = 0; d < dimensions_; ++d) {
+    const int slot = correlated_ > 0 ? correlated_slot_[static_cast<size_t>(d)] : -1;
+    const uint64_t stratum =
+        slot >= 0 ? strata_[(r * points_ + j) * static_cast<uint64_t>(correlated_) +
+                            static_cast<uint64_t>(slot)]
+                  : permute(j, stream_key(seed_, kStreamPermutation, r * dims + static_cast<uint64_t>(d)));
+    if (d % 2 == 0) w = sample_words(key, index, static_cast<uint32_t>(d / 2), kStreamSample);
+    const double jitter = d % 2 == 0 ? philox_unit53(w.w0, w.w1) : philox_unit53(w.w2, w.w3);
+    const double s = static_cast<double>(stratum);
+    double x = (s + jitter) / n;
+    // s + jitter may round up to s + 1: stay inside the stratum.
+    const double top = (s + 1.0) / n;
+    if (x >= top) x = std::nextafter(top, 0.0);
+    u[d] = open_unit(x);
+  }
+}
+
+void Sampler::sobol_point(uint64_t index, const uint32_t* point, double* u) const {
+  // Each coordinate of the sequence point is Owen scrambled with replicate r's key of its
+  // dimension, and the 21 bits below its 32 are the top 21 bits of a Philox word of (seed,
+  // index, dimension) in stream kStreamSobolJitter (dimension 2k: w0, 2k + 1: w2): a 53-bit
+  // uniform, each point uniform on the unit cube, the set still a net.
+  const uint64_t r = index % replicates_;
+  const PhiloxKey key = philox_key(seed_);
+  const uint32_t* keys = owen_keys_.data() + r * static_cast<uint64_t>(dimensions_);
+  Philox4x32Block w{};
+  for (int d = 0; d < dimensions_; ++d) {
+    if (d % 2 == 0) w = sample_words(key, index, static_cast<uint32_t>(d / 2), kStreamSobolJitter);
+    const uint64_t high = owen_scramble(point[d], keys[d]);
+    const uint64_t low = (d % 2 == 0 ? w.w0 : w.w2) >> 11;
+    u[d] = open_unit(static_cast<double>((high << 21) | low) * 0x1p-53);
+  }
+}
+
+void Sampler::uniforms(uint64_t index, double* u) const {
+  if (dimensions_ == 0) return;
   switch (kind_) {
     case SamplerKind::monte_carlo: {
-      boost::random::taus88 engine = sample_engine(seed_, index);
-      for (int d = 0; d < dimensions_; ++d) u[d] = open_unit(unit53(engine));
+      const PhiloxKey key = philox_key(seed_);
+      for (int d = 0; d < dimensions_; d += 2) {
+        const Philox4x32Block w = sample_words(key, index, static_cast<uint32_t>(d / 2), kStreamSample);
+        u[d] = open_unit(philox_unit53(w.w0, w.w1));
+        if (d + 1 < dimensions_) u[d + 1] = open_unit(philox_unit53(w.w2, w.w3));
+      }
       copula_.apply(u);
       break;
     }
-    case SamplerKind::latin_hypercube: {
-      // Stratum pi_{r,d}(j) of n, jittered uniformly inside it (53-bit jitter); the correlated
-      // dimensions take their stratum from the Iman-Conover table.
-      boost::random::taus88 engine = sample_engine(seed_, index);
-      const double n = static_cast<double>(points_);
-      for (int d = 0; d < dimensions_; ++d) {
-        const int slot = correlated_ > 0 ? correlated_slot_[static_cast<size_t>(d)] : -1;
-        const uint64_t stratum =
-            slot >= 0 ? strata_[(r * points_ + j) * static_cast<uint64_t>(correlated_) +
-                                static_cast<uint64_t>(slot)]
-                      : permute(j, stream_key(seed_, kStreamPermutation, r * dims + static_cast<uint64_t>(d)));
-        const double s = static_cast<double>(stratum);
-        double x = (s + unit53(engine)) / n;
-        // s + jitter may round up to s + 1: stay inside the stratum.
-        const double top = (s + 1.0) / n;
-        if (x >= top) x = std::nextafter(top, 0.0);
-        u[d] = open_unit(x);
-      }
+    case SamplerKind::latin_hypercube:
+      latin_hypercube_point(index, u);
       break;
-    }
     case SamplerKind::sobol: {
-      // Point j of Boost.Random's (gray-code ordered) Sobol sequence, point 0 being the origin:
-      // Boost's seed(k) positions the engine so that the next read is point k + 1 (checked:
-      // seed(0) reads 0.5, 0.5, ...), so point j >= 1 is read after seed(j - 1). The first 2^m
-      // points of a gray-code Sobol sequence are those of the natural order, a (t, m, s)-net
-      // whose every 1-D projection hits each of the 2^m strata once. Each coordinate is Owen
-      // scrambled with replicate r's key of its dimension, and the 21 bits below its 32 are
-      // filled from a hash of (seed, index, dimension): a 53-bit uniform, each point uniform on
-      // the unit cube, the set still a net.
-      const uint64_t jitter_key = stream_key(seed_, kStreamSobolJitter, index);
-      SobolEngine* sobol = nullptr;
-      if (j > 0) {
-        sobol = &sobol_->local();
-        sobol->seed(static_cast<uint32_t>(j - 1));
+      // Point j = index / R of Boost.Random's (gray-code ordered) Sobol sequence, point 0 being
+      // the origin: Boost's seed(k) positions the engine so that the next read is point k + 1
+      // (checked: seed(0) reads 0.5, 0.5, ...), so point j >= 1 is read after seed(j - 1). The
+      // first 2^m points of a gray-code Sobol sequence are those of the natural order, a
+      // (t, m, s)-net whose every 1-D projection hits each of the 2^m strata once.
+      const uint64_t j = index / replicates_;
+      ScratchWords scratch(dimensions_);
+      uint32_t* point = scratch.data();
+      if (j == 0) {
+        std::fill(point, point + dimensions_, 0u);
+      } else {
+        SobolEngine& sobol = sobol_->local();
+        sobol.seed(static_cast<uint32_t>(j - 1));
+        for (int d = 0; d < dimensions_; ++d) point[d] = static_cast<uint32_t>(sobol());
       }
-      const uint32_t* keys = owen_keys_.data() + r * dims;
-      for (int d = 0; d < dimensions_; ++d) {
-        const uint32_t x = sobol ? static_cast<uint32_t>((*sobol)()) : 0u;
-        const uint64_t high = owen_scramble(x, keys[d]);
-        const uint64_t low = mix64(jitter_key + static_cast<uint64_t>(d + 1) * 0x9e3779b97f4a7c15ULL) >> 43;
-        u[d] = open_unit(static_cast<double>((high << 21) | low) * 0x1p-53);
-      }
+      sobol_point(index, point, u);
       copula_.apply(u);
+      break;
+    }
+  }
+}
+
+void Sampler::uniforms_block(uint64_t first, uint64_t n, double* u, size_t stride) const {
+  if (dimensions_ == 0 || n == 0) return;
+  ScratchValues scratch(dimensions_);
+  double* x = scratch.data();
+  // One sample's point from, and back into, the block.
+  auto gather = [&](uint64_t j) {
+    for (int d = 0; d < dimensions_; ++d) x[d] = u[static_cast<size_t>(d) * stride + j];
+  };
+  auto scatter = [&](uint64_t j) {
+    for (int d = 0; d < dimensions_; ++d) u[static_cast<size_t>(d) * stride + j] = x[d];
+  };
+  switch (kind_) {
+    case SamplerKind::monte_carlo: {
+      const PhiloxKey key = philox_key(seed_);
+      // Runs of samples whose indices share the high 32 bits: the counters' low words are then
+      // consecutive 32-bit integers.
+      for (uint64_t j = 0; j < n;) {
+        const uint64_t index = first + j;
+        const uint64_t to_wrap = (uint64_t{1} << 32) - (index & 0xffffffffu);
+        const uint64_t m = std::min({n - j, to_wrap, uint64_t{0xffffffffu}});
+        for (int d = 0; d < dimensions_; d += 2) {
+          double* u0 = u + static_cast<size_t>(d) * stride + j;
+          double* u1 = d + 1 < dimensions_ ? u + static_cast<size_t>(d + 1) * stride + j : nullptr;
+          monte_carlo_pair_block(key, static_cast<uint32_t>(index), static_cast<uint32_t>(index >> 32),
+                                 static_cast<uint32_t>(d / 2), static_cast<uint32_t>(m), u0, u1);
+        }
+        j += m;
+      }
+      if (!copula_.empty()) {
+        for (uint64_t j = 0; j < n; ++j) {
+          gather(j);
+          copula_.apply(x);
+          scatter(j);
+        }
+      }
+      break;
+    }
+    case SamplerKind::latin_hypercube:
+      for (uint64_t j = 0; j < n; ++j) {
+        latin_hypercube_point(first + j, x);
+        scatter(j);
+      }
+      break;
+    case SamplerKind::sobol: {
+      // The R consecutive samples of one sequence point share it, and consecutive points are
+      // consecutive reads of the engine: seed() once (at the block's first point >= 1), then
+      // read on. Reading point p after point p - 1 >= 1 gives what seed(p - 1) would (Boost's
+      // seed(k) is discard(k) from the start, checked bit for bit by test_counter_rng.cpp).
+      SobolEngine& sobol = sobol_->local();
+      ScratchWords scratch_point(dimensions_);
+      uint32_t* point = scratch_point.data();
+      bool loaded = false;
+      uint64_t loaded_point = 0;
+      for (uint64_t j = 0; j < n; ++j) {
+        const uint64_t index = first + j;
+        const uint64_t p = index / replicates_;
+        if (!loaded || p != loaded_point) {
+          if (p == 0) {
+            std::fill(point, point + dimensions_, 0u);
+          } else {
+            // The engine is at point p only when it has just read point p - 1 >= 1.
+            if (!loaded || loaded_point == 0 || p != loaded_point + 1) {
+              sobol.seed(static_cast<uint32_t>(p - 1));
+            }
+            for (int d = 0; d < dimensions_; ++d) point[d] = static_cast<uint32_t>(sobol());
+          }
+          loaded = true;
+          loaded_point = p;
+        }
+        sobol_point(index, point, x);
+        copula_.apply(x);
+        scatter(j);
+      }
       break;
     }
   }

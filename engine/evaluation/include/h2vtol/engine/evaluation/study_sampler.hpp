@@ -3,6 +3,7 @@
 // (with its rank correlations: a Gaussian copula for monte_carlo and sobol, an Iman-Conover
 // rearrangement of the strata for latin_hypercube), the inverse CDFs, and the values applied to
 // a parameter copy.
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -32,6 +33,10 @@ class StudySampler {
   uint64_t replicates() const { return sampler_.replicates(); }
   // values[k] = the k-th field's value for sample `index` (a choice field: the choice index).
   void draw(uint64_t index, double* values) const;
+  // The values of samples first .. first + n - 1 in structure-of-arrays layout: field k of
+  // sample first + j in values[k * stride + j] (stride >= n), bit-identical to draw(first + j).
+  // The sampler's uniforms_block, then each field's inverse CDF over its column.
+  void draw_block(uint64_t first, uint64_t n, double* values, size_t stride) const;
   // Applies drawn values to a parameter copy. Returns false when a value lies outside its
   // field's allowed range (the sample is then recorded as input_out_of_range).
   bool apply(const double* values, ModelParams& params) const;

@@ -9,6 +9,7 @@
 // randomised design (Owen, "Monte Carlo theory, methods and examples", ch. 17: the R replicate
 // estimates are iid and unbiased, so a Student t interval on R - 1 degrees of freedom covers the
 // mean; the spread of the samples themselves says nothing about the error of a QMC mean).
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -56,8 +57,19 @@ class Sampler {
           const GaussianCopula& correlation = {});
 
   // Fills u[0..dimensions) with the point of sample `index`, each in [2^-53, 1 - 2^-53], with
-  // 53 random bits (the Sobol integers carry 32, jittered below), correlated if asked.
+  // 53 random bits (the Sobol integers carry 32, jittered below), correlated if asked. The
+  // random bits (Monte Carlo uniforms, Latin hypercube jitter, Sobol's 21 low bits) are
+  // Philox4x32-10 (numerics/philox.hpp) of the counter (index low 32 bits, index high 32 bits,
+  // d / 2, stream) under the key (seed low 32 bits, seed high 32 bits): one call gives
+  // dimensions 2k and 2k + 1.
   void uniforms(uint64_t index, double* u) const;
+
+  // The points of samples first .. first + n - 1 in structure-of-arrays layout: dimension d of
+  // sample first + j in u[d * stride + j] (stride >= n), bit-identical to uniforms(first + j)
+  // for every j, whatever first and n. Monte Carlo computes each dimension pair's Philox calls
+  // for the whole block in one loop over j that the compiler vectorises (sampler.cpp); the
+  // copula, Latin hypercube and Sobol then go sample by sample.
+  void uniforms_block(uint64_t first, uint64_t n, double* u, size_t stride) const;
 
   int dimensions() const { return dimensions_; }
   SamplerKind kind() const { return kind_; }
@@ -69,6 +81,10 @@ class Sampler {
   // Keyed pseudo-random permutation of [0, n) (Feistel network with cycle walking): Latin
   // hypercube strata without storing n indices per dimension. `key` picks the permutation.
   uint64_t permute(uint64_t index, uint64_t key) const;
+  // One sample of a Latin hypercube; one Sobol sample whose raw (unscrambled) 32-bit sequence
+  // point is `point` (dimensions_ words). Neither applies the copula.
+  void latin_hypercube_point(uint64_t index, double* u) const;
+  void sobol_point(uint64_t index, const uint32_t* point, double* u) const;
 
   SamplerKind kind_;
   uint64_t seed_;
