@@ -29,11 +29,7 @@ void copy_outputs(const SampleResult& r, int n, double* outputs) {
 // The sampled values of samples [first, first + n) as columns: values[k * stride + j].
 void draw_columns(const StudySampler& sampler, uint64_t first, uint64_t n, double* values,
                   size_t stride) {
-  ScratchValues scratch(sampler.dimensions());  // TODO(draw_block): the sampler's block form
-  for (uint64_t j = 0; j < n; ++j) {
-    sampler.draw(first + j, scratch.data());
-    for (int k = 0; k < sampler.dimensions(); ++k) values[static_cast<size_t>(k) * stride + j] = scratch.data()[k];
-  }
+  sampler.draw_block(first, n, values, stride);
 }
 
 SampleOutcome outcome_of(const SampleResult& r) {
@@ -76,6 +72,24 @@ class DesignSpaceKernel final : public SampleKernel {
                                : out_of_range_sample();
     copy_outputs(r, kOutputCount, outputs);
     return outcome_of(r);
+  }
+  // The block's values drawn at once (draw_block: the same bits as draw), each design sized.
+  void evaluate_block(uint64_t first, uint64_t n, double* inputs, double* outputs, size_t stride,
+                      uint8_t* status, uint32_t* failures) const override {
+    sampler_.draw_block(first, n, inputs, stride);
+    const int d = sampler_.dimensions();
+    ScratchValues scratch(d);
+    double* v = scratch.data();
+    for (uint64_t j = 0; j < n; ++j) {
+      for (int k = 0; k < d; ++k) v[k] = inputs[static_cast<size_t>(k) * stride + j];
+      ModelParams p = study_;
+      const SampleResult r = sampler_.apply(v, p)
+                                 ? size_design(p, atmosphere_sampled_ ? study_air(p) : air_)
+                                 : out_of_range_sample();
+      for (int k = 0; k < kOutputCount; ++k) outputs[static_cast<size_t>(k) * stride + j] = r.outputs[k];
+      status[j] = static_cast<uint8_t>(r.status);
+      failures[j] = r.failures;
+    }
   }
 
  private:

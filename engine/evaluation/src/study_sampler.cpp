@@ -85,12 +85,6 @@ Sampler make_sampler(const Study& study, const std::vector<int>& fields, uint64_
   }
 }
 
-// x[j] = quantile(d, u[j]) for j < n.
-// TODO(quantile_block): replace by quantile_block(d, u, x, n) of distributions.hpp once it lands.
-void quantile_column(const Distribution& d, const double* u, double* x, size_t n) {
-  for (size_t j = 0; j < n; ++j) x[j] = quantile(d, u[j]);
-}
-
 }  // namespace
 
 StudySampler::StudySampler(const Study& study, std::vector<int> fields, uint64_t samples,
@@ -114,13 +108,13 @@ void StudySampler::draw(uint64_t index, double* values) const {
 void StudySampler::draw_block(uint64_t first, uint64_t n, double* values, size_t stride) const {
   const size_t d = fields_.size();
   if (d == 0 || n == 0) return;
-  // The uniforms in a block of their own (stride n), so that each inverse CDF reads one column
-  // and writes another: no aliasing of input and output.
-  std::vector<double> u(d * static_cast<size_t>(n));
-  sampler_.uniforms_block(first, n, u.data(), static_cast<size_t>(n));  // correlated already
+  // The uniforms into the columns (correlated already), then each column's inverse CDF in
+  // place (quantile_block: vectorised, the same bits as quantile()).
+  sampler_.uniforms_block(first, n, values, stride);
   for (size_t k = 0; k < d; ++k) {
-    quantile_column(study_.sampled[static_cast<size_t>(fields_[k])].distribution,
-                    u.data() + k * static_cast<size_t>(n), values + k * stride, static_cast<size_t>(n));
+    double* column = values + k * stride;
+    quantile_block(study_.sampled[static_cast<size_t>(fields_[k])].distribution, column, column,
+                   static_cast<size_t>(n));
   }
 }
 

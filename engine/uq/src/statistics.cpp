@@ -88,25 +88,38 @@ Moments moments_of(const double* x, size_t n) {
     hi[l] = hi[l] < x[j] ? x[j] : hi[l];
   }
   m.count = n;
-  m.mean = combine(sum) / static_cast<double>(n);
   m.min = lo[0];
   m.max = hi[0];
   for (size_t l = 1; l < kLanes; ++l) {
     m.min = std::min(m.min, lo[l]);
     m.max = std::max(m.max, hi[l]);
   }
+  if (m.min == m.max) {  // one value (a constant column): exact
+    m.mean = m.min;
+    m.m2 = 0.0;
+    return m;
+  }
+  // The corrected two-pass algorithm (Chan, Golub and LeVeque 1983, eq. 1.7): with the first
+  // mean m0, mean = m0 + sum (x - m0) / n and M2 = sum (x - m0)^2 - (sum (x - m0))^2 / n, which
+  // removes the first pass's rounding from both.
+  const double m0 = combine(sum) / static_cast<double>(n);
+  double dev[kLanes] = {};
   double sq[kLanes] = {};
   for (size_t j = 0; j < whole; j += kLanes) {
     for (size_t l = 0; l < kLanes; ++l) {
-      const double d = x[j + l] - m.mean;
+      const double d = x[j + l] - m0;
+      dev[l] += d;
       sq[l] += d * d;
     }
   }
   for (size_t j = whole; j < n; ++j) {
-    const double d = x[j] - m.mean;
+    const double d = x[j] - m0;
+    dev[j - whole] += d;
     sq[j - whole] += d * d;
   }
-  m.m2 = combine(sq);
+  const double s1 = combine(dev);
+  m.mean = m0 + s1 / static_cast<double>(n);
+  m.m2 = std::max(0.0, combine(sq) - s1 * s1 / static_cast<double>(n));
   return m;
 }
 
