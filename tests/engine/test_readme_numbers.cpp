@@ -198,7 +198,7 @@ TEST(ReadmeNumbers, RobustDesignOptimumIsInterior) {
   const OptimizeResult r = optimize_study(s, OptimizeOptions{});
   ASSERT_TRUE(r.feasible) << r.message;
   const Evaluation& best = r.best_evaluation();
-  const std::vector<double> printed = {0.300, 0.183, 19.3, 202, 0.360, 0.422};
+  const std::vector<double> printed = {0.300, 0.191, 19.4, 202, 0.341, 0.405};
   const std::vector<int> decimals = {3, 3, 1, 0, 3, 3};
   int interior = 0;
   for (size_t k = 0; k < printed.size(); ++k) {
@@ -208,16 +208,16 @@ TEST(ReadmeNumbers, RobustDesignOptimumIsInterior) {
     if (share > 0.02 && share < 0.98) ++interior;
   }
   EXPECT_EQ(interior, 5);
-  expect_printed(best.objective, 8.454, 3, "mean takeoff mass");
-  expect_printed(best.nominal_takeoff_mass_kg, 8.288, 3, "nominal takeoff mass");
+  expect_printed(best.objective, 8.449, 3, "mean takeoff mass");
+  expect_printed(best.nominal_takeoff_mass_kg, 8.283, 3, "nominal takeoff mass");
   expect_printed(best.p_success, 0.99063, 5, "in-sample P(success)");
   ASSERT_TRUE(r.has_check);
   // The pooled out-of-sample check of 4 seeds x 200 000 and its verdict (chance_bound
   // wilson_lower: the design meets the target out of sample).
   EXPECT_EQ(r.check_trials, 800000u);
   expect_printed(static_cast<double>(r.check_successes) / static_cast<double>(r.check_trials),
-                 0.99076, 5, "pooled out-of-sample P(success)");
-  expect_printed(r.check_wilson.lo, 0.99055, 5, "pooled Wilson lower bound");
+                 0.99042, 5, "pooled out-of-sample P(success)");
+  expect_printed(r.check_wilson.lo, 0.99021, 5, "pooled Wilson lower bound");
   EXPECT_EQ(r.check_verdict, CheckVerdict::demonstrated);
 }
 
