@@ -168,19 +168,18 @@ void QuantileSketch::Store::fold_below(int64_t new_lo) {
   if (size - shift <= 0) counts[0] = 0;
   counts[0] += folded;
   lo = new_lo;
+  if (first <= last) {  // what was below new_lo now counts in its bucket
+    first = std::max(first, new_lo);
+    last = std::max(last, new_lo);
+  }
 }
 
 void QuantileSketch::Store::cover(int64_t key_lo, int64_t key_hi) {
   // Makes the dense range include [key_lo, key_hi] (growing by doubling), keeping at most
   // kMaxBuckets magnitudes below the largest one seen: smaller ones fold into the lowest bucket.
   const int64_t size = static_cast<int64_t>(counts.size());
-  int64_t highest = key_hi;
-  for (int64_t k = size - 1; k >= 0; --k) {
-    if (counts[static_cast<size_t>(k)] != 0) {
-      highest = std::max(highest, lo + k);
-      break;
-    }
-  }
+  // The largest key counted is `last` (counts only grow between clears; a fold moves them up).
+  const int64_t highest = first <= last ? std::max(key_hi, last) : key_hi;
   const int64_t floor = std::max<int64_t>(1, highest - kMaxBuckets + 1);
   key_lo = std::max(key_lo, floor);
   if (size > 0 && lo < floor) fold_below(floor);
@@ -212,23 +211,19 @@ void QuantileSketch::Store::add(int64_t mag) {
     index = std::max<int64_t>(mag, lo) - lo;  // a folded magnitude counts in the lowest bucket
   }
   ++counts[static_cast<size_t>(index)];
+  counted(lo + index);
 }
 
 void QuantileSketch::Store::merge(const Store& other) {
-  // The other store's lowest and highest non-empty buckets.
-  int64_t first = -1, last = -1;
-  for (size_t i = 0; i < other.counts.size(); ++i) {
-    if (other.counts[i] != 0) {
-      if (first < 0) first = static_cast<int64_t>(i);
-      last = static_cast<int64_t>(i);
-    }
-  }
-  if (first < 0) return;
-  cover(other.lo + first, other.lo + last);
-  for (size_t i = 0; i < other.counts.size(); ++i) {
-    if (other.counts[i] == 0) continue;
-    const int64_t key = std::max<int64_t>(other.lo + static_cast<int64_t>(i), lo);
-    counts[static_cast<size_t>(key - lo)] += other.counts[i];
+  // Only the other store's counted keys [first, last].
+  if (other.first > other.last) return;
+  cover(other.first, other.last);
+  for (int64_t k = other.first; k <= other.last; ++k) {
+    const uint64_t c = other.counts[static_cast<size_t>(k - other.lo)];
+    if (c == 0) continue;
+    const int64_t key = std::max<int64_t>(k, lo);
+    counts[static_cast<size_t>(key - lo)] += c;
+    counted(key);
   }
 }
 
@@ -290,6 +285,14 @@ void QuantileSketch::add_block(const double* x, size_t n) {
     }
     lo = std::min(lo, x[j]);
     hi = std::max(hi, x[j]);
+  }
+  if (pos_hi >= 0) {
+    positive_.counted(std::max(pos_lo, positive_.lo));
+    positive_.counted(pos_hi);
+  }
+  if (neg_hi >= 0) {
+    negative_.counted(std::max(neg_lo, negative_.lo));
+    negative_.counted(neg_hi);
   }
   if (count_ == 0) {
     min_ = lo;

@@ -59,14 +59,27 @@ class QuantileSketch {
 
  private:
   // Counts of magnitude keys (bits of |x| >> 43) over the dense range [lo, lo + size).
+  // [first, last]: the keys ever counted since the last clear (first > last: none), so that a
+  // merge and a clear touch only those buckets, not the whole store.
   struct Store {
     std::vector<uint64_t> counts;
     int64_t lo = 0;
+    int64_t first = INT64_MAX, last = INT64_MIN;
     void add(int64_t mag);
     void merge(const Store& other);
     void cover(int64_t key_lo, int64_t key_hi);
     void fold_below(int64_t new_lo);
-    void clear() { std::fill(counts.begin(), counts.end(), uint64_t{0}); }
+    void counted(int64_t key) {
+      first = std::min(first, key);
+      last = std::max(last, key);
+    }
+    void clear() {
+      if (first <= last) {
+        std::fill(counts.begin() + (first - lo), counts.begin() + (last - lo + 1), uint64_t{0});
+      }
+      first = INT64_MAX;
+      last = INT64_MIN;
+    }
   };
   Store positive_;
   Store negative_;
