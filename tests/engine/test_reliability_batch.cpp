@@ -53,7 +53,9 @@ void compare(const Study& study, uint64_t n, uint64_t block, Counts& counts) {
   const std::unique_ptr<SampleKernel> kernel = make_kernel(study, n, study.run.seed);
   const auto* reliability = dynamic_cast<const ReliabilityKernel*>(kernel.get());
   EXPECT_NE(reliability, nullptr);
-  if (reliability) EXPECT_TRUE(reliability->batched()) << reliability->unbatched_reason();
+  if (reliability) {
+    EXPECT_TRUE(reliability->batched()) << reliability->unbatched_reason();
+  }
   const size_t d = kernel->input_fields().size();
   const size_t k_out = kernel->outputs().size();
   std::vector<double> in(d), out(k_out);
