@@ -75,18 +75,7 @@ void monte_carlo_pair_block(PhiloxKey key, uint32_t low, uint32_t high, uint32_t
 }
 
 // n 32-bit words, on the stack when there are few (a Sobol point).
-class ScratchWords {
- public:
-  explicit ScratchWords(int n) {
-    if (n > kInline) heap_.resize(static_cast<size_t>(n));
-  }
-  uint32_t* data() { return heap_.empty() ? inline_ : heap_.data(); }
-
- private:
-  static constexpr int kInline = 64;
-  uint32_t inline_[kInline];
-  std::vector<uint32_t> heap_;
-};
+using ScratchWords = Scratch<uint32_t>;
 
 inline uint32_t reverse_bits(uint32_t x) {
   x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);

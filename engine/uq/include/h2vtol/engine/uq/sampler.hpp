@@ -25,19 +25,21 @@ namespace h2vtol {
 enum class SamplerKind { monte_carlo, latin_hypercube, sobol };
 
 
-// n doubles, on the stack when there are few (the per-sample buffers of the samplers).
-class ScratchValues {
+// n values of type T, on the stack when there are few (the per-sample buffers of the samplers).
+template <class T>
+class Scratch {
  public:
-  explicit ScratchValues(int n) {
+  explicit Scratch(int n) {
     if (n > kInline) heap_.resize(static_cast<size_t>(n));
   }
-  double* data() { return heap_.empty() ? inline_ : heap_.data(); }
+  T* data() { return heap_.empty() ? inline_ : heap_.data(); }
 
  private:
   static constexpr int kInline = 64;
-  double inline_[kInline];
-  std::vector<double> heap_;
+  T inline_[kInline];
+  std::vector<T> heap_;
 };
+using ScratchValues = Scratch<double>;
 
 class Sampler {
  public:
