@@ -69,6 +69,13 @@ target_compile_options(h2vtol_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 if(H2VTOL_WERROR)
   target_compile_options(h2vtol_warnings INTERFACE -Werror)
 endif()
+# GCC 12 flags its own AVX-512 intrinsics (_mm512_extractf64x4_pd's _mm256_undefined_pd, inlined
+# into Eigen's kernels) as maybe-uninitialized when built for AVX-512 (GCC bug 105593): a false
+# positive in the compiler's headers, silenced for native builds only.
+if(H2VTOL_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(h2vtol_warnings INTERFACE -Wno-maybe-uninitialized)
+  target_link_options(h2vtol_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()
 
 add_subdirectory(models)
 add_subdirectory(engine)
