@@ -69,12 +69,16 @@ target_compile_options(h2vtol_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 if(H2VTOL_WERROR)
   target_compile_options(h2vtol_warnings INTERFACE -Werror)
 endif()
-# GCC 12 flags its own AVX-512 intrinsics (_mm512_extractf64x4_pd's _mm256_undefined_pd, inlined
-# into Eigen's kernels) as maybe-uninitialized when built for AVX-512 (GCC bug 105593): a false
-# positive in the compiler's headers, silenced for native builds only.
+# Built for AVX-512, GCC 12 warns inside its own intrinsics as Eigen inlines them into small
+# fixed-size kernels (allocation, trim): maybe-uninitialized from _mm256_undefined_pd (GCC bug
+# 105593), and array-bounds / stringop-overread / stringop-overflow on 512-bit packet paths that
+# Eigen never takes for those sizes. False positives in the compiler's and Eigen's headers: off
+# in native builds (the suite passes there); a portable build (H2VTOL_NATIVE=OFF) keeps them on.
+set(H2VTOL_NATIVE_QUIET -Wno-maybe-uninitialized -Wno-array-bounds -Wno-stringop-overread
+                        -Wno-stringop-overflow)
 if(H2VTOL_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(h2vtol_warnings INTERFACE -Wno-maybe-uninitialized)
-  target_link_options(h2vtol_warnings INTERFACE -Wno-maybe-uninitialized)
+  target_compile_options(h2vtol_warnings INTERFACE ${H2VTOL_NATIVE_QUIET})
+  target_link_options(h2vtol_warnings INTERFACE ${H2VTOL_NATIVE_QUIET})
 endif()
 
 add_subdirectory(models)
