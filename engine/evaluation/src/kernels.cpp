@@ -26,12 +26,6 @@ void copy_outputs(const SampleResult& r, int n, double* outputs) {
   for (int k = 0; k < n; ++k) outputs[k] = r.outputs[k];
 }
 
-// The sampled values of samples [first, first + n) as columns: values[k * stride + j].
-void draw_columns(const StudySampler& sampler, uint64_t first, uint64_t n, double* values,
-                  size_t stride) {
-  sampler.draw_block(first, n, values, stride);
-}
-
 SampleOutcome outcome_of(const SampleResult& r) {
   SampleOutcome o;
   o.status = r.status;
@@ -214,7 +208,7 @@ class NestedKernel final : public SampleKernel {
         std::vector<uint32_t> bits(kInnerBlock);
         for (uint64_t first = 0; first < inner; first += kInnerBlock) {
           const uint64_t n = std::min(kInnerBlock, inner - first);
-          draw_columns(sampler, first, n, values.data(), n);
+          sampler.draw_block(first, n, values.data(), n);
           batch->evaluate(values.data(), n, n, flights.data(), status.data(), bits.data(), nullptr);
           for (uint64_t i = 0; i < n; ++i) {
             ok += status[i] == static_cast<uint8_t>(SampleStatus::success) ? 1 : 0;
@@ -260,6 +254,12 @@ class NestedKernel final : public SampleKernel {
 
 void SampleKernel::evaluate_block(uint64_t first, uint64_t n, double* inputs, double* outputs,
                                   size_t stride, uint8_t* status, uint32_t* failures) const {
+  evaluate_each(first, n, inputs, outputs, stride, status, failures, nullptr);
+}
+
+void SampleKernel::evaluate_each(uint64_t first, uint64_t n, double* inputs, double* outputs,
+                                 size_t stride, uint8_t* status, uint32_t* failures,
+                                 double* limit_state) const {
   const int d = static_cast<int>(input_fields().size());
   const int k_out = static_cast<int>(this->outputs().size());
   ScratchValues in_scratch(d);
@@ -272,6 +272,7 @@ void SampleKernel::evaluate_block(uint64_t first, uint64_t n, double* inputs, do
     for (int k = 0; k < k_out; ++k) outputs[static_cast<size_t>(k) * stride + j] = out[k];
     status[j] = static_cast<uint8_t>(r.status);
     failures[j] = r.failures;
+    if (limit_state) limit_state[j] = r.limit_state;
   }
 }
 
@@ -314,17 +315,7 @@ void ReliabilityKernel::evaluate_block(uint64_t first, uint64_t n, double* input
                                        double* outputs, size_t stride, uint8_t* status,
                                        uint32_t* failures, double* limit_state) const {
   if (!batch_) {
-    const int d = static_cast<int>(input_fields().size());
-    ScratchValues in_scratch(d);
-    double out[kOutputCount];
-    for (uint64_t j = 0; j < n; ++j) {
-      const SampleOutcome r = evaluate(first + j, in_scratch.data(), out);
-      for (int k = 0; k < d; ++k) inputs[static_cast<size_t>(k) * stride + j] = in_scratch.data()[k];
-      for (int k = 0; k < kOutputCount; ++k) outputs[static_cast<size_t>(k) * stride + j] = out[k];
-      status[j] = static_cast<uint8_t>(r.status);
-      failures[j] = r.failures;
-      if (limit_state) limit_state[j] = r.limit_state;
-    }
+    evaluate_each(first, n, inputs, outputs, stride, status, failures, limit_state);
     return;
   }
   const int d = sampler_->dimensions();
@@ -334,7 +325,7 @@ void ReliabilityKernel::evaluate_block(uint64_t first, uint64_t n, double* input
       for (int k = 0; k < d; ++k) inputs[static_cast<size_t>(k) * stride + j] = point[k];
     }
   } else {
-    draw_columns(*sampler_, first, n, inputs, stride);
+    sampler_->draw_block(first, n, inputs, stride);
   }
   batch_->evaluate(inputs, stride, n, outputs, status, failures, limit_state);
 }

@@ -94,6 +94,12 @@ class SampleKernel {
   // Independent randomisations of the sampler (latin_hypercube, sobol): sample i belongs to
   // replicate i mod replicates(); their spread gives the intervals. 1 for Monte Carlo.
   virtual uint64_t replicates() const { return 1; }
+
+ protected:
+  // evaluate() for each sample of the block into the columns (and each limit state into
+  // limit_state[j] when not null): the per-sample form of evaluate_block.
+  void evaluate_each(uint64_t first, uint64_t n, double* inputs, double* outputs, size_t stride,
+                     uint8_t* status, uint32_t* failures, double* limit_state) const;
 };
 
 // The kernel of a study's kind for a run of `samples` samples from `seed`. Throws InputError for
