@@ -37,6 +37,10 @@ double fixed_mass_kg(const AircraftParams& ac) {
 }
 
 MassBreakdown mass_breakdown(const AircraftParams& ac, double hydrogen_kg) {
+  return mass_breakdown(ac, hydrogen_kg, gas_kg_per_L(ac.storage));
+}
+
+MassBreakdown mass_breakdown(const AircraftParams& ac, double hydrogen_kg, double rho_L) {
   MassBreakdown b{};
   b.airframe_kg = ac.mass.airframe_kg;
   b.fuel_cell_kg = stack_mass_kg(ac.fuel_cell);
@@ -44,7 +48,7 @@ MassBreakdown mass_breakdown(const AircraftParams& ac, double hydrogen_kg) {
   b.avionics_kg = ac.mass.avionics_kg;
   b.payload_kg = ac.mass.payload_kg;
   b.hydrogen_kg = hydrogen_kg;
-  const TankSizing tank = size_tank(ac.storage, hydrogen_kg);  // eq. (59) or per litre
+  const TankSizing tank = size_tank(ac.storage, hydrogen_kg, rho_L);  // eq. (59) or per litre
   b.tank_system_kg = tank.system_kg;
   b.tank_vessel_kg = tank.vessel_kg;
   b.tank_volume_L = tank.volume_L;
@@ -144,6 +148,13 @@ bool any_component_model(const AircraftParams& ac) {
 
 SizingResult size_aircraft(const AircraftParams& ac, const MissionParams& mission,
                            const SizingParams& sizing, const Air& air, bool with_metrics) {
+  return size_aircraft(ac, mission, sizing, air, with_metrics, gas_kg_per_L(ac.storage));
+}
+
+SizingResult size_aircraft(const AircraftParams& ac, const MissionParams& mission,
+                           const SizingParams& sizing, const Air& air, bool with_metrics,
+                           double rho_L) {
+  // The storage is never sized (size_components keeps it): one gas density for every tank.
   SizingResult result;  // every member is assigned below (the history only up to its count)
   result.metrics = Metrics{};
   const bool sizes_components = any_component_model(ac);
@@ -171,13 +182,13 @@ SizingResult size_aircraft(const AircraftParams& ac, const MissionParams& missio
     // eq. (65): (1 + f_reserve) E / (eta LHV) -- per segment, so a varying eta_FC is honoured;
     // the tank is filled so that the usable share covers it.
     const double hydrogen_loaded = flown.hydrogen_with_reserve_kg / usable;
-    *next = fixed_mass_kg(a) + size_tank(a.storage, hydrogen_loaded).system_kg;  // eq. (66)
+    *next = fixed_mass_kg(a) + size_tank(a.storage, hydrogen_loaded, rho_L).system_kg;  // eq. (66)
     return true;
   };
 
   // m_total^(0) from the guessed hydrogen, eq. (66).
   const double fixed0 = fixed_mass_kg(ac);
-  const double m0 = fixed0 + size_tank(ac.storage, sizing.initial_hydrogen_kg).system_kg;
+  const double m0 = fixed0 + size_tank(ac.storage, sizing.initial_hydrogen_kg, rho_L).system_kg;
   const FixedPointOptions options{sizing.tolerance_kg, sizing.max_iterations, sizing.relaxation,
                                   sizing.max_takeoff_mass_kg};
   result.fixed_point = iterate_fixed_point(update, m0, options, result.mass_history_kg);
@@ -238,8 +249,8 @@ SizingResult size_aircraft(const AircraftParams& ac, const MissionParams& missio
   }
   result.aircraft = sized;
   const double hydrogen =
-      std::max(0.0, hydrogen_for_system_mass_kg(sized.storage, m_design - fixed_mass_kg(sized)));
-  result.masses = mass_breakdown(sized, hydrogen);
+      std::max(0.0, hydrogen_for_system_mass_kg(sized.storage, m_design - fixed_mass_kg(sized), rho_L));
+  result.masses = mass_breakdown(sized, hydrogen, rho_L);
   result.hydrogen_required_kg = result.mission.hydrogen_with_reserve_kg / usable;
   if (with_metrics) {
     result.metrics = compute_metrics(sized, m_design, hydrogen, result.mission, air);

@@ -92,17 +92,17 @@ double vessel_kg_per_L(const StorageParams& s) {
   return s.vessel_kg_per_L > 0.0 ? s.vessel_kg_per_L : storage_preset_info(s.preset).vessel_kg_per_L;
 }
 
-namespace {
-// Gas density in kg per litre at the tank's pressure and temperature (0 for no gas tank).
 double gas_kg_per_L(const StorageParams& s) {
   const double p = tank_pressure_bar(s);
   return p > 0.0 ? hydrogen_density_kg_m3(p * 1e5, s.temperature_K) / 1000.0 : 0.0;
 }
-}  // namespace
 
 TankSizing size_tank(const StorageParams& s, double hydrogen_kg) {
+  return size_tank(s, hydrogen_kg, gas_kg_per_L(s));
+}
+
+TankSizing size_tank(const StorageParams& s, double hydrogen_kg, double rho_L) {
   TankSizing t{};
-  const double rho_L = gas_kg_per_L(s);
   const double gas_volume_L = rho_L > 0.0 ? hydrogen_kg / rho_L : 0.0;
   if (s.tank_model == TankModel::gravimetric) {
     t.system_kg = tank_system_mass_kg(hydrogen_kg, s.gravimetric_density);  // eq. (59)
@@ -121,10 +121,14 @@ double tank_capacity_kg(const StorageParams& s, double volume_L) {
 }
 
 double hydrogen_for_system_mass_kg(const StorageParams& s, double system_kg) {
+  return hydrogen_for_system_mass_kg(s, system_kg, gas_kg_per_L(s));
+}
+
+double hydrogen_for_system_mass_kg(const StorageParams& s, double system_kg, double rho_L) {
   if (s.tank_model == TankModel::gravimetric) return system_kg * s.gravimetric_density;
   if (s.tank_volume_L > 0.0) return system_kg - vessel_kg_per_L(s) * s.tank_volume_L;
   // system = h (1 + k / rho_L)
-  return system_kg / (1.0 + vessel_kg_per_L(s) / gas_kg_per_L(s));
+  return system_kg / (1.0 + vessel_kg_per_L(s) / rho_L);
 }
 
 }  // namespace h2vtol

@@ -6,6 +6,7 @@
 
 #include "h2vtol/engine/uq/statistics.hpp"
 #include "h2vtol/models/error.hpp"
+#include "h2vtol/models/storage.hpp"
 #include "h2vtol/numerics/random.hpp"
 
 namespace h2vtol {
@@ -45,6 +46,18 @@ NominalDesign nominal_of(const Study& study) {
   return d;
 }
 
+// True when a sampled field changes the gas density of the storage (gas_kg_per_L: the preset's
+// or the given pressure, the temperature).
+bool gas_density_sampled(const Study& study) {
+  for (const SampledField& sf : study.sampled) {
+    if (sf.path == "storage.preset" || sf.path == "storage.pressure_bar" ||
+        sf.path == "storage.temperature_K") {
+      return true;
+    }
+  }
+  return false;
+}
+
 // design_space: every sampled field is a design value; each sample is sized.
 class DesignSpaceKernel final : public SampleKernel {
  public:
@@ -53,7 +66,9 @@ class DesignSpaceKernel final : public SampleKernel {
         sampler_(study, all_sampled_fields(study), samples, seed),
         outputs_(mission_outputs()),
         atmosphere_sampled_(atmosphere_sampled(study)),
-        air_(study_air(study)) {}
+        air_(study_air(study)),
+        gas_density_sampled_(gas_density_sampled(study)),
+        gas_kg_per_L_(gas_kg_per_L(study.aircraft.storage)) {}
   const std::vector<int>& input_fields() const override { return sampler_.fields(); }
   const std::vector<OutputColumn>& outputs() const override { return outputs_; }
   int flown_outputs() const override { return kOutputCount; }
@@ -61,9 +76,7 @@ class DesignSpaceKernel final : public SampleKernel {
   SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override {
     sampler_.draw(index, inputs);
     ModelParams p = study_;
-    const SampleResult r = sampler_.apply(inputs, p)
-                               ? size_design(p, atmosphere_sampled_ ? study_air(p) : air_)
-                               : out_of_range_sample();
+    const SampleResult r = sampler_.apply(inputs, p) ? size(p) : out_of_range_sample();
     copy_outputs(r, kOutputCount, outputs);
     return outcome_of(r);
   }
@@ -77,9 +90,7 @@ class DesignSpaceKernel final : public SampleKernel {
     for (uint64_t j = 0; j < n; ++j) {
       for (int k = 0; k < d; ++k) v[k] = inputs[static_cast<size_t>(k) * stride + j];
       ModelParams p = study_;
-      const SampleResult r = sampler_.apply(v, p)
-                                 ? size_design(p, atmosphere_sampled_ ? study_air(p) : air_)
-                                 : out_of_range_sample();
+      const SampleResult r = sampler_.apply(v, p) ? size(p) : out_of_range_sample();
       for (int k = 0; k < kOutputCount; ++k) outputs[static_cast<size_t>(k) * stride + j] = r.outputs[k];
       status[j] = static_cast<uint8_t>(r.status);
       failures[j] = r.failures;
@@ -87,11 +98,20 @@ class DesignSpaceKernel final : public SampleKernel {
   }
 
  private:
+  // size_design of a sample's parameters: the study's air and gas density where they are not
+  // sampled (computed once; the same bits as computing them per sample).
+  SampleResult size(const ModelParams& p) const {
+    const Air air = atmosphere_sampled_ ? study_air(p) : air_;
+    return gas_density_sampled_ ? size_design(p, air) : size_design(p, air, gas_kg_per_L_);
+  }
+
   const Study& study_;
   StudySampler sampler_;
   std::vector<OutputColumn> outputs_;
   bool atmosphere_sampled_;
   Air air_;
+  bool gas_density_sampled_;
+  double gas_kg_per_L_;
 };
 
 // transition: the nominal design flies its 6-DOF transition with the sampled values.

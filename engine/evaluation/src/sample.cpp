@@ -101,8 +101,12 @@ SampleResult fly_design(const ModelParams& p, const NominalDesign& design, const
 }
 
 SampleResult size_design(const ModelParams& p, const Air& air) {
+  return size_design(p, air, gas_kg_per_L(p.aircraft.storage));
+}
+
+SampleResult size_design(const ModelParams& p, const Air& air, double gas_kg_per_L) {
   SampleResult r;
-  const SizingResult s = size_aircraft(p.aircraft, p.mission, p.sizing, air, false);
+  const SizingResult s = size_aircraft(p.aircraft, p.mission, p.sizing, air, false, gas_kg_per_L);
   const TankSizing tank{s.masses.tank_volume_L, s.masses.tank_vessel_kg, s.masses.tank_system_kg};
   judge(p, s.aircraft, s.masses.total_kg, s.masses.hydrogen_kg, tank, s.mission, r);
   switch (s.status) {

@@ -158,6 +158,16 @@ Sampler::Sampler(SamplerKind kind, uint64_t seed, uint64_t samples, int dimensio
     }
   }
 
+  if (kind_ == SamplerKind::latin_hypercube) {
+    const uint64_t keys = replicates_ * static_cast<uint64_t>(dimensions_);
+    if (keys <= (uint64_t{1} << 20)) {
+      permutation_keys_.resize(keys);
+      for (uint64_t k = 0; k < keys; ++k) {
+        permutation_keys_[k] = stream_key(seed_, kStreamPermutation, k);
+      }
+    }
+  }
+
   if (kind_ == SamplerKind::latin_hypercube && !correlation.empty()) {
     const std::vector<int>& dims = correlation.dimensions();
     correlated_ = static_cast<int>(dims.size());
@@ -208,6 +218,10 @@ uint64_t Sampler::permute(uint64_t index, uint64_t key) const {
   return x;
 }
 
+uint64_t Sampler::permutation_key(uint64_t k) const {
+  return permutation_keys_.empty() ? stream_key(seed_, kStreamPermutation, k) : permutation_keys_[k];
+}
+
 void Sampler::latin_hypercube_point(uint64_t index, double* u) const {
   // Stratum pi_{r,d}(j) of n, jittered uniformly inside it (53-bit jitter: the Philox uniform
   // of stream kStreamSample, the one Monte Carlo would use for this index and dimension); the
@@ -223,7 +237,7 @@ void Sampler::latin_hypercube_point(uint64_t index, double* u) const {
     const uint64_t stratum =
         slot >= 0 ? strata_[(r * points_ + j) * static_cast<uint64_t>(correlated_) +
                             static_cast<uint64_t>(slot)]
-                  : permute(j, stream_key(seed_, kStreamPermutation, r * dims + static_cast<uint64_t>(d)));
+                  : permute(j, permutation_key(r * dims + static_cast<uint64_t>(d)));
     if (d % 2 == 0) w = sample_words(key, index, static_cast<uint32_t>(d / 2), kStreamSample);
     const double jitter = d % 2 == 0 ? philox_unit53(w.w0, w.w1) : philox_unit53(w.w2, w.w3);
     const double s = static_cast<double>(stratum);

@@ -69,6 +69,12 @@ struct SizingResult {
 // saves their cost).
 SizingResult size_aircraft(const AircraftParams& aircraft, const MissionParams& mission,
                            const SizingParams& sizing, const Air& air, bool with_metrics = true);
+// The same, bit for bit, with the storage's gas density given: `gas_kg_per_L` must be
+// gas_kg_per_L(aircraft.storage) (storage.hpp), which a caller sizing many designs of one storage
+// computes once (it is most of a gravimetric tank's cost).
+SizingResult size_aircraft(const AircraftParams& aircraft, const MissionParams& mission,
+                           const SizingParams& sizing, const Air& air, bool with_metrics,
+                           double gas_kg_per_L);
 
 // m_airframe + m_FC + m_battery + m_avionics + m_payload (+ the component models' masses,
 // component_breakdown): the part of eq. (66) that does not depend on the hydrogen.
@@ -76,6 +82,9 @@ double fixed_mass_kg(const AircraftParams& aircraft);
 
 // eq. (66) with the component models: the breakdown of an aircraft carrying `hydrogen_kg`.
 MassBreakdown mass_breakdown(const AircraftParams& aircraft, double hydrogen_kg);
+// The same with `gas_kg_per_L` = gas_kg_per_L(aircraft.storage).
+MassBreakdown mass_breakdown(const AircraftParams& aircraft, double hydrogen_kg,
+                             double gas_kg_per_L);
 
 // The components sized for a takeoff mass whose mission needs `powers` (components.hpp): the
 // stack's rating (fuel_cell.sizing, cell area scaled with it for the polarization model), the

@@ -85,6 +85,15 @@ struct TankSizing {
 };
 TankSizing size_tank(const StorageParams& storage, double hydrogen_kg);
 
+// The gas density at the tank's fill pressure and temperature in kg per litre
+// (hydrogen_density_kg_m3 / 1000; 0 for a storage without gas pressure). It depends on the
+// storage's preset, pressure and temperature alone: a caller that sizes many tanks of one storage
+// (the sizing loop) computes it once and passes it to the overloads below, which give the same
+// bits as the ones that compute it (its 18 powers are most of a tank's cost).
+double gas_kg_per_L(const StorageParams& storage);
+// size_tank with `gas_kg_per_L` = gas_kg_per_L(storage).
+TankSizing size_tank(const StorageParams& storage, double hydrogen_kg, double gas_kg_per_L);
+
 // The hydrogen a tank of `volume_L` holds at the storage's pressure and temperature.
 double tank_capacity_kg(const StorageParams& storage, double volume_L);
 
@@ -92,5 +101,8 @@ double tank_capacity_kg(const StorageParams& storage, double volume_L);
 // system x GD (gravimetric; eq. 59 inverted), or, per_litre, what fills the vessel of the system
 // mass.
 double hydrogen_for_system_mass_kg(const StorageParams& storage, double system_kg);
+// The same with `gas_kg_per_L` = gas_kg_per_L(storage).
+double hydrogen_for_system_mass_kg(const StorageParams& storage, double system_kg,
+                                   double gas_kg_per_L);
 
 }  // namespace h2vtol

@@ -39,6 +39,10 @@ double flight_mass_kg(const AircraftParams& aircraft, const NominalDesign& desig
 
 // design_space: the sample's parameters are sized by the loop of section 10.
 SampleResult size_design(const ModelParams& params, const Air& air);
+// The same, bit for bit, with the storage's gas density given (gas_kg_per_L(params.aircraft.
+// storage), storage.hpp): a study whose storage pressure, temperature and preset are not sampled
+// computes it once.
+SampleResult size_design(const ModelParams& params, const Air& air, double gas_kg_per_L);
 inline SampleResult size_design(const ModelParams& params) {
   return size_design(params, study_air(params));
 }

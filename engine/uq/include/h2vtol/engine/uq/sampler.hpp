@@ -83,6 +83,7 @@ class Sampler {
   // Keyed pseudo-random permutation of [0, n) (Feistel network with cycle walking): Latin
   // hypercube strata without storing n indices per dimension. `key` picks the permutation.
   uint64_t permute(uint64_t index, uint64_t key) const;
+  uint64_t permutation_key(uint64_t replicate_dimension) const;
   // One sample of a Latin hypercube; one Sobol sample whose raw (unscrambled) 32-bit sequence
   // point is `point` (dimensions_ words). Neither applies the copula.
   void latin_hypercube_point(uint64_t index, double* u) const;
@@ -106,6 +107,10 @@ class Sampler {
   using SobolEngine = boost::random::sobol_engine<uint32_t, 32, boost::random::default_sobol_table>;
   std::unique_ptr<tbb::enumerable_thread_specific<SobolEngine>> sobol_;
   std::vector<uint32_t> owen_keys_;   // Sobol: per (replicate, dimension)
+  // Latin hypercube: the Feistel key of (replicate r, dimension d) at r * dimensions + d,
+  // stream_key(seed, kStreamPermutation, r * dimensions + d) computed once (empty when the
+  // table would be large: then per point).
+  std::vector<uint64_t> permutation_keys_;
 };
 
 }  // namespace h2vtol
