@@ -12,6 +12,7 @@ add_library(h2vtol_models
   src/mission.cpp
   src/mission_batch.cpp
   src/sizing.cpp
+  src/sizing_batch.cpp
   src/analysis.cpp
   src/metrics.cpp
   src/validate.cpp
@@ -24,7 +25,7 @@ add_library(h2vtol_models
   src/wind.cpp
 )
 add_library(h2vtol::models ALIAS h2vtol_models)
-set_source_files_properties(src/mission_batch.cpp PROPERTIES COMPILE_OPTIONS "${H2VTOL_BATCH_FLAGS}")
+set_source_files_properties(src/mission_batch.cpp src/sizing_batch.cpp PROPERTIES COMPILE_OPTIONS "${H2VTOL_BATCH_FLAGS}")
 set_target_properties(h2vtol_models PROPERTIES EXPORT_NAME models)
 target_include_directories(h2vtol_models PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -12,6 +12,7 @@
 #include "h2vtol/models/storage.hpp"
 #include "h2vtol/models/wing.hpp"
 #include "h2vtol/numerics/select.hpp"
+#include "mission_batch_sample.hpp"
 
 namespace h2vtol {
 
@@ -86,43 +87,6 @@ MissionBatchDesign mission_batch_design(const AircraftParams& ac, const MissionP
 
 namespace {
 
-// One segment's share of mission.cpp's account_mission (fill_power and the battery loop).
-struct SegmentSums {
-  double energy = 0.0, hydrogen = 0.0, battery = 0.0, duration = 0.0, peak = 0.0,
-         depletion = 0.0, max_depletion = 0.0;
-};
-
-// Segment of `duration` at electrical `power` with the stack's hydrogen flow `flow` (its share at
-// the gross power, eq. 55). `recharge`: a cruise or loiter segment, where the stack may put
-// battery.recharge_power_W back (mission.cpp); `flow_at` gives the flow at another power.
-template <bool kRecharge, class FlowAt>
-inline void segment(const MissionBatchDesign& d, double duration, double power, double flow,
-                    bool recharge, const FlowAt& flow_at, SegmentSums& s) {
-  const double energy = power * duration;  // a term of eq. (60)
-  const double fc = min_of(power, d.net_rating_W);
-  const double battery = power - fc;
-  double hydrogen = flow * duration;  // eq. (55)-(56)
-  s.depletion += battery * duration;
-  if constexpr (kRecharge) {
-    if (recharge) {
-      const double charge_W = min_of(d.recharge_power_W, d.net_rating_W - power);
-      const bool on = d.recharge_power_W > 0.0 && s.depletion > 0.0 && duration > 0.0 && charge_W > 0.0;
-      const double stored_W = d.charge_efficiency * charge_W;
-      const double t = min_of(duration, s.depletion / stored_W);
-      const double charged = (duration - t) * flow + t * flow_at(power + charge_W);
-      const double left = t < duration ? 0.0 : max_of(0.0, s.depletion - stored_W * t);
-      hydrogen = pick(on, charged, hydrogen);
-      s.depletion = pick(on, left, s.depletion);
-    }
-  }
-  s.max_depletion = max_of(s.max_depletion, s.depletion);
-  s.energy += energy;
-  s.hydrogen += hydrogen;
-  s.battery += battery * duration;
-  s.duration += duration;
-  s.peak = pick(duration > 0.0, max_of(s.peak, power), s.peak);
-}
-
 template <bool kRecharge>
 void fly(const MissionBatchDesign d, const std::array<const double*, kMissionLaneCount>& lanes,
          std::size_t n, const MissionBatchColumns& out) {
@@ -169,58 +133,23 @@ void fly(const MissionBatchDesign d, const std::array<const double*, kMissionLan
         tank + d.mass_offset_kg;
     o_mass[j] = mass;
     o_tank[j] = tank;
-    // Ground speeds (mission_powers): a leg of non-zero length needs a positive one.
-    const double v = speed[j];
-    const double gs_out = v - head_out[j];
-    const double gs_ret = v - head_ret[j];
-    // (A leg of zero length has the floor -inf: any finite ground speed flies it.)
-    const bool flown = gs_out > gs_out_floor && gs_ret > gs_ret_floor;
-    // Hover, eq. (35) with the download and (38), (10), (11) (rotor.cpp vertical_flight_power).
-    const double weight = mass * kGravity_m_s2;
-    // weight / (1 - 0) is the weight itself: no download needs no branch.
-    const double thrust = weight / (1.0 - d.download_fraction);
-    const double per_rotor = thrust / d.rotor_count;
-    const double v_ind = std::sqrt(per_rotor / d.two_rho_area);  // eq. (8)
-    const double ideal = d.rotor_count * per_rotor * v_ind * d.induced_factor;
-    const double hover_W = (ideal + thrust * 0.0) / fm[j] / eta_m[j] + avionics_W[j];
-    const double climb_W = (ideal + thrust * d.climb_rate_m_s) / fm[j] / eta_m[j] + avionics_W[j];
-    // A climb rate of 0 gives climb_W = hover_W exactly (thrust x 0 adds +0).
-    const double transition_W = pick(d.transition_power_W > 0.0, d.transition_power_W, climb_W);
-    // Cruise on the wing, eq. (40)-(43) (wing.cpp wing_level_flight).
-    const double q_s = d.half_rho * v * v * d.wing_area_m2;
-    const double cl_req = weight / q_s;
-    const double cl = pick(d.required_lift, cl_req, d.cruise_lift_coefficient);
-    const double cd = cd0[j] + k_ind[j] * cl * cl;
-    const double cruise_W = q_s * cd * v / eta_p[j] + avionics_W[j];
-    // The stack's hydrogen flow at a power: its share up to the net rating, at the gross power
-    // (fuel_cell.cpp supply_operating_point), eq. (53), (55).
-    const double efficiency = fc_eff[j] * d.degradation;
-    auto flow_at = [&](double power_W) {
-      return min_of(power_W, d.net_rating_W) / d.one_minus_parasitic /
-             (efficiency * d.heating_value_J_kg);
-    };
-    const double t_out = pick(d.cruise_out_m > 0.0, d.cruise_out_m / gs_out, 0.0);
-    const double t_ret = pick(d.cruise_return_m > 0.0, d.cruise_return_m / gs_ret, 0.0);
-    const double hover_flow = flow_at(hover_W);
-    const double cruise_flow = flow_at(cruise_W);
-    SegmentSums s;
-    segment<kRecharge>(d, d.takeoff_hover_s, hover_W, hover_flow, false, flow_at, s);
-    segment<kRecharge>(d, d.climb_transition_s, transition_W, flow_at(transition_W), false, flow_at, s);
-    segment<kRecharge>(d, t_out, cruise_W, cruise_flow, true, flow_at, s);
-    segment<kRecharge>(d, d.loiter_s, hover_W, hover_flow, true, flow_at, s);
-    segment<kRecharge>(d, t_ret, cruise_W, cruise_flow, true, flow_at, s);
-    segment<kRecharge>(d, d.transition_landing_s, hover_W, hover_flow, false, flow_at, s);
+    const detail::MissionSample r = detail::fly_sample<kRecharge>(
+        d, mass, d.two_rho_area, d.wing_area_m2,
+        {avionics_W[j], fc_eff[j], fm[j], eta_m[j], eta_p[j], cd0[j], k_ind[j], speed[j],
+         head_out[j], head_ret[j]},
+        gs_out_floor, gs_ret_floor);
+    const bool flown = r.flown;
     o_flown[j] = flown ? 1.0 : 0.0;
-    o_h2[j] = flown ? s.hydrogen : 0.0;
-    o_energy[j] = flown ? s.energy : 0.0;
-    o_hover[j] = flown ? hover_W : 0.0;
-    o_cruise[j] = flown ? cruise_W : 0.0;
-    o_peak[j] = flown ? s.peak : 0.0;
-    o_batt[j] = flown ? s.battery : 0.0;
-    o_time[j] = flown ? s.duration : 0.0;
-    o_depl[j] = flown ? s.max_depletion : 0.0;
-    o_cl[j] = flown ? cl : 0.0;
-    o_cl_req[j] = flown ? cl_req : 0.0;
+    o_h2[j] = flown ? r.hydrogen_kg : 0.0;
+    o_energy[j] = flown ? r.energy_J : 0.0;
+    o_hover[j] = flown ? r.hover_power_W : 0.0;
+    o_cruise[j] = flown ? r.cruise_power_W : 0.0;
+    o_peak[j] = flown ? r.peak_power_W : 0.0;
+    o_batt[j] = flown ? r.battery_energy_J : 0.0;
+    o_time[j] = flown ? r.duration_s : 0.0;
+    o_depl[j] = flown ? r.max_battery_depletion_J : 0.0;
+    o_cl[j] = flown ? r.cruise_lift_coefficient : 0.0;
+    o_cl_req[j] = flown ? r.cruise_required_lift_coefficient : 0.0;
   }
 }
 

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 
+#include "h2vtol/engine/evaluation/design_space_batch.hpp"
 #include "h2vtol/engine/uq/statistics.hpp"
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/storage.hpp"
@@ -68,7 +69,15 @@ class DesignSpaceKernel final : public SampleKernel {
         atmosphere_sampled_(atmosphere_sampled(study)),
         air_(study_air(study)),
         gas_density_sampled_(gas_density_sampled(study)),
-        gas_kg_per_L_(gas_kg_per_L(study.aircraft.storage)) {}
+        gas_kg_per_L_(gas_kg_per_L(study.aircraft.storage)) {
+    if (atmosphere_sampled_) {
+      unbatched_reason_ = "a sampled atmosphere";
+    } else if (gas_density_sampled_) {
+      unbatched_reason_ = "a sampled storage preset, pressure or temperature (the gas density)";
+    } else {
+      batch_ = DesignSpaceBatch::make(study, sampler_.fields(), gas_kg_per_L_, &unbatched_reason_);
+    }
+  }
   const std::vector<int>& input_fields() const override { return sampler_.fields(); }
   const std::vector<OutputColumn>& outputs() const override { return outputs_; }
   int flown_outputs() const override { return kOutputCount; }
@@ -80,13 +89,30 @@ class DesignSpaceKernel final : public SampleKernel {
     copy_outputs(r, kOutputCount, outputs);
     return outcome_of(r);
   }
-  // The block's values drawn at once (draw_block: the same bits as draw), each design sized.
+  // The block's values drawn at once (draw_block: the same bits as draw), the designs sized in
+  // columns (DesignSpaceBatch) where the study allows, those it does not close, or all, one by
+  // one.
   void evaluate_block(uint64_t first, uint64_t n, double* inputs, double* outputs, size_t stride,
                       uint8_t* status, uint32_t* failures) const override {
     sampler_.draw_block(first, n, inputs, stride);
     const int d = sampler_.dimensions();
     ScratchValues scratch(d);
     double* v = scratch.data();
+    if (batch_) {
+      thread_local std::vector<uint32_t> scalar;
+      scalar.clear();
+      batch_->evaluate(inputs, stride, static_cast<size_t>(n), outputs, status, failures, nullptr,
+                       &scalar);
+      for (const uint32_t j : scalar) {
+        for (int k = 0; k < d; ++k) v[k] = inputs[static_cast<size_t>(k) * stride + j];
+        ModelParams p = study_;
+        const SampleResult r = sampler_.apply(v, p) ? size(p) : out_of_range_sample();
+        for (int k = 0; k < kOutputCount; ++k) outputs[static_cast<size_t>(k) * stride + j] = r.outputs[k];
+        status[j] = static_cast<uint8_t>(r.status);
+        failures[j] = r.failures;
+      }
+      return;
+    }
     for (uint64_t j = 0; j < n; ++j) {
       for (int k = 0; k < d; ++k) v[k] = inputs[static_cast<size_t>(k) * stride + j];
       ModelParams p = study_;
@@ -112,6 +138,8 @@ class DesignSpaceKernel final : public SampleKernel {
   Air air_;
   bool gas_density_sampled_;
   double gas_kg_per_L_;
+  std::unique_ptr<DesignSpaceBatch> batch_;  // null: every sample by size_design
+  std::string unbatched_reason_;
 };
 
 // transition: the nominal design flies its 6-DOF transition with the sampled values.
