@@ -335,6 +335,21 @@ TEST(SamplerBlock, MonteCarloBlockAcrossThe32BitWrapOfTheIndex) {
   expect_block_matches(s, (uint64_t{1} << 40) + 3, 4096, "monte_carlo at 2^40");
 }
 
+TEST(SamplerBlock, LatinHypercubeBlockWithManyReplicatesAndOddStrata) {
+  // The vectorised Latin hypercube block (Sampler::latin_hypercube_block): replicates whose
+  // (replicate, dimension) Feistel keys are too many to keep (2^18 x 5 > 2^20: computed per
+  // point), strata counts just above a power of two (most first Feistel passes land at or above
+  // n and walk on), a single stratum, and blocks longer than its 512-sample chunks.
+  expect_block_matches(Sampler(SamplerKind::latin_hypercube, 21, uint64_t{1} << 19, 5, uint64_t{1} << 18),
+                       12345, 3000, "latin_hypercube, 2^18 replicates");
+  expect_block_matches(Sampler(SamplerKind::latin_hypercube, 22, 1025 * 3, 7, 3), 0, 1025 * 3,
+                       "latin_hypercube, 1025 strata");
+  expect_block_matches(Sampler(SamplerKind::latin_hypercube, 23, 1, 3, 1), 0, 1,
+                       "latin_hypercube, 1 stratum");
+  expect_block_matches(Sampler(SamplerKind::latin_hypercube, 24, 100000, 11, 8), 51234, 4096,
+                       "latin_hypercube, 11 dimensions");
+}
+
 TEST(SamplerBlock, SobolBlocksReadInAnyOrderMatch) {
   // The Sobol block reads sequence points one after the other from its thread's engine, which
   // an earlier block or sample left anywhere: blocks drawn backwards, overlapping and after

@@ -1,6 +1,7 @@
 #include "h2vtol/engine/uq/sampler.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <string>
 
@@ -190,32 +191,140 @@ Sampler::Sampler(SamplerKind kind, uint64_t seed, uint64_t samples, int dimensio
   }
 }
 
+namespace {
+
+// One pass of Sampler::permute's Feistel network on `bits` bits (right_bits = bits - bits / 2)
+// with key `key`: inline and branch-free, so the Latin hypercube's block loop vectorises it.
+struct FeistelShape {
+  int right_bits;
+  uint64_t left_mask, right_mask;
+};
+inline FeistelShape feistel_shape(int bits) {
+  const int left_bits = bits / 2;
+  const int right_bits = bits - left_bits;
+  return {right_bits, (uint64_t{1} << left_bits) - 1, (uint64_t{1} << right_bits) - 1};
+}
+inline uint64_t feistel(uint64_t x, uint64_t key, const FeistelShape& f) {
+  auto hash = [key](uint64_t half, uint64_t round) {
+    uint64_t h = (half ^ (key + round * 0x9e3779b97f4a7c15ULL)) * 0xbf58476d1ce4e5b9ULL;
+    h ^= h >> 31;
+    return h * 0x94d049bb133111ebULL >> 20;
+  };
+  uint64_t left = x >> f.right_bits;
+  uint64_t right = x & f.right_mask;
+  left ^= hash(right, 0) & f.left_mask;
+  right ^= hash(left, 1) & f.right_mask;
+  left ^= hash(right, 2) & f.left_mask;
+  right ^= hash(left, 3) & f.right_mask;
+  return (left << f.right_bits) | right;
+}
+
+}  // namespace
+
 uint64_t Sampler::permute(uint64_t index, uint64_t key) const {
   // An alternating (unbalanced) Feistel network on exactly `bits_` bits, x = (L, R) with
   // L of bits_ / 2 bits and R of the rest: each step XORs one part with a keyed hash of the
   // other, so each is invertible and their composition is a bijection of [0, 2^bits_). Cycle
   // walking (re-applying until the result is < n) restricts it to [0, n); 2^bits_ < 2n, so it
   // takes fewer than two passes on average.
-  const int left_bits = bits_ / 2;
-  const int right_bits = bits_ - left_bits;
-  const uint64_t left_mask = (uint64_t{1} << left_bits) - 1;
-  const uint64_t right_mask = (uint64_t{1} << right_bits) - 1;
-  auto hash = [key](uint64_t half, uint64_t round) {
-    uint64_t h = (half ^ (key + round * 0x9e3779b97f4a7c15ULL)) * 0xbf58476d1ce4e5b9ULL;
-    h ^= h >> 31;
-    return h * 0x94d049bb133111ebULL >> 20;
-  };
+  const FeistelShape f = feistel_shape(bits_);
   uint64_t x = index;
   do {
-    uint64_t left = x >> right_bits;
-    uint64_t right = x & right_mask;
-    left ^= hash(right, 0) & left_mask;
-    right ^= hash(left, 1) & right_mask;
-    left ^= hash(right, 2) & left_mask;
-    right ^= hash(left, 3) & right_mask;
-    x = (left << right_bits) | right;
+    x = feistel(x, key, f);
   } while (x >= points_);
   return x;
+}
+
+void Sampler::latin_hypercube_block(uint64_t first, uint64_t n, double* u, size_t stride) const {
+  // latin_hypercube_point for samples first .. first + n - 1, a dimension at a time over the
+  // block, in loops the compiler vectorises: the jitter's Philox words (as Monte Carlo's block),
+  // the Feistel permutation's first passes (the few samples whose cycle walk is longer finish
+  // one by one), the stratum's value. The same bits as latin_hypercube_point.
+  constexpr uint64_t kChunk = 512;
+  uint64_t point[kChunk], key[kChunk], replicate[kChunk];
+  const PhiloxKey pkey = philox_key(seed_);
+  const FeistelShape f = feistel_shape(bits_);
+  const uint64_t dims = static_cast<uint64_t>(dimensions_);
+  const uint64_t points = points_;
+  const double count = static_cast<double>(points_);
+  const uint32_t stream = static_cast<uint32_t>(kStreamSample);
+  for (uint64_t base = 0; base < n; base += kChunk) {
+    const uint64_t m = std::min(kChunk, n - base);
+    // r = index % R, j = index / R, counted on from the chunk's first index.
+    uint64_t r = (first + base) % replicates_;
+    uint64_t j = (first + base) / replicates_;
+    for (uint64_t t = 0; t < m; ++t) {
+      replicate[t] = r;
+      point[t] = j;
+      if (++r == replicates_) {
+        r = 0;
+        ++j;
+      }
+    }
+    // The jitter: dimension 2 pair from the words (w0, w1), 2 pair + 1 from (w2, w3), written
+    // into the columns first (runs of indices that share their high 32 bits, as Monte Carlo).
+    for (uint64_t t = 0; t < m;) {
+      const uint64_t index = first + base + t;
+      const uint64_t to_wrap = (uint64_t{1} << 32) - (index & 0xffffffffu);
+      const uint32_t run = static_cast<uint32_t>(std::min({m - t, to_wrap, uint64_t{0xffffffffu}}));
+      const uint32_t low = static_cast<uint32_t>(index), high = static_cast<uint32_t>(index >> 32);
+      for (int d = 0; d < dimensions_; d += 2) {
+        double* __restrict u0 = u + static_cast<size_t>(d) * stride + base + t;
+        const uint32_t pair = static_cast<uint32_t>(d / 2);
+        if (d + 1 < dimensions_) {
+          double* __restrict u1 = u + static_cast<size_t>(d + 1) * stride + base + t;
+          for (uint32_t q = 0; q < run; ++q) {
+            const Philox4x32Block w = philox4x32_10_wide({low + q, high, pair, stream}, pkey.k0, pkey.k1);
+            u0[q] = philox_unit53(w.w0, w.w1);
+            u1[q] = philox_unit53(w.w2, w.w3);
+          }
+        } else {
+          for (uint32_t q = 0; q < run; ++q) {
+            const Philox4x32Block w = philox4x32_10_wide({low + q, high, pair, stream}, pkey.k0, pkey.k1);
+            u0[q] = philox_unit53(w.w0, w.w1);
+          }
+        }
+      }
+      t += run;
+    }
+    for (int d = 0; d < dimensions_; ++d) {
+      double* __restrict column = u + static_cast<size_t>(d) * stride + base;
+      const int slot = correlated_ > 0 ? correlated_slot_[static_cast<size_t>(d)] : -1;
+      uint64_t stratum[kChunk];
+      if (slot >= 0) {
+        for (uint64_t t = 0; t < m; ++t) {
+          stratum[t] = strata_[(replicate[t] * points_ + point[t]) * static_cast<uint64_t>(correlated_) +
+                               static_cast<uint64_t>(slot)];
+        }
+      } else {
+        for (uint64_t t = 0; t < m; ++t) {
+          key[t] = permutation_key(replicate[t] * dims + static_cast<uint64_t>(d));
+        }
+        // permute(): the first pass, two more where the result is not below n, then the rest.
+        for (uint64_t t = 0; t < m; ++t) {
+          uint64_t x = feistel(point[t], key[t], f);
+          x = x >= points ? feistel(x, key[t], f) : x;
+          x = x >= points ? feistel(x, key[t], f) : x;
+          stratum[t] = x;
+        }
+        for (uint64_t t = 0; t < m; ++t) {
+          while (stratum[t] >= points) stratum[t] = feistel(stratum[t], key[t], f);
+        }
+      }
+      for (uint64_t t = 0; t < m; ++t) {
+        const double s = static_cast<double>(stratum[t]);
+        const double x = (s + column[t]) / count;
+        // s + jitter may round up to s + 1: stay inside the stratum (std::nextafter(top, 0) of
+        // a positive top is the double one below it).
+        const double top = (s + 1.0) / count;
+        const double below = std::bit_cast<double>(std::bit_cast<uint64_t>(top) - 1);
+        const double inside = x >= top ? below : x;
+        // open_unit (std::clamp(x, lo, hi): lo if x < lo, else hi if hi < x, else x).
+        constexpr double kLo = 0x1p-53, kHi = 1.0 - 0x1p-53;
+        column[t] = inside < kLo ? kLo : (kHi < inside ? kHi : inside);
+      }
+    }
+  }
 }
 
 uint64_t Sampler::permutation_key(uint64_t k) const {
@@ -343,10 +452,7 @@ void Sampler::uniforms_block(uint64_t first, uint64_t n, double* u, size_t strid
       break;
     }
     case SamplerKind::latin_hypercube:
-      for (uint64_t j = 0; j < n; ++j) {
-        latin_hypercube_point(first + j, x);
-        scatter(j);
-      }
+      latin_hypercube_block(first, n, u, stride);
       break;
     case SamplerKind::sobol: {
       // The R consecutive samples of one sequence point share it, and consecutive points are

@@ -87,6 +87,8 @@ class Sampler {
   // One sample of a Latin hypercube; one Sobol sample whose raw (unscrambled) 32-bit sequence
   // point is `point` (dimensions_ words). Neither applies the copula.
   void latin_hypercube_point(uint64_t index, double* u) const;
+  // latin_hypercube_point of samples first .. first + n - 1 into columns (u[d * stride + j]).
+  void latin_hypercube_block(uint64_t first, uint64_t n, double* u, size_t stride) const;
   void sobol_point(uint64_t index, const uint32_t* point, double* u) const;
 
   SamplerKind kind_;
