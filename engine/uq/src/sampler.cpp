@@ -300,15 +300,23 @@ void Sampler::latin_hypercube_block(uint64_t first, uint64_t n, double* u, size_
         for (uint64_t t = 0; t < m; ++t) {
           key[t] = permutation_key(replicate[t] * dims + static_cast<uint64_t>(d));
         }
-        // permute(): the first pass, two more where the result is not below n, then the rest.
+        // permute(): the first pass, then passes over the chunk (each vectorised, a sample whose
+        // walk has ended kept) while one is not below n. (A per-sample walk here, a branch and a
+        // load after the vector stores, cost a quarter of the block.)
+        uint64_t walking = 0;
         for (uint64_t t = 0; t < m; ++t) {
           uint64_t x = feistel(point[t], key[t], f);
           x = x >= points ? feistel(x, key[t], f) : x;
-          x = x >= points ? feistel(x, key[t], f) : x;
           stratum[t] = x;
+          walking += x >= points ? 1u : 0u;
         }
-        for (uint64_t t = 0; t < m; ++t) {
-          while (stratum[t] >= points) stratum[t] = feistel(stratum[t], key[t], f);
+        while (walking > 0) {
+          walking = 0;
+          for (uint64_t t = 0; t < m; ++t) {
+            const uint64_t x = stratum[t] >= points ? feistel(stratum[t], key[t], f) : stratum[t];
+            stratum[t] = x;
+            walking += x >= points ? 1u : 0u;
+          }
         }
       }
       for (uint64_t t = 0; t < m; ++t) {
