@@ -390,23 +390,43 @@ TEST(QuantileSketch, BlockInsertionCountsLikeOneByOne) {
   std::vector<double> with_inf = lognormal(1000, 0.5, 22);
   with_inf[17] = std::numeric_limits<double>::infinity();
   with_inf[400] = std::numeric_limits<double>::quiet_NaN();
+  // add_block's paths: one sign in a narrow range (four interleaved histograms, staged 4096
+  // keys at a time), a wide one (more than 1024 keys: counted directly), one key (a constant
+  // output), negatives only, zeros of both signs (the extremes' sign of zero as add() keeps
+  // it), and magnitudes over more than 32 binades (the lowest folded).
+  std::vector<double> narrow = lognormal(20000, 0.01, 23);
+  std::vector<double> negative_narrow = narrow;
+  for (double& v : negative_narrow) v = -v;
+  std::vector<double> signed_zeros(5000, 0.0);
+  for (size_t i = 0; i < signed_zeros.size(); i += 7) signed_zeros[i] = -0.0;
+  std::vector<double> zeros_first_minus = signed_zeros;
+  zeros_first_minus[0] = -0.0;
+  zeros_first_minus[1] = 0.0;
+  std::vector<double> binades = lognormal(20000, 12.0, 24);
   for (const std::vector<double>& xs :
-       {lognormal(20000, 1.0, 20), mixed, std::vector<double>{3.25}, with_inf}) {
+       {lognormal(20000, 1.0, 20), mixed, std::vector<double>{3.25}, with_inf, narrow,
+        negative_narrow, std::vector<double>(9000, 0.0174179), signed_zeros, zeros_first_minus,
+        binades}) {
     const QuantileSketch one = sketch_of(xs);
-    QuantileSketch block;
-    // In uneven blocks, as a run's blocks of flown rows are.
-    for (size_t first = 0; first < xs.size(); first += 4093) {
-      block.add_block(xs.data() + first, std::min<size_t>(4093, xs.size() - first));
+    // In uneven blocks, as a run's blocks of flown rows are, and in one block.
+    for (size_t step : {size_t{4093}, xs.size()}) {
+      QuantileSketch block;
+      for (size_t first = 0; first < xs.size(); first += step) {
+        block.add_block(xs.data() + first, std::min<size_t>(step, xs.size() - first));
+      }
+      EXPECT_EQ(block.count(), one.count());
+      EXPECT_EQ(quantile_grid(block), quantile_grid(one));
+      for (uint64_t r = 1; r <= one.count(); r += 97) EXPECT_EQ(block.at_rank(r), one.at_rank(r));
+      EXPECT_EQ(block.quantile(0.0), one.quantile(0.0));
+      EXPECT_EQ(block.quantile(1.0), one.quantile(1.0));
+      EXPECT_EQ(std::signbit(block.quantile(0.0)), std::signbit(one.quantile(0.0)));
+      EXPECT_EQ(std::signbit(block.quantile(1.0)), std::signbit(one.quantile(1.0)));
     }
-    EXPECT_EQ(block.count(), one.count());
-    EXPECT_EQ(quantile_grid(block), quantile_grid(one));
-    EXPECT_EQ(block.quantile(0.0), one.quantile(0.0));
-    EXPECT_EQ(block.quantile(1.0), one.quantile(1.0));
   }
 }
 
 TEST(Moments, BlockMomentsMatchTheStreamAndDependOnTheValuesOnly) {
-  // moments_of(x, n): two passes with eight partial sums; against Welford's add() to 1e-12 on the
+  // moments_of(x, n): two passes with 32 partial sums; against Welford's add() to 1e-12 on the
   // cancellation-prone offset series, exact for count, min, max; the same bits for the same
   // values (it is what makes a run's leaves independent of the chunking).
   for (size_t n : {size_t{1}, size_t{2}, size_t{7}, size_t{8}, size_t{9}, size_t{1001}, size_t{4096}}) {

@@ -65,9 +65,14 @@ void Moments::merge(const Moments& other) {
 Moments moments_of(const double* x, size_t n) {
   Moments m;
   if (n == 0) return m;
-  constexpr size_t kLanes = 8;
-  auto combine = [](const double* a) {
+  // 32 partial sums: four independent vector chains of eight, so the adds' latency does not
+  // set the pace; combined pairwise in a fixed tree.
+  constexpr size_t kLanes = 32;
+  auto combine8 = [](const double* a) {
     return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
+  };
+  auto combine = [&](const double* a) {
+    return (combine8(a) + combine8(a + 8)) + (combine8(a + 16) + combine8(a + 24));
   };
   double sum[kLanes] = {};
   double lo[kLanes], hi[kLanes];
@@ -250,41 +255,144 @@ void QuantileSketch::add(double x) {
   ++count_;
 }
 
-void QuantileSketch::add_block(const double* x, size_t n) {
-  // Pass 1 (vectorised): the range of the magnitudes of each sign, the zeros, the extremes;
-  // a value that is not finite sends the block through add() (it is skipped there).
-  int64_t pos_lo = INT64_MAX, pos_hi = -1, neg_lo = INT64_MAX, neg_hi = -1;
-  uint64_t bad = 0;
-  for (size_t j = 0; j < n; ++j) {
-    const uint64_t bits = std::bit_cast<uint64_t>(x[j]);
-    bad += (bits & kExponentMask) == kExponentMask ? 1 : 0;
-    const int64_t mag = static_cast<int64_t>((bits & ~kSignBit) >> kDropBits);
-    const bool negative = (bits & kSignBit) != 0 && mag != 0;
-    const bool positive = (bits & kSignBit) == 0 && mag != 0;
-    pos_lo = positive && mag < pos_lo ? mag : pos_lo;
-    pos_hi = positive && mag > pos_hi ? mag : pos_hi;
-    neg_lo = negative && mag < neg_lo ? mag : neg_lo;
-    neg_hi = negative && mag > neg_hi ? mag : neg_hi;
+namespace {
+
+// Values of x[0..n) in 8 interleaved lanes (x[j] into lane j mod 8): the smallest and the
+// largest, as a sequential scan with (v < lo ? v : lo) and (hi < v ? v : hi) finds them; only
+// +0 and -0, which compare equal, could come out in another order, so a block holding both whose
+// extreme is a zero is scanned again in order.
+void block_extremes(const double* x, size_t n, bool both_zeros, double* lo_out, double* hi_out) {
+  constexpr size_t kLanes = 8;
+  double lo[kLanes], hi[kLanes];
+  for (size_t l = 0; l < kLanes; ++l) lo[l] = hi[l] = x[0];
+  const size_t whole = n / kLanes * kLanes;
+  for (size_t j = 0; j < whole; j += kLanes) {
+    for (size_t l = 0; l < kLanes; ++l) {
+      const double v = x[j + l];
+      lo[l] = v < lo[l] ? v : lo[l];
+      hi[l] = hi[l] < v ? v : hi[l];
+    }
   }
-  if (bad != 0 || n == 0) {
+  for (size_t j = whole; j < n; ++j) {
+    lo[0] = x[j] < lo[0] ? x[j] : lo[0];
+    hi[0] = hi[0] < x[j] ? x[j] : hi[0];
+  }
+  double a = lo[0], b = hi[0];
+  for (size_t l = 1; l < kLanes; ++l) {
+    a = lo[l] < a ? lo[l] : a;
+    b = b < hi[l] ? hi[l] : b;
+  }
+  if (both_zeros && (a == 0.0 || b == 0.0)) {
+    a = b = x[0];
+    for (size_t j = 1; j < n; ++j) {
+      a = x[j] < a ? x[j] : a;
+      b = b < x[j] ? x[j] : b;
+    }
+  }
+  *lo_out = a;
+  *hi_out = b;
+}
+
+}  // namespace
+
+// Counts keys [k_lo, k_hi] (k_lo >= lo, inside the store) of the block's magnitudes, each folded
+// up to at least k_lo (keys below the store's range count in its lowest bucket). A narrow range
+// is counted in four interleaved histograms of 32-bit counts, so that runs of equal keys (a
+// narrow output's values share a few buckets) do not wait on each other's increments.
+void QuantileSketch::Store::count_magnitudes(const double* x, size_t n, int64_t k_lo,
+                                             int64_t k_hi) {
+  const int64_t width = k_hi - k_lo + 1;
+  uint64_t* base = counts.data() + (k_lo - lo);
+  if (width == 1) {
+    base[0] += n;
+    return;
+  }
+  constexpr int64_t kNarrow = 1024;
+  constexpr size_t kStep = 4096;  // keys staged per pass (8 KiB of uint16)
+  if (width > kNarrow) {
+    for (size_t j = 0; j < n; ++j) {
+      const int64_t mag = static_cast<int64_t>((std::bit_cast<uint64_t>(x[j]) & ~kSignBit) >> kDropBits);
+      ++base[(mag > k_lo ? mag : k_lo) - k_lo];
+    }
+    return;
+  }
+  uint32_t hist[4][kNarrow];
+  for (auto& h : hist) std::fill(h, h + width, uint32_t{0});
+  uint16_t keys[kStep];
+  for (size_t start = 0; start < n; start += kStep) {
+    const size_t m = std::min(kStep, n - start);
+    const double* y = x + start;
+    for (size_t j = 0; j < m; ++j) {  // vectorised
+      const int64_t mag = static_cast<int64_t>((std::bit_cast<uint64_t>(y[j]) & ~kSignBit) >> kDropBits);
+      keys[j] = static_cast<uint16_t>((mag > k_lo ? mag : k_lo) - k_lo);
+    }
+    size_t j = 0;
+    for (; j + 4 <= m; j += 4) {
+      ++hist[0][keys[j]];
+      ++hist[1][keys[j + 1]];
+      ++hist[2][keys[j + 2]];
+      ++hist[3][keys[j + 3]];
+    }
+    for (; j < m; ++j) ++hist[0][keys[j]];
+    // 32-bit counts hold at most kStep increments each per pass: folded into the store.
+    for (int64_t k = 0; k < width; ++k) {
+      base[k] += static_cast<uint64_t>(hist[0][k]) + hist[1][k] + hist[2][k] + hist[3][k];
+      hist[0][k] = hist[1][k] = hist[2][k] = hist[3][k] = 0;
+    }
+  }
+}
+
+void QuantileSketch::add_block(const double* x, size_t n) {
+  if (n == 0) return;
+  // Pass 1 (vectorised): the range of the magnitudes of each sign, the zeros, the values that
+  // are not finite (they send the block through add(), which skips them).
+  // Written with masks (all ones or zero) rather than conditions, so that GCC vectorises it: a
+  // key that is not of the sign takes INT64_MAX for the smallest and 0 for the largest (keys of
+  // nonzero magnitudes are >= 1, so a largest key of 0 means none of that sign).
+  int64_t pos_lo = INT64_MAX, pos_hi = 0, neg_lo = INT64_MAX, neg_hi = 0;
+  int64_t bad = 0, zeros = 0, plus_zeros = 0, minus_zeros = 0;
+  for (size_t j = 0; j < n; ++j) {
+    const int64_t bits = std::bit_cast<int64_t>(x[j]);
+    const int64_t mag = (bits & INT64_MAX) >> kDropBits;
+    const int64_t negative_sign = bits >> 63;                // -1 for a negative sign, else 0
+    const int64_t zero = -static_cast<int64_t>(mag == 0);   // -1 for the zero bucket
+    const int64_t exponent = bits & static_cast<int64_t>(kExponentMask);
+    bad += static_cast<int64_t>(exponent == static_cast<int64_t>(kExponentMask));
+    zeros -= zero;
+    plus_zeros += static_cast<int64_t>(bits == 0);
+    minus_zeros += static_cast<int64_t>(bits == INT64_MIN);
+    const int64_t is_positive = ~(negative_sign | zero), is_negative = negative_sign & ~zero;
+    const int64_t p_lo = mag | (~is_positive & INT64_MAX), n_lo = mag | (~is_negative & INT64_MAX);
+    const int64_t p_hi = mag & is_positive, n_hi = mag & is_negative;
+    pos_lo = p_lo < pos_lo ? p_lo : pos_lo;
+    pos_hi = p_hi > pos_hi ? p_hi : pos_hi;
+    neg_lo = n_lo < neg_lo ? n_lo : neg_lo;
+    neg_hi = n_hi > neg_hi ? n_hi : neg_hi;
+  }
+  if (pos_hi == 0) pos_hi = -1;  // none: as the stores' code below expects
+  if (neg_hi == 0) neg_hi = -1;
+  if (bad != 0) {
     for (size_t j = 0; j < n; ++j) add(x[j]);
     return;
   }
+  double lo = 0.0, hi = 0.0;
+  block_extremes(x, n, plus_zeros > 0 && minus_zeros > 0, &lo, &hi);
+  zeros_ += static_cast<uint64_t>(zeros);
   if (pos_hi >= 0) positive_.cover(pos_lo, pos_hi);
   if (neg_hi >= 0) negative_.cover(neg_lo, neg_hi);
-  // Pass 2: count (a magnitude folded below the kept range counts in the lowest bucket).
-  double lo = x[0], hi = x[0];
-  for (size_t j = 0; j < n; ++j) {
-    const uint64_t bits = std::bit_cast<uint64_t>(x[j]);
-    const int64_t mag = static_cast<int64_t>((bits & ~kSignBit) >> kDropBits);
-    if (mag == 0) {
-      ++zeros_;
-    } else {
+  // Pass 2: count. One sign without zeros (the usual output) goes straight to its store.
+  if (neg_hi < 0 && zeros == 0) {
+    positive_.count_magnitudes(x, n, std::max(pos_lo, positive_.lo), pos_hi);
+  } else if (pos_hi < 0 && zeros == 0) {
+    negative_.count_magnitudes(x, n, std::max(neg_lo, negative_.lo), neg_hi);
+  } else if (pos_hi >= 0 || neg_hi >= 0) {
+    for (size_t j = 0; j < n; ++j) {
+      const uint64_t bits = std::bit_cast<uint64_t>(x[j]);
+      const int64_t mag = static_cast<int64_t>((bits & ~kSignBit) >> kDropBits);
+      if (mag == 0) continue;
       Store& s = (bits & kSignBit) ? negative_ : positive_;
       ++s.counts[static_cast<size_t>(std::max<int64_t>(mag, s.lo) - s.lo)];
     }
-    lo = std::min(lo, x[j]);
-    hi = std::max(hi, x[j]);
   }
   if (pos_hi >= 0) {
     positive_.counted(std::max(pos_lo, positive_.lo));

@@ -24,8 +24,8 @@ struct Moments {
 };
 
 // The moments of x[0..n) at once (a block of a run): two passes, the mean of the sum, then the
-// sum of squared deviations, each summed in eight interleaved partial sums (x[j] into sum
-// j mod 8, combined pairwise) -- a fixed association, so the result depends on the values only,
+// sum of squared deviations, each summed in 32 interleaved partial sums (x[j] into sum
+// j mod 32, combined pairwise) -- a fixed association, so the result depends on the values only,
 // and a loop the compiler vectorises. The same statistics as n calls of add(), to rounding.
 Moments moments_of(const double* x, size_t n);
 
@@ -69,6 +69,9 @@ class QuantileSketch {
     void merge(const Store& other);
     void cover(int64_t key_lo, int64_t key_hi);
     void fold_below(int64_t new_lo);
+    // Counts x[0..n)'s magnitudes, all of this store's sign and none zero, whose keys lie in
+    // [k_lo, k_hi] after folding (k_lo >= lo; the range covered).
+    void count_magnitudes(const double* x, size_t n, int64_t k_lo, int64_t k_hi);
     void counted(int64_t key) {
       first = std::min(first, key);
       last = std::max(last, key);
