@@ -223,13 +223,18 @@ void QuantileSketch::Store::merge(const Store& other) {
   // Only the other store's counted keys [first, last].
   if (other.first > other.last) return;
   cover(other.first, other.last);
-  for (int64_t k = other.first; k <= other.last; ++k) {
-    const uint64_t c = other.counts[static_cast<size_t>(k - other.lo)];
-    if (c == 0) continue;
-    const int64_t key = std::max<int64_t>(k, lo);
-    counts[static_cast<size_t>(key - lo)] += c;
-    counted(key);
+  // Keys below this store's range fold into its lowest bucket; the rest add bucket by bucket
+  // (a loop GCC vectorises). The counted range grows to the other's, folded.
+  int64_t k = other.first;
+  for (; k < lo && k <= other.last; ++k) counts[0] += other.counts[static_cast<size_t>(k - other.lo)];
+  if (k <= other.last) {
+    const uint64_t* from = other.counts.data() + (k - other.lo);
+    uint64_t* to = counts.data() + (k - lo);
+    const int64_t m = other.last - k + 1;
+    for (int64_t i = 0; i < m; ++i) to[i] += from[i];
   }
+  counted(std::max(other.first, lo));
+  counted(other.last);
 }
 
 // Ignores NaN and +-inf (callers never pass them; they would have no bucket and no order).
