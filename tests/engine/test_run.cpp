@@ -8,11 +8,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <filesystem>
 #include <thread>
 #include <string>
 #include <vector>
 
+#include "h2vtol/engine/evaluation/kernels.hpp"
 #include "h2vtol/engine/evaluation/sample.hpp"
 #include "h2vtol/engine/exec/run.hpp"
 #include "h2vtol/engine/io/results_file.hpp"
@@ -20,6 +24,7 @@
 #include "h2vtol/engine/study/study.hpp"
 #include "h2vtol/models/constants.hpp"
 #include "h2vtol/models/error.hpp"
+#include "h2vtol/numerics/random.hpp"
 #include "test_support.hpp"
 
 namespace h2vtol {
@@ -465,6 +470,64 @@ TEST(Run, NestedDesignProbabilitiesMatchTheirAnalyticValues) {
   // The overall P(success) is the mean of the designs' p.
   EXPECT_NEAR(r.p_success(), mean_exact, 4.5 * 0.5 / std::sqrt(400000.0));
   std::remove(path.c_str());
+}
+
+// A nested design flies its inner flights with its own sized components: the stack rated, the
+// battery and motors sized and the tank's volume as its outer sizing gave them. Each design's
+// inner successes equal, flight for flight, a reliability study of that design (its design
+// values fixed, sized once at the nominal values) flown from the design's inner seed: on
+// studies/components.toml, which sizes the stack (continuous), the battery (mission), the motors
+// (scaled) and a per-litre tank.
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+TEST(Run, NestedInnerFlightsFlyTheDesignsSizedComponents) {
+  std::ifstream in(std::string(H2VTOL_SOURCE_DIR) + "/studies/components.toml");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string base = buffer.str();
+  base = replaced(base, "\nefficiency = 0.5", "\nefficiency = { dist = \"truncated_normal\", mean = 0.5, "
+                  "std = 0.03, min = 0.4, max = 0.6, nominal = 0.5 }");
+  base = replaced(base, "mass_kg = 3.2", "mass_kg = { dist = \"normal\", mean = 3.3, std = 0.1, nominal = 3.2 }");
+  const std::string header = "[study]\nname = \"components\"";
+  const uint64_t seed = 5, inner = 400;
+  const Study nested = parse_study(
+      replaced(replaced(base, header, header + "\nkind = \"nested\"\nsampler = \"monte_carlo\"\n"
+                                                "inner_samples = 400"),
+               "reserve_fraction = 0.3",
+               "reserve_fraction = { dist = \"uniform\", min = 0.05, max = 0.5, stage = \"design\" }"),
+      "nested_components.toml");
+  const std::unique_ptr<SampleKernel> kernel = make_kernel(nested, 6, seed);
+  ASSERT_EQ(kernel->input_fields().size(), 1u);  // the design stage: the reserve
+  std::vector<double> x(1), out(kernel->outputs().size());
+  int interior = 0;
+  for (uint64_t i = 0; i < 6; ++i) {
+    const SampleOutcome o = kernel->evaluate(i, x.data(), out.data());
+    ASSERT_TRUE(flown(o.status)) << i;
+    char fixed[64];
+    std::snprintf(fixed, sizeof fixed, "reserve_fraction = %.17g", x[0]);
+    const Study design = parse_study(
+        replaced(replaced(base, header, header + "\nkind = \"reliability\"\nsampler = \"monte_carlo\""),
+                 "reserve_fraction = 0.3", fixed),
+        "design_components.toml");
+    const std::unique_ptr<SampleKernel> flights =
+        make_kernel(design, inner, stream_key(seed, kStreamInner, i));
+    const size_t k_in = flights->input_fields().size(), k_out = flights->outputs().size();
+    std::vector<double> v(k_in * inner), w(k_out * inner);
+    std::vector<uint8_t> status(inner);
+    std::vector<uint32_t> bits(inner);
+    flights->evaluate_block(0, inner, v.data(), w.data(), inner, status.data(), bits.data());
+    uint64_t ok = 0;
+    for (uint8_t st : status) ok += st == static_cast<uint8_t>(SampleStatus::success) ? 1 : 0;
+    const double p = static_cast<double>(ok) / static_cast<double>(inner);
+    EXPECT_EQ(out[kOutputCount], p) << "design " << i << " reserve " << x[0];
+    if (p > 0.0 && p < 1.0) ++interior;
+  }
+  EXPECT_GE(interior, 2);  // the reserves span designs that sometimes fail
 }
 
 // The nested interval's coverage over repeated seeds (40 designs x 200 flights each) of the

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <utility>
 
 #include "h2vtol/engine/uq/statistics.hpp"
 #include "h2vtol/models/error.hpp"
@@ -11,7 +12,6 @@
 namespace h2vtol {
 namespace {
 
-constexpr uint64_t kStreamInner = 4;
 constexpr uint64_t kStreamTurbulence = 5;  // transition: the Dryden seed of sample i
 
 std::vector<OutputColumn> mission_outputs() {
@@ -186,14 +186,18 @@ class NestedKernel final : public SampleKernel {
   SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override {
     outer_->draw(index, inputs);
     ModelParams p = study_;
-    const SampleResult r = outer_->apply(inputs, p) ? size_design(p, air_of(p)) : out_of_range_sample();
+    SizingResult sizing;
+    const SampleResult r =
+        outer_->apply(inputs, p) ? size_design(p, air_of(p), &sizing) : out_of_range_sample();
     copy_outputs(r, kOutputCount, outputs);
     const SampleOutcome o = outcome_of(r);
     const uint64_t inner = static_cast<uint64_t>(study_.run.inner_samples);
     uint64_t ok = 0;
     uint64_t failed[kFailureBitCount] = {};
     if (flown(r.status)) {
-      NominalDesign design{p, {}, r.outputs[static_cast<int>(Output::hydrogen_loaded_kg)]};
+      // The design as sized (its components: stack rating, battery, motors, tank volume).
+      const NominalDesign design{p, std::move(sizing),
+                                 r.outputs[static_cast<int>(Output::hydrogen_loaded_kg)]};
       const StudySampler sampler(study_, flight_fields_, inner,
                                  stream_key(seed_, kStreamInner, index), 1);
       std::string why;

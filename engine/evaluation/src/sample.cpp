@@ -100,9 +100,11 @@ SampleResult fly_design(const ModelParams& p, const NominalDesign& design, const
   return r;
 }
 
-SampleResult size_design(const ModelParams& p, const Air& air) {
+SampleResult size_design(const ModelParams& p, const Air& air, SizingResult* sizing) {
   SampleResult r;
-  const SizingResult s = size_aircraft(p.aircraft, p.mission, p.sizing, air, false);
+  SizingResult own;
+  SizingResult& s = sizing ? *sizing : own;
+  s = size_aircraft(p.aircraft, p.mission, p.sizing, air, false);
   const TankSizing tank{s.masses.tank_volume_L, s.masses.tank_vessel_kg, s.masses.tank_system_kg};
   judge(p, s.aircraft, s.masses.total_kg, s.masses.hydrogen_kg, tank, s.mission, r);
   switch (s.status) {

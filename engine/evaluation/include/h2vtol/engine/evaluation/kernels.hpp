@@ -102,6 +102,11 @@ class SampleKernel {
                      uint8_t* status, uint32_t* failures, double* limit_state) const;
 };
 
+// A nested study's design i flies its inner sample from the seed stream_key(seed, kStreamInner,
+// i) (numerics/random.hpp): the flights a reliability study of that design run from that seed
+// draws.
+inline constexpr uint64_t kStreamInner = 4;
+
 // The kernel of a study's kind for a run of `samples` samples from `seed`. Throws InputError for
 // a study that cannot run (kind sizing, a simulated transition in a design-space or nested study,
 // a nominal design that does not size).

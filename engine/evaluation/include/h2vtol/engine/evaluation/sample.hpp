@@ -37,8 +37,9 @@ inline SampleResult fly_design(const ModelParams& flown, const NominalDesign& de
 // nominal vessel's volume), plus the design's mass offset (a weighed aircraft).
 double flight_mass_kg(const AircraftParams& aircraft, const NominalDesign& design);
 
-// design_space: the sample's parameters are sized by the loop of section 10.
-SampleResult size_design(const ModelParams& params, const Air& air);
+// design_space: the sample's parameters are sized by the loop of section 10 (the sizing itself
+// into *sizing when not null: a nested design's inner flights fly its sized components).
+SampleResult size_design(const ModelParams& params, const Air& air, SizingResult* sizing = nullptr);
 inline SampleResult size_design(const ModelParams& params) {
   return size_design(params, study_air(params));
 }
