@@ -260,46 +260,6 @@ void QuantileSketch::add(double x) {
   ++count_;
 }
 
-namespace {
-
-// Values of x[0..n) in 8 interleaved lanes (x[j] into lane j mod 8): the smallest and the
-// largest, as a sequential scan with (v < lo ? v : lo) and (hi < v ? v : hi) finds them; only
-// +0 and -0, which compare equal, could come out in another order, so a block holding both whose
-// extreme is a zero is scanned again in order.
-void block_extremes(const double* x, size_t n, bool both_zeros, double* lo_out, double* hi_out) {
-  constexpr size_t kLanes = 8;
-  double lo[kLanes], hi[kLanes];
-  for (size_t l = 0; l < kLanes; ++l) lo[l] = hi[l] = x[0];
-  const size_t whole = n / kLanes * kLanes;
-  for (size_t j = 0; j < whole; j += kLanes) {
-    for (size_t l = 0; l < kLanes; ++l) {
-      const double v = x[j + l];
-      lo[l] = v < lo[l] ? v : lo[l];
-      hi[l] = hi[l] < v ? v : hi[l];
-    }
-  }
-  for (size_t j = whole; j < n; ++j) {
-    lo[0] = x[j] < lo[0] ? x[j] : lo[0];
-    hi[0] = hi[0] < x[j] ? x[j] : hi[0];
-  }
-  double a = lo[0], b = hi[0];
-  for (size_t l = 1; l < kLanes; ++l) {
-    a = lo[l] < a ? lo[l] : a;
-    b = b < hi[l] ? hi[l] : b;
-  }
-  if (both_zeros && (a == 0.0 || b == 0.0)) {
-    a = b = x[0];
-    for (size_t j = 1; j < n; ++j) {
-      a = x[j] < a ? x[j] : a;
-      b = b < x[j] ? x[j] : b;
-    }
-  }
-  *lo_out = a;
-  *hi_out = b;
-}
-
-}  // namespace
-
 // Counts keys [k_lo, k_hi] (k_lo >= lo, inside the store) of the block's magnitudes, each folded
 // up to at least k_lo (keys below the store's range count in its lowest bucket). A narrow range
 // is counted in four interleaved histograms of 32-bit counts, so that runs of equal keys (a
@@ -356,6 +316,7 @@ void QuantileSketch::add_block(const double* x, size_t n) {
   // nonzero magnitudes are >= 1, so a largest key of 0 means none of that sign).
   int64_t pos_lo = INT64_MAX, pos_hi = 0, neg_lo = INT64_MAX, neg_hi = 0;
   int64_t bad = 0, zeros = 0, plus_zeros = 0, minus_zeros = 0;
+  int64_t lo_key = INT64_MAX, hi_key = INT64_MIN;
   for (size_t j = 0; j < n; ++j) {
     const int64_t bits = std::bit_cast<int64_t>(x[j]);
     const int64_t mag = (bits & INT64_MAX) >> kDropBits;
@@ -369,6 +330,11 @@ void QuantileSketch::add_block(const double* x, size_t n) {
     const int64_t is_positive = ~(negative_sign | zero), is_negative = negative_sign & ~zero;
     const int64_t p_lo = mag | (~is_positive & INT64_MAX), n_lo = mag | (~is_negative & INT64_MAX);
     const int64_t p_hi = mag & is_positive, n_hi = mag & is_negative;
+    // The value's order as an integer: IEEE-754 orders doubles of one sign like their magnitude
+    // bits, so the bits with the sign applied order all finite doubles (+0 and -0 both 0).
+    const int64_t ordered = ((bits & INT64_MAX) ^ negative_sign) - negative_sign;
+    lo_key = ordered < lo_key ? ordered : lo_key;
+    hi_key = ordered > hi_key ? ordered : hi_key;
     pos_lo = p_lo < pos_lo ? p_lo : pos_lo;
     pos_hi = p_hi > pos_hi ? p_hi : pos_hi;
     neg_lo = n_lo < neg_lo ? n_lo : neg_lo;
@@ -380,8 +346,22 @@ void QuantileSketch::add_block(const double* x, size_t n) {
     for (size_t j = 0; j < n; ++j) add(x[j]);
     return;
   }
-  double lo = 0.0, hi = 0.0;
-  block_extremes(x, n, plus_zeros > 0 && minus_zeros > 0, &lo, &hi);
+  // The extremes from their order keys; a zero extreme has the sign of the zeros present. With
+  // both +0 and -0 in the block, the sequential scan of add() (v < lo ? v : lo keeps the first of
+  // equal values) decides which: the block is scanned again in order.
+  auto value_of = [&](int64_t key) {
+    if (key > 0) return std::bit_cast<double>(key);
+    if (key < 0) return -std::bit_cast<double>(-key);
+    return plus_zeros > 0 ? 0.0 : -0.0;
+  };
+  double lo = value_of(lo_key), hi = value_of(hi_key);
+  if (plus_zeros > 0 && minus_zeros > 0 && (lo_key == 0 || hi_key == 0)) {
+    lo = hi = x[0];
+    for (size_t j = 1; j < n; ++j) {
+      lo = x[j] < lo ? x[j] : lo;
+      hi = hi < x[j] ? x[j] : hi;
+    }
+  }
   zeros_ += static_cast<uint64_t>(zeros);
   if (pos_hi >= 0) positive_.cover(pos_lo, pos_hi);
   if (neg_hi >= 0) negative_.cover(neg_lo, neg_hi);
