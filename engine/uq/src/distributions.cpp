@@ -528,10 +528,16 @@ struct UniformKernel {
   H2VTOL_VM_INLINE double operator()(double u) const { return min + u * width; }
 };
 
+// The three normal kinds are x = finish(Phi^-1(p(u))). quantile() calls Phi^-1 as
+// vm::inverse_normal_one (branches to the region of p), quantile_block() as
+// vm::inverse_normal_block over chunks of p (see apply_normal_kernel); both give the bits of the
+// branch-free vm::inverse_normal.
 struct NormalKernel {
   double mean, std;
   explicit NormalKernel(const Distribution& d) : mean(d.mean), std(d.std) {}
-  H2VTOL_VM_INLINE double operator()(double u) const { return mean + std * vm::inverse_normal(u); }
+  H2VTOL_VM_INLINE double p(double u) const { return u; }
+  H2VTOL_VM_INLINE double finish(double z) const { return mean + std * z; }
+  H2VTOL_VM_INLINE double operator()(double u) const { return finish(vm::inverse_normal_one(u)); }
 };
 
 // z = Phi^-1(Phi(alpha) + u (Phi(beta) - Phi(alpha))), or mirrored, z = -Phi^-1(Q(alpha) -
@@ -543,10 +549,12 @@ struct TruncatedNormalKernel {
       : mean(d.mean), std(d.std), min(d.min), max(d.max), cdf_min(d.cdf_min_),
         delta(truncated_is_mirrored(d) ? d.cdf_min_ - d.cdf_max_ : d.cdf_max_ - d.cdf_min_),
         mirrored(truncated_is_mirrored(d)) {}
-  H2VTOL_VM_INLINE double operator()(double u) const {
+  H2VTOL_VM_INLINE double p(double u) const {
     const double p_down = cdf_min - u * delta, p_up = cdf_min + u * delta;
-    const double p = mirrored ? p_down : p_up;
-    const double z_p = vm::inverse_normal(p);
+    return mirrored ? p_down : p_up;
+  }
+  // z_p = Phi^-1(p(u)).
+  H2VTOL_VM_INLINE double finish(double z_p) const {
     const double minus_z_p = -z_p;
     const double z = mirrored ? minus_z_p : z_p;
     // Rounding can put Phi^-1's argument at 0 or 1 (z = -inf or inf): bound to the support, as
@@ -555,27 +563,36 @@ struct TruncatedNormalKernel {
     const double above_min = x > min ? x : min;
     return above_min < max ? above_min : max;
   }
+  H2VTOL_VM_INLINE double operator()(double u) const {
+    return finish(vm::inverse_normal_one(p(u)));
+  }
 };
 
 struct LognormalKernel {
   double mu, sigma;
   explicit LognormalKernel(const Distribution& d) : mu(d.mu), sigma(d.sigma) {}
-  H2VTOL_VM_INLINE double operator()(double u) const {
-    return vm::exp(mu + sigma * vm::inverse_normal(u));
-  }
+  H2VTOL_VM_INLINE double p(double u) const { return u; }
+  H2VTOL_VM_INLINE double finish(double z) const { return vm::exp(mu + sigma * z); }
+  H2VTOL_VM_INLINE double operator()(double u) const { return finish(vm::inverse_normal_one(u)); }
 };
 
 // With w = max - min: F(mode) = (mode - min)/w; below the mode F(x) = (x - min)^2 / (w (mode -
-// min)), above it 1 - F(x) = (max - x)^2 / (w (max - mode)). Both roots are taken and one kept.
+// min)), above it 1 - F(x) = (max - x)^2 / (w (max - mode)).
 struct TriangularKernel {
   double min, max, width, below, above, f_mode;
   explicit TriangularKernel(const Distribution& d)
       : min(d.min), max(d.max), width(d.max - d.min), below(d.mode - d.min),
         above(d.max - d.mode), f_mode((d.mode - d.min) / (d.max - d.min)) {}
+  // The root's argument is selected first, then one sqrt taken: the bits of taking both roots
+  // and selecting one.
   H2VTOL_VM_INLINE double operator()(double u) const {
-    const double lower = min + std::sqrt(u * width * below);
-    const double upper = max - std::sqrt((1.0 - u) * width * above);
-    return u < f_mode ? lower : upper;
+    const bool is_lower = u < f_mode;
+    const double lower_arg = u * width * below;
+    const double upper_arg = (1.0 - u) * width * above;
+    const double root = std::sqrt(is_lower ? lower_arg : upper_arg);
+    const double lower = min + root;
+    const double upper = max - root;
+    return is_lower ? lower : upper;
   }
 };
 
@@ -633,6 +650,21 @@ void apply_kernel(const Kernel kernel, const double* u, double* x, std::size_t n
   for (std::size_t j = 0; j < n; ++j) x[j] = kernel(u[j]);
 }
 
+// A normal kind over a block, in chunks that stay in L1: p = kernel.p(u) for the chunk, then
+// Phi^-1 of it in place (vm::inverse_normal_block), then x = kernel.finish(z); each a vectorised
+// loop. x may be u: a chunk's u are read before its x are written.
+template <class Kernel>
+void apply_normal_kernel(const Kernel kernel, const double* u, double* x, std::size_t n) {
+  constexpr std::size_t kChunk = vm::detail::kInverseNormalChunk;
+  alignas(64) double z[kChunk];
+  for (std::size_t start = 0; start < n; start += kChunk) {
+    const std::size_t m = n - start < kChunk ? n - start : kChunk;
+    for (std::size_t j = 0; j < m; ++j) z[j] = kernel.p(u[start + j]);
+    vm::inverse_normal_block(z, z, m);
+    for (std::size_t j = 0; j < m; ++j) x[start + j] = kernel.finish(z[j]);
+  }
+}
+
 }  // namespace
 
 double quantile(const Distribution& d, double u) {
@@ -667,11 +699,11 @@ void quantile_block(const Distribution& d, const double* u, double* x, std::size
     case DistributionKind::uniform:
       return apply_kernel(UniformKernel(d), u, x, n);
     case DistributionKind::normal:
-      return apply_kernel(NormalKernel(d), u, x, n);
+      return apply_normal_kernel(NormalKernel(d), u, x, n);
     case DistributionKind::truncated_normal:
-      return apply_kernel(TruncatedNormalKernel(d), u, x, n);
+      return apply_normal_kernel(TruncatedNormalKernel(d), u, x, n);
     case DistributionKind::lognormal:
-      return apply_kernel(LognormalKernel(d), u, x, n);
+      return apply_normal_kernel(LognormalKernel(d), u, x, n);
     case DistributionKind::triangular:
       return apply_kernel(TriangularKernel(d), u, x, n);
     case DistributionKind::beta:

@@ -18,6 +18,8 @@
 // InverseNormal.MatchesBoost, tests/engine/test_inverse_cdf.cpp): see the measured maximum
 // relative error stated there.
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 
 #include "h2vtol/numerics/vmath.hpp"
 
@@ -112,6 +114,114 @@ H2VTOL_VM_INLINE double inverse_normal(double p) {
   z = below_one ? z : kInf;
   z = not_nan ? z : kNaN;
   return z;
+}
+
+
+// THREE FORMS, THE SAME BITS. inverse_normal() above is the branch-free form for vector lanes.
+// inverse_normal_one() is the form for one value: it branches to the one region p lies in and
+// evaluates only that region's rational (and the log and sqrt only in the tails), with the same
+// IEEE operations in the same order as inverse_normal() performs for that p, seam bound included,
+// so it returns the same bits. inverse_normal_block() is the form for arrays: it evaluates the
+// central rational alone for every p (vectorised, one division per lane), gathers the p outside
+// the central region (15 % of uniform p; the tails, p <= 0, p >= 1 and NaN) into a small
+// contiguous buffer, evaluates the tail form there (vectorised too) and scatters the values back:
+// per p the same operations as inverse_normal(), hence the same bits, at about a third of the cost
+// for uniform p (bench_distributions: BM_QuantileBlock normal).
+
+namespace detail {
+
+// The central region of AS 241, |p - 1/2| <= 0.425 (false for a NaN).
+H2VTOL_VM_INLINE bool inverse_normal_is_central(double p) {
+  const double q = p - 0.5;
+  return (q <= 0.425) & (q >= -0.425);
+}
+
+// inverse_normal(p) for a central p: the central rational alone.
+H2VTOL_VM_INLINE double inverse_normal_central(double p) {
+  const Ratio central = as241_central(p - 0.5);
+  return central.num / central.den;
+}
+
+// inverse_normal(p) for a p outside the central region (branch-free): inverse_normal() without
+// its central rational, which it would not select there.
+H2VTOL_VM_INLINE double inverse_normal_tail(double p) {
+  const double q = p - 0.5;
+  const double one_minus_p = 1.0 - p;
+  const double tail_p = q < 0.0 ? p : one_minus_p;
+  const double r = std::sqrt(-vm::log(tail_p > 0.0 ? tail_p : 0.5));
+  const Ratio intermediate = as241_intermediate(r);
+  const Ratio far = as241_far(r);
+  const bool is_far = r > 5.0;
+  const double num = is_far ? far.num : intermediate.num;
+  const double den = is_far ? far.den : intermediate.den;
+  const double ratio = num / den;
+  const double seam = is_far ? kFarSeam : kCentralSeam;
+  const double magnitude = ratio > seam ? ratio : seam;
+  const double minus_magnitude = -magnitude;
+  double z = q < 0.0 ? minus_magnitude : magnitude;
+  const bool positive = p > 0.0, below_one = p < 1.0, not_nan = p == p;
+  z = positive ? z : -kInf;
+  z = below_one ? z : kInf;
+  z = not_nan ? z : kNaN;
+  return z;
+}
+
+// Block size of inverse_normal_block's passes: its buffers (4 KiB) stay in L1.
+inline constexpr std::size_t kInverseNormalChunk = 256;
+
+}  // namespace detail
+
+// inverse_normal(p) for one p, with branches (see THREE FORMS above).
+inline double inverse_normal_one(double p) {
+  using namespace detail;
+  const double q = p - 0.5;
+  if ((q <= 0.425) & (q >= -0.425)) {
+    const Ratio central = as241_central(q);
+    return central.num / central.den;
+  }
+  if (!(p > 0.0)) return p == p ? -kInf : kNaN;
+  if (!(p < 1.0)) return kInf;
+  // 0 < p < 1 outside the central region: min(p, 1 - p) > 0, so the guard against log(0) of
+  // inverse_normal() is a no-op here.
+  const double tail_p = q < 0.0 ? p : 1.0 - p;
+  const double r = std::sqrt(-vm::log(tail_p));
+  double magnitude;
+  if (r > 5.0) {
+    const Ratio far = as241_far(r);
+    const double ratio = far.num / far.den;
+    magnitude = ratio > kFarSeam ? ratio : kFarSeam;
+  } else {
+    const Ratio intermediate = as241_intermediate(r);
+    const double ratio = intermediate.num / intermediate.den;
+    magnitude = ratio > kCentralSeam ? ratio : kCentralSeam;
+  }
+  return q < 0.0 ? -magnitude : magnitude;
+}
+
+// z[j] = inverse_normal(p[j]) for j < n, the same bits (see THREE FORMS above). z may be p (in
+// place); otherwise the two must not overlap.
+inline void inverse_normal_block(const double* p, double* z, std::size_t n) {
+  using namespace detail;
+  std::uint32_t tail_index[kInverseNormalChunk];
+  double tail[kInverseNormalChunk];
+  for (std::size_t start = 0; start < n; start += kInverseNormalChunk) {
+    const std::size_t m = n - start < kInverseNormalChunk ? n - start : kInverseNormalChunk;
+    const double* pc = p + start;
+    double* zc = z + start;
+    // Gather the non-central p first (branch-free: each p is written, the count advanced only for
+    // those outside), so that the central pass may overwrite p when z = p.
+    std::size_t tails = 0;
+    for (std::size_t j = 0; j < m; ++j) {
+      const double pj = pc[j];
+      tail_index[tails] = static_cast<std::uint32_t>(j);
+      tail[tails] = pj;
+      tails += inverse_normal_is_central(pj) ? 0 : 1;
+    }
+    // Every lane as if central (the non-central ones are overwritten below).
+    for (std::size_t j = 0; j < m; ++j) zc[j] = inverse_normal_central(pc[j]);
+    for (std::size_t i = 0; i < tails; ++i) tail[i] = inverse_normal_tail(tail[i]);
+    for (std::size_t i = 0; i < tails; ++i) zc[tail_index[i]] = tail[i];
+  }
 }
 
 }  // namespace h2vtol::vm
