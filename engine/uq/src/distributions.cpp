@@ -576,6 +576,15 @@ struct LognormalKernel {
   H2VTOL_VM_INLINE double operator()(double u) const { return finish(vm::inverse_normal_one(u)); }
 };
 
+// c ? a : b through integer masks. GCC 12 sinks the operations that feed a plain select into its
+// arms and then evaluates both arms under masks, so `sqrt(c ? a : b)` became two masked square
+// roots; the bits of a and b selected as integers keep one.
+H2VTOL_VM_INLINE double select_bits(bool c, double a, double b) {
+  const std::uint64_t mask = std::uint64_t{0} - static_cast<std::uint64_t>(c);
+  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & mask) |
+                               (std::bit_cast<std::uint64_t>(b) & ~mask));
+}
+
 // With w = max - min: F(mode) = (mode - min)/w; below the mode F(x) = (x - min)^2 / (w (mode -
 // min)), above it 1 - F(x) = (max - x)^2 / (w (max - mode)).
 struct TriangularKernel {
@@ -589,7 +598,7 @@ struct TriangularKernel {
     const bool is_lower = u < f_mode;
     const double lower_arg = u * width * below;
     const double upper_arg = (1.0 - u) * width * above;
-    const double root = std::sqrt(is_lower ? lower_arg : upper_arg);
+    const double root = std::sqrt(select_bits(is_lower, lower_arg, upper_arg));
     const double lower = min + root;
     const double upper = max - root;
     return is_lower ? lower : upper;
@@ -651,16 +660,17 @@ void apply_kernel(const Kernel kernel, const double* u, double* x, std::size_t n
 }
 
 // A normal kind over a block, in chunks that stay in L1: p = kernel.p(u) for the chunk, then
-// Phi^-1 of it in place (vm::inverse_normal_block), then x = kernel.finish(z); each a vectorised
+// z = Phi^-1(p) (vm::inverse_normal_block), then x = kernel.finish(z); each a vectorised
 // loop. x may be u: a chunk's u are read before its x are written.
 template <class Kernel>
 void apply_normal_kernel(const Kernel kernel, const double* u, double* x, std::size_t n) {
   constexpr std::size_t kChunk = vm::detail::kInverseNormalChunk;
+  alignas(64) double p[kChunk];
   alignas(64) double z[kChunk];
   for (std::size_t start = 0; start < n; start += kChunk) {
     const std::size_t m = n - start < kChunk ? n - start : kChunk;
-    for (std::size_t j = 0; j < m; ++j) z[j] = kernel.p(u[start + j]);
-    vm::inverse_normal_block(z, z, m);
+    for (std::size_t j = 0; j < m; ++j) p[j] = kernel.p(u[start + j]);
+    vm::inverse_normal_block(p, z, m);
     for (std::size_t j = 0; j < m; ++j) x[start + j] = kernel.finish(z[j]);
   }
 }

@@ -17,9 +17,12 @@
 // p >= 1 +inf, NaN NaN. Accuracy against Boost.Math's quantile(normal) (the test
 // InverseNormal.MatchesBoost, tests/engine/test_inverse_cdf.cpp): see the measured maximum
 // relative error stated there.
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #include "h2vtol/numerics/vmath.hpp"
 
@@ -131,10 +134,7 @@ H2VTOL_VM_INLINE double inverse_normal(double p) {
 namespace detail {
 
 // The central region of AS 241, |p - 1/2| <= 0.425 (false for a NaN).
-H2VTOL_VM_INLINE bool inverse_normal_is_central(double p) {
-  const double q = p - 0.5;
-  return (q <= 0.425) & (q >= -0.425);
-}
+H2VTOL_VM_INLINE bool inverse_normal_is_central(double p) { return std::fabs(p - 0.5) <= 0.425; }
 
 // inverse_normal(p) for a central p: the central rational alone.
 H2VTOL_VM_INLINE double inverse_normal_central(double p) {
@@ -166,8 +166,36 @@ H2VTOL_VM_INLINE double inverse_normal_tail(double p) {
   return z;
 }
 
-// Block size of inverse_normal_block's passes: its buffers (4 KiB) stay in L1.
+// Block size of inverse_normal_block's passes: its buffers (2.5 KiB) stay in L1.
 inline constexpr std::size_t kInverseNormalChunk = 256;
+
+// kLaneLists[b]: the lanes (0..7) of the set bits of b in increasing order, one per byte from the
+// lowest, the other bytes 0.
+inline constexpr std::array<std::uint64_t, 256> kLaneLists = [] {
+  std::array<std::uint64_t, 256> lists{};
+  for (unsigned b = 0; b < 256; ++b) {
+    unsigned count = 0;
+    for (unsigned lane = 0; lane < 8; ++lane) {
+      if ((b >> lane) & 1U) lists[b] |= std::uint64_t{lane} << (8 * count++);
+    }
+  }
+  return lists;
+}();
+
+// Eight flag bytes (each 0 or 1) as the bits of one byte, flag k as bit k: on a little-endian
+// machine the multiplication gathers byte k's low bit into bit 56 + k (checked for all 256
+// patterns by the test InverseNormal.BlockLaneBits).
+H2VTOL_VM_INLINE unsigned outside_bits(const std::uint8_t* flags) {
+  if constexpr (std::endian::native == std::endian::little) {
+    std::uint64_t word;
+    std::memcpy(&word, flags, 8);
+    return static_cast<unsigned>((word * 0x0102040810204080ULL) >> 56);
+  } else {
+    unsigned bits = 0;
+    for (unsigned k = 0; k < 8; ++k) bits |= static_cast<unsigned>(flags[k]) << k;
+    return bits;
+  }
+}
 
 }  // namespace detail
 
@@ -198,28 +226,41 @@ inline double inverse_normal_one(double p) {
   return q < 0.0 ? -magnitude : magnitude;
 }
 
-// z[j] = inverse_normal(p[j]) for j < n, the same bits (see THREE FORMS above). z may be p (in
-// place); otherwise the two must not overlap.
+// z[j] = inverse_normal(p[j]) for j < n, the same bits (see THREE FORMS above). p and z must not
+// overlap.
 inline void inverse_normal_block(const double* p, double* z, std::size_t n) {
   using namespace detail;
-  std::uint32_t tail_index[kInverseNormalChunk];
-  double tail[kInverseNormalChunk];
-  for (std::size_t start = 0; start < n; start += kInverseNormalChunk) {
-    const std::size_t m = n - start < kInverseNormalChunk ? n - start : kInverseNormalChunk;
+  constexpr std::size_t kChunk = kInverseNormalChunk;
+  static_assert(kChunk % 8 == 0 && kChunk <= 256, "lane indices are bytes, taken 8 at a time");
+  alignas(8) std::uint8_t outside[kChunk];
+  std::uint8_t tail_index[kChunk + 8];  // + 8: room for the last group's 8-byte store
+  alignas(64) double tail[kChunk];
+  for (std::size_t start = 0; start < n; start += kChunk) {
+    const std::size_t m = n - start < kChunk ? n - start : kChunk;
+    const std::size_t m8 = (m + 7) & ~std::size_t{7};
     const double* pc = p + start;
     double* zc = z + start;
-    // Gather the non-central p first (branch-free: each p is written, the count advanced only for
-    // those outside), so that the central pass may overwrite p when z = p.
-    std::size_t tails = 0;
+    // Every lane as if central (the others are overwritten below), and which are not (1) or are (0).
     for (std::size_t j = 0; j < m; ++j) {
-      const double pj = pc[j];
-      tail_index[tails] = static_cast<std::uint32_t>(j);
-      tail[tails] = pj;
-      tails += inverse_normal_is_central(pj) ? 0 : 1;
+      zc[j] = inverse_normal_central(pc[j]);
+      outside[j] = inverse_normal_is_central(pc[j]) ? 0 : 1;
     }
-    // Every lane as if central (the non-central ones are overwritten below).
-    for (std::size_t j = 0; j < m; ++j) zc[j] = inverse_normal_central(pc[j]);
-    for (std::size_t i = 0; i < tails; ++i) tail[i] = inverse_normal_tail(tail[i]);
+    for (std::size_t j = m; j < m8; ++j) outside[j] = 0;
+    // The indices of the lanes outside, in order, eight lanes at a time: their flags as the bits
+    // of a byte, and that byte's lane list from kLaneLists.
+    std::size_t tails = 0;
+    for (std::size_t g = 0; g < m8; g += 8) {
+      const unsigned bits = outside_bits(outside + g);
+      const std::uint64_t lanes = kLaneLists[bits] + g * 0x0101010101010101ULL;  // no carries
+      std::memcpy(tail_index + tails, &lanes, 8);
+      tails += static_cast<std::size_t>(std::popcount(bits));
+    }
+    // Gathered, padded with p = 1/4 to whole vectors of 8 (no scalar remainder), evaluated,
+    // scattered back.
+    const std::size_t padded = (tails + 7) & ~std::size_t{7};
+    for (std::size_t i = 0; i < tails; ++i) tail[i] = pc[tail_index[i]];
+    for (std::size_t i = tails; i < padded; ++i) tail[i] = 0.25;
+    for (std::size_t i = 0; i < padded; ++i) tail[i] = inverse_normal_tail(tail[i]);
     for (std::size_t i = 0; i < tails; ++i) zc[tail_index[i]] = tail[i];
   }
 }
