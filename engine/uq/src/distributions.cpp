@@ -576,15 +576,6 @@ struct LognormalKernel {
   H2VTOL_VM_INLINE double operator()(double u) const { return finish(vm::inverse_normal_one(u)); }
 };
 
-// c ? a : b through integer masks. GCC 12 sinks the operations that feed a plain select into its
-// arms and then evaluates both arms under masks, so `sqrt(c ? a : b)` became two masked square
-// roots; the bits of a and b selected as integers keep one.
-H2VTOL_VM_INLINE double select_bits(bool c, double a, double b) {
-  const std::uint64_t mask = std::uint64_t{0} - static_cast<std::uint64_t>(c);
-  return std::bit_cast<double>((std::bit_cast<std::uint64_t>(a) & mask) |
-                               (std::bit_cast<std::uint64_t>(b) & ~mask));
-}
-
 // With w = max - min: F(mode) = (mode - min)/w; below the mode F(x) = (x - min)^2 / (w (mode -
 // min)), above it 1 - F(x) = (max - x)^2 / (w (max - mode)).
 struct TriangularKernel {
@@ -593,12 +584,12 @@ struct TriangularKernel {
       : min(d.min), max(d.max), width(d.max - d.min), below(d.mode - d.min),
         above(d.max - d.mode), f_mode((d.mode - d.min) / (d.max - d.min)) {}
   // The root's argument is selected first, then one sqrt taken: the bits of taking both roots
-  // and selecting one.
+  // and selecting one (select_bits, vmath.hpp: a plain select would get a sqrt per arm).
   H2VTOL_VM_INLINE double operator()(double u) const {
     const bool is_lower = u < f_mode;
     const double lower_arg = u * width * below;
     const double upper_arg = (1.0 - u) * width * above;
-    const double root = std::sqrt(select_bits(is_lower, lower_arg, upper_arg));
+    const double root = std::sqrt(vm::detail::select_bits(is_lower, lower_arg, upper_arg));
     const double lower = min + root;
     const double upper = max - root;
     return is_lower ? lower : upper;
@@ -607,12 +598,18 @@ struct TriangularKernel {
 
 // F(x) = 1 - exp(-((x - min)/lambda)^k): x = min + lambda (-ln(1 - u))^(1/k), with
 // -ln(1 - u) = -log1p(-u), which keeps its digits at small u.
+// quantile_block evaluates it in three loops (apply_weibull_kernel): y = -log1p(-u), log y in
+// double-double, then y^(1/k) from it; the operations of vm::pow, so the same bits.
 struct WeibullKernel {
   double min, scale, inv_shape;
   explicit WeibullKernel(const Distribution& d)
       : min(d.min), scale(d.scale), inv_shape(1.0 / d.shape) {}
+  H2VTOL_VM_INLINE double y(double u) const { return -vm::log1p(-u); }
+  H2VTOL_VM_INLINE double finish(double y_value, double log_hi, double log_lo) const {
+    return min + scale * vm::detail::pow_from_log(y_value, inv_shape, log_hi, log_lo);
+  }
   H2VTOL_VM_INLINE double operator()(double u) const {
-    return min + scale * vm::pow(-vm::log1p(-u), inv_shape);
+    return min + scale * vm::pow(y(u), inv_shape);
   }
 };
 
@@ -675,6 +672,22 @@ void apply_normal_kernel(const Kernel kernel, const double* u, double* x, std::s
   }
 }
 
+// Weibull over a block, in chunks, one loop per stage of WeibullKernel: one long dependency chain
+// per lane (log1p, log, exp) is more than the out-of-order core overlaps across lanes, three
+// shorter ones are not (bench_distributions: 8.5 -> 4.3 ns per value).
+void apply_weibull_kernel(const WeibullKernel kernel, const double* u, double* x, std::size_t n) {
+  constexpr std::size_t kChunk = 256;
+  alignas(64) double y[kChunk];
+  alignas(64) double log_hi[kChunk];
+  alignas(64) double log_lo[kChunk];
+  for (std::size_t start = 0; start < n; start += kChunk) {
+    const std::size_t m = n - start < kChunk ? n - start : kChunk;
+    for (std::size_t j = 0; j < m; ++j) y[j] = kernel.y(u[start + j]);
+    for (std::size_t j = 0; j < m; ++j) vm::detail::log_dd(y[j], log_hi[j], log_lo[j]);
+    for (std::size_t j = 0; j < m; ++j) x[start + j] = kernel.finish(y[j], log_hi[j], log_lo[j]);
+  }
+}
+
 }  // namespace
 
 double quantile(const Distribution& d, double u) {
@@ -719,7 +732,7 @@ void quantile_block(const Distribution& d, const double* u, double* x, std::size
     case DistributionKind::beta:
       return apply_kernel(BetaKernel(d), u, x, n);
     case DistributionKind::weibull:
-      return apply_kernel(WeibullKernel(d), u, x, n);
+      return apply_weibull_kernel(WeibullKernel(d), u, x, n);
     case DistributionKind::choice:
       for (std::size_t j = 0; j < n; ++j) x[j] = choice_quantile(d, u[j]);
       return;

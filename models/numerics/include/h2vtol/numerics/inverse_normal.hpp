@@ -94,8 +94,8 @@ H2VTOL_VM_INLINE double inverse_normal(double p) {
   // Tails: r = sqrt(-log(min(p, 1 - p))); in the central region min(p, 1 - p) >= 0.075, so the
   // unused tail value stays finite there (p <= 0 is replaced by 1/2 for the same reason).
   const double one_minus_p = 1.0 - p;
-  const double tail_p = q < 0.0 ? p : one_minus_p;
-  const double r = std::sqrt(-vm::log(tail_p > 0.0 ? tail_p : 0.5));
+  const double tail_p = select_bits(q < 0.0, p, one_minus_p);
+  const double r = std::sqrt(-vm::log(select_bits(tail_p > 0.0, tail_p, 0.5)));
   const Ratio intermediate = as241_intermediate(r);
   const Ratio far = as241_far(r);
   const bool is_central = (q <= 0.425) & (q >= -0.425);
@@ -143,12 +143,18 @@ H2VTOL_VM_INLINE double inverse_normal_central(double p) {
 }
 
 // inverse_normal(p) for a p outside the central region (branch-free): inverse_normal() without
-// its central rational, which it would not select there.
-H2VTOL_VM_INLINE double inverse_normal_tail(double p) {
+// its central rational, which it would not select there, in two stages that a block evaluates as
+// two loops (each dependency chain then short enough for the out-of-order core to overlap
+// lanes): r = sqrt(-log(min(p, 1 - p))), then z from p and r.
+H2VTOL_VM_INLINE double inverse_normal_tail_r(double p) {
   const double q = p - 0.5;
   const double one_minus_p = 1.0 - p;
-  const double tail_p = q < 0.0 ? p : one_minus_p;
-  const double r = std::sqrt(-vm::log(tail_p > 0.0 ? tail_p : 0.5));
+  // select_bits (vmath.hpp): one log, not one per arm.
+  const double tail_p = select_bits(q < 0.0, p, one_minus_p);
+  return std::sqrt(-vm::log(select_bits(tail_p > 0.0, tail_p, 0.5)));
+}
+H2VTOL_VM_INLINE double inverse_normal_tail_z(double p, double r) {
+  const double q = p - 0.5;
   const Ratio intermediate = as241_intermediate(r);
   const Ratio far = as241_far(r);
   const bool is_far = r > 5.0;
@@ -164,6 +170,9 @@ H2VTOL_VM_INLINE double inverse_normal_tail(double p) {
   z = below_one ? z : kInf;
   z = not_nan ? z : kNaN;
   return z;
+}
+H2VTOL_VM_INLINE double inverse_normal_tail(double p) {
+  return inverse_normal_tail_z(p, inverse_normal_tail_r(p));
 }
 
 // Block size of inverse_normal_block's passes: its buffers (2.5 KiB) stay in L1.
@@ -235,6 +244,7 @@ inline void inverse_normal_block(const double* p, double* z, std::size_t n) {
   alignas(8) std::uint8_t outside[kChunk];
   std::uint8_t tail_index[kChunk + 8];  // + 8: room for the last group's 8-byte store
   alignas(64) double tail[kChunk];
+  alignas(64) double tail_r[kChunk];
   for (std::size_t start = 0; start < n; start += kChunk) {
     const std::size_t m = n - start < kChunk ? n - start : kChunk;
     const std::size_t m8 = (m + 7) & ~std::size_t{7};
@@ -260,7 +270,8 @@ inline void inverse_normal_block(const double* p, double* z, std::size_t n) {
     const std::size_t padded = (tails + 7) & ~std::size_t{7};
     for (std::size_t i = 0; i < tails; ++i) tail[i] = pc[tail_index[i]];
     for (std::size_t i = tails; i < padded; ++i) tail[i] = 0.25;
-    for (std::size_t i = 0; i < padded; ++i) tail[i] = inverse_normal_tail(tail[i]);
+    for (std::size_t i = 0; i < padded; ++i) tail_r[i] = inverse_normal_tail_r(tail[i]);
+    for (std::size_t i = 0; i < padded; ++i) tail[i] = inverse_normal_tail_z(tail[i], tail_r[i]);
     for (std::size_t i = 0; i < tails; ++i) zc[tail_index[i]] = tail[i];
   }
 }

@@ -91,6 +91,15 @@ inline constexpr std::uint64_t kMantissaMask = 0x000fffffffffffffULL;
 H2VTOL_VM_INLINE double as_double(std::uint64_t b) { return std::bit_cast<double>(b); }
 H2VTOL_VM_INLINE std::uint64_t as_bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 
+// c ? a : b through integer masks, the same value. GCC 12 duplicates an operation applied to a
+// plain select's result into the select's arms (f(c ? a : b) becomes c ? f(a) : f(b)), which a
+// vectorised loop then evaluates both of under masks: sqrt(c ? a : b) costs two square roots, and
+// log(c ? a : b) two logarithms. Selecting the bits as integers keeps one.
+H2VTOL_VM_INLINE double select_bits(bool c, double a, double b) {
+  const std::uint64_t mask = std::uint64_t{0} - static_cast<std::uint64_t>(c);
+  return as_double((as_bits(a) & mask) | (as_bits(b) & ~mask));
+}
+
 // x = 2^k m, m in [sqrt(2)/2, sqrt(2)), for a positive normal finite x: returns m, sets k (as a
 // double). Adding 1 - sqrt(1/2) (in bits) carries into the exponent exactly when m >= sqrt(2).
 struct Reduced {
@@ -270,11 +279,11 @@ H2VTOL_VM_INLINE void log_dd(double x, double& hi, double& lo) {
 
 }  // namespace detail
 
-// x^y for x > 0 (exp of y log x in double-double). Domain and accuracy: see the top of this file.
-H2VTOL_VM_INLINE double pow(double x, double y) {
-  using namespace detail;
-  double l_hi, l_lo;
-  log_dd(x, l_hi, l_lo);
+namespace detail {
+
+// pow(x, y) given log x = l_hi + l_lo from log_dd(x): its second half, so that a block can
+// evaluate the two halves as two loops (see pow_block).
+H2VTOL_VM_INLINE double pow_from_log(double x, double y, double l_hi, double l_lo) {
   double p_hi, p_lo;
   two_prod(y, l_hi, p_hi, p_lo);
   p_lo += y * l_lo;
@@ -287,6 +296,16 @@ H2VTOL_VM_INLINE double pow(double x, double y) {
   const double at_zero = y_positive ? 0.0 : kInf;
   result = zero ? at_zero : result;
   return result;
+}
+
+}  // namespace detail
+
+// x^y for x > 0 (exp of y log x in double-double). Domain and accuracy: see the top of this file.
+H2VTOL_VM_INLINE double pow(double x, double y) {
+  using namespace detail;
+  double l_hi, l_lo;
+  log_dd(x, l_hi, l_lo);
+  return pow_from_log(x, y, l_hi, l_lo);
 }
 
 }  // namespace h2vtol::vm
