@@ -273,6 +273,79 @@ TEST(InverseNormal, Monotone) {
   }
 }
 
+// p over (0, 1) and beyond for the three forms of Phi^-1: random p in (0, 1) (four in five), the
+// tails 2^-k and 1 - 2^-k, subnormals, the seams with their neighbours, 0, 1, outside and NaN,
+// mixed into every block.
+std::vector<double> mixed_p(std::size_t n, std::mt19937_64& g) {
+  std::vector<double> specials = {0.0, -0.0, 1.0, -1.0, 2.0, kInf, -kInf,
+                                  std::numeric_limits<double>::quiet_NaN(),
+                                  std::numeric_limits<double>::denorm_min(), 1e-310, 1e-300,
+                                  0x1p-53, std::exp(-25.0), 1.0 - std::exp(-25.0), 0.075, 0.925};
+  for (std::size_t i = 0, m = specials.size(); i < m; ++i) {
+    specials.push_back(std::nextafter(specials[i], 0.0));
+    specials.push_back(std::nextafter(specials[i], 1.0));
+  }
+  std::vector<double> p(n);
+  for (double& v : p) {
+    const std::uint64_t r = g();
+    switch (r % 10) {
+      case 0:
+        v = std::ldexp(1.0, -static_cast<int>(1 + (r >> 8) % 1074));
+        break;
+      case 1:
+        v = 1.0 - std::ldexp(1.0, -static_cast<int>(1 + (r >> 8) % 53));
+        break;
+      case 2:
+        v = specials[(r >> 8) % specials.size()];
+        break;
+      default:
+        v = (static_cast<double>(r >> 11) + 0.5) * 0x1.0p-53;
+    }
+  }
+  return p;
+}
+
+TEST(InverseNormal, BlockLaneBits) {
+  // The byte lists and the flag gathering of inverse_normal_block, for all 256 patterns.
+  for (unsigned bits = 0; bits < 256; ++bits) {
+    std::uint8_t flags[8];
+    for (unsigned k = 0; k < 8; ++k) flags[k] = static_cast<std::uint8_t>((bits >> k) & 1U);
+    EXPECT_EQ(vm::detail::outside_bits(flags), bits);
+    const std::uint64_t lanes = vm::detail::kLaneLists[bits];
+    unsigned count = 0;
+    for (unsigned lane = 0; lane < 8; ++lane) {
+      if ((bits >> lane) & 1U) {
+        EXPECT_EQ((lanes >> (8 * count)) & 0xffU, lane) << bits;
+        ++count;
+      }
+    }
+    for (unsigned k = count; k < 8; ++k) EXPECT_EQ((lanes >> (8 * k)) & 0xffU, 0U) << bits;
+  }
+}
+
+// inverse_normal_one (branches) and inverse_normal_block (two passes) give the bits of the
+// branch-free inverse_normal, at every block size around the vector width and the chunk, for
+// blocks that mix central p with tails and values outside (0, 1).
+TEST(InverseNormal, ThreeFormsSameBits) {
+  std::mt19937_64 g(42);
+  const std::size_t chunk = vm::detail::kInverseNormalChunk;
+  for (std::size_t n : {std::size_t{1}, std::size_t{7}, std::size_t{8}, std::size_t{9},
+                        chunk - 1, chunk, chunk + 1, std::size_t{1000}, std::size_t{4096}}) {
+    for (int round = 0; round < 20; ++round) {
+      const std::vector<double> p = mixed_p(n, g);
+      std::vector<double> z(n, -1.0);
+      vm::inverse_normal_block(p.data(), z.data(), n);
+      for (std::size_t j = 0; j < n; ++j) {
+        const auto expected = std::bit_cast<std::uint64_t>(vm::inverse_normal(p[j]));
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(vm::inverse_normal_one(p[j])), expected)
+            << "one, p = " << p[j];
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(z[j]), expected)
+            << "block n = " << n << " j = " << j << " p = " << p[j];
+      }
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // quantile() against Boost.Math, every continuous kind
 // ---------------------------------------------------------------------------------------------
@@ -588,9 +661,17 @@ TEST(QuantileBlock, BitIdenticalToQuantile) {
   }
   std::mt19937_64 g(20250613);
   for (const auto& [name, d] : every_kind()) {
-    for (std::size_t n : {std::size_t{1}, std::size_t{3}, std::size_t{1000}, std::size_t{4096}}) {
+    // Around the vector width (8) and the inverse normal's chunk (256); every fourth u from the
+    // tails, so that blocks mix central and tail lanes.
+    for (std::size_t n : {std::size_t{1}, std::size_t{3}, std::size_t{7}, std::size_t{8},
+                          std::size_t{9}, std::size_t{255}, std::size_t{257}, std::size_t{1000},
+                          std::size_t{4096}}) {
       std::vector<double> u(n + 1);
       for (double& v : u) v = open_unit(g);
+      for (std::size_t j = 3; j < u.size(); j += 4) {
+        const double tail = std::ldexp(1.0, -static_cast<int>(1 + g() % 1074));
+        u[j] = g() % 2 == 0 ? tail : 1.0 - std::max(tail, 0x1p-53);
+      }
       for (std::size_t i = 0; i < edges.size() && i < n; ++i) u[(i * 37) % n] = edges[i];
       // Unaligned too: the block starts one element into the array.
       for (std::size_t offset : {std::size_t{0}, std::size_t{1}}) {

@@ -127,9 +127,10 @@ H2VTOL_VM_INLINE double inverse_normal(double p) {
 // so it returns the same bits. inverse_normal_block() is the form for arrays: it evaluates the
 // central rational alone for every p (vectorised, one division per lane), gathers the p outside
 // the central region (15 % of uniform p; the tails, p <= 0, p >= 1 and NaN) into a small
-// contiguous buffer, evaluates the tail form there (vectorised too) and scatters the values back:
-// per p the same operations as inverse_normal(), hence the same bits, at about a third of the cost
-// for uniform p (bench_distributions: BM_QuantileBlock normal).
+// contiguous buffer, evaluates the tail form there (vectorised too, in two loops) and scatters the
+// values back: per p the same operations as inverse_normal(), hence the same bits, at about a fifth
+// of the cost of a loop of inverse_normal() for uniform p (bench_distributions, BM_QuantileBlock
+// normal: 6.3 -> 1.3 ns per value on the AVX-512 build machine).
 
 namespace detail {
 
