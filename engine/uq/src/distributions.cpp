@@ -4,8 +4,9 @@
 // second), so it allocates nothing and throws nothing. Its continuous kinds are written with the
 // branch-free functions of h2vtol/numerics/vmath.hpp and inverse_normal.hpp (AS 241 for Phi^-1,
 // about 1e-16 relative; log, log1p, exp, pow within 1 ulp), one inline kernel per kind that
-// quantile() calls once and quantile_block() calls in a loop, which GCC vectorises: the two give
-// the same bits. Boost.Math (with a policy that neither throws nor promotes double to long
+// quantile() calls once and quantile_block() calls in loops, which GCC vectorises (for the normal
+// kinds and weibull in stages over chunks; Phi^-1 as vm::inverse_normal_one in quantile() and
+// vm::inverse_normal_block in quantile_block()): the two give the same bits. Boost.Math (with a policy that neither throws nor promotes double to long
 // double) remains for what prepare(), cdf() and the beta table need. Everything that can be
 // precomputed is done once in prepare().
 #include "h2vtol/engine/uq/distributions.hpp"

@@ -55,9 +55,10 @@ void prepare(Distribution& d, const std::string& field);
 double quantile(const Distribution& d, double u);
 
 // The quantiles of a block: x[j] = quantile(d, u[j]) for j < n, the same bits as the scalar
-// function for every j (the same inline kernel per kind, the switch outside the loop). The loop is
-// vectorised for uniform, normal, truncated_normal, lognormal, triangular and weibull
-// (beta and choice run the same kernels one u at a time). x may be u (in place); otherwise the two must not overlap.
+// function for every j (the same IEEE operations per u, the switch outside the loops). The loops
+// are vectorised for uniform, normal, truncated_normal, lognormal, triangular and weibull, the
+// normal kinds and weibull in stages over chunks of the block (distributions.cpp); beta and choice
+// run their kernels one u at a time. x may be u (in place); otherwise the two must not overlap.
 void quantile_block(const Distribution& d, const double* u, double* x, std::size_t n);
 
 // Analytic moments (for tests, nominal values and reports).
