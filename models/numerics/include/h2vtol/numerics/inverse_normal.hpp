@@ -17,7 +17,12 @@
 // p >= 1 +inf, NaN NaN. Accuracy against Boost.Math's quantile(normal) (the test
 // InverseNormal.MatchesBoost, tests/engine/test_inverse_cdf.cpp): see the measured maximum
 // relative error stated there.
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
 
 #include "h2vtol/numerics/vmath.hpp"
 
@@ -89,8 +94,8 @@ H2VTOL_VM_INLINE double inverse_normal(double p) {
   // Tails: r = sqrt(-log(min(p, 1 - p))); in the central region min(p, 1 - p) >= 0.075, so the
   // unused tail value stays finite there (p <= 0 is replaced by 1/2 for the same reason).
   const double one_minus_p = 1.0 - p;
-  const double tail_p = q < 0.0 ? p : one_minus_p;
-  const double r = std::sqrt(-vm::log(tail_p > 0.0 ? tail_p : 0.5));
+  const double tail_p = select_bits(q < 0.0, p, one_minus_p);
+  const double r = std::sqrt(-vm::log(select_bits(tail_p > 0.0, tail_p, 0.5)));
   const Ratio intermediate = as241_intermediate(r);
   const Ratio far = as241_far(r);
   const bool is_central = (q <= 0.425) & (q >= -0.425);
@@ -112,6 +117,164 @@ H2VTOL_VM_INLINE double inverse_normal(double p) {
   z = below_one ? z : kInf;
   z = not_nan ? z : kNaN;
   return z;
+}
+
+
+// THREE FORMS, THE SAME BITS. inverse_normal() above is the branch-free form for vector lanes.
+// inverse_normal_one() is the form for one value: it branches to the one region p lies in and
+// evaluates only that region's rational (and the log and sqrt only in the tails), with the same
+// IEEE operations in the same order as inverse_normal() performs for that p, seam bound included,
+// so it returns the same bits. inverse_normal_block() is the form for arrays: it evaluates the
+// central rational alone for every p (vectorised, one division per lane), gathers the p outside
+// the central region (15 % of uniform p; the tails, p <= 0, p >= 1 and NaN) into a small
+// contiguous buffer, evaluates the tail form there (vectorised too, in two loops) and scatters the
+// values back: per p the same operations as inverse_normal(), hence the same bits, at about a fifth
+// of the cost of a loop of inverse_normal() for uniform p (bench_distributions, BM_QuantileBlock
+// normal: 6.3 -> 1.3 ns per value on the AVX-512 build machine).
+
+namespace detail {
+
+// The central region of AS 241, |p - 1/2| <= 0.425 (false for a NaN).
+H2VTOL_VM_INLINE bool inverse_normal_is_central(double p) { return std::fabs(p - 0.5) <= 0.425; }
+
+// inverse_normal(p) for a central p: the central rational alone.
+H2VTOL_VM_INLINE double inverse_normal_central(double p) {
+  const Ratio central = as241_central(p - 0.5);
+  return central.num / central.den;
+}
+
+// inverse_normal(p) for a p outside the central region (branch-free): inverse_normal() without
+// its central rational, which it would not select there, in two stages that a block evaluates as
+// two loops (each dependency chain then short enough for the out-of-order core to overlap
+// lanes): r = sqrt(-log(min(p, 1 - p))), then z from p and r.
+H2VTOL_VM_INLINE double inverse_normal_tail_r(double p) {
+  const double q = p - 0.5;
+  const double one_minus_p = 1.0 - p;
+  // select_bits (vmath.hpp): one log, not one per arm.
+  const double tail_p = select_bits(q < 0.0, p, one_minus_p);
+  return std::sqrt(-vm::log(select_bits(tail_p > 0.0, tail_p, 0.5)));
+}
+H2VTOL_VM_INLINE double inverse_normal_tail_z(double p, double r) {
+  const double q = p - 0.5;
+  const Ratio intermediate = as241_intermediate(r);
+  const Ratio far = as241_far(r);
+  const bool is_far = r > 5.0;
+  const double num = is_far ? far.num : intermediate.num;
+  const double den = is_far ? far.den : intermediate.den;
+  const double ratio = num / den;
+  const double seam = is_far ? kFarSeam : kCentralSeam;
+  const double magnitude = ratio > seam ? ratio : seam;
+  const double minus_magnitude = -magnitude;
+  double z = q < 0.0 ? minus_magnitude : magnitude;
+  const bool positive = p > 0.0, below_one = p < 1.0, not_nan = p == p;
+  z = positive ? z : -kInf;
+  z = below_one ? z : kInf;
+  z = not_nan ? z : kNaN;
+  return z;
+}
+H2VTOL_VM_INLINE double inverse_normal_tail(double p) {
+  return inverse_normal_tail_z(p, inverse_normal_tail_r(p));
+}
+
+// Block size of inverse_normal_block's passes: its buffers (2.5 KiB) stay in L1.
+inline constexpr std::size_t kInverseNormalChunk = 256;
+
+// kLaneLists[b]: the lanes (0..7) of the set bits of b in increasing order, one per byte from the
+// lowest, the other bytes 0.
+inline constexpr std::array<std::uint64_t, 256> kLaneLists = [] {
+  std::array<std::uint64_t, 256> lists{};
+  for (unsigned b = 0; b < 256; ++b) {
+    unsigned count = 0;
+    for (unsigned lane = 0; lane < 8; ++lane) {
+      if ((b >> lane) & 1U) lists[b] |= std::uint64_t{lane} << (8 * count++);
+    }
+  }
+  return lists;
+}();
+
+// Eight flag bytes (each 0 or 1) as the bits of one byte, flag k as bit k: on a little-endian
+// machine the multiplication gathers byte k's low bit into bit 56 + k (checked for all 256
+// patterns by the test InverseNormal.BlockLaneBits).
+H2VTOL_VM_INLINE unsigned outside_bits(const std::uint8_t* flags) {
+  if constexpr (std::endian::native == std::endian::little) {
+    std::uint64_t word;
+    std::memcpy(&word, flags, 8);
+    return static_cast<unsigned>((word * 0x0102040810204080ULL) >> 56);
+  } else {
+    unsigned bits = 0;
+    for (unsigned k = 0; k < 8; ++k) bits |= static_cast<unsigned>(flags[k]) << k;
+    return bits;
+  }
+}
+
+}  // namespace detail
+
+// inverse_normal(p) for one p, with branches (see THREE FORMS above).
+inline double inverse_normal_one(double p) {
+  using namespace detail;
+  const double q = p - 0.5;
+  if ((q <= 0.425) & (q >= -0.425)) {
+    const Ratio central = as241_central(q);
+    return central.num / central.den;
+  }
+  if (!(p > 0.0)) return p == p ? -kInf : kNaN;
+  if (!(p < 1.0)) return kInf;
+  // 0 < p < 1 outside the central region: min(p, 1 - p) > 0, so the guard against log(0) of
+  // inverse_normal() is a no-op here.
+  const double tail_p = q < 0.0 ? p : 1.0 - p;
+  const double r = std::sqrt(-vm::log(tail_p));
+  double magnitude;
+  if (r > 5.0) {
+    const Ratio far = as241_far(r);
+    const double ratio = far.num / far.den;
+    magnitude = ratio > kFarSeam ? ratio : kFarSeam;
+  } else {
+    const Ratio intermediate = as241_intermediate(r);
+    const double ratio = intermediate.num / intermediate.den;
+    magnitude = ratio > kCentralSeam ? ratio : kCentralSeam;
+  }
+  return q < 0.0 ? -magnitude : magnitude;
+}
+
+// z[j] = inverse_normal(p[j]) for j < n, the same bits (see THREE FORMS above). p and z must not
+// overlap.
+inline void inverse_normal_block(const double* p, double* z, std::size_t n) {
+  using namespace detail;
+  constexpr std::size_t kChunk = kInverseNormalChunk;
+  static_assert(kChunk % 8 == 0 && kChunk <= 256, "lane indices are bytes, taken 8 at a time");
+  alignas(8) std::uint8_t outside[kChunk];
+  std::uint8_t tail_index[kChunk + 8];  // + 8: room for the last group's 8-byte store
+  alignas(64) double tail[kChunk];
+  alignas(64) double tail_r[kChunk];
+  for (std::size_t start = 0; start < n; start += kChunk) {
+    const std::size_t m = n - start < kChunk ? n - start : kChunk;
+    const std::size_t m8 = (m + 7) & ~std::size_t{7};
+    const double* pc = p + start;
+    double* zc = z + start;
+    // Every lane as if central (the others are overwritten below), and which are not (1) or are (0).
+    for (std::size_t j = 0; j < m; ++j) {
+      zc[j] = inverse_normal_central(pc[j]);
+      outside[j] = inverse_normal_is_central(pc[j]) ? 0 : 1;
+    }
+    for (std::size_t j = m; j < m8; ++j) outside[j] = 0;
+    // The indices of the lanes outside, in order, eight lanes at a time: their flags as the bits
+    // of a byte, and that byte's lane list from kLaneLists.
+    std::size_t tails = 0;
+    for (std::size_t g = 0; g < m8; g += 8) {
+      const unsigned bits = outside_bits(outside + g);
+      const std::uint64_t lanes = kLaneLists[bits] + g * 0x0101010101010101ULL;  // no carries
+      std::memcpy(tail_index + tails, &lanes, 8);
+      tails += static_cast<std::size_t>(std::popcount(bits));
+    }
+    // Gathered, padded with p = 1/4 to whole vectors of 8 (no scalar remainder), evaluated,
+    // scattered back.
+    const std::size_t padded = (tails + 7) & ~std::size_t{7};
+    for (std::size_t i = 0; i < tails; ++i) tail[i] = pc[tail_index[i]];
+    for (std::size_t i = tails; i < padded; ++i) tail[i] = 0.25;
+    for (std::size_t i = 0; i < padded; ++i) tail_r[i] = inverse_normal_tail_r(tail[i]);
+    for (std::size_t i = 0; i < padded; ++i) tail[i] = inverse_normal_tail_z(tail[i], tail_r[i]);
+    for (std::size_t i = 0; i < tails; ++i) zc[tail_index[i]] = tail[i];
+  }
 }
 
 }  // namespace h2vtol::vm
