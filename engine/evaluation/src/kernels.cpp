@@ -328,10 +328,18 @@ void ReliabilityKernel::evaluate_block(uint64_t first, uint64_t n, double* input
       const double* point = points_->data() + (first + j) * static_cast<uint64_t>(d);
       for (int k = 0; k < d; ++k) inputs[static_cast<size_t>(k) * stride + j] = point[k];
     }
-  } else {
-    sampler_->draw_block(first, n, inputs, stride);
+    batch_->evaluate(inputs, stride, n, outputs, status, failures, limit_state);
+    return;
   }
-  batch_->evaluate(inputs, stride, n, outputs, status, failures, limit_state);
+  // Drawn and flown in slices, so that a slice's columns are still in the core's caches when
+  // the mission reads them (draw_block gives the same bits at any slicing).
+  constexpr uint64_t kSlice = 512;
+  for (uint64_t s = 0; s < n; s += kSlice) {
+    const uint64_t m = std::min(kSlice, n - s);
+    sampler_->draw_block(first + s, m, inputs + s, stride);
+    batch_->evaluate(inputs + s, stride, m, outputs + s, status + s, failures + s,
+                     limit_state ? limit_state + s : nullptr);
+  }
 }
 
 SampleOutcome ReliabilityKernel::evaluate(uint64_t index, double* inputs, double* outputs) const {
