@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <utility>
 
 #include "h2vtol/engine/evaluation/design_space_batch.hpp"
 #include "h2vtol/engine/uq/statistics.hpp"
@@ -13,7 +14,6 @@
 namespace h2vtol {
 namespace {
 
-constexpr uint64_t kStreamInner = 4;
 constexpr uint64_t kStreamTurbulence = 5;  // transition: the Dryden seed of sample i
 
 std::vector<OutputColumn> mission_outputs() {
@@ -234,14 +234,18 @@ class NestedKernel final : public SampleKernel {
   SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override {
     outer_->draw(index, inputs);
     ModelParams p = study_;
-    const SampleResult r = outer_->apply(inputs, p) ? size_design(p, air_of(p)) : out_of_range_sample();
+    SizingResult sizing;
+    const SampleResult r =
+        outer_->apply(inputs, p) ? size_design(p, air_of(p), &sizing) : out_of_range_sample();
     copy_outputs(r, kOutputCount, outputs);
     const SampleOutcome o = outcome_of(r);
     const uint64_t inner = static_cast<uint64_t>(study_.run.inner_samples);
     uint64_t ok = 0;
     uint64_t failed[kFailureBitCount] = {};
     if (flown(r.status)) {
-      NominalDesign design{p, {}, r.outputs[static_cast<int>(Output::hydrogen_loaded_kg)]};
+      // The design as sized (its components: stack rating, battery, motors, tank volume).
+      const NominalDesign design{p, std::move(sizing),
+                                 r.outputs[static_cast<int>(Output::hydrogen_loaded_kg)]};
       const StudySampler sampler(study_, flight_fields_, inner,
                                  stream_key(seed_, kStreamInner, index), 1);
       std::string why;
@@ -372,10 +376,18 @@ void ReliabilityKernel::evaluate_block(uint64_t first, uint64_t n, double* input
       const double* point = points_->data() + (first + j) * static_cast<uint64_t>(d);
       for (int k = 0; k < d; ++k) inputs[static_cast<size_t>(k) * stride + j] = point[k];
     }
-  } else {
-    sampler_->draw_block(first, n, inputs, stride);
+    batch_->evaluate(inputs, stride, n, outputs, status, failures, limit_state);
+    return;
   }
-  batch_->evaluate(inputs, stride, n, outputs, status, failures, limit_state);
+  // Drawn and flown in slices, so that a slice's columns are still in the core's caches when
+  // the mission reads them (draw_block gives the same bits at any slicing).
+  constexpr uint64_t kSlice = 512;
+  for (uint64_t s = 0; s < n; s += kSlice) {
+    const uint64_t m = std::min(kSlice, n - s);
+    sampler_->draw_block(first + s, m, inputs + s, stride);
+    batch_->evaluate(inputs + s, stride, m, outputs + s, status + s, failures + s,
+                     limit_state ? limit_state + s : nullptr);
+  }
 }
 
 SampleOutcome ReliabilityKernel::evaluate(uint64_t index, double* inputs, double* outputs) const {

@@ -65,9 +65,14 @@ void Moments::merge(const Moments& other) {
 Moments moments_of(const double* x, size_t n) {
   Moments m;
   if (n == 0) return m;
-  constexpr size_t kLanes = 8;
-  auto combine = [](const double* a) {
+  // 32 partial sums: four independent vector chains of eight, so the adds' latency does not
+  // set the pace; combined pairwise in a fixed tree.
+  constexpr size_t kLanes = 32;
+  auto combine8 = [](const double* a) {
     return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
+  };
+  auto combine = [&](const double* a) {
+    return (combine8(a) + combine8(a + 8)) + (combine8(a + 16) + combine8(a + 24));
   };
   double sum[kLanes] = {};
   double lo[kLanes], hi[kLanes];
@@ -218,13 +223,18 @@ void QuantileSketch::Store::merge(const Store& other) {
   // Only the other store's counted keys [first, last].
   if (other.first > other.last) return;
   cover(other.first, other.last);
-  for (int64_t k = other.first; k <= other.last; ++k) {
-    const uint64_t c = other.counts[static_cast<size_t>(k - other.lo)];
-    if (c == 0) continue;
-    const int64_t key = std::max<int64_t>(k, lo);
-    counts[static_cast<size_t>(key - lo)] += c;
-    counted(key);
+  // Keys below this store's range fold into its lowest bucket; the rest add bucket by bucket
+  // (a loop GCC vectorises). The counted range grows to the other's, folded.
+  int64_t k = other.first;
+  for (; k < lo && k <= other.last; ++k) counts[0] += other.counts[static_cast<size_t>(k - other.lo)];
+  if (k <= other.last) {
+    const uint64_t* from = other.counts.data() + (k - other.lo);
+    uint64_t* to = counts.data() + (k - lo);
+    const int64_t m = other.last - k + 1;
+    for (int64_t i = 0; i < m; ++i) to[i] += from[i];
   }
+  counted(std::max(other.first, lo));
+  counted(other.last);
 }
 
 // Ignores NaN and +-inf (callers never pass them; they would have no bucket and no order).
@@ -250,41 +260,124 @@ void QuantileSketch::add(double x) {
   ++count_;
 }
 
-void QuantileSketch::add_block(const double* x, size_t n) {
-  // Pass 1 (vectorised): the range of the magnitudes of each sign, the zeros, the extremes;
-  // a value that is not finite sends the block through add() (it is skipped there).
-  int64_t pos_lo = INT64_MAX, pos_hi = -1, neg_lo = INT64_MAX, neg_hi = -1;
-  uint64_t bad = 0;
-  for (size_t j = 0; j < n; ++j) {
-    const uint64_t bits = std::bit_cast<uint64_t>(x[j]);
-    bad += (bits & kExponentMask) == kExponentMask ? 1 : 0;
-    const int64_t mag = static_cast<int64_t>((bits & ~kSignBit) >> kDropBits);
-    const bool negative = (bits & kSignBit) != 0 && mag != 0;
-    const bool positive = (bits & kSignBit) == 0 && mag != 0;
-    pos_lo = positive && mag < pos_lo ? mag : pos_lo;
-    pos_hi = positive && mag > pos_hi ? mag : pos_hi;
-    neg_lo = negative && mag < neg_lo ? mag : neg_lo;
-    neg_hi = negative && mag > neg_hi ? mag : neg_hi;
+// Counts keys [k_lo, k_hi] (k_lo >= lo, inside the store) of the block's magnitudes, each folded
+// up to at least k_lo (keys below the store's range count in its lowest bucket). A narrow range
+// is counted in four interleaved histograms of 32-bit counts, so that runs of equal keys (a
+// narrow output's values share a few buckets) do not wait on each other's increments.
+void QuantileSketch::Store::count_magnitudes(const double* x, size_t n, int64_t k_lo,
+                                             int64_t k_hi) {
+  const int64_t width = k_hi - k_lo + 1;
+  uint64_t* base = counts.data() + (k_lo - lo);
+  if (width == 1) {
+    base[0] += n;
+    return;
   }
-  if (bad != 0 || n == 0) {
+  constexpr int64_t kNarrow = 1024;
+  constexpr size_t kStep = 4096;  // keys staged per pass (8 KiB of uint16)
+  if (width > kNarrow) {
+    for (size_t j = 0; j < n; ++j) {
+      const int64_t mag = static_cast<int64_t>((std::bit_cast<uint64_t>(x[j]) & ~kSignBit) >> kDropBits);
+      ++base[(mag > k_lo ? mag : k_lo) - k_lo];
+    }
+    return;
+  }
+  uint32_t hist[4][kNarrow];
+  for (auto& h : hist) std::fill(h, h + width, uint32_t{0});
+  uint16_t keys[kStep];
+  for (size_t start = 0; start < n; start += kStep) {
+    const size_t m = std::min(kStep, n - start);
+    const double* y = x + start;
+    for (size_t j = 0; j < m; ++j) {  // vectorised
+      const int64_t mag = static_cast<int64_t>((std::bit_cast<uint64_t>(y[j]) & ~kSignBit) >> kDropBits);
+      keys[j] = static_cast<uint16_t>((mag > k_lo ? mag : k_lo) - k_lo);
+    }
+    size_t j = 0;
+    for (; j + 4 <= m; j += 4) {
+      ++hist[0][keys[j]];
+      ++hist[1][keys[j + 1]];
+      ++hist[2][keys[j + 2]];
+      ++hist[3][keys[j + 3]];
+    }
+    for (; j < m; ++j) ++hist[0][keys[j]];
+    // 32-bit counts hold at most kStep increments each per pass: folded into the store.
+    for (int64_t k = 0; k < width; ++k) {
+      base[k] += static_cast<uint64_t>(hist[0][k]) + hist[1][k] + hist[2][k] + hist[3][k];
+      hist[0][k] = hist[1][k] = hist[2][k] = hist[3][k] = 0;
+    }
+  }
+}
+
+void QuantileSketch::add_block(const double* x, size_t n) {
+  if (n == 0) return;
+  // Pass 1 (vectorised): the range of the magnitudes of each sign, the zeros, the values that
+  // are not finite (they send the block through add(), which skips them).
+  // Written with masks (all ones or zero) rather than conditions, so that GCC vectorises it: a
+  // key that is not of the sign takes INT64_MAX for the smallest and 0 for the largest (keys of
+  // nonzero magnitudes are >= 1, so a largest key of 0 means none of that sign).
+  int64_t pos_lo = INT64_MAX, pos_hi = 0, neg_lo = INT64_MAX, neg_hi = 0;
+  int64_t bad = 0, zeros = 0, plus_zeros = 0, minus_zeros = 0;
+  int64_t lo_key = INT64_MAX, hi_key = INT64_MIN;
+  for (size_t j = 0; j < n; ++j) {
+    const int64_t bits = std::bit_cast<int64_t>(x[j]);
+    const int64_t mag = (bits & INT64_MAX) >> kDropBits;
+    const int64_t negative_sign = bits >> 63;                // -1 for a negative sign, else 0
+    const int64_t zero = -static_cast<int64_t>(mag == 0);   // -1 for the zero bucket
+    const int64_t exponent = bits & static_cast<int64_t>(kExponentMask);
+    bad += static_cast<int64_t>(exponent == static_cast<int64_t>(kExponentMask));
+    zeros -= zero;
+    plus_zeros += static_cast<int64_t>(bits == 0);
+    minus_zeros += static_cast<int64_t>(bits == INT64_MIN);
+    const int64_t is_positive = ~(negative_sign | zero), is_negative = negative_sign & ~zero;
+    const int64_t p_lo = mag | (~is_positive & INT64_MAX), n_lo = mag | (~is_negative & INT64_MAX);
+    const int64_t p_hi = mag & is_positive, n_hi = mag & is_negative;
+    // The value's order as an integer: IEEE-754 orders doubles of one sign like their magnitude
+    // bits, so the bits with the sign applied order all finite doubles (+0 and -0 both 0).
+    const int64_t ordered = ((bits & INT64_MAX) ^ negative_sign) - negative_sign;
+    lo_key = ordered < lo_key ? ordered : lo_key;
+    hi_key = ordered > hi_key ? ordered : hi_key;
+    pos_lo = p_lo < pos_lo ? p_lo : pos_lo;
+    pos_hi = p_hi > pos_hi ? p_hi : pos_hi;
+    neg_lo = n_lo < neg_lo ? n_lo : neg_lo;
+    neg_hi = n_hi > neg_hi ? n_hi : neg_hi;
+  }
+  if (pos_hi == 0) pos_hi = -1;  // none: as the stores' code below expects
+  if (neg_hi == 0) neg_hi = -1;
+  if (bad != 0) {
     for (size_t j = 0; j < n; ++j) add(x[j]);
     return;
   }
+  // The extremes from their order keys; a zero extreme has the sign of the zeros present. With
+  // both +0 and -0 in the block, the sequential scan of add() (v < lo ? v : lo keeps the first of
+  // equal values) decides which: the block is scanned again in order.
+  auto value_of = [&](int64_t key) {
+    if (key > 0) return std::bit_cast<double>(key);
+    if (key < 0) return -std::bit_cast<double>(-key);
+    return plus_zeros > 0 ? 0.0 : -0.0;
+  };
+  double lo = value_of(lo_key), hi = value_of(hi_key);
+  if (plus_zeros > 0 && minus_zeros > 0 && (lo_key == 0 || hi_key == 0)) {
+    lo = hi = x[0];
+    for (size_t j = 1; j < n; ++j) {
+      lo = x[j] < lo ? x[j] : lo;
+      hi = hi < x[j] ? x[j] : hi;
+    }
+  }
+  zeros_ += static_cast<uint64_t>(zeros);
   if (pos_hi >= 0) positive_.cover(pos_lo, pos_hi);
   if (neg_hi >= 0) negative_.cover(neg_lo, neg_hi);
-  // Pass 2: count (a magnitude folded below the kept range counts in the lowest bucket).
-  double lo = x[0], hi = x[0];
-  for (size_t j = 0; j < n; ++j) {
-    const uint64_t bits = std::bit_cast<uint64_t>(x[j]);
-    const int64_t mag = static_cast<int64_t>((bits & ~kSignBit) >> kDropBits);
-    if (mag == 0) {
-      ++zeros_;
-    } else {
+  // Pass 2: count. One sign without zeros (the usual output) goes straight to its store.
+  if (neg_hi < 0 && zeros == 0) {
+    positive_.count_magnitudes(x, n, std::max(pos_lo, positive_.lo), pos_hi);
+  } else if (pos_hi < 0 && zeros == 0) {
+    negative_.count_magnitudes(x, n, std::max(neg_lo, negative_.lo), neg_hi);
+  } else if (pos_hi >= 0 || neg_hi >= 0) {
+    for (size_t j = 0; j < n; ++j) {
+      const uint64_t bits = std::bit_cast<uint64_t>(x[j]);
+      const int64_t mag = static_cast<int64_t>((bits & ~kSignBit) >> kDropBits);
+      if (mag == 0) continue;
       Store& s = (bits & kSignBit) ? negative_ : positive_;
       ++s.counts[static_cast<size_t>(std::max<int64_t>(mag, s.lo) - s.lo)];
     }
-    lo = std::min(lo, x[j]);
-    hi = std::max(hi, x[j]);
   }
   if (pos_hi >= 0) {
     positive_.counted(std::max(pos_lo, positive_.lo));

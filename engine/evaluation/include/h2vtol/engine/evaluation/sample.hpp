@@ -37,12 +37,14 @@ inline SampleResult fly_design(const ModelParams& flown, const NominalDesign& de
 // nominal vessel's volume), plus the design's mass offset (a weighed aircraft).
 double flight_mass_kg(const AircraftParams& aircraft, const NominalDesign& design);
 
-// design_space: the sample's parameters are sized by the loop of section 10.
-SampleResult size_design(const ModelParams& params, const Air& air);
+// design_space: the sample's parameters are sized by the loop of section 10 (the sizing itself
+// into *sizing when not null: a nested design's inner flights fly its sized components).
+SampleResult size_design(const ModelParams& params, const Air& air, SizingResult* sizing = nullptr);
 // The same, bit for bit, with the storage's gas density given (gas_kg_per_L(params.aircraft.
 // storage), storage.hpp): a study whose storage pressure, temperature and preset are not sampled
 // computes it once.
-SampleResult size_design(const ModelParams& params, const Air& air, double gas_kg_per_L);
+SampleResult size_design(const ModelParams& params, const Air& air, double gas_kg_per_L,
+                         SizingResult* sizing = nullptr);
 inline SampleResult size_design(const ModelParams& params) {
   return size_design(params, study_air(params));
 }
