@@ -64,28 +64,51 @@ void reduce_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block&
   b.status_counts.fill(0);
   b.failure_counts.fill(0);
 
-  // Flights, successes and failure modes.
+  // Flights, successes and failure modes. Statuses are counted a value at a time (a loop of byte
+  // compares that vectorises: incrementing one counter per row would chain every row's
+  // increment on the last).
   const bool single = kernel.one_flight_per_row();
+  const uint8_t* status = b.status.data();
+  for (int v = 0; v < kStatusCount; ++v) {
+    uint64_t count = 0;
+    for (uint64_t j = 0; j < n; ++j) count += status[j] == v ? 1 : 0;
+    b.status_counts[static_cast<size_t>(v)] = count;
+  }
+  const uint64_t flown_count = b.status_counts[static_cast<int>(SampleStatus::success)] +
+                               b.status_counts[static_cast<int>(SampleStatus::criteria_failed)];
+  const bool all_flown = flown_count == n;
   b.flown_rows.clear();
-  for (uint64_t j = 0; j < n; ++j) {
-    const uint64_t rep = reps > 1 ? (first + j) % reps : 0;
-    const auto status = static_cast<SampleStatus>(b.status[j]);
-    ++b.status_counts[b.status[j]];
-    if (flown(status)) b.flown_rows.push_back(static_cast<uint32_t>(j));
-    if (single) {
-      ++b.replicate_trials[rep];
-      b.replicate_successes[rep] += status == SampleStatus::success ? 1 : 0;
-      for (uint32_t f = b.failures[j]; f != 0; f &= f - 1) ++b.failure_counts[std::countr_zero(f)];
+  if (!all_flown) {
+    for (uint64_t j = 0; j < n; ++j) {
+      if (flown(static_cast<SampleStatus>(status[j]))) b.flown_rows.push_back(static_cast<uint32_t>(j));
+    }
+  }
+  if (single) {
+    if (reps == 1) {
+      b.replicate_trials[0] += n;
+      b.replicate_successes[0] += b.status_counts[static_cast<int>(SampleStatus::success)];
     } else {
+      for (uint64_t j = 0; j < n; ++j) {
+        const uint64_t rep = (first + j) % reps;
+        ++b.replicate_trials[rep];
+        b.replicate_successes[rep] += status[j] == static_cast<uint8_t>(SampleStatus::success) ? 1 : 0;
+      }
+    }
+    for (uint64_t j = 0; j < n; ++j) {
+      for (uint32_t f = b.failures[j]; f != 0; f &= f - 1) ++b.failure_counts[std::countr_zero(f)];
+    }
+  } else {
+    for (uint64_t j = 0; j < n; ++j) {
+      const uint64_t rep = reps > 1 ? (first + j) % reps : 0;
       const SampleKernel::RowCounts c = kernel.count_flights(
-          status, b.failures[j], b.outputs.data() + j, n, b.failure_counts.data());
+          static_cast<SampleStatus>(status[j]), b.failures[j], b.outputs.data() + j, n,
+          b.failure_counts.data());
       b.replicate_trials[rep] += c.trials;
       b.replicate_successes[rep] += c.successes;
     }
   }
 
   // Outputs [0, k_flown) over the flown rows, the rest (a nested design's p_success) over all.
-  const bool all_flown = b.flown_rows.size() == n;
   b.gathered.resize(n);
   for (int k = 0; k < k_sum; ++k) {
     const double* column = b.outputs.data() + static_cast<size_t>(k) * n;
