@@ -43,7 +43,9 @@ sys.path.insert(0, HERE)
 
 ONE_CORE_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
                 "NUMEXPR_NUM_THREADS": "1", "TBB_NUM_THREADS": "1"}
-REPORTED = re.compile(r"h2vtol run: (\d+) samples in ([0-9.eE+-]+) s")
+# The seconds are printed to 0.01 s, the rate to 3 significant digits: the rate is used (a
+# 0.25 s run's seconds alone would be 4 % coarse).
+REPORTED = re.compile(r"h2vtol run: (\d+) samples in ([0-9.eE+-]+) s \(([0-9.eE+-]+) samples/s")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -143,7 +145,9 @@ def h2vtol_run(h2vtol, study_toml, samples, threads, out):
     m = REPORTED.search(r.stderr)
     if m is None:
         raise RuntimeError(f"{' '.join(cmd)}: no timing line (exit {r.returncode}):\n{r.stderr}")
-    return dict(wall=wall, samples=int(m.group(1)), seconds=float(m.group(2)))
+    samples = int(m.group(1))
+    rate = float(m.group(3))
+    return dict(wall=wall, samples=samples, seconds=samples / rate if rate > 0 else float(m.group(2)))
 
 
 def summarise(values):
