@@ -3,7 +3,7 @@
 // block of samples at once, in columns (structure of arrays): for every sample what fly_mission
 // (mission.cpp) and the mass of eq. (66) give, from the values that vary from sample to sample.
 // The scalar functions stay the reference: the same operations in the same order, so each column
-// entry is bit-identical to the scalar result (tests/models/test_mission_batch.cpp holds it),
+// entry is bit-identical to the scalar result (tests/engine/test_reliability_batch.cpp holds it),
 // written as one loop over the samples without branches that the compiler vectorises.
 //
 // Covered: the fuel cell of constant efficiency (eq. 53), a wing (eq. 40-43), a hover loiter,
