@@ -16,11 +16,12 @@
 #include "h2vtol/models/units.hpp"
 #include "h2vtol/models/wing.hpp"
 #include "h2vtol/numerics/select.hpp"
+#include "judge_lanes.hpp"
 
 namespace h2vtol {
 namespace {
 
-constexpr double kNone = std::numeric_limits<double>::infinity();
+constexpr double kNone = detail::kNoCriterion;
 
 // The lane a sampled field sets in a study, or -1 when it has no effect there; `known` is false
 // for a field the batch form does not cover.
@@ -178,134 +179,38 @@ void ReliabilityBatch::evaluate(const double* values, std::size_t stride, std::s
                                  mcol(7), mcol(8), mcol(9), mcol(10), mcol(11), mcol(12)};
     fly_mission_batch(design_, lanes, m, mc);
 
-    // Outputs, criteria and the guard (sample.cpp judge and guard_finite, criteria.cpp).
-    auto out = [&](Output o) {
-      return outputs + static_cast<std::size_t>(static_cast<int>(o)) * stride + base;
-    };
-    double* __restrict o_mass = out(Output::takeoff_mass_kg);
-    double* __restrict o_loaded = out(Output::hydrogen_loaded_kg);
-    double* __restrict o_used = out(Output::hydrogen_used_kg);
-    double* __restrict o_margin = out(Output::hydrogen_margin_kg);
-    double* __restrict o_energy = out(Output::mission_energy_Wh);
-    double* __restrict o_hover = out(Output::hover_power_W);
-    double* __restrict o_cruise = out(Output::cruise_power_W);
-    double* __restrict o_peak = out(Output::peak_power_W);
-    double* __restrict o_batt = out(Output::battery_energy_used_Wh);
-    double* __restrict o_tw = out(Output::thrust_to_weight);
-    double* __restrict o_tank = out(Output::tank_mass_kg);
-    double* __restrict o_time = out(Output::mission_time_min);
+    // Outputs, criteria and the guard (judge_lanes.hpp: sample.cpp judge and guard_finite,
+    // criteria.cpp).
+    auto out = [&](int k) { return outputs + static_cast<std::size_t>(k) * stride + base; };
+    std::array<double*, kOutputCount> o{};
+    for (int k = 0; k < kOutputCount; ++k) o[static_cast<std::size_t>(k)] = out(k);
     const double* speed = lanes[static_cast<int>(MissionLane::cruise_speed_m_s)];
     const double* head_out = lanes[static_cast<int>(MissionLane::headwind_out_m_s)];
     const double* head_ret = lanes[static_cast<int>(MissionLane::headwind_return_m_s)];
-    const double h_loaded = design_.hydrogen_loaded_kg;
-    // Settings of the study (the same for every sample) enter through pick() (select.hpp).
-    const bool out_leg = cruise_out_m_ > 0.0, ret_leg = cruise_return_m_ > 0.0;
-    const bool tw_applies = min_thrust_to_weight_ > 0.0;
-    const bool usable_positive = usable_kg_ > 0.0;
-    const bool battery_positive = battery_usable_Wh_ > 0.0;
-    const uint32_t fixed_bits = (tank_volume_margin_ >= 0.0 ? 0u : kFailTankVolume) |
-                                (rotor_clearance_margin_ >= 0.0 ? 0u : kFailRotorClearance);
+    const detail::JudgeSettings c{cruise_out_m_ > 0.0, cruise_return_m_ > 0.0,
+                                  min_thrust_to_weight_ > 0.0, battery_usable_Wh_ > 0.0,
+                                  has_wing_, thrust_capacity_N_, landing_factor_,
+                                  min_thrust_to_weight_, available_power_W_, battery_usable_Wh_,
+                                  max_lift_coefficient_};
+    const double h_loaded = design_.hydrogen_loaded_kg, usable_kg = usable_kg_,
+                 tank_margin = tank_volume_margin_, rotor_margin = rotor_clearance_margin_;
     // The limit state into the caller's column, or into scratch (one store path: no branch).
     double* g_out = limit_state ? limit_state + base : in_range;
-    // The study's constants as locals (not re-read through `this` after each store).
-    const double thrust_capacity_N = thrust_capacity_N_, usable_kg = usable_kg_,
-                 landing_factor = landing_factor_, min_tw = min_thrust_to_weight_,
-                 available_W = available_power_W_, battery_usable_Wh = battery_usable_Wh_,
-                 cl_max = max_lift_coefficient_, tank_margin = tank_volume_margin_,
-                 rotor_margin = rotor_clearance_margin_;
-    const bool has_wing = has_wing_;
 #pragma GCC ivdep
     for (std::size_t j = 0; j < m; ++j) {
-      const bool flown = mc.flown[j] != 0.0;
-      const double mass = mc.mass_kg[j];
-      const double weight = mass * kGravity_m_s2;
-      const double t_w = thrust_capacity_N / weight;  // eq. 82
-      const double used = mc.hydrogen_kg[j];
-      const double margin_kg = usable_kg - used * landing_factor;
-      const double tank = mc.tank_system_kg[j];
-      const double used_out = flown ? used : 0.0;
-      const double margin_out = flown ? margin_kg : 0.0;
-      const double energy_out = flown ? mc.energy_J[j] / kJoulePerWh : 0.0;
-      const double hover_out = flown ? mc.hover_power_W[j] : 0.0;
-      const double cruise_out = flown ? mc.cruise_power_W[j] : 0.0;
-      const double peak = mc.peak_power_W[j];
-      const double peak_out = flown ? peak : 0.0;
-      const double batt_out = flown ? mc.battery_energy_J[j] / kJoulePerWh : 0.0;
-      const double time_out = flown ? mc.duration_s[j] / 60.0 : 0.0;
-
-      // Margins of criteria.cpp, +inf where a criterion does not apply.
-      const double vj = speed[j];
-      double ground = kNone;
-      ground = pick(out_leg, min_of(ground, (vj - head_out[j]) / vj), ground);
-      ground = pick(ret_leg, min_of(ground, (vj - head_ret[j]) / vj), ground);
-      ground = ground == 0.0 ? -kMarginlessFailure : ground;
-      const double tw = pick(tw_applies, (t_w - min_tw) / min_tw, kNone);
-      const double hydrogen_if_flown =
-          pick(usable_positive, margin_kg / usable_kg, margin_kg < 0.0 ? -1.0 : 0.0);
-      const double hydrogen = flown ? hydrogen_if_flown : kNone;
-      const double power = flown ? (available_W - peak) / available_W : kNone;
-      const double used_Wh = mc.max_battery_depletion_J[j] / kJoulePerWh;
-      const double battery_if_flown =
-          pick(battery_positive, (battery_usable_Wh - used_Wh) / battery_usable_Wh,
-               used_Wh > 0.0 ? -1.0 : kNone);
-      const double battery = flown ? battery_if_flown : kNone;
-      const double stall_if_flown =
-          (cl_max -
-           max_of(mc.cruise_lift_coefficient[j], mc.cruise_required_lift_coefficient[j])) /
-              cl_max;
-      const double stall = flown ? pick(has_wing, stall_if_flown, kNone) : kNone;
-      uint32_t bits = fixed_bits;
-      bits |= hydrogen >= 0.0 ? 0u : kFailHydrogen;
-      bits |= power >= 0.0 ? 0u : kFailPower;
-      bits |= battery >= 0.0 ? 0u : kFailBatteryEnergy;
-      bits |= tw >= 0.0 ? 0u : kFailThrustToWeight;
-      bits |= stall >= 0.0 ? 0u : kFailStall;
-      bits |= ground >= 0.0 ? 0u : kFailWind;
-      // CriteriaResult::limit_state: the smallest margin, -1 if one is not a number, 1 if none.
-      auto is_nan = [](double x) { return std::isnan(x) ? 1.0 : 0.0; };  // (selects vectorise)
-      const bool nan = is_nan(hydrogen) + is_nan(power) + is_nan(battery) + is_nan(tw) +
-                           is_nan(stall) + is_nan(ground) > 0.0;
-      // In criteria.cpp's order (hydrogen, power, battery, T/W, stall, ground, tank, rotors).
-      double g = min_of(min_of(min_of(min_of(kNone, hydrogen), power), battery), tw);
-      g = min_of(min_of(min_of(min_of(g, stall), ground), tank_margin),
-                 rotor_margin);
-      g = nan ? -1.0 : (std::isfinite(g) ? g : 1.0);
-      uint32_t st = !flown ? static_cast<uint32_t>(SampleStatus::mission_infeasible)
-                    : bits != 0 ? static_cast<uint32_t>(SampleStatus::criteria_failed)
-                                : static_cast<uint32_t>(SampleStatus::success);
-      // guard_finite: a value that is not finite is stored as 0 and fails the sample.
-      // x * 0 is 0 for a finite x and NaN otherwise: the sum is finite exactly when all are.
-      const bool finite = std::isfinite(
-          g * 0.0 + mass * 0.0 + tank * 0.0 + t_w * 0.0 + used_out * 0.0 + margin_out * 0.0 +
-          energy_out * 0.0 + hover_out * 0.0 + cruise_out * 0.0 + peak_out * 0.0 +
-          batt_out * 0.0 + time_out * 0.0 + h_loaded * 0.0);
-      st = finite ? st : static_cast<uint32_t>(SampleStatus::model_not_finite);
-      bits = finite ? bits : (bits | kFailNonFinite);
-      g = finite ? g : -1.0;
-      // An input outside its field's range: out_of_range_sample (all outputs 0).
-      const bool ok = in_range[j] != 0.0;
-      st = ok ? st : static_cast<uint32_t>(SampleStatus::input_out_of_range);
-      bits = ok ? bits : kFailInput;
-      g = ok ? g : -1.0;
-      auto store = [ok](double x) {
-        const double kept = std::isfinite(x) ? x : 0.0;
-        return ok ? kept : 0.0;
-      };
-      o_mass[j] = store(mass);
-      o_loaded[j] = store(h_loaded);
-      o_used[j] = store(used_out);
-      o_margin[j] = store(margin_out);
-      o_energy[j] = store(energy_out);
-      o_hover[j] = store(hover_out);
-      o_cruise[j] = store(cruise_out);
-      o_peak[j] = store(peak_out);
-      o_batt[j] = store(batt_out);
-      o_tw[j] = store(t_w);
-      o_tank[j] = store(tank);
-      o_time[j] = store(time_out);
-      status[base + j] = static_cast<uint8_t>(st);
-      failures[base + j] = bits;
-      g_out[j] = g;
+      const detail::LaneVerdict r = detail::judge_lane(
+          c, {mc.flown[j] != 0.0, mc.mass_kg[j], mc.tank_system_kg[j], mc.hydrogen_kg[j],
+              mc.energy_J[j], mc.hover_power_W[j], mc.cruise_power_W[j], mc.peak_power_W[j],
+              mc.battery_energy_J[j], mc.duration_s[j], mc.max_battery_depletion_J[j],
+              mc.cruise_lift_coefficient[j], mc.cruise_required_lift_coefficient[j], speed[j],
+              head_out[j], head_ret[j], h_loaded, usable_kg, tank_margin, rotor_margin,
+              in_range[j] != 0.0});
+      for (int k = 0; k < kOutputCount; ++k) {
+        o[static_cast<std::size_t>(k)][j] = r.outputs[static_cast<std::size_t>(k)];
+      }
+      status[base + j] = static_cast<uint8_t>(r.status);
+      failures[base + j] = r.failures;
+      g_out[j] = r.limit_state;
     }
   }
 }
