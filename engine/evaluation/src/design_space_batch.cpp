@@ -166,31 +166,7 @@ void DesignSpaceBatch::evaluate(const double* values, std::size_t stride, std::s
     const std::size_t m = std::min(kSub, n - base);
     // Lanes: the sampled column itself, or a column of the fixed value (negated wind: its own).
     std::array<const double*, kLaneCount> lanes{};
-    for (int l = 0; l < kLaneCount; ++l) {
-      double* column = lane_store + static_cast<std::size_t>(l) * kSub;
-      std::fill(column, column + m, fixed_[static_cast<std::size_t>(l)]);
-      lanes[static_cast<std::size_t>(l)] = column;
-    }
-    std::fill(in_range, in_range + m, 1.0);
-    for (const Field& f : fields_) {
-      const double* x = values + static_cast<std::size_t>(f.column) * stride + base;
-      if (!f.negated) {
-        const FieldRange r = f.range;
-        for (std::size_t j = 0; j < m; ++j) {
-          // fields.cpp FieldSpec::in_range (field_range.hpp contains), without branches.
-          const bool ok = std::isfinite(x[j]) && (r.min_open ? x[j] > r.min : x[j] >= r.min) &&
-                          (r.max_open ? x[j] < r.max : x[j] <= r.max);
-          in_range[j] = ok ? in_range[j] : 0.0;
-        }
-      }
-      if (f.lane < 0) continue;
-      if (f.negated) {
-        double* column = lane_store + static_cast<std::size_t>(f.lane) * kSub;
-        for (std::size_t j = 0; j < m; ++j) column[j] = -x[j];
-      } else {
-        lanes[static_cast<std::size_t>(f.lane)] = x;
-      }
-    }
+    bind_lanes(fields_, fixed_, values, stride, base, m, lane_store, kSub, in_range, lanes);
     auto col = [&](int k) { return column_store + static_cast<std::size_t>(k) * kSub; };
     const SizingBatchColumns sc{
         col(0),

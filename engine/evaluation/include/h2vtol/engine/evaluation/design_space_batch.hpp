@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "h2vtol/engine/evaluation/batch_lanes.hpp"
 #include "h2vtol/engine/study/study.hpp"
 #include "h2vtol/models/mission_batch.hpp"
 #include "h2vtol/models/sizing_batch.hpp"
@@ -39,12 +40,7 @@ class DesignSpaceBatch {
 
  private:
   DesignSpaceBatch() = default;
-  struct Field {
-    int column;            // its column among the sampled values
-    FieldRange range;      // a value outside makes the sample input_out_of_range
-    int lane = -1;         // MissionLane, kMissionLaneCount + SizingLane, -1: none
-    bool negated = false;  // wind.speed_m_s on the return leg: a tailwind
-  };
+  using Field = BatchField;
   static constexpr int kLaneCount = kMissionLaneCount + kSizingLaneCount;
   std::vector<Field> fields_;
   std::array<double, kLaneCount> fixed_{};  // the lanes' values when not sampled

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "h2vtol/engine/evaluation/design.hpp"
+#include "h2vtol/engine/evaluation/batch_lanes.hpp"
 #include "h2vtol/engine/study/study.hpp"
 #include "h2vtol/models/mission_batch.hpp"
 
@@ -32,12 +33,7 @@ class ReliabilityBatch {
 
  private:
   ReliabilityBatch() = default;
-  struct Field {
-    int column;            // its column among the sampled values
-    FieldRange range;      // a value outside makes the sample input_out_of_range
-    int lane = -1;         // the MissionLane it sets, -1: none (no effect in this study)
-    bool negated = false;  // wind.speed_m_s on the return leg: a tailwind
-  };
+  using Field = BatchField;
   std::vector<Field> fields_;
   std::array<double, kMissionLaneCount> fixed_{};  // the lanes' values when not sampled
   MissionBatchDesign design_{};
