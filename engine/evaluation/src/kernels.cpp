@@ -98,29 +98,24 @@ class DesignSpaceKernel final : public SampleKernel {
     const int d = sampler_.dimensions();
     ScratchValues scratch(d);
     double* v = scratch.data();
-    if (batch_) {
-      thread_local std::vector<uint32_t> scalar;
-      scalar.clear();
-      batch_->evaluate(inputs, stride, static_cast<size_t>(n), outputs, status, failures, nullptr,
-                       &scalar);
-      for (const uint32_t j : scalar) {
-        for (int k = 0; k < d; ++k) v[k] = inputs[static_cast<size_t>(k) * stride + j];
-        ModelParams p = study_;
-        const SampleResult r = sampler_.apply(v, p) ? size(p) : out_of_range_sample();
-        for (int k = 0; k < kOutputCount; ++k) outputs[static_cast<size_t>(k) * stride + j] = r.outputs[k];
-        status[j] = static_cast<uint8_t>(r.status);
-        failures[j] = r.failures;
-      }
-      return;
-    }
-    for (uint64_t j = 0; j < n; ++j) {
+    // Row j sized one by one (size_design).
+    auto size_row = [&](uint64_t j) {
       for (int k = 0; k < d; ++k) v[k] = inputs[static_cast<size_t>(k) * stride + j];
       ModelParams p = study_;
       const SampleResult r = sampler_.apply(v, p) ? size(p) : out_of_range_sample();
       for (int k = 0; k < kOutputCount; ++k) outputs[static_cast<size_t>(k) * stride + j] = r.outputs[k];
       status[j] = static_cast<uint8_t>(r.status);
       failures[j] = r.failures;
+    };
+    if (batch_) {
+      thread_local std::vector<uint32_t> scalar;
+      scalar.clear();
+      batch_->evaluate(inputs, stride, static_cast<size_t>(n), outputs, status, failures, nullptr,
+                       &scalar);
+      for (const uint32_t j : scalar) size_row(j);
+      return;
     }
+    for (uint64_t j = 0; j < n; ++j) size_row(j);
   }
 
  private:
