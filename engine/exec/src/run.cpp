@@ -61,7 +61,6 @@ void reduce_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block&
   for (QuantileSketch& sk : b.sketches) sk.clear();
   b.replicate_successes.assign(reps, 0);
   b.replicate_trials.assign(reps, 0);
-  b.status_counts.fill(0);
   b.failure_counts.fill(0);
 
   // Flights, successes and failure modes. Statuses are counted a value at a time (a loop of byte
