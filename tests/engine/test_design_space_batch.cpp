@@ -235,12 +235,12 @@ TEST(DesignSpaceBatch, ArbitraryValuesOutOfRangeAndNotFiniteMatchSizeDesign) {
       values[k * n + j] = x;
     }
   }
-  std::vector<double> outputs(kOutputCount * n), g(n);
+  std::vector<double> outputs(kOutputCount * n), g(n), margins(kMarginColumns * n);
   std::vector<uint8_t> status(n);
   std::vector<uint32_t> failures(n);
   std::vector<uint32_t> scalar;
   batch->evaluate(values.data(), n, n, outputs.data(), status.data(), failures.data(), g.data(),
-                  &scalar);
+                  margins.data(), &scalar);
   std::vector<bool> handed_back(n, false);
   for (uint32_t j : scalar) handed_back[j] = true;
   std::vector<uint64_t> seen(kStatusCount, 0);
@@ -262,6 +262,11 @@ TEST(DesignSpaceBatch, ArbitraryValuesOutOfRangeAndNotFiniteMatchSizeDesign) {
       ASSERT_EQ(std::memcmp(&outputs[static_cast<size_t>(k) * n + j], &r.outputs[k], sizeof(double)), 0)
           << "row " << j << " " << output_name(k) << ": " << outputs[static_cast<size_t>(k) * n + j]
           << " vs " << r.outputs[k];
+    }
+    for (int k = 0; k < kMarginColumns; ++k) {
+      ASSERT_EQ(std::memcmp(&margins[static_cast<size_t>(k) * n + j], &r.margins[static_cast<size_t>(k)], sizeof(double)), 0)
+          << "row " << j << " margin " << criterion_name(k) << ": "
+          << margins[static_cast<size_t>(k) * n + j] << " vs " << r.margins[static_cast<size_t>(k)];
     }
   }
   EXPECT_GT(batched_rows, n / 2);

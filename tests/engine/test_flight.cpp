@@ -55,8 +55,10 @@ TEST(TransitionStudy, MonteCarloIsDeterministicAcrossThreads) {
   const RunResult b = run_study(s, two);
   EXPECT_EQ(a.trials, 12u);
   EXPECT_EQ(a.successes, b.successes);
-  ASSERT_EQ(a.outputs.size(), static_cast<size_t>(kTransitionOutputCount));
+  // The transition's outputs, then the limit state (summarised over every sample).
+  ASSERT_EQ(a.outputs.size(), static_cast<size_t>(kTransitionOutputCount) + 1);
   EXPECT_EQ(a.outputs[1].name, "time_to_cruise_s");
+  EXPECT_EQ(a.outputs.back().name, "limit_state");
   for (size_t k = 0; k < a.outputs.size(); ++k) {
     EXPECT_EQ(a.outputs[k].moments.mean, b.outputs[k].moments.mean) << a.outputs[k].name;
   }

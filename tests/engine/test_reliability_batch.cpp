@@ -163,10 +163,11 @@ TEST(ReliabilityBatch, ArbitraryValuesOutOfRangeAndNotFiniteMatchTheScalarPath) 
       values[k * n + j] = x;
     }
   }
-  std::vector<double> outputs(kOutputCount * n), g(n);
+  std::vector<double> outputs(kOutputCount * n), g(n), margins(kMarginColumns * n);
   std::vector<uint8_t> status(n);
   std::vector<uint32_t> failures(n);
-  batch->evaluate(values.data(), n, n, outputs.data(), status.data(), failures.data(), g.data());
+  batch->evaluate(values.data(), n, n, outputs.data(), status.data(), failures.data(), g.data(),
+                  margins.data());
   std::vector<uint64_t> seen(kStatusCount, 0);
   std::vector<double> row(d);
   for (size_t j = 0; j < n; ++j) {
@@ -183,6 +184,11 @@ TEST(ReliabilityBatch, ArbitraryValuesOutOfRangeAndNotFiniteMatchTheScalarPath) 
       ASSERT_EQ(std::memcmp(&outputs[static_cast<size_t>(k) * n + j], &r.outputs[k], sizeof(double)), 0)
           << "row " << j << " " << output_name(k) << ": " << outputs[static_cast<size_t>(k) * n + j]
           << " vs " << r.outputs[k];
+    }
+    for (int k = 0; k < kMarginColumns; ++k) {
+      ASSERT_EQ(std::memcmp(&margins[static_cast<size_t>(k) * n + j], &r.margins[static_cast<size_t>(k)], sizeof(double)), 0)
+          << "row " << j << " margin " << criterion_name(k) << ": "
+          << margins[static_cast<size_t>(k) * n + j] << " vs " << r.margins[static_cast<size_t>(k)];
     }
   }
   EXPECT_GT(seen[static_cast<int>(SampleStatus::input_out_of_range)], 0u);

@@ -39,7 +39,8 @@ double CriteriaResult::limit_state() const {
     if (std::isnan(m)) return -1.0;
     g = std::min(g, m);
   }
-  return std::isfinite(g) ? g : 1.0;  // no criterion applies
+  // +inf: no criterion applies; -inf: one fails beyond any scale.
+  return std::isfinite(g) ? g : (g > 0.0 ? 1.0 : -1.0);
 }
 
 CriteriaResult evaluate_criteria(const ModelParams& p, const AircraftParams& ac,
@@ -137,6 +138,38 @@ DesignChecks check_design(const Study& study, const SizingResult& r) {
   d.tank_volume_ok = c.ok(Criterion::tank_volume);
   d.rotor_clearance_ok = c.ok(Criterion::rotor_clearance);
   return d;
+}
+
+std::string_view transition_criterion_name(int c) {
+  static constexpr std::string_view kNames[kTransitionCriterionCount] = {
+      "transition_altitude_loss", "transition_pitch", "transition_saturation_time",
+      "transition_reached", "transition_divergence"};
+  return kNames[c];
+}
+
+CriteriaResult evaluate_transition_criteria(const TransitionParams& tp, const TransitionResult& t) {
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  CriteriaResult c;
+  c.margin.fill(kNone);
+  auto set = [&c](TransitionCriterion k, double m) { c.margin[static_cast<int>(k)] = m; };
+  // A limit L on a value x >= 0 that fails when x > L: (L - x) / L, or -x for L = 0 (both are
+  // < 0 exactly when x > L).
+  auto relative = [](double limit, double x) { return limit > 0.0 ? (limit - x) / limit : -x; };
+  set(TransitionCriterion::altitude_loss,
+      t.hit_ground ? -1.0 : relative(tp.max_altitude_loss_m, t.altitude_loss_m));
+  set(TransitionCriterion::pitch, relative(tp.max_pitch_rad, t.max_pitch_rad));
+  set(TransitionCriterion::saturation_time,
+      relative(tp.max_saturation_time_s, t.saturation_time_s));
+  const bool reached = (t.failures & kTransitionNotReached) == 0;
+  set(TransitionCriterion::reached,
+      reached ? std::max(relative(tp.max_time_s, t.time_to_cruise_s), 0.0) : -kMarginlessFailure);
+  if (t.failures & kTransitionDiverged) set(TransitionCriterion::divergence, -kMarginlessFailure);
+  if (t.failures & kTransitionAltitude) c.failures |= kFailTransitionAltitude;
+  if (t.failures & kTransitionPitch) c.failures |= kFailTransitionPitch;
+  if (t.failures & kTransitionSaturation) c.failures |= kFailTransitionSaturation;
+  if (t.failures & kTransitionNotReached) c.failures |= kFailTransitionNotReached;
+  if (t.failures & kTransitionDiverged) c.failures |= kFailTransitionDiverged;
+  return c;
 }
 
 }  // namespace h2vtol

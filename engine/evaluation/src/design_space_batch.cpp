@@ -150,17 +150,19 @@ std::unique_ptr<DesignSpaceBatch> DesignSpaceBatch::make(const Study& study,
 
 void DesignSpaceBatch::evaluate(const double* values, std::size_t stride, std::size_t n,
                                 double* outputs, uint8_t* status, uint32_t* failures,
-                                double* limit_state, std::vector<uint32_t>* scalar) const {
+                                double* limit_state, double* margins,
+                                std::vector<uint32_t>* scalar) const {
   // Sub-blocks small enough for the lanes, the loop's state and the results to stay in cache.
   constexpr std::size_t kSub = 512;
   constexpr int kMissionColumns = 13;
   constexpr int kColumns = kMissionColumns + 3;  // + closed, hydrogen loaded, tank volume
   thread_local std::vector<double> scratch;
-  scratch.resize(kSub * (kLaneCount + kColumns + kSizingBatchWorkColumns + 1));
+  scratch.resize(kSub * (kLaneCount + kColumns + kSizingBatchWorkColumns + 1 + kMarginColumns));
   double* lane_store = scratch.data();
   double* column_store = lane_store + kSub * kLaneCount;
   double* work = column_store + kSub * kColumns;
   double* in_range = work + kSub * kSizingBatchWorkColumns;
+  double* margin_scratch = in_range + kSub;
 
   for (std::size_t base = 0; base < n; base += kSub) {
     const std::size_t m = std::min(kSub, n - base);
@@ -201,6 +203,8 @@ void DesignSpaceBatch::evaluate(const double* values, std::size_t stride, std::s
     const bool volume_limit = max_volume_L_ > 0.0;
     // The limit state into the caller's column, or into scratch (one store path: no branch).
     double* g_out = limit_state ? limit_state + base : work;
+    double* m_out = margins ? margins + base : margin_scratch;
+    const std::size_t m_stride = margins ? stride : kSub;
     const double usable_fraction = usable_fraction_, spacing = hub_spacing_m_, v_max = max_volume_L_;
 #pragma GCC ivdep
     for (std::size_t j = 0; j < m; ++j) {
@@ -221,6 +225,9 @@ void DesignSpaceBatch::evaluate(const double* values, std::size_t stride, std::s
       status[base + j] = static_cast<uint8_t>(r.status);
       failures[base + j] = r.failures;
       g_out[j] = r.limit_state;
+      for (int k = 0; k < kMarginColumns; ++k) {
+        m_out[static_cast<std::size_t>(k) * m_stride + j] = r.margins[static_cast<std::size_t>(k)];
+      }
     }
     // The designs whose fixed point did not converge: size_design (size_aircraft's fallback).
     for (std::size_t j = 0; j < m; ++j) {

@@ -46,6 +46,10 @@ struct LaneVerdict {
   std::array<double, kOutputCount> outputs;  // by Output
   uint32_t status, failures;
   double limit_state;
+  // SampleResult::margins by Criterion, as stored (sample.hpp stored_margin: not applying 0,
+  // not a number -1; loiter_stall and fuel_cell_curve never apply in the batch form), all 0 for
+  // inputs out of range.
+  std::array<double, kCriterionCount> margins;
 };
 
 [[gnu::always_inline]] inline LaneVerdict judge_lane(const JudgeSettings& c, const LaneMission& l) {
@@ -109,7 +113,7 @@ struct LaneVerdict {
   // In criteria.cpp's order (hydrogen, power, battery, T/W, stall, ground, tank, rotors).
   double g = min_of(min_of(min_of(min_of(kNoCriterion, hydrogen), power), battery), tw);
   g = min_of(min_of(min_of(min_of(g, stall), ground), tank_margin), rotor_margin);
-  g = nan ? -1.0 : (std::isfinite(g) ? g : 1.0);
+  g = nan ? -1.0 : (std::isfinite(g) ? g : (g > 0.0 ? 1.0 : -1.0));
   uint32_t st = !flown ? static_cast<uint32_t>(SampleStatus::mission_infeasible)
                 : bits != 0 ? static_cast<uint32_t>(SampleStatus::criteria_failed)
                             : static_cast<uint32_t>(SampleStatus::success);
@@ -148,6 +152,22 @@ struct LaneVerdict {
   r.status = st;
   r.failures = bits;
   r.limit_state = g;
+  // sample.hpp stored_margin, written with selects.
+  auto margin = [ok](double x) {
+    const double kept = std::isfinite(x) ? x : (x > 0.0 ? 0.0 : -1.0);
+    return ok ? kept : 0.0;
+  };
+  auto set_margin = [&](Criterion k, double x) { r.margins[static_cast<int>(k)] = margin(x); };
+  set_margin(Criterion::hydrogen, hydrogen);
+  set_margin(Criterion::power, power);
+  set_margin(Criterion::battery_energy, battery);
+  set_margin(Criterion::thrust_to_weight, tw);
+  set_margin(Criterion::cruise_stall, stall);
+  set_margin(Criterion::loiter_stall, kNoCriterion);  // (stored as 0)
+  set_margin(Criterion::ground_speed, ground);
+  set_margin(Criterion::fuel_cell_curve, kNoCriterion);
+  set_margin(Criterion::tank_volume, tank_margin);
+  set_margin(Criterion::rotor_clearance, rotor_margin);
   return r;
 }
 

@@ -24,8 +24,45 @@ std::vector<OutputColumn> mission_outputs() {
   return o;
 }
 
+// The columns every kind stores after its outputs: the limit state (criteria.hpp: the smallest
+// margin, < 0 exactly when the sample fails) and one margin per criterion of the kind
+// (margin_<criterion>: Criterion for the mission kinds, TransitionCriterion for transition).
+constexpr int kCriteriaColumnsMission = 1 + kCriterionCount;
+constexpr int kCriteriaColumnsTransition = 1 + kTransitionCriterionCount;
+
+std::vector<OutputColumn> criteria_columns(bool transition) {
+  std::vector<OutputColumn> o{{"limit_state", "-"}};
+  const int n = transition ? kTransitionCriterionCount : kCriterionCount;
+  for (int k = 0; k < n; ++k) {
+    o.push_back({"margin_" + std::string(transition ? transition_criterion_name(k)
+                                                     : criterion_name(k)),
+                 "-"});
+  }
+  return o;
+}
+
+std::vector<OutputColumn> mission_columns() {
+  std::vector<OutputColumn> o = mission_outputs();
+  for (OutputColumn& c : criteria_columns(false)) o.push_back(std::move(c));
+  return o;
+}
+
 void copy_outputs(const SampleResult& r, int n, double* outputs) {
   for (int k = 0; k < n; ++k) outputs[k] = r.outputs[k];
+}
+
+// The limit state and the first `margins` margins of r into out[0], out[1 .. margins].
+void copy_criteria(const SampleResult& r, int margins, double* out) {
+  out[0] = r.limit_state;
+  for (int k = 0; k < margins; ++k) out[1 + k] = r.margins[static_cast<size_t>(k)];
+}
+
+// The same into the columns of row j (column k at out[k * stride + j]).
+void copy_criteria(const SampleResult& r, int margins, double* out, size_t stride, uint64_t j) {
+  out[j] = r.limit_state;
+  for (int k = 0; k < margins; ++k) {
+    out[static_cast<size_t>(1 + k) * stride + j] = r.margins[static_cast<size_t>(k)];
+  }
 }
 
 SampleOutcome outcome_of(const SampleResult& r) {
@@ -65,7 +102,7 @@ class DesignSpaceKernel final : public SampleKernel {
   DesignSpaceKernel(const Study& study, uint64_t samples, uint64_t seed)
       : study_(study),
         sampler_(study, all_sampled_fields(study), samples, seed),
-        outputs_(mission_outputs()),
+        outputs_(mission_columns()),
         atmosphere_sampled_(atmosphere_sampled(study)),
         air_(study_air(study)),
         gas_density_sampled_(gas_density_sampled(study)),
@@ -81,12 +118,14 @@ class DesignSpaceKernel final : public SampleKernel {
   const std::vector<int>& input_fields() const override { return sampler_.fields(); }
   const std::vector<OutputColumn>& outputs() const override { return outputs_; }
   int flown_outputs() const override { return kOutputCount; }
+  int summarised_outputs() const override { return kOutputCount + 1; }
   uint64_t replicates() const override { return sampler_.replicates(); }
   SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override {
     sampler_.draw(index, inputs);
     ModelParams p = study_;
     const SampleResult r = sampler_.apply(inputs, p) ? size(p) : out_of_range_sample();
     copy_outputs(r, kOutputCount, outputs);
+    copy_criteria(r, kCriterionCount, outputs + kOutputCount);
     return outcome_of(r);
   }
   // The block's values drawn at once (draw_block: the same bits as draw), the designs sized in
@@ -104,14 +143,16 @@ class DesignSpaceKernel final : public SampleKernel {
       ModelParams p = study_;
       const SampleResult r = sampler_.apply(v, p) ? size(p) : out_of_range_sample();
       for (int k = 0; k < kOutputCount; ++k) outputs[static_cast<size_t>(k) * stride + j] = r.outputs[k];
+      copy_criteria(r, kCriterionCount, outputs + static_cast<size_t>(kOutputCount) * stride, stride, j);
       status[j] = static_cast<uint8_t>(r.status);
       failures[j] = r.failures;
     };
     if (batch_) {
       thread_local std::vector<uint32_t> scalar;
       scalar.clear();
-      batch_->evaluate(inputs, stride, static_cast<size_t>(n), outputs, status, failures, nullptr,
-                       &scalar);
+      double* criteria = outputs + static_cast<size_t>(kOutputCount) * stride;
+      batch_->evaluate(inputs, stride, static_cast<size_t>(n), outputs, status, failures, criteria,
+                       criteria + stride, &scalar);
       for (const uint32_t j : scalar) size_row(j);
       return;
     }
@@ -146,10 +187,12 @@ class TransitionKernel final : public SampleKernel {
       outputs_.push_back({std::string(transition_output_name(k)),
                           std::string(transition_output_unit(k))});
     }
+    for (OutputColumn& c : criteria_columns(true)) outputs_.push_back(std::move(c));
   }
   const std::vector<int>& input_fields() const override { return sampler_.fields(); }
   const std::vector<OutputColumn>& outputs() const override { return outputs_; }
   int flown_outputs() const override { return kTransitionOutputCount; }
+  int summarised_outputs() const override { return kTransitionOutputCount + 1; }
   const NominalDesign* nominal() const override { return &design_; }
   uint64_t reduction_leaf() const override { return 1; }
   uint64_t replicates() const override { return sampler_.replicates(); }
@@ -167,6 +210,7 @@ class TransitionKernel final : public SampleKernel {
             ? fly_transition(p, design_, stream_key(seed_, kStreamTurbulence, index))
             : out_of_range_sample();
     copy_outputs(r, kTransitionOutputCount, outputs);
+    copy_criteria(r, kTransitionCriterionCount, outputs + kTransitionOutputCount);
     return outcome_of(r);
   }
 
@@ -181,9 +225,11 @@ class TransitionKernel final : public SampleKernel {
 // reliability sample of the flight-stage fields; its p_success and Wilson interval are outputs.
 class NestedKernel final : public SampleKernel {
  public:
-  // p_success, p_success_ci95_lo, p_success_ci95_hi, then per failure mode the count of inner
-  // flights that failed with it (inner_failures_<mode>).
-  static constexpr int kSummarised = kOutputCount + 3;
+  // p_success, p_success_ci95_lo, p_success_ci95_hi, the design's limit state (its sizing's
+  // criteria), then per failure mode the count of inner flights that failed with it
+  // (inner_failures_<mode>), then the design's margins (margin_<criterion>).
+  static constexpr int kSummarised = kOutputCount + 4;
+  static constexpr int kMargins = kSummarised + kFailureBitCount;
 
   NestedKernel(const Study& study, uint64_t samples, uint64_t seed)
       : study_(study), seed_(seed), outputs_(mission_outputs()),
@@ -196,9 +242,12 @@ class NestedKernel final : public SampleKernel {
     for (const char* name : {"p_success", "p_success_ci95_lo", "p_success_ci95_hi"}) {
       outputs_.push_back({name, "-"});
     }
+    std::vector<OutputColumn> criteria = criteria_columns(false);
+    outputs_.push_back(criteria.front());
     for (int bit = 0; bit < kFailureBitCount; ++bit) {
       outputs_.push_back({"inner_failures_" + std::string(failure_bit_name(bit)), "-"});
     }
+    for (size_t k = 1; k < criteria.size(); ++k) outputs_.push_back(criteria[k]);
   }
   int summarised_outputs() const override { return kSummarised; }
   bool one_flight_per_row() const override { return false; }
@@ -233,6 +282,8 @@ class NestedKernel final : public SampleKernel {
     const SampleResult r =
         outer_->apply(inputs, p) ? size_design(p, air_of(p), &sizing) : out_of_range_sample();
     copy_outputs(r, kOutputCount, outputs);
+    outputs[kSummarised - 1] = r.limit_state;
+    for (int k = 0; k < kCriterionCount; ++k) outputs[kMargins + k] = r.margins[static_cast<size_t>(k)];
     const SampleOutcome o = outcome_of(r);
     const uint64_t inner = static_cast<uint64_t>(study_.run.inner_samples);
     uint64_t ok = 0;
@@ -339,7 +390,7 @@ bool atmosphere_sampled(const Study& study) {
 ReliabilityKernel::ReliabilityKernel(const Study& study, NominalDesign design,
                                      std::shared_ptr<const StudySampler> sampler,
                                      const std::vector<double>* points)
-    : outputs_(mission_outputs()),
+    : outputs_(mission_columns()),
       design_(std::move(design)),
       sampler_(std::move(sampler)),
       points_(points),
@@ -361,6 +412,7 @@ void ReliabilityKernel::evaluate_block(uint64_t first, uint64_t n, double* input
 void ReliabilityKernel::evaluate_block(uint64_t first, uint64_t n, double* inputs,
                                        double* outputs, size_t stride, uint8_t* status,
                                        uint32_t* failures, double* limit_state) const {
+  double* criteria = outputs + static_cast<size_t>(kOutputCount) * stride;  // limit state, margins
   if (!batch_) {
     evaluate_each(first, n, inputs, outputs, stride, status, failures, limit_state);
     return;
@@ -371,7 +423,8 @@ void ReliabilityKernel::evaluate_block(uint64_t first, uint64_t n, double* input
       const double* point = points_->data() + (first + j) * static_cast<uint64_t>(d);
       for (int k = 0; k < d; ++k) inputs[static_cast<size_t>(k) * stride + j] = point[k];
     }
-    batch_->evaluate(inputs, stride, n, outputs, status, failures, limit_state);
+    batch_->evaluate(inputs, stride, n, outputs, status, failures, criteria, criteria + stride);
+    if (limit_state) std::copy(criteria, criteria + n, limit_state);
     return;
   }
   // Drawn and flown in slices, so that a slice's columns are still in the core's caches when
@@ -380,9 +433,10 @@ void ReliabilityKernel::evaluate_block(uint64_t first, uint64_t n, double* input
   for (uint64_t s = 0; s < n; s += kSlice) {
     const uint64_t m = std::min(kSlice, n - s);
     sampler_->draw_block(first + s, m, inputs + s, stride);
-    batch_->evaluate(inputs + s, stride, m, outputs + s, status + s, failures + s,
-                     limit_state ? limit_state + s : nullptr);
+    batch_->evaluate(inputs + s, stride, m, outputs + s, status + s, failures + s, criteria + s,
+                     criteria + stride + s);
   }
+  if (limit_state) std::copy(criteria, criteria + n, limit_state);
 }
 
 SampleOutcome ReliabilityKernel::evaluate(uint64_t index, double* inputs, double* outputs) const {
@@ -399,6 +453,7 @@ SampleOutcome ReliabilityKernel::evaluate(uint64_t index, double* inputs, double
           ? fly_design(p, design_, atmosphere_sampled_ ? study_air(p) : air_)
           : out_of_range_sample();
   copy_outputs(r, kOutputCount, outputs);
+  copy_criteria(r, kCriterionCount, outputs + kOutputCount);
   return outcome_of(r);
 }
 

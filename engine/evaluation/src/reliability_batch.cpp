@@ -135,15 +135,16 @@ std::unique_ptr<ReliabilityBatch> ReliabilityBatch::make(const Study& study,
 
 void ReliabilityBatch::evaluate(const double* values, std::size_t stride, std::size_t n,
                                 double* outputs, uint8_t* status, uint32_t* failures,
-                                double* limit_state) const {
+                                double* limit_state, double* margins) const {
   // Sub-blocks small enough for the lanes and the mission's columns to stay in cache.
   constexpr std::size_t kSub = 512;
   constexpr int kMissionColumns = 13;
   thread_local std::vector<double> scratch;
-  scratch.resize(kSub * (kMissionLaneCount + kMissionColumns + 1));
+  scratch.resize(kSub * (kMissionLaneCount + kMissionColumns + 1 + kMarginColumns));
   double* lane_store = scratch.data();
   double* mission_store = lane_store + kSub * kMissionLaneCount;
   double* in_range = mission_store + kSub * kMissionColumns;
+  double* margin_scratch = in_range + kSub;
 
   for (std::size_t base = 0; base < n; base += kSub) {
     const std::size_t m = std::min(kSub, n - base);
@@ -172,6 +173,8 @@ void ReliabilityBatch::evaluate(const double* values, std::size_t stride, std::s
                  tank_margin = tank_volume_margin_, rotor_margin = rotor_clearance_margin_;
     // The limit state into the caller's column, or into scratch (one store path: no branch).
     double* g_out = limit_state ? limit_state + base : in_range;
+    double* m_out = margins ? margins + base : margin_scratch;
+    const std::size_t m_stride = margins ? stride : kSub;
 #pragma GCC ivdep
     for (std::size_t j = 0; j < m; ++j) {
       const detail::LaneVerdict r = detail::judge_lane(
@@ -187,6 +190,9 @@ void ReliabilityBatch::evaluate(const double* values, std::size_t stride, std::s
       status[base + j] = static_cast<uint8_t>(r.status);
       failures[base + j] = r.failures;
       g_out[j] = r.limit_state;
+      for (int k = 0; k < kMarginColumns; ++k) {
+        m_out[static_cast<std::size_t>(k) * m_stride + j] = r.margins[static_cast<std::size_t>(k)];
+      }
     }
   }
 }

@@ -35,6 +35,11 @@ namespace {
 
 void set(SampleResult& r, Output o, double v) { r.outputs[static_cast<int>(o)] = v; }
 
+// The criteria's margins as a sample stores them (stored_margin).
+void set_margins(SampleResult& r, const CriteriaResult& c) {
+  for (size_t k = 0; k < kMarginColumns; ++k) r.margins[k] = stored_margin(c.margin[k]);
+}
+
 // Outputs and success criteria (criteria.hpp) of the aircraft `ac` (as sized or built) of
 // takeoff mass `mass_kg` carrying `hydrogen_loaded_kg` in `tank` that flew `mission`.
 void judge(const ModelParams& p, const AircraftParams& ac, double mass_kg,
@@ -50,6 +55,7 @@ void judge(const ModelParams& p, const AircraftParams& ac, double mass_kg,
       evaluate_criteria(p, ac, hydrogen_loaded_kg, tank.volume_L, t_w, mission);
   r.failures = criteria.failures;
   r.limit_state = criteria.limit_state();
+  set_margins(r, criteria);
   set(r, Output::takeoff_mass_kg, mass_kg);
   set(r, Output::hydrogen_loaded_kg, hydrogen_loaded_kg);
   set(r, Output::tank_mass_kg, tank_kg);
@@ -139,8 +145,10 @@ SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, u
   built.aircraft = with_sized_components(p.aircraft, design.sizing.aircraft);
   const double mass = flight_mass_kg(built.aircraft, design);  // eq. (66)
   TransitionResult t;
+  TransitionParams tp;
   try {
-    t = simulate_transition(flight_model(built, mass), transition_params(built, seed));
+    tp = transition_params(built, seed);
+    t = simulate_transition(flight_model(built, mass), tp);
   } catch (const InputError&) {
     // Sampled values each within their field's range can still break a relation between fields
     // (transition.max_time_s < a sampled duration_s): recorded like a value out of range.
@@ -155,14 +163,11 @@ SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, u
   set_t(TransitionOutput::max_pitch_deg, rad_to_deg(t.max_pitch_rad));
   set_t(TransitionOutput::saturation_time_s, t.saturation_time_s);
   set_t(TransitionOutput::final_airspeed_m_s, t.final_airspeed_m_s);
-  if (t.failures & kTransitionAltitude) r.failures |= kFailTransitionAltitude;
-  if (t.failures & kTransitionPitch) r.failures |= kFailTransitionPitch;
-  if (t.failures & kTransitionSaturation) r.failures |= kFailTransitionSaturation;
-  if (t.failures & kTransitionNotReached) r.failures |= kFailTransitionNotReached;
-  if (t.failures & kTransitionDiverged) r.failures |= kFailTransitionDiverged;
+  const CriteriaResult criteria = evaluate_transition_criteria(tp, t);
+  r.failures = criteria.failures;
   if (r.failures != 0) r.status = SampleStatus::criteria_failed;
-  // The transition's limits (models/transition.hpp) have no margins here yet.
-  r.limit_state = r.failures != 0 ? -kMarginlessFailure : 1.0;
+  r.limit_state = criteria.limit_state();
+  set_margins(r, criteria);
   guard_finite(r, kTransitionOutputCount);
   return r;
 }

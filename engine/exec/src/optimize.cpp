@@ -398,7 +398,7 @@ struct RobustEvaluator::Impl {
           Slot& b = slots[static_cast<size_t>(slot)];
           // The block in columns (the kernel's batch form where it has one).
           b.inputs.resize(static_cast<size_t>(d) * rows);
-          b.columns.resize(static_cast<size_t>(kOutputCount) * rows);
+          b.columns.resize(kernel.outputs().size() * rows);
           b.failures.resize(rows);
           kernel.evaluate_block(first, rows, b.inputs.data(), b.columns.data(), rows,
                                 status.data() + first, b.failures.data(), g.data() + first);
@@ -406,7 +406,10 @@ struct RobustEvaluator::Impl {
             const double* column = b.columns.data() + static_cast<size_t>(needed[k]) * rows;
             std::copy(column, column + rows, values[k].data() + first);
           }
-          if (detailed) b.outputs.assign(b.columns.begin(), b.columns.end());
+          if (detailed) {
+            b.outputs.assign(b.columns.begin(),
+                             b.columns.begin() + static_cast<std::ptrdiff_t>(kOutputCount * rows));
+          }
         },
         [&](int slot, uint64_t first, uint64_t rows) {
           if (!detailed) return;

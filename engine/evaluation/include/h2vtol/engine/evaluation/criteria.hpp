@@ -12,6 +12,7 @@
 #include "h2vtol/engine/study/study.hpp"
 #include "h2vtol/models/mission.hpp"
 #include "h2vtol/models/sizing.hpp"
+#include "h2vtol/models/transition.hpp"
 
 namespace h2vtol {
 
@@ -49,7 +50,7 @@ struct CriteriaResult {
   bool ok(Criterion c) const { return margin[static_cast<int>(c)] >= 0.0; }
   bool all_ok() const { return failures == 0; }
   // The limit state g: the smallest margin, 1 when no criterion applies, -1 when a margin is not
-  // a number; g < 0 exactly when a criterion fails.
+  // a number or -inf; g < 0 exactly when a criterion fails.
   double limit_state() const;
 };
 
@@ -80,5 +81,23 @@ struct DesignChecks {
 };
 
 DesignChecks check_design(const Study& study, const SizingResult& result);
+
+// The success criteria of a simulated transition (study.kind = "transition", the limits of
+// models/transition.hpp, seed 6.2.2), as signed relative margins: each < 0 exactly when
+// simulate_transition sets its failure bit.
+enum class TransitionCriterion : int {
+  altitude_loss,    // (max loss - loss) / max loss; -1 when the aircraft hit the ground
+  pitch,            // (max pitch - max |theta|) / max pitch
+  saturation_time,  // (max time - time saturated) / max time (max 0: -time saturated)
+  reached,          // (max time - time to cruise) / max time; -kMarginlessFailure when never
+  divergence,       // +inf, -kMarginlessFailure when the state left the envelope
+};
+inline constexpr int kTransitionCriterionCount = 5;
+std::string_view transition_criterion_name(int criterion);
+
+// The margins (margin[0..kTransitionCriterionCount), the rest +inf) and failure bits (the
+// /failure_modes transition bits) of transition `t` flown against the limits of `params`.
+CriteriaResult evaluate_transition_criteria(const TransitionParams& params,
+                                            const TransitionResult& t);
 
 }  // namespace h2vtol

@@ -30,12 +30,13 @@ class DesignSpaceBatch {
                                                 double gas_kg_per_L, std::string* why);
 
   // Samples j < n with the value of field k at values[k * stride + j]: outputs[k * stride + j]
-  // for the kOutputCount mission outputs, status[j], failures[j], and limit_state[j] when not
-  // null. The samples it does not size (their fixed point did not converge) are appended to
+  // for the kOutputCount mission outputs, status[j], failures[j], limit_state[j] when not
+  // null, and the criteria's margins (SampleResult::margins) at margins[k * stride + j],
+  // k < kMarginColumns, when not null. The samples it does not size (their fixed point did not converge) are appended to
   // *scalar (their j, ascending) with their entries unset: the caller sizes them
   // (StudySampler::apply and size_design).
   void evaluate(const double* values, std::size_t stride, std::size_t n, double* outputs,
-                uint8_t* status, uint32_t* failures, double* limit_state,
+                uint8_t* status, uint32_t* failures, double* limit_state, double* margins,
                 std::vector<uint32_t>* scalar) const;
 
  private:

@@ -124,6 +124,9 @@ class ReliabilityKernel final : public SampleKernel {
   const std::vector<int>& input_fields() const override { return sampler_->fields(); }
   const std::vector<OutputColumn>& outputs() const override { return outputs_; }
   int flown_outputs() const override { return kOutputCount; }
+  // The mission outputs and the limit state; the margins are stored columns only (+inf where a
+  // criterion does not apply).
+  int summarised_outputs() const override { return kOutputCount + 1; }
   const NominalDesign* nominal() const override { return &design_; }
   uint64_t replicates() const override { return sampler_->replicates(); }
   SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override;

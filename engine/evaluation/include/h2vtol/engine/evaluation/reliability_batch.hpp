@@ -26,10 +26,12 @@ class ReliabilityBatch {
                                                 const std::vector<int>& fields, std::string* why);
 
   // Samples j < n with the value of field k at values[k * stride + j]: outputs[k * stride + j]
-  // for the kOutputCount mission outputs, status[j], failures[j], and limit_state[j] when not
-  // null.
+  // for the kOutputCount mission outputs, status[j], failures[j], limit_state[j] when not
+  // null, and the criteria's margins (SampleResult::margins) at margins[k * stride + j],
+  // k < kMarginColumns, when not null.
   void evaluate(const double* values, std::size_t stride, std::size_t n, double* outputs,
-                uint8_t* status, uint32_t* failures, double* limit_state) const;
+                uint8_t* status, uint32_t* failures, double* limit_state,
+                double* margins = nullptr) const;
 
  private:
   ReliabilityBatch() = default;

@@ -3,15 +3,29 @@
 // as-built and as-flown values (reliability). Pure functions of the parameters: no I/O, no
 // exceptions for physics failures -- a failure is a status and a bit mask.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string_view>
 
+#include "h2vtol/engine/evaluation/criteria.hpp"
 #include "h2vtol/engine/evaluation/design.hpp"
 #include "h2vtol/engine/study/outputs.hpp"
 #include "h2vtol/engine/study/study.hpp"
 #include "h2vtol/models/sizing.hpp"
 
 namespace h2vtol {
+
+// Margin columns a sample stores: one per criterion of the kind with the most (criteria.hpp).
+inline constexpr int kMarginColumns = kCriterionCount;
+static_assert(kMarginColumns >= kTransitionCriterionCount);
+
+// A criterion's margin as a sample stores it (a results file holds no NaN or inf): the margin
+// itself when finite, 0 where the criterion does not apply (+inf), -1 where it is not a number
+// or -inf (as CriteriaResult::limit_state counts them). Still < 0 exactly when the criterion
+// fails.
+inline double stored_margin(double margin) {
+  return std::isfinite(margin) ? margin : (margin > 0.0 ? 0.0 : -1.0);
+}
 
 struct SampleResult {
   std::array<double, kOutputCount> outputs{};
@@ -20,6 +34,11 @@ struct SampleResult {
   // The smallest margin of the success criteria (criteria.hpp), < 0 exactly when the sample
   // fails: -1 for inputs out of range; reliability and design-space samples only.
   double limit_state = 1.0;
+  // The signed relative margin of each success criterion (criteria.hpp; margins[k] < 0 exactly
+  // when criterion k fails) as stored (stored_margin): by Criterion for the mission kinds, by
+  // TransitionCriterion for the transition kind (the rest 0). 0 where a criterion does not apply
+  // or the sample was not evaluated (inputs out of range).
+  std::array<double, kMarginColumns> margins{};
 };
 
 // reliability: `flown` is the design's parameters with the as-built/as-flown values applied.
