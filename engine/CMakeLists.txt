@@ -19,8 +19,9 @@ function(h2vtol_engine_layer name)
 endfunction()
 
 h2vtol_engine_layer(uq uq/src/distributions.cpp uq/src/statistics.cpp uq/src/sampler.cpp
-                    uq/src/copula.cpp uq/src/iman_conover.cpp)
-target_link_libraries(h2vtol_uq PUBLIC h2vtol::models h2vtol::numerics TBB::tbb Boost::headers)
+                    uq/src/copula.cpp uq/src/iman_conover.cpp uq/src/rare_event.cpp)
+target_link_libraries(h2vtol_uq PUBLIC h2vtol::models h2vtol::numerics TBB::tbb Boost::headers
+                      PRIVATE ${H2VTOL_NLOPT})
 
 h2vtol_engine_layer(study study/src/study.cpp study/src/fields.cpp study/src/optimize_spec.cpp
                     study/src/outputs.cpp)
