@@ -138,7 +138,6 @@ void set_flat(FormResult& r, RareEventStatus status, std::string message) {
 
 FormResult form_hlrf(Counted& g, const FormParams& p, std::vector<double> u, double g_u, double g_scale) {
   FormResult r;
-  r.g_at_origin = g_scale;  // overwritten by the caller
   const std::size_t d = u.size();
   for (int it = 0;; ++it) {
     r.iterations = it;
@@ -596,6 +595,8 @@ ImportanceSamplingResult importance_sampling(const LimitStateBatch& g_batch, int
   const std::size_t d = static_cast<std::size_t>(dim);
   require(center.size() == d, "importance_sampling.center",
           std::to_string(center.size()) + " values: must be dim = " + std::to_string(dim));
+  require(std::all_of(center.begin(), center.end(), [](double c) { return std::isfinite(c); }),
+          "importance_sampling.center", "not finite");
   Counted g{g_batch, dim};
   const Key key = key_of(p.seed);
   const std::uint32_t tag = tag_of(Kind::importance, 0, p.stream);

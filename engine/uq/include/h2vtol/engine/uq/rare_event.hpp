@@ -106,8 +106,8 @@ struct FormResult {
   double estimate = 0.0;   // Phi(-beta)
   ProbabilityInterval ci95;  // {estimate, estimate}: an approximation, not a sampling estimate
   double cov = 0.0;          // 0 for the same reason
-  std::uint64_t evaluations = 0;
-  int iterations = 0;
+  std::uint64_t evaluations = 0;  // g(start), g(0) if the start is elsewhere, stencils, line searches
+  int iterations = 0;  // hlrf: HL-RF steps taken; slsqp: NLopt's constraint evaluations
   std::vector<double> design_point;  // u*
   // |u*|, negative when g(0) < 0; +inf for no_failure_region, -inf for failure_everywhere.
   double beta = 0.0;
@@ -175,6 +175,8 @@ struct ImportanceSamplingParams {
 
 void validate(const ImportanceSamplingParams& params);
 
+// Stopping on target_cov is checked after each batch, so with a target the run length (and the
+// result) depends on batch_size; with target_cov = 0 it does not.
 struct ImportanceSamplingResult {
   RareEventStatus status = RareEventStatus::converged;
   std::string message;
@@ -186,9 +188,12 @@ struct ImportanceSamplingResult {
   std::uint64_t nan_evaluations = 0;
 };
 
-// U ~ N(center, I), w = phi(u) / phi(u - c) = exp(-u.c + |c|^2 / 2). Sample i is the normal
-// vector of Philox(seed; i, pair, stream) whatever the batch size, and the sums run in sample
-// order, so runs of the same length are bit-identical at any batch size and thread count.
+// U ~ N(center, I), w = phi(u) / phi(u - c) = exp(-u.c + |c|^2 / 2); center is usually FORM's
+// design point (evaluations counts the sampling only; add the FORM result's). One design point:
+// a failure set with several (a series system) is underestimated; use subset simulation there.
+// Sample i is the normal vector of Philox(seed; i, pair, stream) whatever the batch size, and the
+// sums run in sample order, so runs of the same length are bit-identical at any batch size and
+// thread count.
 ImportanceSamplingResult importance_sampling(const LimitStateBatch& g, int dim,
                                              std::span<const double> center,
                                              const ImportanceSamplingParams& params = {});
@@ -198,7 +203,7 @@ ImportanceSamplingResult importance_sampling(const LimitStateBatch& g, int dim,
 struct SubsetParams {
   std::uint64_t seed = 1;
   std::uint64_t stream = 0;  // subset_simulation_repeated sets stream = repetition
-  std::uint64_t samples_per_level = 1000;  // N; N p0 must be an integer >= 1 and 1/p0 too
+  std::uint64_t samples_per_level = 1000;  // N; Nc = N p0 chains must be an integer that divides N
   double p0 = 0.1;
   int max_levels = 20;  // p down to p0^max_levels
   // Modified Metropolis (Au & Beck 2001, sec. 3): each component's candidate
