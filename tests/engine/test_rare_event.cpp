@@ -166,6 +166,28 @@ TEST(RareEventSorm, ParaboloidCurvaturesBreitungAndTheExactProbability) {
   EXPECT_EQ(r.evaluations, r.form.evaluations + 72u);
 }
 
+TEST(RareEventSorm, NegativeCurvatureRaisesTheProbability) {
+  // kappa = -0.1, beta = 3 in 5 dims: the failure set is concave (it wraps the origin), P > Phi(-3).
+  // The design point stays on the axis: d|u|^2 / d(r^2) = 1 + kappa beta = 0.7 > 0 at r = 0.
+  // Breitung: Phi(-3) 0.7^(-2) = 1.3499e-3 * 2.0408 = 2.7549e-3.
+  const double beta = 3.0, kappa = -0.1;
+  const int n = 5;
+  const SormResult r = sorm(paraboloid(beta, kappa), n);
+  ASSERT_EQ(r.status, RareEventStatus::converged) << r.message;
+  for (const double k : r.curvatures) EXPECT_NEAR(k, kappa, 1e-6);
+  EXPECT_NEAR(r.breitung, Phi(-beta) * std::pow(0.7, -2.0), 1e-6 * r.breitung);
+  const double exact = paraboloid_exact(beta, kappa, n);
+  const double form_error = std::fabs(r.form.estimate - exact);
+  EXPECT_GT(exact, r.form.estimate);
+  EXPECT_LT(std::fabs(r.breitung - exact), form_error);
+  EXPECT_LT(std::fabs(r.hohenbichler_rackwitz - exact), form_error);
+  EXPECT_LT(std::fabs(r.tvedt - exact), form_error);
+  RecordProperty("exact_concave", std::to_string(exact));
+  RecordProperty("breitung_concave", std::to_string(r.breitung));
+  RecordProperty("hohenbichler_rackwitz_concave", std::to_string(r.hohenbichler_rackwitz));
+  RecordProperty("tvedt_concave", std::to_string(r.tvedt));
+}
+
 TEST(RareEventSorm, SingularCurvatureGivesAStatusNotNaN) {
   // 1 + beta kappa = 1 - 3 * 0.5 < 0: Breitung's factor has no real root.
   const std::vector<double> kappa{-0.5, 0.1};
