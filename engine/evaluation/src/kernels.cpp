@@ -122,18 +122,25 @@ class DesignSpaceKernel final : public SampleKernel {
   uint64_t replicates() const override { return sampler_.replicates(); }
   SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override {
     sampler_.draw(index, inputs);
+    return evaluate_point(index, inputs, outputs);
+  }
+  SampleOutcome evaluate_point(uint64_t, const double* values, double* outputs) const override {
     ModelParams p = study_;
-    const SampleResult r = sampler_.apply(inputs, p) ? size(p) : out_of_range_sample();
+    const SampleResult r = sampler_.apply(values, p) ? size(p) : out_of_range_sample();
     copy_outputs(r, kOutputCount, outputs);
     copy_criteria(r, kCriterionCount, outputs + kOutputCount);
     return outcome_of(r);
   }
-  // The block's values drawn at once (draw_block: the same bits as draw), the designs sized in
-  // columns (DesignSpaceBatch) where the study allows, those it does not close, or all, one by
-  // one.
+  // The block's values drawn at once (draw_block: the same bits as draw), then evaluate_values.
   void evaluate_block(uint64_t first, uint64_t n, double* inputs, double* outputs, size_t stride,
                       uint8_t* status, uint32_t* failures) const override {
     sampler_.draw_block(first, n, inputs, stride);
+    evaluate_values(first, n, inputs, stride, outputs, status, failures);
+  }
+  // The designs sized in columns (DesignSpaceBatch) where the study allows, those it does not
+  // close, or all, one by one.
+  void evaluate_values(uint64_t, uint64_t n, const double* inputs, size_t stride, double* outputs,
+                       uint8_t* status, uint32_t* failures) const override {
     const int d = sampler_.dimensions();
     ScratchValues scratch(d);
     double* v = scratch.data();
@@ -204,9 +211,12 @@ class TransitionKernel final : public SampleKernel {
   }
   SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override {
     sampler_.draw(index, inputs);
+    return evaluate_point(index, inputs, outputs);
+  }
+  SampleOutcome evaluate_point(uint64_t index, const double* values, double* outputs) const override {
     ModelParams p = design_.params;
     const SampleResult r =
-        sampler_.apply(inputs, p)
+        sampler_.apply(values, p)
             ? fly_transition(p, design_, stream_key(seed_, kStreamTurbulence, index))
             : out_of_range_sample();
     copy_outputs(r, kTransitionOutputCount, outputs);
@@ -277,10 +287,13 @@ class NestedKernel final : public SampleKernel {
   }
   SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override {
     outer_->draw(index, inputs);
+    return evaluate_point(index, inputs, outputs);
+  }
+  SampleOutcome evaluate_point(uint64_t index, const double* values, double* outputs) const override {
     ModelParams p = study_;
     SizingResult sizing;
     const SampleResult r =
-        outer_->apply(inputs, p) ? size_design(p, air_of(p), &sizing) : out_of_range_sample();
+        outer_->apply(values, p) ? size_design(p, air_of(p), &sizing) : out_of_range_sample();
     copy_outputs(r, kOutputCount, outputs);
     outputs[kSummarised - 1] = r.limit_state;
     for (int k = 0; k < kCriterionCount; ++k) outputs[kMargins + k] = r.margins[static_cast<size_t>(k)];
@@ -301,13 +314,13 @@ class NestedKernel final : public SampleKernel {
         // The inner flights in blocks, as columns (bit-identical to the loop below).
         constexpr uint64_t kInnerBlock = 1024;
         const size_t dims = static_cast<size_t>(sampler.dimensions());
-        std::vector<double> values(dims * kInnerBlock), flights(kOutputCount * kInnerBlock);
+        std::vector<double> drawn(dims * kInnerBlock), flights(kOutputCount * kInnerBlock);
         std::vector<uint8_t> status(kInnerBlock);
         std::vector<uint32_t> bits(kInnerBlock);
         for (uint64_t first = 0; first < inner; first += kInnerBlock) {
           const uint64_t n = std::min(kInnerBlock, inner - first);
-          sampler.draw_block(first, n, values.data(), n);
-          batch->evaluate(values.data(), n, n, flights.data(), status.data(), bits.data(), nullptr);
+          sampler.draw_block(first, n, drawn.data(), n);
+          batch->evaluate(drawn.data(), n, n, flights.data(), status.data(), bits.data(), nullptr);
           for (uint64_t i = 0; i < n; ++i) {
             ok += status[i] == static_cast<uint8_t>(SampleStatus::success) ? 1 : 0;
             for (uint32_t f = bits[i]; f != 0; f &= f - 1) ++failed[std::countr_zero(f)];
@@ -353,6 +366,23 @@ class NestedKernel final : public SampleKernel {
 void SampleKernel::evaluate_block(uint64_t first, uint64_t n, double* inputs, double* outputs,
                                   size_t stride, uint8_t* status, uint32_t* failures) const {
   evaluate_each(first, n, inputs, outputs, stride, status, failures, nullptr);
+}
+
+void SampleKernel::evaluate_values(uint64_t first, uint64_t n, const double* values, size_t stride,
+                                   double* outputs, uint8_t* status, uint32_t* failures) const {
+  const int d = static_cast<int>(input_fields().size());
+  const int k_out = static_cast<int>(this->outputs().size());
+  ScratchValues in_scratch(d);
+  ScratchValues out_scratch(k_out);
+  double* in = in_scratch.data();
+  double* out = out_scratch.data();
+  for (uint64_t j = 0; j < n; ++j) {
+    for (int k = 0; k < d; ++k) in[k] = values[static_cast<size_t>(k) * stride + j];
+    const SampleOutcome r = evaluate_point(first + j, in, out);
+    for (int k = 0; k < k_out; ++k) outputs[static_cast<size_t>(k) * stride + j] = out[k];
+    status[j] = static_cast<uint8_t>(r.status);
+    failures[j] = r.failures;
+  }
 }
 
 void SampleKernel::evaluate_each(uint64_t first, uint64_t n, double* inputs, double* outputs,
@@ -447,9 +477,25 @@ SampleOutcome ReliabilityKernel::evaluate(uint64_t index, double* inputs, double
   } else {
     sampler_->draw(index, inputs);
   }
+  return evaluate_point(index, inputs, outputs);
+}
+
+void ReliabilityKernel::evaluate_values(uint64_t first, uint64_t n, const double* values,
+                                        size_t stride, double* outputs, uint8_t* status,
+                                        uint32_t* failures) const {
+  if (!batch_) {
+    SampleKernel::evaluate_values(first, n, values, stride, outputs, status, failures);
+    return;
+  }
+  double* criteria = outputs + static_cast<size_t>(kOutputCount) * stride;  // limit state, margins
+  batch_->evaluate(values, stride, n, outputs, status, failures, criteria, criteria + stride);
+}
+
+SampleOutcome ReliabilityKernel::evaluate_point(uint64_t, const double* values,
+                                                double* outputs) const {
   ModelParams p = design_.params;
   const SampleResult r =
-      sampler_->apply(inputs, p)
+      sampler_->apply(values, p)
           ? fly_design(p, design_, atmosphere_sampled_ ? study_air(p) : air_)
           : out_of_range_sample();
   copy_outputs(r, kOutputCount, outputs);
@@ -463,12 +509,12 @@ std::unique_ptr<SampleKernel> make_kernel(const Study& study, uint64_t samples, 
                      "use `h2vtol size`, or set study.kind to design_space, reliability or nested");
   }
   if (study.flight.transition_model == TransitionModel::simulated &&
-      (study.run.kind == StudyKind::design_space || study.run.kind == StudyKind::nested)) {
+      (model_kind(study.run) == StudyKind::design_space || study.run.kind == StudyKind::nested)) {
     throw InputError(study.source_path + ": mission.transition_model = \"simulated\" sizes each "
                      "design with repeated 6-DOF transitions; it is available for sizing, "
                      "reliability and transition studies, not " + std::string(study_kind_name(study.run.kind)));
   }
-  switch (study.run.kind) {
+  switch (model_kind(study.run)) {  // a sensitivity study: its base kind's kernel
     case StudyKind::design_space: return std::make_unique<DesignSpaceKernel>(study, samples, seed);
     case StudyKind::reliability:
       return std::make_unique<ReliabilityKernel>(
@@ -476,7 +522,8 @@ std::unique_ptr<SampleKernel> make_kernel(const Study& study, uint64_t samples, 
           std::make_shared<const StudySampler>(study, all_sampled_fields(study), samples, seed));
     case StudyKind::transition: return std::make_unique<TransitionKernel>(study, samples, seed);
     case StudyKind::nested: return std::make_unique<NestedKernel>(study, samples, seed);
-    case StudyKind::sizing: break;
+    case StudyKind::sizing:
+    case StudyKind::sensitivity: break;
   }
   throw InputError(study.source_path + ": unknown study.kind");
 }

@@ -66,8 +66,7 @@ Correlated correlated_fields(const Study& study, const std::vector<int>& fields)
 }
 
 Sampler make_sampler(const Study& study, const std::vector<int>& fields, uint64_t samples,
-                     uint64_t seed, uint64_t replicates) {
-  const Correlated c = correlated_fields(study, fields);
+                     uint64_t seed, uint64_t replicates, const Correlated& c) {
   const uint64_t r = replicates == StudySampler::kStudyReplicates
                          ? static_cast<uint64_t>(std::max(study.run.replicates, 1))
                          : replicates;
@@ -91,7 +90,9 @@ StudySampler::StudySampler(const Study& study, std::vector<int> fields, uint64_t
                            uint64_t seed, uint64_t replicates)
     : study_(study),
       fields_(std::move(fields)),
-      sampler_(make_sampler(study, fields_, samples, seed, replicates)) {
+      copula_(correlated_fields(study, fields_).copula),
+      sampler_(make_sampler(study, fields_, samples, seed, replicates,
+                            correlated_fields(study, fields_))) {
   for (size_t k = 0; k < fields_.size(); ++k) {
     if (study.sampled[fields_[k]].path == "storage.preset") preset_field_ = static_cast<int>(k);
   }
@@ -115,6 +116,14 @@ void StudySampler::draw_block(uint64_t first, uint64_t n, double* values, size_t
     double* column = values + k * stride;
     quantile_block(study_.sampled[static_cast<size_t>(fields_[k])].distribution, column, column,
                    static_cast<size_t>(n));
+  }
+}
+
+void StudySampler::values_of_uniforms(const double* u, uint64_t n, size_t stride,
+                                      double* values) const {
+  for (size_t k = 0; k < fields_.size(); ++k) {
+    quantile_block(study_.sampled[static_cast<size_t>(fields_[k])].distribution, u + k * stride,
+                   values + k * stride, static_cast<size_t>(n));
   }
 }
 

@@ -336,6 +336,11 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
   result.max_samples = result.samples;
   result.seed = options.has_seed ? options.seed : static_cast<uint64_t>(study.run.seed);
   if (options.chunk < 1) throw InputError("--chunk must be >= 1");
+  if (study.run.kind == StudyKind::sensitivity || study.run.estimator != Estimator::monte_carlo) {
+    throw InputError(study.source_path + ": study.kind = \"" + study_kind_name(study.run.kind) +
+                     "\" with study.estimator = \"" + estimator_name(study.run.estimator) +
+                     "\" is run by run_sensitivity / run_rare_event (h2vtol run dispatches)");
+  }
 
   const std::unique_ptr<SampleKernel> kernel = make_kernel(study, result.samples, result.seed);
   if (const NominalDesign* nominal = kernel->nominal()) {

@@ -703,6 +703,64 @@ struct Loader {
     }
   }
 
+  int line_of(const std::string& path) const { return lines.count(path) ? lines.at(path) : 0; }
+
+  // study.kind = "sensitivity" and study.estimator: what they need of the rest of the study.
+  void check_estimator_and_sensitivity() {
+    Study& s = study;
+    if (s.run.kind == StudyKind::sensitivity) {
+      if (s.sampled.empty()) {
+        throw InputError("study.kind", where(source, line_of("study.kind")) +
+                         "study.kind = \"sensitivity\" needs sampled fields (give some fields a "
+                         "distribution): the indices say how each one drives the outputs");
+      }
+      if (!s.correlations.empty()) {
+        throw InputError("study.kind", where(source, s.correlations.front().line) +
+                         "study.kind = \"sensitivity\" computes Sobol indices, which assume "
+                         "independent inputs; with correlated inputs (" + s.correlations.front().a +
+                         ", " + s.correlations.front().b + ") they mix each input's own effect "
+                         "with its partners': remove the correlation, or run the base kind and "
+                         "use `h2vtol analyze-run` (rank correlations, given-data indices)");
+      }
+      // Owen-scrambled Sobol unless the file names a sampler.
+      if (!was_set("study.sampler")) s.run.sampler = SamplerKind::sobol;
+      if (s.run.estimator != Estimator::monte_carlo) {
+        throw InputError("study.estimator", where(source, line_of("study.estimator")) +
+                         "study.estimator = \"" + estimator_name(s.run.estimator) +
+                         "\" estimates a failure probability; with study.kind = \"sensitivity\" "
+                         "use \"monte_carlo\"");
+      }
+    }
+    if (s.run.estimator == Estimator::monte_carlo) return;
+    const StudyKind k = s.run.kind;
+    if (k != StudyKind::reliability && k != StudyKind::design_space && k != StudyKind::transition) {
+      throw InputError("study.estimator", where(source, line_of("study.estimator")) +
+                       "study.estimator = \"" + estimator_name(s.run.estimator) +
+                       "\" works on study.kind = \"reliability\", \"design_space\" or "
+                       "\"transition\", not \"" + study_kind_name(k) + "\"");
+    }
+    if (s.sampled.empty()) {
+      throw InputError("study.estimator", where(source, line_of("study.estimator")) +
+                       "study.estimator = \"" + estimator_name(s.run.estimator) +
+                       "\" needs sampled fields: it searches their standard normal space");
+    }
+    if (s.run.stop_p_success_half_width > 0.0 || s.run.stop_relative_half_width > 0.0) {
+      throw InputError("study.estimator", where(source, line_of("study.estimator")) +
+                       "[study.stop] is for study.estimator = \"monte_carlo\"; the rare-event "
+                       "estimators have their own stopping ([rare_event])");
+    }
+    if (s.run.estimator == Estimator::form) {
+      for (const SampledField& sf : s.sampled) {
+        if (sf.field != nullptr && sf.field->type != FieldType::real) {
+          throw InputError("study.estimator", where(source, sf.line) +
+                           "study.estimator = \"form\" differentiates the limit state, but " +
+                           sf.path + " is not a real number (its values are steps); use "
+                           "\"importance_sampling\" or \"subset\", which need no gradient");
+        }
+      }
+    }
+  }
+
   void finish() {
     Study& s = study;
     // A sampled field's stage defaults by the study's kind, known only now that every table
@@ -710,7 +768,7 @@ struct Loader {
     // comes before [study].
     for (SampledField& sf : s.sampled) {
       if (!sf.stage_given) {
-        sf.stage = s.run.kind == StudyKind::design_space ? Stage::design : Stage::flight;
+        sf.stage = model_kind(s.run) == StudyKind::design_space ? Stage::design : Stage::flight;
       }
     }
     // Storage: GD defaults to the preset's nominal value.
@@ -754,6 +812,7 @@ struct Loader {
     }
     s.gravimetric_density_from_preset = !was_set("storage.gravimetric_density");
     finish_optimize_spec(s, source);
+    check_estimator_and_sensitivity();
     if (s.run.nominal_design == NominalDesignChoice::as_built &&
         (s.run.kind == StudyKind::design_space || s.run.kind == StudyKind::nested)) {
       throw InputError("study.nominal_design",
@@ -862,8 +921,29 @@ const char* study_kind_name(StudyKind kind) {
     case StudyKind::reliability: return "reliability";
     case StudyKind::nested: return "nested";
     case StudyKind::transition: return "transition";
+    case StudyKind::sensitivity: return "sensitivity";
   }
   return "unknown";
+}
+
+const char* estimator_name(Estimator e) {
+  switch (e) {
+    case Estimator::monte_carlo: return "monte_carlo";
+    case Estimator::form: return "form";
+    case Estimator::importance_sampling: return "importance_sampling";
+    case Estimator::subset: return "subset";
+  }
+  return "?";
+}
+
+StudyKind model_kind(const RunParams& run) {
+  if (run.kind != StudyKind::sensitivity) return run.kind;
+  switch (run.sensitivity.base) {
+    case SensitivityBase::reliability: return StudyKind::reliability;
+    case SensitivityBase::design_space: return StudyKind::design_space;
+    case SensitivityBase::transition: return StudyKind::transition;
+  }
+  return StudyKind::reliability;
 }
 
 const char* sampler_kind_name(SamplerKind kind) {

@@ -56,8 +56,18 @@ class SampleKernel {
   virtual const NominalDesign* nominal() const { return nullptr; }
 
   // Sample `index`: inputs[k] for input_fields()[k] (a choice: its index), outputs[k] for
-  // outputs()[k]: every one is written (0 where not computed).
+  // outputs()[k]: every one is written (0 where not computed). The draw, then evaluate_point.
   virtual SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const = 0;
+  // A sample given by its input values instead of drawn (values[k] for input_fields()[k]; a
+  // value outside its field's range makes it input_out_of_range), whose per-sample random
+  // streams (the transition's turbulence) are those of sample `index`: the sensitivity designs
+  // and the rare-event estimators evaluate the kind's model at points of their own.
+  virtual SampleOutcome evaluate_point(uint64_t index, const double* values,
+                                       double* outputs) const = 0;
+  // evaluate_point of the points values[k * stride + j], j < n (sample index first + j), into
+  // columns as evaluate_block; a kernel with a batch form overrides it.
+  virtual void evaluate_values(uint64_t first, uint64_t n, const double* values, size_t stride,
+                               double* outputs, uint8_t* status, uint32_t* failures) const;
   // Samples [first, first + n) into columns: inputs[k * stride + j], outputs[k * stride + j],
   // status[j], failures[j] for sample first + j, each bit-identical to evaluate(first + j). The
   // default calls evaluate per sample; a kernel with a batch form (reliability) overrides it.
@@ -130,6 +140,10 @@ class ReliabilityKernel final : public SampleKernel {
   const NominalDesign* nominal() const override { return &design_; }
   uint64_t replicates() const override { return sampler_->replicates(); }
   SampleOutcome evaluate(uint64_t index, double* inputs, double* outputs) const override;
+  SampleOutcome evaluate_point(uint64_t index, const double* values,
+                               double* outputs) const override;
+  void evaluate_values(uint64_t first, uint64_t n, const double* values, size_t stride,
+                       double* outputs, uint8_t* status, uint32_t* failures) const override;
   void evaluate_block(uint64_t first, uint64_t n, double* inputs, double* outputs, size_t stride,
                       uint8_t* status, uint32_t* failures) const override;
   // The same with each sample's limit state in limit_state[j] (optimize's chance constraint).

@@ -37,6 +37,14 @@ class StudySampler {
   // sample first + j in values[k * stride + j] (stride >= n), bit-identical to draw(first + j).
   // The sampler's uniforms_block, then each field's inverse CDF over its column.
   void draw_block(uint64_t first, uint64_t n, double* values, size_t stride) const;
+  // The field values of uniform points given by the caller instead of drawn (u[k * stride + j]
+  // in (0, 1), already correlated: the copula is not applied here), into values[k * stride + j]:
+  // each field's inverse CDF (quantile_block). The sensitivity designs and the rare-event
+  // estimators' iso-probabilistic transform.
+  void values_of_uniforms(const double* u, uint64_t n, size_t stride, double* values) const;
+  // The Gaussian copula of the fields' rank correlations (positions among fields()); empty when
+  // none are correlated.
+  const GaussianCopula& copula() const { return copula_; }
   // Applies drawn values to a parameter copy. Returns false when a value lies outside its
   // field's allowed range (the sample is then recorded as input_out_of_range).
   bool apply(const double* values, ModelParams& params) const;
@@ -45,6 +53,7 @@ class StudySampler {
  private:
   const Study& study_;
   std::vector<int> fields_;
+  GaussianCopula copula_;
   Sampler sampler_;  // with the correlations of the fields drawn here
   int preset_field_ = -1;  // index into fields_ of storage.preset, when sampled
 };

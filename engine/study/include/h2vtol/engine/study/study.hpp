@@ -27,7 +27,33 @@ struct Requirements {
 // values (reliability); or both, an inner reliability sample per sampled design (nested).
 // transition: size the nominal design once and fly its hover-to-cruise transition (6-DOF) with
 // sampled mass, CG, inertia, wind and gust values.
-enum class StudyKind { sizing, design_space, reliability, nested, transition };
+// sensitivity: Sobol indices of a base kind's outputs (sensitivity.base) from the Saltelli design.
+enum class StudyKind { sizing, design_space, reliability, nested, transition, sensitivity };
+
+// How P(limit_state < 0) is estimated (study.estimator): plain sampling of the study's sampler,
+// or a rare-event estimator in standard normal space (engine/uq/rare_event.hpp).
+enum class Estimator { monte_carlo, form, importance_sampling, subset };
+// The kind whose model a sensitivity study analyses.
+enum class SensitivityBase { reliability, design_space, transition };
+enum class FormMethodChoice { hlrf, slsqp };
+
+// [sensitivity]: the Saltelli design (N = study.samples base rows, N (d + 2) evaluations).
+struct SensitivityStudyParams {
+  SensitivityBase base = SensitivityBase::reliability;
+  int bootstrap = 500;  // bootstrap resamples of the 95 % intervals
+};
+
+// [rare_event]: the settings of study.estimator's form, importance_sampling and subset.
+struct RareEventStudyParams {
+  FormMethodChoice form_method = FormMethodChoice::hlrf;
+  double gradient_step = 1e-4;   // finite-difference step in standard normal space
+  double target_cov = 0.1;       // importance sampling stops at this coefficient of variation
+  int max_evaluations = 1000000; // importance sampling's budget
+  int batch = 1000;              // importance sampling: evaluations between checks
+  int samples_per_level = 2000;  // subset simulation: N per level
+  double p0 = 0.1;               // subset simulation: the intermediate conditional probability
+  int repetitions = 10;          // subset simulation: independent runs (their spread: the interval)
+};
 
 // The nominal design of a reliability or transition study: sized from the mission (size_aircraft)
 // or the aircraft as built ([as_built], models/analysis.hpp).
@@ -50,6 +76,9 @@ struct RunParams {
   double stop_probability = 0.5;           // the quantile's probability (statistic quantile)
   int stop_every = 4096;
   int replicates = 8;        // sobol, latin_hypercube: sample i belongs to replicate i % R
+  Estimator estimator = Estimator::monte_carlo;
+  SensitivityStudyParams sensitivity{};
+  RareEventStudyParams rare_event{};
 };
 
 // Coefficients of eq. (52): a preset's published fit (the AeroStak 200 W, or the Horizon H-series
@@ -229,6 +258,9 @@ Air study_air(const ModelParams& params);
 std::string study_to_toml(const Study& study);
 
 const char* study_kind_name(StudyKind kind);
+const char* estimator_name(Estimator estimator);
+// The kind whose model a study's samples evaluate: study.kind, or sensitivity.base.
+StudyKind model_kind(const RunParams& run);
 const char* sampler_kind_name(SamplerKind kind);
 
 }  // namespace h2vtol
