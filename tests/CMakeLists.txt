@@ -37,7 +37,7 @@ h2vtol_test_suite(models test_atmosphere_rotor test_wing_fuel_cell test_mission_
 h2vtol_test_suite(engine test_study test_defaults test_audit test_statistics test_distributions test_inverse_cdf
                   test_run test_reliability_batch test_design_space_batch test_sampler test_counter_rng test_flight test_optimize
                   test_criteria test_readme_numbers test_sensitivity)
-h2vtol_test_suite(cli test_cli test_cli_flight test_cli_optimize test_cli_faults)
+h2vtol_test_suite(cli test_cli test_cli_flight test_cli_optimize test_cli_faults test_cli_analyze)
 
 # The results file read by h5py, pandas and h5dump alone (Debian's /usr/bin/python3).
 add_test(NAME hdf5_readback_h5py_pandas_h5dump
@@ -56,6 +56,13 @@ add_test(NAME hdf5_readback_no_inputs_float32
 add_test(NAME run_storage_options
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/storage_options.py $<TARGET_FILE:h2vtol>)
 set_tests_properties(run_storage_options PROPERTIES TIMEOUT 900)
+
+# Issue 14: the analysis file of `h2vtol analyze-run` read by h5py alone (shapes, names, finite).
+add_test(NAME analyze_run_h5py_readback
+  COMMAND sh -c "rm -f \"$1\" \"$2\" && \"$0\" run \"$3\" --samples 5000 --out \"$1\" > /dev/null && \"$0\" analyze-run \"$1\" --out \"$2\" > /dev/null && /usr/bin/python3 \"$4\" \"$2\""
+          $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/analyze_readback.h5
+          ${CMAKE_CURRENT_BINARY_DIR}/analyze_readback.analysis.h5
+          ${PROJECT_SOURCE_DIR}/studies/baseline.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/read_analysis.py)
 
 # The transition time history read by h5py, numpy and h5dump alone.
 add_test(NAME hdf5_simulate_h5py_h5dump

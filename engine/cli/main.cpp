@@ -1,5 +1,5 @@
-// h2vtol command line: size, analyze, run, bench, inputs, optimize, trim, stability, simulate,
-// fields, audit.
+// h2vtol command line: size, analyze, run, bench, inputs, analyze-run, optimize, trim, stability,
+// simulate, fields, audit.
 #include <CLI/CLI.hpp>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -32,6 +32,7 @@
 #include "h2vtol/engine/study/fields.hpp"
 #include "h2vtol/engine/study/study.hpp"
 #include "h2vtol/models/error.hpp"
+#include "analyze_run_command.hpp"
 #include "optimize_command.hpp"
 
 namespace {
@@ -463,6 +464,9 @@ int main(int argc, char** argv) {
   inputs->add_flag("--csv", inputs_csv, "print CSV on stdout (the default)")->excludes(inputs_out_opt);
   inputs->add_flag("--force", inputs_force, "overwrite an existing --out file");
 
+  h2vtol::cli::AnalyzeRunCommand analyze_run;
+  h2vtol::cli::add_analyze_run_command(app, analyze_run);
+
   h2vtol::cli::OptimizeCommand optimize;
   h2vtol::cli::add_optimize_command(app, optimize);
 
@@ -523,6 +527,7 @@ int main(int argc, char** argv) {
       return run_bench(study_path, sets, bench_samples, bench_repeats, bench_layout);
     }
     if (*inputs) return run_inputs(inputs_file, inputs_range, inputs_out, inputs_csv, inputs_force);
+    if (*analyze_run.app) return h2vtol::cli::run_analyze_run_command(analyze_run);
     if (*optimize.app) return h2vtol::cli::run_optimize_command(optimize);
     if (*trim) return run_trim(study_path, sets, json);
     if (*stability) return run_stability(study_path, sets, json);

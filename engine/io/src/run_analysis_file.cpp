@@ -1,0 +1,377 @@
+#include "h2vtol/engine/io/run_analysis_file.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include "h2vtol/engine/io/inputs_file.hpp"
+#include "h2vtol/models/error.hpp"
+
+namespace h2vtol {
+namespace {
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// An open HDF5 file, read only; closed on every path out.
+class ReadOnlyFile {
+ public:
+  explicit ReadOnlyFile(const std::string& path) : path_(path) {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    id_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (id_ < 0) throw InputError(path + ": cannot open it (a truncated or damaged HDF5 file?)");
+  }
+  ~ReadOnlyFile() { H5Fclose(id_); }
+  ReadOnlyFile(const ReadOnlyFile&) = delete;
+  ReadOnlyFile& operator=(const ReadOnlyFile&) = delete;
+  hid_t id() const { return id_; }
+  bool exists(const std::string& link) const {
+    // Each level of a path must exist before the next is asked about (HDF5's rule).
+    size_t at = 0;
+    while (true) {
+      at = link.find('/', at + 1);
+      const std::string part = link.substr(0, at);
+      if (H5Lexists(id_, part.c_str(), H5P_DEFAULT) <= 0) return false;
+      if (at == std::string::npos) return true;
+    }
+  }
+  [[noreturn]] void unreadable(const std::string& what) const {
+    throw InputError(path_ + ": cannot read " + what + " (a truncated or damaged file?)");
+  }
+
+ private:
+  std::string path_;
+  hid_t id_ = -1;
+};
+
+// A variable-length string attribute of `object` (or "" when missing or not a string).
+std::string string_attribute(hid_t object, const char* name) {
+  if (H5Aexists(object, name) <= 0) return "";
+  const hid_t attr = H5Aopen(object, name, H5P_DEFAULT);
+  if (attr < 0) return "";
+  std::string value;
+  const hid_t ftype = H5Aget_type(attr);
+  if (H5Tget_class(ftype) == H5T_STRING && H5Tis_variable_str(ftype) > 0) {
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, H5T_VARIABLE);
+    H5Tset_cset(type, H5Tget_cset(ftype));  // HDF5 converts no string between character sets
+    char* text = nullptr;
+    if (H5Aread(attr, type, &text) >= 0 && text != nullptr) value = text;
+    if (text) H5free_memory(text);
+    H5Tclose(type);
+  }
+  H5Tclose(ftype);
+  H5Aclose(attr);
+  return value;
+}
+
+// A variable-length string array attribute of `object` (empty when missing).
+std::vector<std::string> string_array_attribute(hid_t object, const char* name) {
+  std::vector<std::string> values;
+  if (H5Aexists(object, name) <= 0) return values;
+  const hid_t attr = H5Aopen(object, name, H5P_DEFAULT);
+  if (attr < 0) return values;
+  const hid_t ftype = H5Aget_type(attr);
+  const hid_t space = H5Aget_space(attr);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  if (H5Tget_class(ftype) == H5T_STRING && H5Tis_variable_str(ftype) > 0 && n > 0) {
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, H5T_VARIABLE);
+    H5Tset_cset(type, H5Tget_cset(ftype));  // HDF5 converts no string between character sets
+    std::vector<char*> texts(static_cast<size_t>(n), nullptr);
+    if (H5Aread(attr, type, texts.data()) >= 0) {
+      for (char* t : texts) values.emplace_back(t ? t : "");
+    }
+    for (char* t : texts) {
+      if (t) H5free_memory(t);
+    }
+    H5Tclose(type);
+  }
+  H5Sclose(space);
+  H5Tclose(ftype);
+  H5Aclose(attr);
+  return values;
+}
+
+bool uint64_attribute(hid_t object, const char* name, uint64_t* value) {
+  if (H5Aexists(object, name) <= 0) return false;
+  const hid_t attr = H5Aopen(object, name, H5P_DEFAULT);
+  if (attr < 0) return false;
+  const hid_t space = H5Aget_space(attr);
+  const bool ok = H5Sget_simple_extent_npoints(space) == 1 && H5Aread(attr, H5T_NATIVE_UINT64, value) >= 0;
+  H5Sclose(space);
+  H5Aclose(attr);
+  return ok;
+}
+
+// The names of the links in group `group` (HDF5's name order).
+std::vector<std::string> group_members(const ReadOnlyFile& file, const std::string& group) {
+  std::vector<std::string> names;
+  if (!file.exists(group)) return names;
+  const hid_t g = H5Gopen2(file.id(), group.c_str(), H5P_DEFAULT);
+  if (g < 0) file.unreadable(group);
+  H5G_info_t info{};
+  if (H5Gget_info(g, &info) < 0) {
+    H5Gclose(g);
+    file.unreadable(group);
+  }
+  for (hsize_t k = 0; k < info.nlinks; ++k) {
+    const ssize_t size = H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    if (size < 0) continue;
+    std::string name(static_cast<size_t>(size), '\0');
+    H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size() + 1, H5P_DEFAULT);
+    names.push_back(name);
+  }
+  H5Gclose(g);
+  return names;
+}
+
+// A 1-D dataset of `n` values read as `mem_type` into `data`; its "units" attribute into *unit.
+void read_column(const ReadOnlyFile& file, const std::string& path, hid_t mem_type, uint64_t n,
+                 void* data, std::string* unit = nullptr) {
+  if (!file.exists(path)) file.unreadable("/" + path + " (missing)");
+  const hid_t d = H5Dopen2(file.id(), path.c_str(), H5P_DEFAULT);
+  if (d < 0) file.unreadable("/" + path);
+  const hid_t space = H5Dget_space(d);
+  const bool shape_ok = H5Sget_simple_extent_ndims(space) == 1 &&
+                        static_cast<uint64_t>(H5Sget_simple_extent_npoints(space)) == n;
+  const bool ok = shape_ok && H5Dread(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0;
+  if (unit) *unit = string_attribute(d, "units");
+  H5Sclose(space);
+  H5Dclose(d);
+  if (!shape_ok) file.unreadable("/" + path + " (not " + std::to_string(n) + " rows)");
+  if (!ok) file.unreadable("/" + path);
+}
+
+}  // namespace
+
+RunColumns read_run_columns(const std::string& path) {
+  if (ends_with(path, ".partial")) {
+    throw InputError(path + ": the temporary of an unfinished run; finish it first (h2vtol run "
+                            "--resume " + path.substr(0, path.size() - 8) + ")");
+  }
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
+  H5dont_atexit();  // before the library's first use, as h5file.cpp's writers do (a failed close)
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (!std::filesystem::is_regular_file(path, ec) || H5Fis_hdf5(path.c_str()) <= 0) {
+    throw InputError(path + ": not an HDF5 file (a results file of `h2vtol run` is)");
+  }
+  RunColumns c;
+  c.path = path;
+  {
+    const ReadOnlyFile file(path);
+    const std::string format = string_attribute(file.id(), "format");
+    if (!format.empty()) {
+      throw InputError(path + ": a file of format " + format +
+                       ", not a results file of `h2vtol run`");
+    }
+    const std::string command = string_attribute(file.id(), "command");
+    if (!command.empty() && command != "run") {
+      throw InputError(path + ": a file of `h2vtol " + command +
+                       "`, not a results file of `h2vtol run`");
+    }
+  }
+  c.run = read_stored_run(path);  // InputError naming the file and what is missing
+  const ReadOnlyFile file(path);
+  const std::string version = string_attribute(file.id(), "format_version");
+  if (version != kAnalyzedResultsFormatVersion) {
+    throw InputError(path + ": format_version \"" + version + "\"; analyze-run reads " +
+                     kAnalyzedResultsFormatVersion + " (run the study again with this h2vtol)");
+  }
+  uint64_t complete = 0;
+  if (!uint64_attribute(file.id(), "complete", &complete) || complete != 1) {
+    throw InputError(path + ": an unfinished run (complete = 0); finish it first (h2vtol run "
+                            "--resume " + path + ")");
+  }
+  const std::string& kind = c.run.study_kind;
+  if (kind != "reliability" && kind != "design_space" && kind != "transition" && kind != "nested") {
+    throw InputError(path + ": study_kind \"" + kind +
+                     "\"; analyze-run reads reliability, design_space, transition and nested runs");
+  }
+  const uint64_t n = c.run.samples;
+  if (n < 4) {
+    throw InputError(path + ": " + std::to_string(n) + " rows; the analysis needs 4 at least");
+  }
+  c.study_name = string_attribute(file.id(), "study_name");
+  c.inputs_stored = c.run.inputs_stored;
+
+  // Inputs: stored, or drawn again exactly as `h2vtol inputs` draws them.
+  std::vector<std::string> names, units;
+  std::vector<std::vector<double>> columns;
+  if (c.inputs_stored) {
+    for (const std::string& name : group_members(file, "inputs")) {
+      std::vector<double> v(n);
+      std::string unit;
+      read_column(file, "inputs/" + name, H5T_NATIVE_DOUBLE, n, v.data(), &unit);
+      names.push_back(name);
+      units.push_back(unit);
+      columns.push_back(std::move(v));
+    }
+  } else {
+    const StoredInputs stored(path);
+    const size_t d = stored.columns().size();
+    std::vector<double> all(d * n);
+    stored.draw(0, n, all.data());
+    for (size_t k = 0; k < d; ++k) {
+      names.push_back(stored.columns()[k].name);
+      units.push_back(stored.columns()[k].unit);
+      columns.emplace_back(all.begin() + static_cast<std::ptrdiff_t>(k * n),
+                           all.begin() + static_cast<std::ptrdiff_t>((k + 1) * n));
+    }
+  }
+  if (names.empty()) throw InputError(path + ": the run samples no inputs: nothing to attribute");
+  std::vector<size_t> order(names.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return names[a] < names[b]; });
+  c.inputs.reserve(names.size() * n);
+  for (size_t k : order) {
+    c.input_names.push_back(names[k]);
+    c.input_units.push_back(units[k]);
+    c.inputs.insert(c.inputs.end(), columns[k].begin(), columns[k].end());
+  }
+
+  for (const std::string& name : group_members(file, "outputs")) {
+    std::vector<double> v(n);
+    std::string unit;
+    read_column(file, "outputs/" + name, H5T_NATIVE_DOUBLE, n, v.data(), &unit);
+    c.output_names.push_back(name);
+    c.output_units.push_back(unit);
+    c.outputs.push_back(std::move(v));
+  }
+  if (c.outputs.empty()) file.unreadable("/outputs (no datasets)");
+  c.status.resize(n);
+  read_column(file, "status", H5T_NATIVE_UINT8, n, c.status.data());
+  c.failure_modes.resize(n);
+  read_column(file, "failure_modes", H5T_NATIVE_UINT32, n, c.failure_modes.data());
+  const hid_t d = H5Dopen2(file.id(), "failure_modes", H5P_DEFAULT);
+  if (d >= 0) {
+    c.failure_bit_names = string_array_attribute(d, "bit_names");
+    H5Dclose(d);
+  }
+  if (c.failure_bit_names.empty() || c.failure_bit_names.size() > 32) {
+    file.unreadable("/failure_modes's attribute bit_names");
+  }
+  return c;
+}
+
+double stored_standardised_difference(double value) {
+  if (std::isinf(value)) {
+    return value > 0 ? std::numeric_limits<double>::max() : -std::numeric_limits<double>::max();
+  }
+  return value;
+}
+
+namespace {
+
+std::vector<double> lo_hi(const std::vector<Interval>& intervals, bool separating_ends = false) {
+  std::vector<double> v;
+  v.reserve(2 * intervals.size());
+  for (const Interval& i : intervals) {
+    v.push_back(separating_ends ? stored_standardised_difference(i.lo) : i.lo);
+    v.push_back(separating_ends ? stored_standardised_difference(i.hi) : i.hi);
+  }
+  return v;
+}
+
+std::vector<double> finite_checked(std::vector<double> v, const std::string& what) {
+  for (double x : v) {
+    if (!std::isfinite(x)) throw std::logic_error("analyze-run: " + what + " is not finite");
+  }
+  return v;
+}
+
+std::vector<int32_t> as_i32(const std::vector<int>& v) { return {v.begin(), v.end()}; }
+
+}  // namespace
+
+void write_run_analysis_file(const RunAnalysis& a, const std::string& out) {
+  H5FileWriter w(out);
+  w.attr("/", "format", std::string("h2vtol-run-analysis"));
+  w.attr("/", "format_version", std::string(kRunAnalysisFormatVersion));
+  w.attr("/", "h2vtol_version", std::string(H2VTOL_VERSION));
+  w.attr("/", "source", a.source);
+  w.attr("/", "source_format_version", a.source_format_version);
+  w.attr("/", "source_h2vtol_version", a.h2vtol_version);
+  w.attr("/", "study_name", a.study_name);
+  w.attr("/", "study_kind", a.study_kind);
+  w.attr_u64("/", "seed", a.seed);
+  w.attr_u64("/", "samples", a.samples);
+  w.attr_u64("/", "flown", a.flown);
+  w.attr_u64("/", "failures", a.failure.failures);
+  w.attr_u64("/", "inputs_stored", a.inputs_stored ? 1 : 0);
+  w.attr_u64("/", "bins", static_cast<uint64_t>(a.bins_option));
+  w.attr_u64("/", "resamples", static_cast<uint64_t>(a.bootstrap.resamples));
+  w.attr_u64("/", "bootstrap_seed", a.bootstrap.seed);
+  w.attr("/", "confidence", a.bootstrap.confidence);
+  w.attr("/", "created_utc", utc_now());
+
+  w.group("/analysis");
+  w.attr("/analysis", "inputs", a.input_names);
+  w.attr("/analysis", "units", a.input_units);
+  // Joined strings rather than string arrays: either list may be empty (HDF5 has no empty
+  // string array attribute that every reader takes).
+  std::string analysed, skipped;
+  for (const OutputSensitivity& o : a.outputs) analysed += (analysed.empty() ? "" : ",") + o.name;
+  for (const SkippedOutput& s : a.skipped) skipped += (skipped.empty() ? "" : "; ") + s.name + ": " + s.reason;
+  w.attr("/analysis", "outputs", analysed);
+  w.attr("/analysis", "skipped", skipped);
+
+  for (const OutputSensitivity& o : a.outputs) {
+    const std::string g = "/analysis/" + o.name;
+    w.group(g);
+    w.attr(g, "inputs", a.input_names);
+    w.attr(g, "units", o.unit);
+    w.attr(g, "rows", std::string(o.all_samples ? "all" : "flown"));
+    w.attr_u64(g, "samples", o.rows);
+    w.attr_u64(g, "rank_deficient", o.regression.rank_deficient ? 1 : 0);
+    w.f64(g + "/first_order", finite_checked(o.first_order.first_order, g + "/first_order"));
+    w.f64_matrix(g + "/first_order_ci95",
+                 finite_checked(lo_hi(o.first_order.first_order_ci), g + "/first_order_ci95"), 2);
+    w.f64(g + "/spearman", finite_checked(o.rank.spearman, g + "/spearman"));
+    w.f64_matrix(g + "/spearman_ci95", finite_checked(lo_hi(o.rank.spearman_ci), g + "/spearman_ci95"), 2);
+    w.f64(g + "/src", finite_checked(o.regression.src, g + "/src"));
+    w.f64(g + "/r_squared", finite_checked({o.regression.r_squared}, g + "/r_squared")[0]);
+    w.i32(g + "/ranking", as_i32(o.ranking));
+    w.i32(g + "/bins", as_i32(o.first_order.bins));
+    w.u8(g + "/constant_input", o.first_order.constant_input);
+  }
+
+  const std::string f = "/analysis/failure_attribution";
+  const FailureAttribution& fa = a.failure;
+  w.group(f);
+  w.attr(f, "inputs", a.input_names);
+  w.attr(f, "units", a.input_units);
+  w.attr_u64(f, "contrast", fa.contrast ? 1 : 0);
+  w.f64(f + "/failed_mean", finite_checked(fa.failed_mean, f + "/failed_mean"));
+  w.f64(f + "/successful_mean", finite_checked(fa.successful_mean, f + "/successful_mean"));
+  std::vector<double> diff;
+  for (double x : fa.standardised_difference) diff.push_back(stored_standardised_difference(x));
+  w.f64(f + "/standardised_difference", finite_checked(diff, f + "/standardised_difference"));
+  w.f64_matrix(f + "/standardised_difference_ci95",
+               finite_checked(lo_hi(fa.standardised_difference_ci, true), f + "/standardised_difference_ci95"), 2);
+  w.u8(f + "/separating", fa.separating);
+  w.u8(f + "/constant_input", fa.constant_input);
+  w.i32(f + "/ranking", as_i32(fa.ranking));
+  w.u64(f + "/failures", static_cast<uint64_t>(fa.failures));
+  w.u64(f + "/successes", static_cast<uint64_t>(fa.successes));
+  w.f64(f + "/p_fail", a.p_fail());
+  w.f64(f + "/p_fail_ci95", finite_checked({a.p_fail_ci95.lo, a.p_fail_ci95.hi}, f + "/p_fail_ci95"),
+        {"method", "wilson"});
+  w.u64(f + "/failure_mode_counts", a.failure_mode_counts);
+  w.attr(f + "/failure_mode_counts", "names", a.failure_mode_names);
+  w.commit();
+}
+
+std::string default_analysis_path(const std::string& results) {
+  if (ends_with(results, ".h5")) return results.substr(0, results.size() - 3) + ".analysis.h5";
+  return results + ".analysis.h5";
+}
+
+}  // namespace h2vtol
