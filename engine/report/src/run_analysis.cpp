@@ -226,24 +226,27 @@ std::string run_analysis_text(const RunAnalysis& a, const std::string& analysis_
       out += format_printf("  %-*s %14.6g %16.6g  %-8s %s\n", static_cast<int>(w), a.input_names[k].c_str(),
                            f.failed_mean[k], f.successful_mean[k], a.input_units[k].c_str(), diff.c_str());
     }
-    // The leading inputs in words.
-    for (size_t r = 0; r < std::min<size_t>(3, f.ranking.size()); ++r) {
+    // The leading inputs in words: up to three whose interval excludes 0.
+    int said = 0;
+    for (size_t r = 0; r < f.ranking.size() && said < 3; ++r) {
       const auto k = static_cast<size_t>(f.ranking[r]);
+      const Interval ci = f.standardised_difference_ci[k];
+      if (!f.separating[k] && ci.lo <= 0.0 && ci.hi >= 0.0) continue;
+      ++said;
       const std::string unit = unit_suffix(a.input_units[k]);
       if (f.separating[k]) {
         out += format_printf("  %s separates the failed samples (all %.6g%s) from the successful ones (all %.6g%s)\n",
                              a.input_names[k].c_str(), f.failed_mean[k], unit.c_str(),
                              f.successful_mean[k], unit.c_str());
-      } else if (f.constant_input[k]) {
-        continue;
       } else {
         out += format_printf("  the failed samples had a %s %s the successful ones' (%.4g against %.4g%s; "
                              "[%+.2f, %+.2f] sd)\n",
                              a.input_names[k].c_str(), sd_text(f.standardised_difference[k]).c_str(),
                              f.failed_mean[k], f.successful_mean[k], unit.c_str(),
-                             f.standardised_difference_ci[k].lo, f.standardised_difference_ci[k].hi);
+                             ci.lo, ci.hi);
       }
     }
+    if (said == 0) out += "  no input's interval excludes 0: no input stands out among the failures\n";
   }
 
   for (const OutputSensitivity& o : a.outputs) {
