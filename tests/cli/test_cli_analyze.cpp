@@ -9,11 +9,14 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "cli_support.hpp"
+#include "h2vtol/engine/io/run_analysis_file.hpp"
+#include "h2vtol/engine/report/run_analysis.hpp"
 
 namespace {
 
@@ -313,6 +316,58 @@ TEST(CliAnalyzeRun, RefusesWhatIsNotAFinishedResultsFileNamingIt) {
   EXPECT_EQ(forced.exit_code, 0) << forced.output;
   EXPECT_TRUE(AnalysisFile(dir + "taken.h5").ok());
   EXPECT_FALSE(std::filesystem::exists(dir + "taken.h5.partial"));
+}
+
+// A separating input (one value over the failed samples, another over the successful ones: the
+// pooled sd is 0 and the standardised difference infinite) is stored as the largest finite
+// double with its sign, its interval likewise, and flagged; the text says so in words. Built
+// in memory (no run separates its failures so cleanly) and written by the command's writer.
+TEST(CliAnalyzeRun, SeparatingInputIsStoredFiniteAndFlagged) {
+  const std::string dir = test_dir("separating");
+  h2vtol::RunColumns c;
+  c.path = dir + "synthetic.h5";
+  c.run.samples = 8;
+  c.run.study_kind = "reliability";
+  c.run.seed = 1;
+  c.input_names = {"a.separating", "b.noise"};
+  c.input_units = {"m", "kg"};
+  const std::vector<uint8_t> status = {0, 1, 0, 1, 0, 1, 0, 1};
+  c.status = status;
+  c.inputs.resize(16);
+  for (size_t j = 0; j < 8; ++j) {
+    c.inputs[j] = status[j] ? 2.0 : 1.0;                       // separating: failed at 2, else 1
+    c.inputs[8 + j] = 0.1 * static_cast<double>((j * 5) % 8);  // no pattern in the status
+  }
+  c.output_names = {"limit_state"};
+  c.output_units = {"-"};
+  c.outputs = {{}};
+  for (size_t j = 0; j < 8; ++j) c.outputs[0].push_back((status[j] ? -0.1 : 0.1) + 0.01 * c.inputs[8 + j]);
+  c.failure_modes = {0, 1, 0, 1, 0, 1, 0, 1};
+  c.failure_bit_names = {"hydrogen"};
+  const h2vtol::RunAnalysis a = h2vtol::analyze_run(c, {});
+  ASSERT_TRUE(a.failure.separating[0]);
+  EXPECT_TRUE(std::isinf(a.failure.standardised_difference[0]));
+  const std::string out = dir + "synthetic.analysis.h5";
+  h2vtol::write_run_analysis_file(a, out);
+  const AnalysisFile f(out);
+  ASSERT_TRUE(f.ok());
+  const std::string fa = "/analysis/failure_attribution/";
+  const double max = std::numeric_limits<double>::max();
+  EXPECT_EQ(f.f64(fa + "standardised_difference")[0], max);
+  const std::vector<double> ci = f.f64(fa + "standardised_difference_ci95");
+  EXPECT_EQ(ci[0], max);
+  EXPECT_EQ(ci[1], max);
+  const std::vector<int> separating = f.i32(fa + "separating");
+  EXPECT_EQ(separating, (std::vector<int>{1, 0}));
+  EXPECT_EQ(f.i32(fa + "ranking")[0], 0);  // ranked first
+  EXPECT_EQ(f.f64(fa + "p_fail")[0], 0.5);
+  for (const auto& [path, bytes] : f.datasets()) {
+    for (double v : f.f64("/" + path)) EXPECT_TRUE(std::isfinite(v)) << path;
+  }
+  const std::string text = h2vtol::run_analysis_text(a, out);
+  EXPECT_TRUE(has(text, "a.separating separates the failed samples (all 2 m) from the successful ones (all 1 m)"))
+      << text;
+  EXPECT_TRUE(has(h2vtol::run_analysis_json(a, out), "\"separating\":true"));
 }
 
 }  // namespace
