@@ -36,7 +36,7 @@ h2vtol_test_suite(models test_atmosphere_rotor test_wing_fuel_cell test_mission_
                   test_wind test_transition)
 h2vtol_test_suite(engine test_study test_defaults test_audit test_statistics test_distributions test_inverse_cdf
                   test_run test_reliability_batch test_design_space_batch test_sampler test_counter_rng test_flight test_optimize
-                  test_criteria test_readme_numbers test_sensitivity test_rare_event)
+                  test_criteria test_readme_numbers test_sensitivity test_rare_event test_sensitivity_run)
 h2vtol_test_suite(cli test_cli test_cli_flight test_cli_optimize test_cli_faults test_cli_analyze)
 
 # The results file read by h5py, pandas and h5dump alone (Debian's /usr/bin/python3).
@@ -63,6 +63,12 @@ add_test(NAME analyze_run_h5py_readback
           $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/analyze_readback.h5
           ${CMAKE_CURRENT_BINARY_DIR}/analyze_readback.analysis.h5
           ${PROJECT_SOURCE_DIR}/studies/baseline.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/read_analysis.py)
+
+# Issue 14: a sensitivity study's file (Sobol indices) read by h5py alone, and its --json.
+add_test(NAME sensitivity_h5py_and_json
+  COMMAND sh -c "rm -f \"$1\" && \"$0\" run \"$2\" --set study.samples=1024 --set sensitivity.bootstrap=100 --out \"$1\" > /dev/null && /usr/bin/python3 \"$3\" \"$1\" && \"$0\" run \"$2\" --set study.samples=256 --set sensitivity.bootstrap=100 --no-write --json | /usr/bin/python3 -c \"import json, sys; j = json.load(sys.stdin); assert j['kind'] == 'sensitivity' and 'limit_state' in j['outputs'], j\" && ! \"$0\" run \"$2\" --chunk 8 --no-write 2> /dev/null"
+          $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/sensitivity.h5
+          ${PROJECT_SOURCE_DIR}/studies/baseline_sensitivity.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/read_sensitivity.py)
 
 # The transition time history read by h5py, numpy and h5dump alone.
 add_test(NAME hdf5_simulate_h5py_h5dump

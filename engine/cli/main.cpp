@@ -19,15 +19,18 @@
 #include "h2vtol/engine/evaluation/audit.hpp"
 #include "h2vtol/engine/evaluation/design.hpp"
 #include "h2vtol/engine/exec/run.hpp"
+#include "h2vtol/engine/exec/sensitivity_run.hpp"
 #include "h2vtol/engine/io/h5file.hpp"
 #include "h2vtol/engine/io/history_file.hpp"
 #include "h2vtol/engine/io/inputs_file.hpp"
 #include "h2vtol/engine/io/json.hpp"
 #include "h2vtol/engine/io/results_file.hpp"
+#include "h2vtol/engine/io/sensitivity_file.hpp"
 #include "h2vtol/engine/report/analysis_report.hpp"
 #include "h2vtol/engine/report/audit_report.hpp"
 #include "h2vtol/engine/report/flight_report.hpp"
 #include "h2vtol/engine/report/run_report.hpp"
+#include "h2vtol/engine/report/sensitivity_report.hpp"
 #include "h2vtol/engine/report/sizing_report.hpp"
 #include "h2vtol/engine/study/fields.hpp"
 #include "h2vtol/engine/study/study.hpp"
@@ -147,8 +150,36 @@ struct RunFlags {
   bool no_inputs = false;
   bool float32 = false;
   bool no_write = false;
+  bool json = false;
   double checkpoint_s = h2vtol::kDefaultCheckpointSeconds;
+  // Row-storage flags given (--chunk, --compress, --no-inputs, --float32, --checkpoint): the
+  // kinds that store no rows (sensitivity) refuse them.
+  std::string row_flags_given;
 };
+
+// study.kind = "sensitivity": the Sobol indices (exec/sensitivity_run.hpp) printed, or one JSON
+// object with --json, and written to the sensitivity file (io/sensitivity_file.hpp).
+int run_sensitivity_study(const h2vtol::Study& study, const h2vtol::RunOptions& options,
+                          const RunFlags& flags) {
+  if (!flags.row_flags_given.empty()) {
+    throw h2vtol::InputError("run " + flags.row_flags_given + ": " + study.source_path +
+                             " is a sensitivity study, whose file stores its indices, not rows");
+  }
+  std::string out_path;
+  if (!flags.no_write) {
+    out_path = flags.out.empty() ? "results/" + study.name + ".h5" : flags.out;
+    h2vtol::check_output_path(out_path, flags.force);
+  }
+  const h2vtol::SensitivityRunResult result = h2vtol::run_sensitivity(study, options);
+  if (!out_path.empty()) h2vtol::write_sensitivity_h5(out_path, study, result);
+  if (flags.json) {
+    std::cout << h2vtol::sensitivity_report_json(study, result, out_path);
+  } else {
+    std::cout << h2vtol::sensitivity_report_text(study, result);
+    if (!out_path.empty()) std::cout << "wrote " << out_path << "\n";
+  }
+  return 0;
+}
 
 int finish_run(const std::string& path, const h2vtol::Study& study,
                const h2vtol::RunOptions& options, const h2vtol::RunResult& result,
@@ -205,6 +236,15 @@ int run_run(const std::string& path, const std::vector<std::string>& sets, const
   options.threads = flags.threads;
   options.chunk = flags.chunk;
   options.progress = isatty(fileno(stderr)) != 0;
+  if (study.run.kind == h2vtol::StudyKind::sensitivity) {
+    return run_sensitivity_study(study, options, flags);
+  }
+  if (flags.json) {
+    throw h2vtol::InputError("run --json: " + path + " is a " +
+                             h2vtol::study_kind_name(study.run.kind) +
+                             " study; --json is for study.kind = \"sensitivity\" and the "
+                             "rare-event estimators (study.estimator) so far");
+  }
   std::string out_path;
   if (!flags.no_write) {
     out_path = flags.out.empty() ? "results/" + study.name + ".h5" : flags.out;
@@ -437,6 +477,8 @@ int main(int argc, char** argv) {
                   "from FILE.partial; its study, samples, seed and chunk are in it")
       ->excludes(run_samples, run_seed, run_chunk, run_out, run_compress, run_no_write, run_set,
                  run_no_inputs, run_float32);
+  run->add_flag("--json", run_flags.json,
+                "print the summary as one JSON object (sensitivity studies, rare-event estimators)");
 
   uint64_t bench_samples = 2000000;
   int bench_repeats = 3;
@@ -521,7 +563,12 @@ int main(int argc, char** argv) {
   try {
     if (*size) return run_size(study_path, sets, json, as_built_out, size_force);
     if (*analyze) return run_analyze(study_path, sets, json);
-    if (*run) return run_run(study_path, sets, run_flags);
+    if (*run) {
+      for (const CLI::Option* o : {run_chunk, run_compress, run_no_inputs, run_float32}) {
+        if (o->count() > 0) run_flags.row_flags_given += (run_flags.row_flags_given.empty() ? "" : " ") + o->get_name();
+      }
+      return run_run(study_path, sets, run_flags);
+    }
     if (*bench) {
       bench_layout.store_inputs = !bench_no_inputs;
       return run_bench(study_path, sets, bench_samples, bench_repeats, bench_layout);

@@ -214,7 +214,8 @@ std::function<void(const ModelParams&)> model_check(std::string_view path) {
     return [](const ModelParams& p) { flight_model(p, 10.0); };
   }
   if (in(kEngineOnly) || path.starts_with("study.") || path.starts_with("requirements.") ||
-      path.starts_with("geometry.") || path.starts_with("published.")) {
+      path.starts_with("geometry.") || path.starts_with("published.") ||
+      path.starts_with("sensitivity.") || path.starts_with("rare_event.")) {
     return nullptr;
   }
   if (path.starts_with("as_built.")) {

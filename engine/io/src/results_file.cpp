@@ -7,9 +7,6 @@
 
 namespace h2vtol {
 namespace {
-// results/README.md: 1.1 added the root attributes chunk and complete and /progress; 1.3 the
-// row layouts of run --no-inputs and --float32 and constant columns stored as a fill value.
-constexpr const char* kResultsFormatVersion = "1.3";
 }  // namespace
 
 ResultsFile::ResultsFile(std::string path, bool compress, double checkpoint_s)

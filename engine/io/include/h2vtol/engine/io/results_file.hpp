@@ -11,6 +11,11 @@
 
 namespace h2vtol {
 
+// The results file's format_version (results/README.md): 1.1 added the root attributes chunk
+// and complete and /progress; 1.3 the row layouts of run --no-inputs and --float32 and constant
+// columns stored as a fill value; 1.4 /outputs/limit_state and /outputs/margin_<criterion>.
+inline constexpr const char* kResultsFormatVersion = "1.4";
+
 // Seconds between two checkpoints of a results file at most (run --checkpoint).
 constexpr double kDefaultCheckpointSeconds = 10.0;
 

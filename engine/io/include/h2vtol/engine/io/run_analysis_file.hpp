@@ -9,13 +9,14 @@
 #include <vector>
 
 #include "h2vtol/engine/io/h5file.hpp"
+#include "h2vtol/engine/io/results_file.hpp"
 #include "h2vtol/engine/uq/sensitivity.hpp"
 #include "h2vtol/engine/uq/statistics.hpp"
 
 namespace h2vtol {
 
-// The format_version of the results files analyze-run reads.
-inline constexpr const char* kAnalyzedResultsFormatVersion = "1.3";
+// The format_version of the results files analyze-run reads: the one this build writes.
+inline constexpr const char* kAnalyzedResultsFormatVersion = kResultsFormatVersion;
 // The format_version of the analysis file it writes.
 inline constexpr const char* kRunAnalysisFormatVersion = "1.0";
 
