@@ -10,6 +10,7 @@
 #include "h2vtol/engine/evaluation/design.hpp"
 #include "h2vtol/engine/exec/optimize.hpp"
 #include "h2vtol/engine/exec/run.hpp"
+#include "h2vtol/engine/exec/sensitivity_run.hpp"
 #include "h2vtol/engine/study/study.hpp"
 #include "h2vtol/engine/uq/statistics.hpp"
 
@@ -219,6 +220,36 @@ TEST(ReadmeNumbers, RobustDesignOptimumIsInterior) {
                  0.99042, 5, "pooled out-of-sample P(success)");
   expect_printed(r.check_wilson.lo, 0.99021, 5, "pooled Wilson lower bound");
   EXPECT_EQ(r.check_verdict, CheckVerdict::demonstrated);
+}
+
+TEST(ReadmeNumbers, BaselineSobolIndices) {
+  // README "Which uncertainty matters": studies/baseline_sensitivity.toml, the limit state's
+  // total indices fuel cell efficiency 0.36, headwind 0.31, parasite drag 0.28, airframe mass
+  // 0.06, payload 0.04; the failure indicator's largest total index is the headwind's.
+  const Study s = load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline_sensitivity.toml");
+  const SensitivityRunResult r = run_sensitivity(s, RunOptions{});
+  auto of = [&](const std::string& output) -> const SobolIndices& {
+    for (const SensitivityOutput& o : r.outputs) {
+      if (o.name == output) return o.indices;
+    }
+    throw std::runtime_error(output);
+  };
+  auto at = [&](const std::string& input) {
+    for (size_t k = 0; k < r.inputs.size(); ++k) {
+      if (r.inputs[k] == input) return k;
+    }
+    throw std::runtime_error(input);
+  };
+  EXPECT_EQ(r.evaluations, 163840u);
+  const SobolIndices& g = of("limit_state");
+  expect_printed(g.total[at("fuel_cell.efficiency")], 0.36, 2, "ST efficiency");
+  expect_printed(g.total[at("wind.speed_m_s")], 0.31, 2, "ST headwind");
+  expect_printed(g.total[at("wing.zero_lift_drag_coefficient")], 0.28, 2, "ST drag");
+  expect_printed(g.total[at("airframe.mass_kg")], 0.06, 2, "ST airframe");
+  expect_printed(g.total[at("payload.mass_kg")], 0.04, 2, "ST payload");
+  const SobolIndices& f = of("failure");
+  const size_t w = at("wind.speed_m_s");
+  for (size_t k = 0; k < f.total.size(); ++k) EXPECT_LE(f.total[k], f.total[w]) << r.inputs[k];
 }
 
 }  // namespace
