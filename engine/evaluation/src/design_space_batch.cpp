@@ -203,8 +203,9 @@ void DesignSpaceBatch::evaluate(const double* values, std::size_t stride, std::s
     const bool volume_limit = max_volume_L_ > 0.0;
     // The limit state into the caller's column, or into scratch (one store path: no branch).
     double* g_out = limit_state ? limit_state + base : work;
-    double* m_out = margins ? margins + base : margin_scratch;
-    const std::size_t m_stride = margins ? stride : kSub;
+    // The margins into the caller's columns, or into scratch (one store path: no branch).
+    const detail::MarginColumns mo = margins ? detail::margin_columns(margins + base, stride)
+                                             : detail::margin_columns(margin_scratch, kSub);
     const double usable_fraction = usable_fraction_, spacing = hub_spacing_m_, v_max = max_volume_L_;
 #pragma GCC ivdep
     for (std::size_t j = 0; j < m; ++j) {
@@ -225,9 +226,7 @@ void DesignSpaceBatch::evaluate(const double* values, std::size_t stride, std::s
       status[base + j] = static_cast<uint8_t>(r.status);
       failures[base + j] = r.failures;
       g_out[j] = r.limit_state;
-      for (int k = 0; k < kMarginColumns; ++k) {
-        m_out[static_cast<std::size_t>(k) * m_stride + j] = r.margins[static_cast<std::size_t>(k)];
-      }
+      detail::store_margins(r, mo, j);
     }
     // The designs whose fixed point did not converge: size_design (size_aircraft's fallback).
     for (std::size_t j = 0; j < m; ++j) {

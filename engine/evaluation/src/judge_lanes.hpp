@@ -5,6 +5,7 @@
 // written without branches so that the loops that inline it vectorise. Private to the
 // evaluation library.
 #include <array>
+#include <cstddef>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -46,11 +47,40 @@ struct LaneVerdict {
   std::array<double, kOutputCount> outputs;  // by Output
   uint32_t status, failures;
   double limit_state;
-  // SampleResult::margins by Criterion, as stored (sample.hpp stored_margin: not applying 0,
-  // not a number -1; loiter_stall and fuel_cell_curve never apply in the batch form), all 0 for
-  // inputs out of range.
-  std::array<double, kCriterionCount> margins;
+  // SampleResult::margins, as stored (sample.hpp stored_margin: not applying 0, not a number
+  // -1), all 0 for inputs out of range; loiter_stall and fuel_cell_curve never apply in the
+  // batch form (stored 0; store_margins writes them).
+  double margin_hydrogen, margin_power, margin_battery_energy, margin_thrust_to_weight,
+      margin_cruise_stall, margin_ground_speed, margin_tank_volume, margin_rotor_clearance;
 };
+
+// The margin columns of a batch loop, by Criterion (the two that never apply in the batch form,
+// loiter_stall and fuel_cell_curve, are written 0). Named pointers, hoisted before the loop.
+struct MarginColumns {
+  double *hydrogen, *power, *battery_energy, *thrust_to_weight, *cruise_stall, *loiter_stall,
+      *ground_speed, *fuel_cell_curve, *tank_volume, *rotor_clearance;
+};
+// Column k of a block: at[k] + j, k by Criterion.
+inline MarginColumns margin_columns(double* first, std::size_t stride) {
+  auto c = [&](Criterion k) { return first + static_cast<std::size_t>(k) * stride; };
+  return {c(Criterion::hydrogen),        c(Criterion::power),        c(Criterion::battery_energy),
+          c(Criterion::thrust_to_weight), c(Criterion::cruise_stall), c(Criterion::loiter_stall),
+          c(Criterion::ground_speed),    c(Criterion::fuel_cell_curve), c(Criterion::tank_volume),
+          c(Criterion::rotor_clearance)};
+}
+[[gnu::always_inline]] inline void store_margins(const LaneVerdict& r, const MarginColumns& m,
+                                                 std::size_t j) {
+  m.hydrogen[j] = r.margin_hydrogen;
+  m.power[j] = r.margin_power;
+  m.battery_energy[j] = r.margin_battery_energy;
+  m.thrust_to_weight[j] = r.margin_thrust_to_weight;
+  m.cruise_stall[j] = r.margin_cruise_stall;
+  m.loiter_stall[j] = 0.0;
+  m.ground_speed[j] = r.margin_ground_speed;
+  m.fuel_cell_curve[j] = 0.0;
+  m.tank_volume[j] = r.margin_tank_volume;
+  m.rotor_clearance[j] = r.margin_rotor_clearance;
+}
 
 [[gnu::always_inline]] inline LaneVerdict judge_lane(const JudgeSettings& c, const LaneMission& l) {
   const bool flown = l.flown;
@@ -152,22 +182,20 @@ struct LaneVerdict {
   r.status = st;
   r.failures = bits;
   r.limit_state = g;
-  // sample.hpp stored_margin, written with selects.
+  // sample.hpp stored_margin, through pick(): a margin that is the same in every lane (the tank
+  // or rotor margin of a reliability study) makes a `c ? a : b` that GCC 12 does not vectorise.
   auto margin = [ok](double x) {
-    const double kept = std::isfinite(x) ? x : (x > 0.0 ? 0.0 : -1.0);
-    return ok ? kept : 0.0;
+    const double kept = pick(std::isfinite(x), x, pick(x > 0.0, 0.0, -1.0));
+    return pick(ok, kept, 0.0);
   };
-  auto set_margin = [&](Criterion k, double x) { r.margins[static_cast<int>(k)] = margin(x); };
-  set_margin(Criterion::hydrogen, hydrogen);
-  set_margin(Criterion::power, power);
-  set_margin(Criterion::battery_energy, battery);
-  set_margin(Criterion::thrust_to_weight, tw);
-  set_margin(Criterion::cruise_stall, stall);
-  set_margin(Criterion::loiter_stall, kNoCriterion);  // (stored as 0)
-  set_margin(Criterion::ground_speed, ground);
-  set_margin(Criterion::fuel_cell_curve, kNoCriterion);
-  set_margin(Criterion::tank_volume, tank_margin);
-  set_margin(Criterion::rotor_clearance, rotor_margin);
+  r.margin_hydrogen = margin(hydrogen);
+  r.margin_power = margin(power);
+  r.margin_battery_energy = margin(battery);
+  r.margin_thrust_to_weight = margin(tw);
+  r.margin_cruise_stall = margin(stall);
+  r.margin_ground_speed = margin(ground);
+  r.margin_tank_volume = margin(tank_margin);
+  r.margin_rotor_clearance = margin(rotor_margin);
   return r;
 }
 

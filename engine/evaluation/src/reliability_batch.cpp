@@ -173,8 +173,9 @@ void ReliabilityBatch::evaluate(const double* values, std::size_t stride, std::s
                  tank_margin = tank_volume_margin_, rotor_margin = rotor_clearance_margin_;
     // The limit state into the caller's column, or into scratch (one store path: no branch).
     double* g_out = limit_state ? limit_state + base : in_range;
-    double* m_out = margins ? margins + base : margin_scratch;
-    const std::size_t m_stride = margins ? stride : kSub;
+    // The margins into the caller's columns, or into scratch (one store path: no branch).
+    const detail::MarginColumns mo = margins ? detail::margin_columns(margins + base, stride)
+                                             : detail::margin_columns(margin_scratch, kSub);
 #pragma GCC ivdep
     for (std::size_t j = 0; j < m; ++j) {
       const detail::LaneVerdict r = detail::judge_lane(
@@ -190,9 +191,7 @@ void ReliabilityBatch::evaluate(const double* values, std::size_t stride, std::s
       status[base + j] = static_cast<uint8_t>(r.status);
       failures[base + j] = r.failures;
       g_out[j] = r.limit_state;
-      for (int k = 0; k < kMarginColumns; ++k) {
-        m_out[static_cast<std::size_t>(k) * m_stride + j] = r.margins[static_cast<std::size_t>(k)];
-      }
+      detail::store_margins(r, mo, j);
     }
   }
 }
