@@ -368,40 +368,49 @@ void SampleKernel::evaluate_block(uint64_t first, uint64_t n, double* inputs, do
   evaluate_each(first, n, inputs, outputs, stride, status, failures, nullptr);
 }
 
-void SampleKernel::evaluate_values(uint64_t first, uint64_t n, const double* values, size_t stride,
-                                   double* outputs, uint8_t* status, uint32_t* failures) const {
-  const int d = static_cast<int>(input_fields().size());
-  const int k_out = static_cast<int>(this->outputs().size());
+namespace {
+
+// The rows j < n of a block one by one: row(j, in, out) evaluates row j with its inputs in
+// `in` (d values: read or written by `row`) and its outputs into `out`; the outputs, status,
+// failure bits (and limit state when not null) then go into the block's columns.
+template <class Row>
+void rows_into_columns(int d, int k_out, uint64_t n, size_t stride, double* outputs,
+                       uint8_t* status, uint32_t* failures, double* limit_state, const Row& row) {
   ScratchValues in_scratch(d);
   ScratchValues out_scratch(k_out);
   double* in = in_scratch.data();
   double* out = out_scratch.data();
   for (uint64_t j = 0; j < n; ++j) {
-    for (int k = 0; k < d; ++k) in[k] = values[static_cast<size_t>(k) * stride + j];
-    const SampleOutcome r = evaluate_point(first + j, in, out);
+    const SampleOutcome r = row(j, in, out);
     for (int k = 0; k < k_out; ++k) outputs[static_cast<size_t>(k) * stride + j] = out[k];
     status[j] = static_cast<uint8_t>(r.status);
     failures[j] = r.failures;
+    if (limit_state) limit_state[j] = r.limit_state;
   }
+}
+
+}  // namespace
+
+void SampleKernel::evaluate_values(uint64_t first, uint64_t n, const double* values, size_t stride,
+                                   double* outputs, uint8_t* status, uint32_t* failures) const {
+  const int d = static_cast<int>(input_fields().size());
+  rows_into_columns(d, static_cast<int>(this->outputs().size()), n, stride, outputs, status,
+                    failures, nullptr, [&](uint64_t j, double* in, double* out) {
+                      for (int k = 0; k < d; ++k) in[k] = values[static_cast<size_t>(k) * stride + j];
+                      return evaluate_point(first + j, in, out);
+                    });
 }
 
 void SampleKernel::evaluate_each(uint64_t first, uint64_t n, double* inputs, double* outputs,
                                  size_t stride, uint8_t* status, uint32_t* failures,
                                  double* limit_state) const {
   const int d = static_cast<int>(input_fields().size());
-  const int k_out = static_cast<int>(this->outputs().size());
-  ScratchValues in_scratch(d);
-  ScratchValues out_scratch(k_out);
-  double* in = in_scratch.data();
-  double* out = out_scratch.data();
-  for (uint64_t j = 0; j < n; ++j) {
-    const SampleOutcome r = evaluate(first + j, in, out);
-    for (int k = 0; k < d; ++k) inputs[static_cast<size_t>(k) * stride + j] = in[k];
-    for (int k = 0; k < k_out; ++k) outputs[static_cast<size_t>(k) * stride + j] = out[k];
-    status[j] = static_cast<uint8_t>(r.status);
-    failures[j] = r.failures;
-    if (limit_state) limit_state[j] = r.limit_state;
-  }
+  rows_into_columns(d, static_cast<int>(this->outputs().size()), n, stride, outputs, status,
+                    failures, limit_state, [&](uint64_t j, double* in, double* out) {
+                      const SampleOutcome r = evaluate(first + j, in, out);
+                      for (int k = 0; k < d; ++k) inputs[static_cast<size_t>(k) * stride + j] = in[k];
+                      return r;
+                    });
 }
 
 std::vector<int> all_sampled_fields(const Study& study) {
