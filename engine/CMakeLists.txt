@@ -35,18 +35,19 @@ h2vtol_engine_layer(evaluation evaluation/src/criteria.cpp evaluation/src/design
 target_link_libraries(h2vtol_evaluation PUBLIC h2vtol::study)
 set_source_files_properties(evaluation/src/reliability_batch.cpp evaluation/src/design_space_batch.cpp PROPERTIES COMPILE_OPTIONS "${H2VTOL_BATCH_FLAGS}")
 
-h2vtol_engine_layer(exec exec/src/sample_loop.cpp exec/src/run.cpp exec/src/optimize.cpp)
+h2vtol_engine_layer(exec exec/src/sample_loop.cpp exec/src/run.cpp exec/src/optimize.cpp
+                    exec/src/rare_event_run.cpp)
 target_link_libraries(h2vtol_exec PUBLIC h2vtol::evaluation PRIVATE ${H2VTOL_NLOPT})
 
 h2vtol_engine_layer(io io/src/output_path.cpp io/src/h5file.cpp io/src/json.cpp io/src/results_file.cpp
                     io/src/optimize_file.cpp io/src/history_file.cpp io/src/inputs_file.cpp
-                    io/src/run_analysis_file.cpp)
+                    io/src/run_analysis_file.cpp io/src/rare_event_file.cpp)
 target_link_libraries(h2vtol_io PUBLIC h2vtol::exec PRIVATE HDF5::HDF5)
 
 h2vtol_engine_layer(report report/src/format.cpp report/src/sizing_report.cpp
                     report/src/flight_report.cpp report/src/run_report.cpp
                     report/src/optimize_report.cpp report/src/audit_report.cpp
-                    report/src/analysis_report.cpp report/src/run_analysis.cpp)
+                    report/src/analysis_report.cpp report/src/run_analysis.cpp report/src/rare_event_report.cpp)
 target_link_libraries(h2vtol_report PUBLIC h2vtol::io)
 
 add_library(h2vtol_engine INTERFACE)
@@ -54,5 +55,6 @@ add_library(h2vtol::engine ALIAS h2vtol_engine)
 set_target_properties(h2vtol_engine PROPERTIES EXPORT_NAME engine)
 target_link_libraries(h2vtol_engine INTERFACE h2vtol::report)
 
-add_executable(h2vtol cli/main.cpp cli/optimize_command.cpp cli/analyze_run_command.cpp)
+add_executable(h2vtol cli/main.cpp cli/optimize_command.cpp cli/analyze_run_command.cpp
+               cli/rare_event_command.cpp)
 target_link_libraries(h2vtol PRIVATE h2vtol::engine CLI11::CLI11 h2vtol_warnings)

@@ -34,6 +34,7 @@
 #include "h2vtol/models/error.hpp"
 #include "analyze_run_command.hpp"
 #include "optimize_command.hpp"
+#include "rare_event_command.hpp"
 
 namespace {
 
@@ -147,6 +148,8 @@ struct RunFlags {
   bool no_inputs = false;
   bool float32 = false;
   bool no_write = false;
+  bool json = false;         // --json (rare-event estimators)
+  std::string mc_only;       // flags given that only the Monte Carlo path takes
   double checkpoint_s = h2vtol::kDefaultCheckpointSeconds;
 };
 
@@ -205,6 +208,11 @@ int run_run(const std::string& path, const std::vector<std::string>& sets, const
   options.threads = flags.threads;
   options.chunk = flags.chunk;
   options.progress = isatty(fileno(stderr)) != 0;
+  if (study.run.estimator != h2vtol::Estimator::monte_carlo) {
+    return h2vtol::cli::run_rare_event_command(
+        path, study, options, {flags.out, flags.force, flags.no_write, flags.json, flags.mc_only});
+  }
+  if (flags.json) throw h2vtol::InputError("run --json: for study.estimator = form, importance_sampling or subset");
   std::string out_path;
   if (!flags.no_write) {
     out_path = flags.out.empty() ? "results/" + study.name + ".h5" : flags.out;
@@ -427,6 +435,7 @@ int main(int argc, char** argv) {
   CLI::Option* run_float32 = run->add_flag(
       "--float32", run_flags.float32,
       "store the outputs as float32 (rounded; the summary is of the doubles)");
+  run->add_flag("--json", run_flags.json, "print one JSON object (study.estimator form, importance_sampling, subset)");
   CLI::Option* run_set = run->add_option("--set", sets, "override a field: --set path=value (repeatable)");
   run->add_option("--checkpoint", run_flags.checkpoint_s,
                   "seconds between checkpoints of the results file at most, besides one per "
@@ -521,7 +530,12 @@ int main(int argc, char** argv) {
   try {
     if (*size) return run_size(study_path, sets, json, as_built_out, size_force);
     if (*analyze) return run_analyze(study_path, sets, json);
-    if (*run) return run_run(study_path, sets, run_flags);
+    if (*run) {
+      for (const CLI::Option* o : {run_samples, run_chunk, run_compress, run_no_inputs, run_float32}) {
+        if (o->count() > 0) run_flags.mc_only += (run_flags.mc_only.empty() ? "" : ", ") + o->get_name();
+      }
+      return run_run(study_path, sets, run_flags);
+    }
     if (*bench) {
       bench_layout.store_inputs = !bench_no_inputs;
       return run_bench(study_path, sets, bench_samples, bench_repeats, bench_layout);
