@@ -36,7 +36,7 @@ h2vtol_test_suite(models test_atmosphere_rotor test_wing_fuel_cell test_mission_
                   test_wind test_transition)
 h2vtol_test_suite(engine test_study test_defaults test_audit test_statistics test_distributions test_inverse_cdf
                   test_run test_reliability_batch test_design_space_batch test_sampler test_counter_rng test_flight test_optimize
-                  test_criteria test_readme_numbers test_sensitivity test_rare_event)
+                  test_criteria test_readme_numbers test_sensitivity test_rare_event test_rare_event_run)
 h2vtol_test_suite(cli test_cli test_cli_flight test_cli_optimize test_cli_faults test_cli_analyze)
 
 # The results file read by h5py, pandas and h5dump alone (Debian's /usr/bin/python3).

@@ -182,7 +182,8 @@ uint64_t rare_event_point_index(const double* u, int dim) {
   return h >> 1;  // a sample index below 2^63
 }
 
-RareEventRunResult run_rare_event(const Study& study, const RunOptions& options) {
+RareEventRunResult run_rare_event(const Study& study, const RunOptions& options,
+                                  int form_max_iterations) {
   const RunParams& run = study.run;
   if (run.estimator == Estimator::monte_carlo) {
     throw InputError(study.source_path + ": study.estimator = \"monte_carlo\" is run by run_study");
@@ -223,6 +224,7 @@ RareEventRunResult run_rare_event(const Study& study, const RunOptions& options)
   SormParams sp;
   sp.form.method = p.form_method == FormMethodChoice::slsqp ? FormMethod::slsqp : FormMethod::hlrf;
   sp.form.gradient_step = p.gradient_step;
+  sp.form.max_iterations = form_max_iterations;
   validate(sp, dim);
 
   // FORM for form and importance_sampling (the IS centre).

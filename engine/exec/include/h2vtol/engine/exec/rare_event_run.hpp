@@ -93,6 +93,9 @@ struct RareEventRunResult {
 // Runs the study's rare-event estimator (study.run.estimator != monte_carlo). RunOptions: seed
 // (has_seed/seed) and threads are honoured; samples and chunk are not used. Throws InputError
 // for a study that cannot run (a kind without a limit state, bad [rare_event] settings).
-RareEventRunResult run_rare_event(const Study& study, const RunOptions& options);
+// form_max_iterations: the HL-RF iteration limit of each FORM run (FormParams::max_iterations;
+// a test of the slow transition kind lowers it).
+RareEventRunResult run_rare_event(const Study& study, const RunOptions& options,
+                                  int form_max_iterations = 100);
 
 }  // namespace h2vtol

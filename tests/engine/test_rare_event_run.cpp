@@ -1,0 +1,146 @@
+// run_rare_event on the baseline study made rare (studies/baseline_rare.toml: the baseline with
+// mission.reserve_fraction = 0.5; a larger requirements.landing_reserve_fraction makes failures
+// more likely, not rarer, see that file). Plain Monte Carlo of the same study, 4 000 000
+// samples: P(failure) = 5.42e-4 [5.20e-4, 5.66e-4] (CoV sqrt((1 - p) / (p N)) = 2.1 %).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <numeric>
+
+#include "h2vtol/engine/exec/rare_event_run.hpp"
+#include "h2vtol/engine/exec/run.hpp"
+#include "h2vtol/engine/study/study.hpp"
+
+namespace h2vtol {
+namespace {
+
+const std::string kRare = std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline_rare.toml";
+const std::string kTransition = std::string(H2VTOL_SOURCE_DIR) + "/studies/transition.toml";
+
+Study rare_study(const char* estimator) {
+  return load_study(kRare, {{"study.estimator", estimator}});
+}
+
+struct MonteCarloReference {
+  double p = 0.0;
+  double half_width = 0.0;
+};
+
+// The same study by plain Monte Carlo (run_study), P(failure) and its Wilson half width.
+const MonteCarloReference& monte_carlo_reference() {
+  static const MonteCarloReference ref = [] {
+    RunOptions o;
+    o.samples = 4000000;
+    o.threads = 2;
+    const RunResult r = run_study(rare_study("monte_carlo"), o);
+    MonteCarloReference m;
+    m.p = 1.0 - r.p_success();
+    m.half_width = 0.5 * (r.wilson.hi - r.wilson.lo);
+    return m;
+  }();
+  return ref;
+}
+
+RunOptions two_threads() {
+  RunOptions o;
+  o.threads = 2;
+  return o;
+}
+
+TEST(RareEventRun, FormSormAgreeWithMonteCarlo) {
+  const MonteCarloReference& mc = monte_carlo_reference();
+  ASSERT_GT(mc.p, 3e-4);
+  ASSERT_LT(mc.p, 1e-3);
+  const RareEventRunResult r = run_rare_event(rare_study("form"), two_threads());
+  ASSERT_EQ(r.status, RareEventStatus::converged) << r.message;
+  EXPECT_EQ(r.form_criterion, "margin_hydrogen");
+  // SORM (Tvedt) is an approximation without an interval: within MC's interval widened by 5 %
+  // of P for the approximation.
+  EXPECT_NEAR(r.probability, mc.p, mc.half_width + 0.05 * mc.p);
+  // FORM alone (Phi(-beta), a plane) misses the curvature: within a factor 1.5.
+  EXPECT_GT(r.sorm.form.estimate, mc.p / 1.5);
+  EXPECT_LT(r.sorm.form.estimate, mc.p * 1.5);
+  const std::vector<double>& f = r.sorm.form.importance_factors;
+  EXPECT_NEAR(std::accumulate(f.begin(), f.end(), 0.0), 1.0, 1e-12);
+  EXPECT_NEAR(r.sorm.form.g_at_design_point, 0.0, 1e-6);
+  // The likeliest failure is a strong headwind: wind.speed_m_s ranks first.
+  ASSERT_FALSE(r.importance_ranking.empty());
+  EXPECT_EQ(r.input_names[static_cast<size_t>(r.importance_ranking[0])], "wind.speed_m_s");
+  EXPECT_EQ(r.design_point_x.size(), r.input_names.size());
+  EXPECT_TRUE(r.has_monte_carlo_equivalent);
+  // N = (1 - p) / (p 0.1^2) for FORM's comparison at a 10 % CoV.
+  EXPECT_NEAR(r.monte_carlo_samples_for_same_cov, (1 - r.probability) / (r.probability * 0.01), 1e-6 * r.monte_carlo_samples_for_same_cov);
+}
+
+TEST(RareEventRun, ImportanceSamplingAgreesWithMonteCarlo) {
+  const MonteCarloReference& mc = monte_carlo_reference();
+  const RareEventRunResult r = run_rare_event(rare_study("importance_sampling"), two_threads());
+  ASSERT_EQ(r.status, RareEventStatus::converged) << r.message;
+  EXPECT_LE(r.cov, 0.1);
+  EXPECT_NEAR(r.probability, mc.p, mc.half_width + 0.5 * (r.ci95.hi - r.ci95.lo));
+  EXPECT_EQ(r.evaluations, r.sorm.evaluations + r.importance.evaluations + 17);  // 17: the probe
+}
+
+TEST(RareEventRun, SubsetAgreesWithMonteCarlo) {
+  const MonteCarloReference& mc = monte_carlo_reference();
+  const RareEventRunResult r = run_rare_event(rare_study("subset"), two_threads());
+  ASSERT_EQ(r.status, RareEventStatus::converged) << r.message;
+  EXPECT_NEAR(r.probability, mc.p, mc.half_width + 0.5 * (r.ci95.hi - r.ci95.lo));
+  EXPECT_EQ(r.subset.runs.size(), 10u);
+  EXPECT_GT(r.subset.spread_cov, 0.0);
+  EXPECT_GE(r.subset.mean_reported_cov_upper, r.subset.mean_reported_cov);
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+TEST(RareEventRun, BitIdenticalAtOneAndTwoThreads) {
+  for (const char* estimator : {"form", "importance_sampling", "subset"}) {
+    RunOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    const RareEventRunResult a = run_rare_event(rare_study(estimator), one);
+    const RareEventRunResult b = run_rare_event(rare_study(estimator), two);
+    EXPECT_TRUE(same_bits(a.probability, b.probability)) << estimator;
+    EXPECT_TRUE(same_bits(a.cov, b.cov)) << estimator;
+    EXPECT_TRUE(same_bits(a.ci95.lo, b.ci95.lo) && same_bits(a.ci95.hi, b.ci95.hi)) << estimator;
+    EXPECT_EQ(a.evaluations, b.evaluations) << estimator;
+    EXPECT_EQ(a.sorm.form.design_point, b.sorm.form.design_point) << estimator;
+  }
+}
+
+TEST(RareEventRun, SeedOverrideChangesTheSampling) {
+  RunOptions o = two_threads();
+  o.has_seed = true;
+  o.seed = 7;
+  const RareEventRunResult a = run_rare_event(rare_study("subset"), o);
+  const RareEventRunResult b = run_rare_event(rare_study("subset"), two_threads());
+  EXPECT_EQ(a.seed, 7u);
+  EXPECT_FALSE(same_bits(a.probability, b.probability));
+}
+
+TEST(RareEventRun, PointIndexIsAHashOfTheBits) {
+  const double u[2] = {0.5, -1.0}, v[2] = {0.5, -1.0}, w[2] = {0.5, std::nextafter(-1.0, 0.0)};
+  EXPECT_EQ(rare_event_point_index(u, 2), rare_event_point_index(v, 2));
+  EXPECT_NE(rare_event_point_index(u, 2), rare_event_point_index(w, 2));
+  EXPECT_LT(rare_event_point_index(u, 2), uint64_t{1} << 63);
+}
+
+// The transition kind (6-DOF flights): FORM with two HL-RF iterations per failure mode, on a
+// coarse step, one turbulence realisation for every point: it runs and every number is finite.
+TEST(RareEventRun, TransitionFormRunsAndIsFinite) {
+  Study s = load_study(kTransition, {{"transition.step_s", "0.01"}, {"study.estimator", "form"}});
+  s.sampled.resize(2);  // the first two sampled fields only: few evaluations
+  s.correlations.clear();
+  const RareEventRunResult r = run_rare_event(s, two_threads(), 2);
+  EXPECT_EQ(r.kind, StudyKind::transition);
+  EXPECT_TRUE(std::isfinite(r.probability));
+  EXPECT_TRUE(std::isfinite(r.cov));
+  EXPECT_TRUE(std::isfinite(r.sorm.form.beta));
+  for (const double x : r.design_point_x) EXPECT_TRUE(std::isfinite(x));
+  EXPECT_GT(r.evaluations, 0u);
+  EXPECT_LT(r.evaluations, 400u);
+}
+
+}  // namespace
+}  // namespace h2vtol
