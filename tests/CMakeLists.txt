@@ -37,7 +37,8 @@ h2vtol_test_suite(models test_atmosphere_rotor test_wing_fuel_cell test_mission_
 h2vtol_test_suite(engine test_study test_defaults test_audit test_statistics test_distributions test_inverse_cdf
                   test_run test_reliability_batch test_design_space_batch test_sampler test_counter_rng test_flight test_optimize
                   test_criteria test_readme_numbers test_sensitivity test_rare_event test_rare_event_run)
-h2vtol_test_suite(cli test_cli test_cli_flight test_cli_optimize test_cli_faults test_cli_analyze)
+h2vtol_test_suite(cli test_cli test_cli_flight test_cli_optimize test_cli_faults test_cli_analyze
+                  test_cli_rare_event)
 
 # The results file read by h5py, pandas and h5dump alone (Debian's /usr/bin/python3).
 add_test(NAME hdf5_readback_h5py_pandas_h5dump
@@ -63,6 +64,15 @@ add_test(NAME analyze_run_h5py_readback
           $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/analyze_readback.h5
           ${CMAKE_CURRENT_BINARY_DIR}/analyze_readback.analysis.h5
           ${PROJECT_SOURCE_DIR}/studies/baseline.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/read_analysis.py)
+
+# Issue 14: the rare-event results file (h2vtol run, study.estimator form / subset) read by h5py.
+foreach(estimator form subset)
+  add_test(NAME rare_event_h5py_readback_${estimator}
+    COMMAND sh -c "rm -f \"$1\" && \"$0\" run \"$2\" --set study.estimator=$4 --out \"$1\" > /dev/null && /usr/bin/python3 \"$3\" \"$1\" $4"
+            $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/rare_event_${estimator}.h5
+            ${PROJECT_SOURCE_DIR}/studies/baseline_rare.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/read_rare_event.py
+            ${estimator})
+endforeach()
 
 # The transition time history read by h5py, numpy and h5dump alone.
 add_test(NAME hdf5_simulate_h5py_h5dump
