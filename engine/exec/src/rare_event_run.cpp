@@ -71,12 +71,20 @@ class TransformedLimitState {
       const double* column = out.data() + static_cast<size_t>(k) * n;
       bool varies = false;
       for (uint64_t j = 1; j < n; ++j) varies = varies || column[j] != column[0];
-      if (varies) varying.push_back(k);
+      // Scaled by its value at the origin when that is > 0: each criterion's g then starts at 1
+      // and the subset levels follow the one that falls fastest, not the one that starts lowest.
+      if (varies) {
+        varying.push_back(k);
+        scales_.push_back(column[0] > 0.0 ? 1.0 / column[0] : 1.0);
+      }
     }
     margins_ = std::move(varying);
     return n;
   }
-  void set_margins(const std::vector<int>& m) { margins_ = m; }
+  void set_margins(const TransformedLimitState& other) {
+    margins_ = other.margins_;
+    scales_ = other.scales_;
+  }
   // g = the margin column k alone (one criterion's limit state, FORM per failure mode); -1: all.
   void set_only_margin(int k) { only_margin_ = k; }
   const std::string& column_name(int k) const { return kernel_.outputs()[static_cast<size_t>(k)].name; }
@@ -151,7 +159,9 @@ class TransformedLimitState {
       double m = ls[j];
       if (m >= 0.0 && !margins_.empty()) {
         m = std::numeric_limits<double>::infinity();
-        for (const int k : margins_) m = std::min(m, out[static_cast<size_t>(k) * n + j]);
+        for (size_t i = 0; i < margins_.size(); ++i) {
+          m = std::min(m, scales_[i] * out[static_cast<size_t>(margins_[i]) * n + j]);
+        }
       }
       g[j] = m;
     }
@@ -165,6 +175,7 @@ class TransformedLimitState {
   int n_out_;
   int limit_state_ = -1;
   std::vector<int> margins_;  // the margin columns of g's positive branch
+  std::vector<double> scales_;  // 1 / each one's value at the origin
   int only_margin_ = -1;
 };
 
@@ -208,14 +219,14 @@ RareEventRunResult run_rare_event(const Study& study, const RunOptions& options,
   r.threads = loop.threads();
   const bool model_streams = run.kind == StudyKind::transition;
   // g(u): the limit state where it is < 0 (a failure); where it is >= 0, the smallest margin of
-  // the criteria that vary over the probe points. The limit state, the smallest margin of all,
+  // the criteria that vary over the probe points, each scaled by its value at the origin. The limit state, the smallest margin of all,
   // is flat wherever a criterion that no input moves is the smallest (the rotor clearance of the
   // baseline aircraft: 0.2 at the nominal point), which leaves FORM no gradient at the origin
   // and subset simulation ties at its thresholds. The failure set is exactly limit_state < 0.
   TransformedLimitState form_g(*kernel, sampler, loop, false);
   const uint64_t probe_evaluations = form_g.probe_margins();
   TransformedLimitState sampling_g(*kernel, sampler, loop, model_streams);
-  sampling_g.set_margins(form_g.margins());
+  sampling_g.set_margins(form_g);
   const LimitStateBatch g_form = [&](const double* u, size_t n, int d, double* g) { form_g(u, n, d, g); };
   const LimitStateBatch g_sampling = [&](const double* u, size_t n, int d, double* g) {
     sampling_g(u, n, d, g);
