@@ -119,6 +119,15 @@ TEST(RareEventRun, SeedOverrideChangesTheSampling) {
   EXPECT_FALSE(same_bits(a.probability, b.probability));
 }
 
+// The study_toml attribute of the rare-event file (study_to_toml) parses back to the study.
+TEST(RareEventRun, StudyTomlOfARareEventStudyReparses) {
+  const Study s = rare_study("subset");
+  const Study back = parse_study(study_to_toml(s), "roundtrip.toml");
+  EXPECT_EQ(back.run.estimator, Estimator::subset);
+  EXPECT_EQ(back.run.rare_event.samples_per_level, s.run.rare_event.samples_per_level);
+  EXPECT_EQ(back.sampled.size(), s.sampled.size());
+}
+
 TEST(RareEventRun, PointIndexIsAHashOfTheBits) {
   const double u[2] = {0.5, -1.0}, v[2] = {0.5, -1.0}, w[2] = {0.5, std::nextafter(-1.0, 0.0)};
   EXPECT_EQ(rare_event_point_index(u, 2), rare_event_point_index(v, 2));
