@@ -37,6 +37,7 @@
 #include "h2vtol/models/error.hpp"
 #include "analyze_run_command.hpp"
 #include "optimize_command.hpp"
+#include "rare_event_command.hpp"
 
 namespace {
 
@@ -150,7 +151,8 @@ struct RunFlags {
   bool no_inputs = false;
   bool float32 = false;
   bool no_write = false;
-  bool json = false;
+  bool json = false;         // --json (sensitivity studies, rare-event estimators)
+  std::string mc_only;       // flags given that only the Monte Carlo path takes
   double checkpoint_s = h2vtol::kDefaultCheckpointSeconds;
   // Row-storage flags given (--chunk, --compress, --no-inputs, --float32, --checkpoint): the
   // kinds that store no rows (sensitivity) refuse them.
@@ -238,6 +240,10 @@ int run_run(const std::string& path, const std::vector<std::string>& sets, const
   options.progress = isatty(fileno(stderr)) != 0;
   if (study.run.kind == h2vtol::StudyKind::sensitivity) {
     return run_sensitivity_study(study, options, flags);
+  }
+  if (study.run.estimator != h2vtol::Estimator::monte_carlo) {
+    return h2vtol::cli::run_rare_event_command(
+        path, study, options, {flags.out, flags.force, flags.no_write, flags.json, flags.mc_only});
   }
   if (flags.json) {
     throw h2vtol::InputError("run --json: " + path + " is a " +
@@ -566,6 +572,9 @@ int main(int argc, char** argv) {
     if (*run) {
       for (const CLI::Option* o : {run_chunk, run_compress, run_no_inputs, run_float32}) {
         if (o->count() > 0) run_flags.row_flags_given += (run_flags.row_flags_given.empty() ? "" : " ") + o->get_name();
+      }
+      for (const CLI::Option* o : {run_samples, run_chunk, run_compress, run_no_inputs, run_float32}) {
+        if (o->count() > 0) run_flags.mc_only += (run_flags.mc_only.empty() ? "" : ", ") + o->get_name();
       }
       return run_run(study_path, sets, run_flags);
     }
