@@ -331,7 +331,7 @@ void require(bool ok, const char* field, const std::string& message) {
 }
 
 // Interval estimate +- z sd, lo floored at 0 (a probability).
-ProbabilityInterval normal_interval(double estimate, double sd) {
+Interval normal_interval(double estimate, double sd) {
   return {std::max(0.0, estimate - kZ95 * sd), estimate + kZ95 * sd};
 }
 
@@ -809,7 +809,7 @@ SubsetResult subset_simulation(const LimitStateBatch& g_batch, int dim, const Su
   r.estimate = estimate;
   r.cov = estimate > 0.0 ? std::sqrt(cov2) : kInf;
   r.cov_upper = estimate > 0.0 ? cov_sum : kInf;
-  r.ci95 = estimate > 0.0 ? normal_interval(estimate, estimate * r.cov) : ProbabilityInterval{0.0, 0.0};
+  r.ci95 = estimate > 0.0 ? normal_interval(estimate, estimate * r.cov) : Interval{0.0, 0.0};
   return r;
 }
 
@@ -854,17 +854,6 @@ void validate(const MonteCarloParams& p) {
   require(p.stream < kMaxStream, "monte_carlo.stream", std::to_string(p.stream) + ": must be < 2^20");
   require(p.samples >= 1, "monte_carlo.samples", "0: must be >= 1");
   require(p.batch_size >= 1, "monte_carlo.batch_size", "0: must be >= 1");
-}
-
-ProbabilityInterval wilson_interval(std::uint64_t k, std::uint64_t n) {
-  // Wilson (1927): (p + z^2/2n +- z sqrt(p (1 - p) / n + z^2 / 4n^2)) / (1 + z^2 / n).
-  if (n == 0) return {0.0, 1.0};
-  const double nd = static_cast<double>(n), ph = static_cast<double>(k) / nd, z2 = kZ95 * kZ95;
-  const double den = 1.0 + z2 / nd;
-  const double mid = (ph + z2 / (2.0 * nd)) / den;
-  const double half = kZ95 * std::sqrt(ph * (1.0 - ph) / nd + z2 / (4.0 * nd * nd)) / den;
-  // At k = 0 (k = n) the closed form's lo (hi) is 0 (1) exactly; rounding would leave ~1e-18.
-  return {k == 0 ? 0.0 : std::max(0.0, mid - half), k == n ? 1.0 : std::min(1.0, mid + half)};
 }
 
 MonteCarloResult monte_carlo(const LimitStateBatch& g_batch, int dim, const MonteCarloParams& p) {

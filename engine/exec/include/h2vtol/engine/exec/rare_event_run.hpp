@@ -50,7 +50,7 @@ struct RareEventRunResult {
   RareEventStatus status = RareEventStatus::converged;
   std::string message;
   double probability = 0.0;
-  ProbabilityInterval ci95;
+  Interval ci95;
   double cov = 0.0;            // finite; see cov_infinite
   bool cov_infinite = false;   // no failure seen: the CoV is infinite (cov then 0)
   uint64_t evaluations = 0;    // of the limit state, all stages (FORM before IS included)

@@ -28,6 +28,8 @@
 #include <string>
 #include <vector>
 
+#include "h2vtol/engine/uq/statistics.hpp"
+
 namespace h2vtol {
 
 // g(u) for n points u (row-major, n x dim) into g[0..n); P_f = P(g(U) < 0), U ~ N(0, I_dim).
@@ -49,10 +51,6 @@ enum class RareEventStatus {
 
 const char* rare_event_status_name(RareEventStatus status);
 
-struct ProbabilityInterval {
-  double lo = 0.0;
-  double hi = 0.0;
-};
 
 // Phi(x), the standard normal CDF, 0.5 erfc(-x / sqrt 2) (accurate in the lower tail).
 double standard_normal_cdf(double x);
@@ -104,7 +102,7 @@ struct FormResult {
   RareEventStatus status = RareEventStatus::converged;
   std::string message;
   double estimate = 0.0;   // Phi(-beta)
-  ProbabilityInterval ci95;  // {estimate, estimate}: an approximation, not a sampling estimate
+  Interval ci95;  // {estimate, estimate}: an approximation, not a sampling estimate
   double cov = 0.0;          // 0 for the same reason
   std::uint64_t evaluations = 0;  // g(start), g(0) if the start is elsewhere, stencils, line searches
   int iterations = 0;  // hlrf: HL-RF steps taken; slsqp: NLopt's constraint evaluations
@@ -135,7 +133,7 @@ struct SormResult {
   RareEventStatus status = RareEventStatus::converged;
   std::string message;
   double estimate = 0.0;     // Tvedt's (the most accurate of the three); FORM's if singular
-  ProbabilityInterval ci95;  // {estimate, estimate}
+  Interval ci95;  // {estimate, estimate}
   double cov = 0.0;
   std::uint64_t evaluations = 0;  // FORM's and the Hessian's
   FormResult form;
@@ -181,7 +179,7 @@ struct ImportanceSamplingResult {
   RareEventStatus status = RareEventStatus::converged;
   std::string message;
   double estimate = 0.0;     // mean of 1{g < 0} w
-  ProbabilityInterval ci95;  // estimate +- 1.96 sd, lo floored at 0
+  Interval ci95;  // estimate +- 1.96 sd, lo floored at 0
   double cov = 0.0;          // sd / estimate; +inf when no failure was seen
   std::uint64_t evaluations = 0;
   std::uint64_t failures = 0;
@@ -225,7 +223,7 @@ struct SubsetResult {
   RareEventStatus status = RareEventStatus::converged;
   std::string message;
   double estimate = 0.0;     // prod p_i
-  ProbabilityInterval ci95;  // estimate (1 +- 1.96 cov), lo floored at 0
+  Interval ci95;  // estimate (1 +- 1.96 cov), lo floored at 0
   // sqrt(sum delta_i^2): Au & Beck's estimate with the levels taken uncorrelated, a lower bound.
   // The level estimators are positively correlated (each level's seeds come from the one before),
   // so the true CoV lies between cov and cov_upper = sum delta_i (fully correlated) (Au & Beck
@@ -244,7 +242,7 @@ struct SubsetRepeatedResult {
   RareEventStatus status = RareEventStatus::converged;  // converged unless a run was not
   std::string message;
   double estimate = 0.0;          // mean of the runs' estimates
-  ProbabilityInterval ci95;       // mean +- t_{0.975, R-1} s / sqrt(R), lo floored at 0
+  Interval ci95;       // mean +- t_{0.975, R-1} s / sqrt(R), lo floored at 0
   double cov = 0.0;               // of the mean: s / (sqrt(R) mean)
   std::uint64_t evaluations = 0;  // all runs
   double spread_cov = 0.0;        // of one run, from the scatter: s / mean
@@ -272,7 +270,7 @@ struct MonteCarloResult {
   RareEventStatus status = RareEventStatus::converged;
   std::string message;
   double estimate = 0.0;     // k / N
-  ProbabilityInterval ci95;  // Wilson score interval
+  Interval ci95;  // Wilson score interval
   double cov = 0.0;          // sqrt((1 - p) / (p N)); +inf when k = 0
   std::uint64_t evaluations = 0;
   std::uint64_t failures = 0;
@@ -284,7 +282,6 @@ MonteCarloResult monte_carlo(const LimitStateBatch& g, int dim, const MonteCarlo
 // The plain Monte Carlo sample size for a CoV: N = (1 - p) / (p cov^2).
 double monte_carlo_samples_for_cov(double p, double cov);
 
-// Wilson's score interval for k successes in n trials at z = 1.959964 (95 %).
-ProbabilityInterval wilson_interval(std::uint64_t k, std::uint64_t n);
+// (Wilson's score interval: statistics.hpp wilson_interval.)
 
 }  // namespace h2vtol

@@ -93,8 +93,8 @@ class QuantileSketch {
 
 // 95 % (or 1 - alpha) confidence intervals for a binomial proportion k / n.
 struct Interval {
-  double lo;
-  double hi;
+  double lo = 0.0;
+  double hi = 0.0;
 };
 Interval wilson_interval(uint64_t successes, uint64_t n, double confidence = 0.95);
 Interval clopper_pearson_interval(uint64_t successes, uint64_t n, double confidence = 0.95);
