@@ -34,6 +34,10 @@ int run_rare_event_command(const std::string& path, const Study& study, const Ru
   }
   if (!out_path.empty()) (flags.json ? std::cerr : std::cout) << "wrote " << out_path << "\n";
 
+  if (result.status == RareEventStatus::not_finite) {  // no estimate: as a sizing that failed
+    std::cerr << path << ": " << result.message << "\n";
+    return 3;
+  }
   // [expect] P(success) = 1 - P(failure), judged by the estimate's interval.
   const Expectations& e = study.expect;
   const double lo = 1.0 - result.ci95.hi, hi = 1.0 - result.ci95.lo;

@@ -193,13 +193,13 @@ TEST(RareEventSorm, SingularCurvatureGivesAStatusNotNaN) {
   const std::vector<double> kappa{-0.5, 0.1};
   const SormFormulas f = sorm_formulas(3.0, kappa);
   EXPECT_EQ(f.status, RareEventStatus::curvature_singular);
-  EXPECT_EQ(f.breitung, Phi(-3.0));
+  EXPECT_DOUBLE_EQ(f.breitung, Phi(-3.0));  // within 4 ulps: Boost.Math against the erfc form
   EXPECT_FALSE(std::isnan(f.tvedt));
   // Zero curvatures: all three are FORM's Phi(-beta) (Tvedt's A2 = A3 = 0).
   const std::vector<double> flat{0.0, 0.0, 0.0};
   const SormFormulas z = sorm_formulas(2.0, flat);
   EXPECT_EQ(z.status, RareEventStatus::converged);
-  EXPECT_NEAR(z.breitung, Phi(-2.0), 1e-18);
+  EXPECT_DOUBLE_EQ(z.breitung, Phi(-2.0));
   EXPECT_NEAR(z.tvedt, Phi(-2.0), 1e-15);
 }
 

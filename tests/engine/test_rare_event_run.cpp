@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numeric>
 
 #include "h2vtol/engine/exec/rare_event_run.hpp"
@@ -133,6 +134,51 @@ TEST(RareEventRun, PointIndexIsAHashOfTheBits) {
   EXPECT_EQ(rare_event_point_index(u, 2), rare_event_point_index(v, 2));
   EXPECT_NE(rare_event_point_index(u, 2), rare_event_point_index(w, 2));
   EXPECT_LT(rare_event_point_index(u, 2), uint64_t{1} << 63);
+  // h = 0x243f6a8885a308d3, h = splitmix64(h ^ bits(u_k)) for each k, index h >> 1: computed
+  // by an independent Python implementation of Vigna's splitmix64 finaliser.
+  EXPECT_EQ(rare_event_point_index(u, 2), 0xacb76c62410c1ddull);
+}
+
+// The end-of-run guard: a non-finite estimate becomes the not_finite status with a message that
+// keeps the estimator's own status; nothing non-finite is left.
+TEST(RareEventRun, NonFiniteEstimateIsAStatusNotAZero) {
+  RareEventRunResult r;
+  r.estimator = Estimator::subset;
+  r.status = RareEventStatus::converged;
+  r.probability = std::numeric_limits<double>::quiet_NaN();
+  r.ci95 = {0.1, 0.2};
+  r.cov = 0.1;
+  finish_rare_event_result(r);
+  EXPECT_EQ(r.status, RareEventStatus::not_finite);
+  EXPECT_NE(r.message.find("not finite"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("converged"), std::string::npos) << r.message;
+  EXPECT_EQ(r.probability, 0.0);
+  EXPECT_EQ(r.ci95.lo, 0.0);
+  EXPECT_EQ(r.ci95.hi, 1.0);
+  EXPECT_TRUE(r.cov_infinite);
+  EXPECT_TRUE(std::isfinite(r.cov));
+  EXPECT_FALSE(r.has_monte_carlo_equivalent);
+
+  RareEventRunResult q;  // an interval end that is infinite
+  q.estimator = Estimator::importance_sampling;
+  q.probability = 1e-5;
+  q.ci95 = {1e-6, std::numeric_limits<double>::infinity()};
+  q.cov = 0.2;
+  finish_rare_event_result(q);
+  EXPECT_EQ(q.status, RareEventStatus::not_finite);
+
+  RareEventRunResult f;  // a finite estimate is kept, with its Monte Carlo equivalent
+  f.estimator = Estimator::importance_sampling;
+  f.probability = 1e-5;
+  f.ci95 = {0.8e-5, 1.2e-5};
+  f.cov = 0.1;
+  f.evaluations_per_second = 1e6;
+  finish_rare_event_result(f);
+  EXPECT_EQ(f.status, RareEventStatus::converged);
+  EXPECT_EQ(f.probability, 1e-5);
+  EXPECT_TRUE(f.has_monte_carlo_equivalent);
+  // N = (1 - p) / (p cov^2) = (1 - 1e-5) / (1e-5 * 0.01) = 9 999 900.
+  EXPECT_NEAR(f.monte_carlo_samples_for_same_cov, 9999900.0, 1e-3);
 }
 
 // The transition kind (6-DOF flights): FORM with two HL-RF iterations per failure mode, on a

@@ -17,6 +17,7 @@
 #include "h2vtol/engine/exec/sample_loop.hpp"
 #include "h2vtol/engine/study/fields.hpp"
 #include "h2vtol/models/error.hpp"
+#include "h2vtol/numerics/random.hpp"
 
 namespace h2vtol {
 namespace {
@@ -26,13 +27,6 @@ constexpr double kLargest = std::numeric_limits<double>::max();
 // and 38; every inverse CDF is finite inside).
 constexpr double kUniformLo = 0x1p-53;
 constexpr double kUniformHi = 1.0 - 0x1p-53;
-
-uint64_t splitmix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
 
 // g(u) of the study through the transform (see the header), in parallel fixed blocks.
 class TransformedLimitState {
@@ -189,8 +183,45 @@ double finite_or_largest(double v, bool* flagged) {
 
 uint64_t rare_event_point_index(const double* u, int dim) {
   uint64_t h = 0x243f6a8885a308d3ull;
-  for (int k = 0; k < dim; ++k) h = splitmix64(h ^ std::bit_cast<uint64_t>(u[k]));
+  for (int k = 0; k < dim; ++k) h = mix64(h ^ std::bit_cast<uint64_t>(u[k]));
   return h >> 1;  // a sample index below 2^63
+}
+
+void finish_rare_event_result(RareEventRunResult& r) {
+  // Never NaN or inf in the result: an estimate or interval end that is not finite is a status
+  // (not_finite, with the estimator's own status in the message), the probability's interval
+  // then the whole [0, 1] and the probability 0 only as a placeholder the status disowns.
+  if (!std::isfinite(r.probability) || !std::isfinite(r.ci95.lo) || !std::isfinite(r.ci95.hi)) {
+    r.message = std::string("the ") + estimator_name(r.estimator) +
+                " estimate or its interval is not finite (estimator status " +
+                rare_event_status_name(r.status) + (r.message.empty() ? "" : ": " + r.message) +
+                "); no probability is reported";
+    r.status = RareEventStatus::not_finite;
+    r.probability = 0.0;
+    r.ci95 = {0.0, 1.0};
+    r.cov = std::numeric_limits<double>::infinity();
+  }
+  r.probability = std::clamp(r.probability, 0.0, 1.0);
+  r.ci95.lo = std::clamp(r.ci95.lo, 0.0, 1.0);
+  r.ci95.hi = std::clamp(r.ci95.hi, 0.0, 1.0);
+  if (!std::isfinite(r.cov) || (r.probability == 0.0 && r.estimator != Estimator::form)) {
+    r.cov_infinite = true;
+    r.cov = kLargest;
+    if (r.status == RareEventStatus::converged) {
+      r.status = RareEventStatus::no_failures_observed;
+      r.message = "no sample failed: the estimate is 0 and its CoV infinite";
+    }
+  }
+  if (r.message.empty() && r.status != RareEventStatus::converged) {
+    r.message = rare_event_status_name(r.status);
+  }
+  r.monte_carlo_cov = r.estimator == Estimator::form ? 0.1 : r.cov;
+  if (r.probability > 0.0 && r.probability < 1.0 && !r.cov_infinite && r.monte_carlo_cov > 0.0) {
+    r.has_monte_carlo_equivalent = true;
+    r.monte_carlo_samples_for_same_cov = monte_carlo_samples_for_cov(r.probability, r.monte_carlo_cov);
+    r.monte_carlo_seconds_for_same_cov =
+        r.evaluations_per_second > 0 ? r.monte_carlo_samples_for_same_cov / r.evaluations_per_second : 0.0;
+  }
 }
 
 RareEventRunResult run_rare_event(const Study& study, const RunOptions& options,
@@ -366,28 +397,7 @@ RareEventRunResult run_rare_event(const Study& study, const RunOptions& options,
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.evaluations_per_second = r.seconds > 0 ? static_cast<double>(r.evaluations) / r.seconds : 0.0;
 
-  // Never NaN or inf in the result.
-  r.probability = std::isfinite(r.probability) ? std::clamp(r.probability, 0.0, 1.0) : 0.0;
-  r.ci95.lo = std::isfinite(r.ci95.lo) ? std::clamp(r.ci95.lo, 0.0, 1.0) : 0.0;
-  r.ci95.hi = std::isfinite(r.ci95.hi) ? std::clamp(r.ci95.hi, 0.0, 1.0) : 1.0;
-  if (!std::isfinite(r.cov) || (r.probability == 0.0 && r.estimator != Estimator::form)) {
-    r.cov_infinite = true;
-    r.cov = kLargest;
-    if (r.status == RareEventStatus::converged) {
-      r.status = RareEventStatus::no_failures_observed;
-      r.message = "no sample failed: the estimate is 0 and its CoV infinite";
-    }
-  }
-  if (r.message.empty() && r.status != RareEventStatus::converged) {
-    r.message = rare_event_status_name(r.status);
-  }
-  r.monte_carlo_cov = r.estimator == Estimator::form ? 0.1 : r.cov;
-  if (r.probability > 0.0 && r.probability < 1.0 && !r.cov_infinite && r.monte_carlo_cov > 0.0) {
-    r.has_monte_carlo_equivalent = true;
-    r.monte_carlo_samples_for_same_cov = monte_carlo_samples_for_cov(r.probability, r.monte_carlo_cov);
-    r.monte_carlo_seconds_for_same_cov =
-        r.evaluations_per_second > 0 ? r.monte_carlo_samples_for_same_cov / r.evaluations_per_second : 0.0;
-  }
+  finish_rare_event_result(r);
   return r;
 }
 

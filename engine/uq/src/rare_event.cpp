@@ -1,5 +1,7 @@
 #include "h2vtol/engine/uq/rare_event.hpp"
 
+#include "math_policy.hpp"
+
 #include <nlopt.h>
 
 #include <Eigen/Dense>
@@ -380,8 +382,8 @@ const char* rare_event_status_name(RareEventStatus status) {
   return "unknown";
 }
 
-double standard_normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
-double standard_normal_pdf(double x) { return std::exp(-0.5 * x * x) / std::sqrt(2.0 * M_PI); }
+double standard_normal_cdf(double x) { return detail::normal_cdf(x); }
+double standard_normal_pdf(double x) { return boost::math::pdf(detail::StdNormal(), x); }
 
 // --- FORM -------------------------------------------------------------------------------------
 

@@ -98,4 +98,12 @@ struct RareEventRunResult {
 RareEventRunResult run_rare_event(const Study& study, const RunOptions& options,
                                   int form_max_iterations = 100);
 
+// run_rare_event's last step (exposed for its test): the result then holds no NaN or inf.
+// A probability or interval end that is not finite makes the status not_finite (the estimator's
+// own status and message kept in the message), the probability 0 and the interval [0, 1]; a
+// sampling estimate of 0 makes the CoV infinite (cov_infinite, status no_failures_observed);
+// the probability and interval are clamped into [0, 1]; the plain-Monte-Carlo equivalent is
+// filled where it exists.
+void finish_rare_event_result(RareEventRunResult& r);
+
 }  // namespace h2vtol

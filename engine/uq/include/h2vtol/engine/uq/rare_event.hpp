@@ -52,7 +52,8 @@ enum class RareEventStatus {
 const char* rare_event_status_name(RareEventStatus status);
 
 
-// Phi(x), the standard normal CDF, 0.5 erfc(-x / sqrt 2) (accurate in the lower tail).
+// Phi(x), the standard normal CDF (Boost.Math's, as the copula uses: erfc-based, accurate in the
+// lower tail).
 double standard_normal_cdf(double x);
 // phi(x) = exp(-x^2 / 2) / sqrt(2 pi).
 double standard_normal_pdf(double x);
