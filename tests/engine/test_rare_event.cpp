@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <tuple>
 #include <vector>
 
 #include "h2vtol/engine/uq/rare_event.hpp"
@@ -94,6 +95,61 @@ TEST(RareEventForm, LinearExactIn2And10Dims) {
       EXPECT_EQ(r.ci95.lo, r.estimate);
       EXPECT_EQ(r.cov, 0.0);
     }
+  }
+}
+
+// COBYLA (derivative-free) on the same linear limit state: the design point to its tolerance
+// (cobyla_tolerance_u = 1e-3 in u), alpha = u* / |u*| = a / |a|.
+TEST(RareEventForm, CobylaLinearDesignPoint) {
+  for (const int dim : {2, 10}) {
+    std::vector<double> a(static_cast<std::size_t>(dim));
+    for (int i = 0; i < dim; ++i) a[static_cast<std::size_t>(i)] = 1.0 + i;
+    const double na = std::sqrt(std::inner_product(a.begin(), a.end(), a.begin(), 0.0));
+    FormParams params;
+    params.method = FormMethod::cobyla;
+    const FormResult r = form(linear(2.5, a), dim, params);
+    SCOPED_TRACE(testing::Message() << "dim " << dim);
+    ASSERT_EQ(r.status, RareEventStatus::converged) << r.message;
+    EXPECT_NEAR(r.beta, 2.5, 1e-3);
+    for (int i = 0; i < dim; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      EXPECT_NEAR(r.alpha[k], a[k] / na, 1e-3);
+    }
+    EXPECT_LE(r.g_at_design_point, 1e-6);  // on the failure side of the limit state
+  }
+}
+
+// A staircase limit state, g = 0.05 ceil((beta - a.u / |a|) / 0.05): the margin of a
+// time-stepped simulation, piecewise constant with steps of 0.05 in u along alpha. Its failure
+// set is a.u / |a| >= beta exactly (g < 0 there, g >= 0.05 nearer the origin... g = 0 on the
+// plane's step), so the design point is beta a / |a|. Central differences of step 1e-4 see 0
+// almost everywhere: HL-RF stops without a design point; COBYLA's simplex (0.5) steps over the
+// stairs and finds beta within a stair (0.05).
+TEST(RareEventForm, CobylaFindsTheDesignPointOfAStaircase) {
+  const int dim = 4;
+  const std::vector<double> a{1.0, -2.0, 0.5, 1.5};
+  const double na = std::sqrt(std::inner_product(a.begin(), a.end(), a.begin(), 0.0));
+  const double beta = 3.0, stair = 0.05;
+  const LimitStateBatch g = [&](const double* u, std::size_t n, int d, double* out) {
+    for (std::size_t j = 0; j < n; ++j) {
+      double s = 0.0;
+      for (int i = 0; i < d; ++i) s += a[static_cast<std::size_t>(i)] * u[j * static_cast<std::size_t>(d) + static_cast<std::size_t>(i)];
+      out[j] = stair * std::ceil((beta - s / na) / stair);
+    }
+  };
+  FormParams hl;
+  const FormResult h = form(g, dim, hl);
+  EXPECT_NE(h.status, RareEventStatus::converged);  // zero FD gradient: no design point
+
+  FormParams cp;
+  cp.method = FormMethod::cobyla;
+  const FormResult r = form(g, dim, cp);
+  ASSERT_EQ(r.status, RareEventStatus::converged) << r.message;
+  EXPECT_LE(r.g_at_design_point, 0.0);
+  EXPECT_NEAR(r.beta, beta, stair);
+  EXPECT_NEAR(r.estimate, Phi(-beta), Phi(-beta + stair) - Phi(-beta));
+  for (int i = 0; i < dim; ++i) {
+    EXPECT_NEAR(r.alpha[static_cast<std::size_t>(i)], a[static_cast<std::size_t>(i)] / na, 0.05);
   }
 }
 
@@ -249,6 +305,44 @@ TEST(RareEventImportanceSampling, ParaboloidAgainstTheIntegral) {
   EXPECT_EQ(r.status, RareEventStatus::converged);
   EXPECT_LE(r.ci95.lo, exact);
   EXPECT_GE(r.ci95.hi, exact);
+}
+
+// Two failure regions, u1 > 3 and u1 < -3.5: P = Phi(-3) + Phi(-3.5) = 1.3499e-3 + 2.3263e-4
+// = 1.5825e-3. Centred at the first design point (3, 0) only, as FORM would give:
+// - the plain proposal N(c, I) (defensive_fraction 0) almost never reaches u1 < -3.5 (that
+//   takes z1 < -6.5, P ~ 4e-11 a sample): it estimates Phi(-3) with a small interval that
+//   excludes the truth by 17 %;
+// - the defensive mixture (a share 0.1 from N(0, I), weights <= 10) samples the second region
+//   at its own rate and its interval covers the truth.
+// 200 000 evaluations each (target_cov 0: the whole budget).
+TEST(RareEventImportanceSampling, DefensiveMixtureCoversTheModeTheCentreMisses) {
+  const LimitStateBatch g = [](const double* u, std::size_t n, int dim, double* out) {
+    for (std::size_t j = 0; j < n; ++j) {
+      const double u1 = u[j * static_cast<std::size_t>(dim)];
+      out[j] = std::min(3.0 - u1, u1 + 3.5);
+    }
+  };
+  const double exact = Phi(-3.0) + Phi(-3.5);
+  const std::vector<double> centre{3.0, 0.0};
+  ImportanceSamplingParams plain;
+  plain.seed = 11;
+  plain.target_cov = 0.0;
+  plain.max_evaluations = 200000;
+  plain.defensive_fraction = 0.0;
+  const ImportanceSamplingResult a = importance_sampling(g, 2, centre, plain);
+  EXPECT_NEAR(a.estimate, Phi(-3.0), 4.0 * a.cov * a.estimate);
+  EXPECT_LT(a.ci95.hi, exact) << "the plain proposal's interval [" << a.ci95.lo << ", " << a.ci95.hi << "]";
+
+  ImportanceSamplingParams defensive = plain;
+  defensive.defensive_fraction = 0.1;
+  const ImportanceSamplingResult b = importance_sampling(g, 2, centre, defensive);
+  SCOPED_TRACE(testing::Message() << "exact " << exact << " estimate " << b.estimate << " cov " << b.cov);
+  EXPECT_EQ(b.status, RareEventStatus::converged);
+  EXPECT_LE(b.ci95.lo, exact);
+  EXPECT_GE(b.ci95.hi, exact);
+  // Its CoV is bounded by 1 / lambda times plain Monte Carlo's variance:
+  // CoV^2 <= (1 / lambda) (1 - p) / (p N) = 10 / (1.5825e-3 * 2e5) = 0.0316: CoV <= 0.178.
+  EXPECT_LE(b.cov, 0.178);
 }
 
 TEST(RareEventImportanceSampling, ScatterOverSeedsMatchesTheReportedCoV) {
@@ -554,6 +648,20 @@ TEST(RareEventValidation, BadParametersThrowNamingTheField) {
   FormParams fp;
   fp.gradient_step = 0.0;
   EXPECT_THROW(form(linear(3.0, {1.0}), 1, fp), InputError);
+  for (const auto& [initial, tolerance, field] :
+       {std::tuple{0.0, 1e-3, "form.cobyla_initial_step"}, std::tuple{11.0, 1e-3, "form.cobyla_initial_step"},
+        std::tuple{1.0, 0.0, "form.cobyla_tolerance_u"}, std::tuple{1.0, 2.0, "form.cobyla_tolerance_u"}}) {
+    FormParams cp;
+    cp.method = FormMethod::cobyla;
+    cp.cobyla_initial_step = initial;
+    cp.cobyla_tolerance_u = tolerance;
+    try {
+      form(linear(3.0, {1.0}), 1, cp);
+      ADD_FAILURE() << field << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
   const std::vector<double> wrong_size(2, 0.0);
   EXPECT_THROW(importance_sampling(linear(3.0, {1.0}), 1, wrong_size), InputError);
 }

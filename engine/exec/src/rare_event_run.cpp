@@ -264,7 +264,9 @@ RareEventRunResult run_rare_event(const Study& study, const RunOptions& options,
   };
 
   SormParams sp;
-  sp.form.method = p.form_method == FormMethodChoice::slsqp ? FormMethod::slsqp : FormMethod::hlrf;
+  sp.form.method = p.form_method == FormMethodChoice::slsqp    ? FormMethod::slsqp
+                   : p.form_method == FormMethodChoice::cobyla ? FormMethod::cobyla
+                                                               : FormMethod::hlrf;
   sp.form.gradient_step = p.gradient_step;
   sp.form.max_iterations = form_max_iterations;
   validate(sp, dim);
@@ -364,6 +366,7 @@ RareEventRunResult run_rare_event(const Study& study, const RunOptions& options,
       ip.target_cov = p.target_cov;
       ip.max_evaluations = static_cast<uint64_t>(p.max_evaluations);
       ip.batch_size = static_cast<uint64_t>(p.batch);
+      ip.defensive_fraction = p.defensive_fraction;
       validate(ip);
       r.has_importance_sampling = true;
       r.importance = importance_sampling(g_sampling, dim, fr.design_point, ip);

@@ -123,8 +123,10 @@ std::string rare_event_report_text(const Study& study, const RareEventRunResult&
   }
   if (r.has_importance_sampling) {
     std::snprintf(buf, sizeof buf,
-                  "importance sampling around u*: %llu evaluations (%llu failed), %s; FORM/SORM's %llu "
+                  "importance sampling around u* (a share %.3g of the samples from N(0, I), the "
+                  "defensive mixture): %llu evaluations (%llu failed), %s; FORM/SORM's %llu "
                   "evaluations before\n",
+                  study.run.rare_event.defensive_fraction,
                   static_cast<unsigned long long>(r.importance.evaluations),
                   static_cast<unsigned long long>(r.importance.failures),
                   rare_event_status_name(r.importance.status),

@@ -111,8 +111,9 @@ const std::vector<FieldSpec>& table() {
       H2_INT("sensitivity.bootstrap", run.sensitivity.bootstrap, range(100, false, 100000, false),
              "study.kind = \"sensitivity\": bootstrap resamples of the indices' 95 % intervals"),
       H2_CHOICE("rare_event.form_method", run.rare_event.form_method, FormMethodChoice,
-                (SV{"hlrf", "slsqp"}),
-                "FORM's design point search: improved HL-RF with a line search, or NLopt SLSQP"),
+                (SV{"hlrf", "slsqp", "cobyla"}),
+                "FORM's design point search: improved HL-RF with a line search, NLopt SLSQP, or "
+                "NLopt COBYLA (derivative-free: for step-like margins, the transition kind's)"),
       H2_REAL("rare_event.gradient_step", run.rare_event.gradient_step, "-",
               range(1e-8, false, 0.1, false),
               "FORM, SORM: finite-difference step in standard normal space"),
@@ -123,6 +124,10 @@ const std::vector<FieldSpec>& table() {
              "importance sampling: the most model evaluations after FORM's"),
       H2_INT("rare_event.batch", run.rare_event.batch, range(10, false, 10000000, false),
              "importance sampling: evaluations between checks of the coefficient of variation"),
+      H2_REAL("rare_event.defensive_fraction", run.rare_event.defensive_fraction, "-",
+              range(0.0, false, 0.9, false),
+              "importance sampling: share of samples from N(0, I) beside N(u*, I) (a defensive "
+              "mixture: weights <= 1 / share, failure regions FORM missed still sampled; 0: none)"),
       H2_INT("rare_event.samples_per_level", run.rare_event.samples_per_level,
              range(100, false, 100000000, false), "subset simulation: samples per level"),
       H2_REAL("rare_event.p0", run.rare_event.p0, "-", range(0.01, false, 0.5, false),

@@ -328,6 +328,126 @@ FormResult form_slsqp(Counted& g, const FormParams& p, std::vector<double> u, do
   return r;
 }
 
+// --- COBYLA through NLopt (derivative-free) ----------------------------------------------------
+// min |u|^2 / 2 s.t. g(u) <= 0 by linear approximations over a simplex (Powell 1994): no
+// gradient of g is taken during the search, so it converges where g is step-like or kinked
+// (a time-stepped simulation's margins) and HL-RF's finite differences are noise.
+struct CobylaState {
+  Counted& g;
+  double g_scale = 1.0;
+  nlopt_opt opt = nullptr;
+  std::exception_ptr error;
+  int evaluations = 0;
+
+  static double constraint(unsigned, const double* x, double*, void* data) {
+    auto* s = static_cast<CobylaState*>(data);
+    try {
+      ++s->evaluations;
+      const double v = s->g.one(x);
+      // Not finite: a point COBYLA should not settle on; a large finite value (1000 times g's
+      // scale: COBYLA's linear models stay finite) keeps it away. The final point is re-checked.
+      return std::isfinite(v) ? v : 1e3 * s->g_scale;
+    } catch (...) {
+      s->error = std::current_exception();
+      nlopt_force_stop(s->opt);
+      return 0.0;
+    }
+  }
+};
+
+FormResult form_cobyla(Counted& g, const FormParams& p, std::vector<double> u, double g_scale) {
+  FormResult r;
+  const unsigned n = static_cast<unsigned>(u.size());
+  NloptHandle opt(nlopt_create(NLOPT_LN_COBYLA, n));
+  CobylaState state{g, g_scale, opt.get(), nullptr, 0};
+  nlopt_set_min_objective(opt.get(), &SlsqpState::objective, nullptr);
+  // c(u) = g(u) <= 0: the failure side of the limit state, the nearest such point to the origin.
+  nlopt_add_inequality_constraint(opt.get(), &CobylaState::constraint, &state, p.tolerance_g * g_scale);
+  nlopt_set_initial_step1(opt.get(), p.cobyla_initial_step);
+  nlopt_set_xtol_abs1(opt.get(), p.cobyla_tolerance_u);
+  nlopt_set_ftol_abs(opt.get(), 0.0);
+  nlopt_set_maxeval(opt.get(), 10 * p.max_iterations);
+  double f = 0.0;
+  const nlopt_result code = nlopt_optimize(opt.get(), u.data(), &f);
+  if (state.error) std::rethrow_exception(state.error);
+  r.iterations = state.evaluations;
+  double g_u = g.one(u.data());
+  const double tol = std::max(1e-6, p.tolerance_g) * g_scale;
+  // On a step-like g COBYLA stops on its step size a stair short of the failure set (g > 0, one
+  // stair). The ray from the origin through that point is followed out: doubling steps of the
+  // initial size until g <= 0 (at most 4), then bisection to cobyla_tolerance_u; the design
+  // point is the failing end.
+  if (code > 0 && std::isfinite(g_u) && g_u > tol && norm(u) > 0.0) {
+    const double r0 = norm(u);
+    std::vector<double> dir(u.size()), trial(u.size());
+    for (std::size_t i = 0; i < u.size(); ++i) dir[i] = u[i] / r0;
+    auto at = [&](double radius) {
+      for (std::size_t i = 0; i < u.size(); ++i) trial[i] = radius * dir[i];
+      return g.one(trial.data());
+    };
+    double safe = r0, fail = -1.0, g_fail = 0.0, step = p.cobyla_initial_step;
+    for (int k = 0; k < 4 && fail < 0.0; ++k, step *= 2.0) {
+      const double v = at(safe + step);
+      if (std::isfinite(v) && v <= tol) {
+        fail = safe + step;
+        g_fail = v;
+      } else {
+        safe += step;
+      }
+    }
+    if (fail > 0.0) {
+      while (fail - safe > p.cobyla_tolerance_u) {
+        const double mid = 0.5 * (safe + fail);
+        const double v = at(mid);
+        if (std::isfinite(v) && v <= tol) {
+          fail = mid;
+          g_fail = v;
+        } else {
+          safe = mid;
+        }
+      }
+      for (std::size_t i = 0; i < u.size(); ++i) u[i] = fail * dir[i];
+      g_u = g_fail;
+    }
+  }
+  const double un = norm(u);
+  // The gradient at u* for SORM and the report (finite differences; on a step-like g it is only
+  // indicative); alpha from the design point itself, u* / |u*| (KKT: u* = -lambda grad g).
+  std::vector<double> grad = fd_gradient(g, u, g_u, p.gradient, p.gradient_step);
+  if (!std::isfinite(g_u)) {
+    r.status = RareEventStatus::not_finite;
+    r.message = "COBYLA: g is not finite at the final point";
+  } else if (code < 0) {
+    r.status = RareEventStatus::optimizer_failed;
+    r.message = "NLopt LN_COBYLA returned " + std::to_string(static_cast<int>(code));
+  } else if (g_u > tol) {
+    // Stopped on the safe side, and the ray beyond failed nowhere within 15 initial steps.
+    r.status = code == NLOPT_MAXEVAL_REACHED ? RareEventStatus::max_iterations
+                                             : RareEventStatus::no_failure_region;
+    r.message = "COBYLA stopped with g(u) = " + std::to_string(g_u) + " > 0 (" +
+                (code == NLOPT_MAXEVAL_REACHED ? std::string("maxeval = 10 max_iterations reached")
+                                               : std::string("no failure point found")) + ")";
+  } else if (code == NLOPT_MAXEVAL_REACHED) {
+    r.status = RareEventStatus::max_iterations;
+    r.message = "COBYLA: maxeval = 10 max_iterations reached (the point is on the failure side)";
+  } else {
+    r.status = RareEventStatus::converged;
+  }
+  if (!all_finite(grad)) grad.assign(u.size(), 0.0);
+  finish_form(r, u, g_u, std::move(grad));
+  if (un > 0.0) {
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      r.alpha[i] = u[i] / un;
+      r.importance_factors[i] = r.alpha[i] * r.alpha[i];
+    }
+  }
+  if (r.status == RareEventStatus::no_failure_region) {
+    r.beta = kInf;
+    r.estimate = 0.0;
+  }
+  return r;
+}
+
 void require(bool ok, const char* field, const std::string& message) {
   if (!ok) throw InputError(field, std::string(field) + " = " + message);
 }
@@ -398,6 +518,11 @@ void validate(const FormParams& p, int dim) {
   require(p.armijo_c > 0.0 && p.armijo_c < 1.0, "form.armijo_c", std::to_string(p.armijo_c) + ": must be in (0, 1)");
   require(p.backtrack > 0.0 && p.backtrack < 1.0, "form.backtrack", std::to_string(p.backtrack) + ": must be in (0, 1)");
   require(p.max_line_search >= 1, "form.max_line_search", std::to_string(p.max_line_search) + ": must be >= 1");
+  require(p.cobyla_initial_step > 0.0 && p.cobyla_initial_step <= 10.0, "form.cobyla_initial_step",
+          std::to_string(p.cobyla_initial_step) + ": must be in (0, 10]");
+  require(p.cobyla_tolerance_u > 0.0 && p.cobyla_tolerance_u < p.cobyla_initial_step,
+          "form.cobyla_tolerance_u",
+          std::to_string(p.cobyla_tolerance_u) + ": must be in (0, cobyla_initial_step)");
   require(p.max_beta > 0.0, "form.max_beta", std::to_string(p.max_beta) + ": must be > 0");
   require(p.start.empty() || p.start.size() == static_cast<std::size_t>(dim), "form.start",
           std::to_string(p.start.size()) + " values: must be empty or dim = " + std::to_string(dim));
@@ -426,7 +551,11 @@ FormResult form(const LimitStateBatch& g_batch, int dim, const FormParams& p) {
   } else {
     // Tolerance on g relative to its value at the start (1 when that is 0).
     const double g_scale = g_start != 0.0 ? std::fabs(g_start) : 1.0;
-    r = p.method == FormMethod::hlrf ? form_hlrf(g, p, u, g_start, g_scale) : form_slsqp(g, p, u, g_scale);
+    switch (p.method) {
+      case FormMethod::hlrf: r = form_hlrf(g, p, u, g_start, g_scale); break;
+      case FormMethod::slsqp: r = form_slsqp(g, p, u, g_scale); break;
+      case FormMethod::cobyla: r = form_cobyla(g, p, u, g_scale); break;
+    }
     r.g_at_origin = g_origin;
     if (std::isfinite(r.beta) && !r.design_point.empty()) {
       r.beta = (g_origin < 0.0 ? -1.0 : 1.0) * norm(r.design_point);
@@ -587,6 +716,8 @@ void validate(const ImportanceSamplingParams& p) {
   require(p.max_evaluations >= 2, "importance_sampling.max_evaluations",
           std::to_string(p.max_evaluations) + ": must be >= 2");
   require(p.batch_size >= 1, "importance_sampling.batch_size", "0: must be >= 1");
+  require(p.defensive_fraction >= 0.0 && p.defensive_fraction < 1.0, "importance_sampling.defensive_fraction",
+          std::to_string(p.defensive_fraction) + ": must be in [0, 1)");
 }
 
 ImportanceSamplingResult importance_sampling(const LimitStateBatch& g_batch, int dim,
@@ -604,28 +735,45 @@ ImportanceSamplingResult importance_sampling(const LimitStateBatch& g_batch, int
   const std::uint32_t tag = tag_of(Kind::importance, 0, p.stream);
   double cc = 0.0;
   for (const double c : center) cc += c * c;
+  const double lambda = p.defensive_fraction;
   ImportanceSamplingResult r;
   double sum = 0.0, sum2 = 0.0;
   std::uint64_t n = 0;
   bool reached = false;
   std::vector<double> z, pts, val;
+  std::vector<unsigned char> prior;
   while (n < p.max_evaluations && !reached) {
     const std::size_t m = static_cast<std::size_t>(std::min(p.batch_size, p.max_evaluations - n));
     z.resize(m * d);
     pts.resize(m * d);
     val.resize(m);
+    prior.resize(m);
     for (std::size_t j = 0; j < m; ++j) {
       standard_normals(key, n + j, tag, dim, &z[j * d]);
-      for (std::size_t i = 0; i < d; ++i) pts[j * d + i] = center[i] + z[j * d + i];
+      // The mixture component: N(0, I) when a uniform of its own counter (pair index 2^32 - 1,
+      // which no dimension uses) is below lambda.
+      bool from_prior = false;
+      if (lambda > 0.0) {
+        const std::uint64_t index = n + j;
+        const Philox4x32Block w = words(key, static_cast<std::uint32_t>(index),
+                                        static_cast<std::uint32_t>(index >> 32), 0xffffffffu, tag);
+        from_prior = philox_unit53(w.w0, w.w1) < lambda;
+      }
+      prior[j] = from_prior ? 1 : 0;
+      for (std::size_t i = 0; i < d; ++i) pts[j * d + i] = (from_prior ? 0.0 : center[i]) + z[j * d + i];
     }
     g(pts.data(), m, val.data());
     // In sample order, so that the sums do not depend on the batching.
     for (std::size_t j = 0; j < m; ++j) {
       if (!(failure_safe(val[j], r.nan_evaluations) < 0.0)) continue;
-      // w = phi(u) / phi(u - c) = exp(-u.c + |c|^2 / 2) = exp(-z.c - |c|^2 / 2) with u = c + z.
+      // lambda = 0: w = phi(u) / phi(u - c) = exp(-u.c + |c|^2 / 2) = exp(-z.c - |c|^2 / 2)
+      // with u = c + z. Otherwise w = 1 / (lambda + (1 - lambda) exp(u.c - |c|^2 / 2)) (an
+      // overflow of the exponential gives w = 0, its limit).
       double zc = 0.0;
       for (std::size_t i = 0; i < d; ++i) zc += z[j * d + i] * center[i];
-      const double wgt = std::exp(-zc - 0.5 * cc);
+      const double uc = prior[j] ? zc : zc + cc;
+      const double wgt = lambda > 0.0 ? 1.0 / (lambda + (1.0 - lambda) * std::exp(uc - 0.5 * cc))
+                                      : std::exp(-zc - 0.5 * cc);
       sum += wgt;
       sum2 += wgt * wgt;
       ++r.failures;

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "h2vtol/engine/uq/distributions.hpp"
+#include "h2vtol/engine/uq/rare_event.hpp"
 #include "h2vtol/engine/uq/sampler.hpp"
 #include "h2vtol/engine/study/optimize_spec.hpp"
 
@@ -35,7 +36,7 @@ enum class StudyKind { sizing, design_space, reliability, nested, transition, se
 enum class Estimator { monte_carlo, form, importance_sampling, subset };
 // The kind whose model a sensitivity study analyses.
 enum class SensitivityBase { reliability, design_space, transition };
-enum class FormMethodChoice { hlrf, slsqp };
+enum class FormMethodChoice { hlrf, slsqp, cobyla };
 
 // [sensitivity]: the Saltelli design (N = study.samples base rows, N (d + 2) evaluations).
 struct SensitivityStudyParams {
@@ -44,14 +45,18 @@ struct SensitivityStudyParams {
 };
 
 // [rare_event]: the settings of study.estimator's form, importance_sampling and subset.
+// [rare_event]: where a setting is the estimator's own, its default is the estimator's
+// (engine/uq/rare_event.hpp).
 struct RareEventStudyParams {
   FormMethodChoice form_method = FormMethodChoice::hlrf;
-  double gradient_step = 1e-4;   // finite-difference step in standard normal space
-  double target_cov = 0.1;       // importance sampling stops at this coefficient of variation
+  double gradient_step = FormParams{}.gradient_step;  // finite differences in standard normal space
+  double target_cov = ImportanceSamplingParams{}.target_cov;  // importance sampling stops here
   int max_evaluations = 1000000; // importance sampling's budget
-  int batch = 1000;              // importance sampling: evaluations between checks
+  int batch = static_cast<int>(ImportanceSamplingParams{}.batch_size);  // IS: between checks
+  // Importance sampling: the share of samples from N(0, I) (the defensive mixture).
+  double defensive_fraction = ImportanceSamplingParams{}.defensive_fraction;
   int samples_per_level = 2000;  // subset simulation: N per level
-  double p0 = 0.1;               // subset simulation: the intermediate conditional probability
+  double p0 = SubsetParams{}.p0; // subset simulation: the intermediate conditional probability
   int repetitions = 10;          // subset simulation: independent runs (their spread: the interval)
 };
 

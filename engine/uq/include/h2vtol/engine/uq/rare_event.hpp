@@ -3,7 +3,8 @@
 // for a limit state g the caller supplies in batches (the caller wraps the model through the
 // study's iso-probabilistic transform; nothing here knows about it).
 //
-//   form()                 design point by improved HL-RF (or NLopt SLSQP), P = Phi(-beta)
+//   form()                 design point by improved HL-RF (or NLopt SLSQP, or derivative-free
+//                          NLopt COBYLA for step-like g), P = Phi(-beta)
 //   sorm()                 principal curvatures at the design point; Breitung, Hohenbichler-
 //                          Rackwitz and Tvedt's corrections
 //   importance_sampling()  N(u*, I) proposal, batches until a target CoV or the budget
@@ -63,6 +64,8 @@ double standard_normal_pdf(double x);
 enum class FormMethod {
   hlrf,   // improved HL-RF (Zhang & Der Kiureghian 1995): HL-RF direction, Armijo step on a merit
   slsqp,  // NLopt LD_SLSQP: min |u|^2 / 2 s.t. g(u) = 0, the FD gradient for the constraint
+  cobyla, // NLopt LN_COBYLA: min |u|^2 / 2 s.t. g(u) <= 0, derivative-free (step-like g);
+          // alpha = u* / |u*| (the FD gradient at u* is still computed, for SORM)
 };
 
 enum class FiniteDifference {
@@ -90,6 +93,12 @@ struct FormParams {
   double armijo_c = 1e-4;
   double backtrack = 0.5;
   int max_line_search = 20;
+  // COBYLA: the simplex's initial size and the final step (xtol_abs) in u. The initial size
+  // should exceed the scale of g's steps and wiggles; the tolerance is the design point's
+  // accuracy (beta to about that much). Where COBYLA stops on the safe side (a stair short), the
+  // ray through its point is followed out to the first failing point (see form_cobyla).
+  double cobyla_initial_step = 2.0;
+  double cobyla_tolerance_u = 1e-3;
   // |u| beyond this: no failure region within reach (Phi(-40) ~ 4e-350 underflows to 0).
   double max_beta = 40.0;
   // Start point (empty: the origin).
@@ -170,6 +179,13 @@ struct ImportanceSamplingParams {
   std::uint64_t batch_size = 1000;
   // No stop on the CoV before this many failures: the sample CoV of a handful is unreliable.
   std::uint64_t min_failures = 10;
+  // Defensive mixture (Hesterberg 1995; Owen & Zhou 2000): each sample is drawn from N(0, I)
+  // with this probability and from N(center, I) otherwise, weighted by the mixture,
+  // w = phi(u) / (lambda phi(u) + (1 - lambda) phi(u - c)) <= 1 / lambda. The weights are
+  // bounded, so a failure region the centre misses (a second design point, a mode FORM did not
+  // find) is still sampled and the variance is at most 1 / lambda times plain Monte Carlo's; the
+  // price is about lambda of the samples near the centre. 0: the plain N(center, I) proposal.
+  double defensive_fraction = 0.1;
 };
 
 void validate(const ImportanceSamplingParams& params);
@@ -187,9 +203,11 @@ struct ImportanceSamplingResult {
   std::uint64_t nan_evaluations = 0;
 };
 
-// U ~ N(center, I), w = phi(u) / phi(u - c) = exp(-u.c + |c|^2 / 2); center is usually FORM's
-// design point (evaluations counts the sampling only; add the FORM result's). One design point:
-// a failure set with several (a series system) is underestimated; use subset simulation there.
+// U ~ lambda N(0, I) + (1 - lambda) N(center, I) (lambda = defensive_fraction; 0 gives
+// w = phi(u) / phi(u - c) = exp(-u.c + |c|^2 / 2)); center is usually FORM's design point
+// (evaluations counts the sampling only; add the FORM result's). A failure set with several
+// design points is sampled near one; the defensive component keeps the others' share unbiased
+// but costly (its CoV shows it); subset simulation is the estimator for such sets.
 // Sample i is the normal vector of Philox(seed; i, pair, stream) whatever the batch size, and the
 // sums run in sample order, so runs of the same length are bit-identical at any batch size and
 // thread count.
