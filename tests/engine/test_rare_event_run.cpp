@@ -197,5 +197,28 @@ TEST(RareEventRun, TransitionFormRunsAndIsFinite) {
   EXPECT_LT(r.evaluations, 400u);
 }
 
+// COBYLA on the same two fields (the first two sampled: payload mass and the CG's x offset) with
+// the saturation limit at 2 s: the saturation margin is step-like in them, and COBYLA
+// (maxeval 10 x 8 per mode) ends on the failure side of it, a converged design point with
+// finite values, the importance factors alpha^2 = (u*_i / |u*|)^2 summing to 1.
+TEST(RareEventRun, TransitionFormByCobylaConverges) {
+  Study s = load_study(kTransition, {{"transition.step_s", "0.01"}, {"study.estimator", "form"},
+                                     {"rare_event.form_method", "cobyla"}});
+  s.sampled.resize(2);
+  s.correlations.clear();
+  const RareEventRunResult r = run_rare_event(s, two_threads(), 8);
+  ASSERT_EQ(r.sorm.form.status, RareEventStatus::converged) << r.sorm.form.message;
+  EXPECT_LE(r.sorm.form.g_at_design_point, 0.0);
+  EXPECT_TRUE(std::isfinite(r.sorm.form.beta));
+  double sum = 0.0;
+  for (size_t i = 0; i < r.sorm.form.design_point.size(); ++i) {
+    const double a = r.sorm.form.design_point[i] / std::fabs(r.sorm.form.beta);
+    EXPECT_NEAR(r.sorm.form.importance_factors[i], a * a, 1e-12);
+    sum += r.sorm.form.importance_factors[i];
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+  for (const double x : r.design_point_x) EXPECT_TRUE(std::isfinite(x));
+}
+
 }  // namespace
 }  // namespace h2vtol
