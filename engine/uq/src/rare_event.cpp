@@ -246,9 +246,13 @@ struct NloptDeleter {
 };
 using NloptHandle = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, NloptDeleter>;
 
-struct SlsqpState {
+// min |u|^2 / 2 subject to the limit state, by NLopt: LD_SLSQP with g(u) = 0 and the
+// finite-difference gradient, or LN_COBYLA (derivative-free) with g(u) <= 0. u: the start in,
+// the final point out.
+struct NloptFormState {
   Counted& g;
   const FormParams& p;
+  double g_scale = 1.0;
   nlopt_opt opt = nullptr;
   std::exception_ptr error;
   int evaluations = 0;
@@ -264,12 +268,17 @@ struct SlsqpState {
   // NLopt calls this from C: nothing unwinds through it (STYLE 14); an exception is stored, the
   // run stopped, and rethrown after nlopt_optimize returns.
   static double constraint(unsigned n, const double* x, double* grad, void* data) {
-    auto* s = static_cast<SlsqpState*>(data);
+    auto* s = static_cast<NloptFormState*>(data);
     try {
       ++s->evaluations;
-      std::vector<double> u(x, x + n);
       const double g_u = s->g.one(x);
+      if (s->p.method == FormMethod::cobyla) {
+        // Not finite: a point COBYLA should not settle on; a large finite value (1000 times g's
+        // scale: COBYLA's linear models stay finite) keeps it away. The final point is re-checked.
+        return std::isfinite(g_u) ? g_u : 1e3 * s->g_scale;
+      }
       if (grad != nullptr) {
+        const std::vector<double> u(x, x + n);
         const std::vector<double> gr = fd_gradient(s->g, u, g_u, s->p.gradient, s->p.gradient_step);
         std::copy(gr.begin(), gr.end(), grad);
       }
@@ -282,20 +291,38 @@ struct SlsqpState {
   }
 };
 
-FormResult form_slsqp(Counted& g, const FormParams& p, std::vector<double> u, double g_scale) {
-  FormResult r;
+struct NloptFormRun {
+  nlopt_result code = NLOPT_SUCCESS;
+  int evaluations = 0;  // constraint evaluations
+};
+
+NloptFormRun nlopt_design_point(Counted& g, const FormParams& p, std::vector<double>& u, double g_scale) {
+  const bool cobyla = p.method == FormMethod::cobyla;
   const unsigned n = static_cast<unsigned>(u.size());
-  NloptHandle opt(nlopt_create(NLOPT_LD_SLSQP, n));
-  SlsqpState state{g, p, opt.get(), nullptr, 0};
-  nlopt_set_min_objective(opt.get(), &SlsqpState::objective, nullptr);
-  nlopt_add_equality_constraint(opt.get(), &SlsqpState::constraint, &state, p.tolerance_g * g_scale);
-  nlopt_set_xtol_abs1(opt.get(), p.tolerance_u);
+  NloptHandle opt(nlopt_create(cobyla ? NLOPT_LN_COBYLA : NLOPT_LD_SLSQP, n));
+  NloptFormState state{g, p, g_scale, opt.get(), nullptr, 0};
+  nlopt_set_min_objective(opt.get(), &NloptFormState::objective, nullptr);
+  if (cobyla) {
+    // c(u) = g(u) <= 0: the failure side of the limit state, its nearest point to the origin.
+    nlopt_add_inequality_constraint(opt.get(), &NloptFormState::constraint, &state, p.tolerance_g * g_scale);
+    nlopt_set_initial_step1(opt.get(), p.cobyla_initial_step);
+    nlopt_set_xtol_abs1(opt.get(), p.cobyla_tolerance_u);
+  } else {
+    nlopt_add_equality_constraint(opt.get(), &NloptFormState::constraint, &state, p.tolerance_g * g_scale);
+    nlopt_set_xtol_abs1(opt.get(), p.tolerance_u);
+  }
   nlopt_set_ftol_abs(opt.get(), 0.0);
   nlopt_set_maxeval(opt.get(), 10 * p.max_iterations);
   double f = 0.0;
   const nlopt_result code = nlopt_optimize(opt.get(), u.data(), &f);
   if (state.error) std::rethrow_exception(state.error);
-  r.iterations = state.evaluations;
+  return {code, state.evaluations};
+}
+
+FormResult form_slsqp(Counted& g, const FormParams& p, std::vector<double> u, double g_scale) {
+  FormResult r;
+  const auto [code, evaluations] = nlopt_design_point(g, p, u, g_scale);
+  r.iterations = evaluations;
   const double g_u = g.one(u.data());
   std::vector<double> grad = fd_gradient(g, u, g_u, p.gradient, p.gradient_step);
   if (!std::isfinite(g_u) || !all_finite(grad)) {
@@ -332,45 +359,10 @@ FormResult form_slsqp(Counted& g, const FormParams& p, std::vector<double> u, do
 // min |u|^2 / 2 s.t. g(u) <= 0 by linear approximations over a simplex (Powell 1994): no
 // gradient of g is taken during the search, so it converges where g is step-like or kinked
 // (a time-stepped simulation's margins) and HL-RF's finite differences are noise.
-struct CobylaState {
-  Counted& g;
-  double g_scale = 1.0;
-  nlopt_opt opt = nullptr;
-  std::exception_ptr error;
-  int evaluations = 0;
-
-  static double constraint(unsigned, const double* x, double*, void* data) {
-    auto* s = static_cast<CobylaState*>(data);
-    try {
-      ++s->evaluations;
-      const double v = s->g.one(x);
-      // Not finite: a point COBYLA should not settle on; a large finite value (1000 times g's
-      // scale: COBYLA's linear models stay finite) keeps it away. The final point is re-checked.
-      return std::isfinite(v) ? v : 1e3 * s->g_scale;
-    } catch (...) {
-      s->error = std::current_exception();
-      nlopt_force_stop(s->opt);
-      return 0.0;
-    }
-  }
-};
-
 FormResult form_cobyla(Counted& g, const FormParams& p, std::vector<double> u, double g_scale) {
   FormResult r;
-  const unsigned n = static_cast<unsigned>(u.size());
-  NloptHandle opt(nlopt_create(NLOPT_LN_COBYLA, n));
-  CobylaState state{g, g_scale, opt.get(), nullptr, 0};
-  nlopt_set_min_objective(opt.get(), &SlsqpState::objective, nullptr);
-  // c(u) = g(u) <= 0: the failure side of the limit state, the nearest such point to the origin.
-  nlopt_add_inequality_constraint(opt.get(), &CobylaState::constraint, &state, p.tolerance_g * g_scale);
-  nlopt_set_initial_step1(opt.get(), p.cobyla_initial_step);
-  nlopt_set_xtol_abs1(opt.get(), p.cobyla_tolerance_u);
-  nlopt_set_ftol_abs(opt.get(), 0.0);
-  nlopt_set_maxeval(opt.get(), 10 * p.max_iterations);
-  double f = 0.0;
-  const nlopt_result code = nlopt_optimize(opt.get(), u.data(), &f);
-  if (state.error) std::rethrow_exception(state.error);
-  r.iterations = state.evaluations;
+  const auto [code, evaluations] = nlopt_design_point(g, p, u, g_scale);
+  r.iterations = evaluations;
   double g_u = g.one(u.data());
   const double tol = std::max(1e-6, p.tolerance_g) * g_scale;
   // On a step-like g COBYLA stops on its step size a stair short of the failure set (g > 0, one
