@@ -66,6 +66,15 @@ add_test(NAME analyze_run_h5py_readback
           ${CMAKE_CURRENT_BINARY_DIR}/analyze_readback.analysis.h5
           ${PROJECT_SOURCE_DIR}/studies/baseline.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/read_analysis.py)
 
+# Issue 15: `run --json` (the summary as one JSON object on stdout, every other line on stderr)
+# carries the numbers of the file's /summary, for a Monte Carlo and a Sobol (replicates) run.
+foreach(sampler monte_carlo sobol)
+  add_test(NAME run_json_matches_the_file_${sampler}
+    COMMAND sh -c "rm -f \"$1\" \"$1.json\" && \"$0\" run \"$2\" --samples 8192 --set study.sampler=$4 --out \"$1\" --json > \"$1.json\" && /usr/bin/python3 \"$3\" \"$1.json\" \"$1\""
+            $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/run_json_${sampler}.h5
+            ${PROJECT_SOURCE_DIR}/studies/baseline.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run_json.py ${sampler})
+endforeach()
+
 # Issue 14: a sensitivity study's file (Sobol indices) read by h5py alone, and its --json.
 add_test(NAME sensitivity_h5py_and_json
   COMMAND sh -c "rm -f \"$1\" && \"$0\" run \"$2\" --set study.samples=1024 --set sensitivity.bootstrap=100 --out \"$1\" > /dev/null && /usr/bin/python3 \"$3\" \"$1\" && \"$0\" run \"$2\" --set study.samples=256 --set sensitivity.bootstrap=100 --no-write --json | /usr/bin/python3 -c \"import json, sys; j = json.load(sys.stdin); assert j['kind'] == 'sensitivity' and 'limit_state' in j['outputs'], j\" && ! \"$0\" run \"$2\" --chunk 8 --no-write 2> /dev/null"

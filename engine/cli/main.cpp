@@ -185,7 +185,7 @@ int run_sensitivity_study(const h2vtol::Study& study, const h2vtol::RunOptions& 
 
 int finish_run(const std::string& path, const h2vtol::Study& study,
                const h2vtol::RunOptions& options, const h2vtol::RunResult& result,
-               const std::string& out_path);
+               const std::string& out_path, bool json);
 
 // h2vtol run --resume FILE: the interrupted run of FILE (or FILE = its ".partial") continues
 // with the study, samples, seed and chunk stored in it; the finished file is bit-identical to
@@ -214,7 +214,7 @@ int run_resume(const RunFlags& flags) {
                static_cast<unsigned long long>(p.completed_rows),
                static_cast<unsigned long long>(p.samples));
   const h2vtol::RunResult result = h2vtol::run_study(study, options, file.get());
-  return finish_run(h2vtol::partial_path(out_path), study, options, result, out_path);
+  return finish_run(h2vtol::partial_path(out_path), study, options, result, out_path, flags.json);
 }
 
 int run_run(const std::string& path, const std::vector<std::string>& sets, const RunFlags& flags) {
@@ -245,12 +245,6 @@ int run_run(const std::string& path, const std::vector<std::string>& sets, const
     return h2vtol::cli::run_rare_event_command(
         path, study, options, {flags.out, flags.force, flags.no_write, flags.json, flags.mc_only});
   }
-  if (flags.json) {
-    throw h2vtol::InputError("run --json: " + path + " is a " +
-                             h2vtol::study_kind_name(study.run.kind) +
-                             " study; --json is for study.kind = \"sensitivity\" and the "
-                             "rare-event estimators (study.estimator) so far");
-  }
   std::string out_path;
   if (!flags.no_write) {
     out_path = flags.out.empty() ? "results/" + study.name + ".h5" : flags.out;
@@ -260,15 +254,21 @@ int run_run(const std::string& path, const std::vector<std::string>& sets, const
   const h2vtol::H5RowLayout layout{flags.compress, !flags.no_inputs, flags.float32};
   const h2vtol::RunResult result =
       h2vtol::run_study_to_file(study, options, out_path, layout, flags.checkpoint_s);
-  return finish_run(path, study, options, result, out_path);
+  return finish_run(path, study, options, result, out_path, flags.json);
 }
 
 int finish_run(const std::string& path, const h2vtol::Study& study,
                const h2vtol::RunOptions& options, const h2vtol::RunResult& result,
-               const std::string& out_path) {
+               const std::string& out_path, bool json) {
   if (result.interrupted) return report_interrupted(result, out_path);
-  std::cout << h2vtol::run_summary_text(study, result);
-  if (!out_path.empty()) std::cout << "wrote " << out_path << "\n";
+  // --json: stdout holds the one JSON object; every other line goes to stderr.
+  std::ostream& lines = json ? std::cerr : std::cout;
+  if (json) {
+    std::cout << h2vtol::run_summary_json(study, result, out_path);
+  } else {
+    std::cout << h2vtol::run_summary_text(study, result);
+  }
+  if (!out_path.empty()) lines << "wrote " << out_path << "\n";
   if (!options.progress) {
     const uint64_t evaluated = result.samples - result.resumed_from;
     std::fprintf(stderr, "h2vtol run: %llu samples in %.2f s (%.3g samples/s, %d threads)\n",
@@ -282,7 +282,7 @@ int finish_run(const std::string& path, const h2vtol::Study& study,
     return kExitExpectFailed;
   }
   if (study.expect.has_p_success_min || study.expect.has_p_success_max) {
-    std::cout << "expectations of " << path << " hold\n";
+    lines << "expectations of " << path << " hold\n";
   }
   return 0;
 }
@@ -484,7 +484,7 @@ int main(int argc, char** argv) {
       ->excludes(run_samples, run_seed, run_chunk, run_out, run_compress, run_no_write, run_set,
                  run_no_inputs, run_float32);
   run->add_flag("--json", run_flags.json,
-                "print the summary as one JSON object (sensitivity studies, rare-event estimators)");
+                "print the summary as one JSON object on stdout (other lines go to stderr); layouts in results/README.md");
 
   uint64_t bench_samples = 2000000;
   int bench_repeats = 3;

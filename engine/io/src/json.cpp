@@ -83,6 +83,11 @@ JsonWriter& JsonWriter::value(int v) {
   out_ += std::to_string(v);
   return *this;
 }
+JsonWriter& JsonWriter::value(std::uint64_t v) {
+  separate();
+  out_ += std::to_string(v);
+  return *this;
+}
 JsonWriter& JsonWriter::value(bool v) {
   separate();
   out_ += v ? "true" : "false";

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "h2vtol/engine/io/json.hpp"
+
 namespace h2vtol {
 
 std::string run_summary_text(const Study& study, const RunResult& r) {
@@ -126,6 +128,89 @@ std::string run_summary_text(const Study& study, const RunResult& r) {
     out += "\n";
   }
   return out;
+}
+
+namespace {
+
+void interval(JsonWriter& j, std::string_view name, const Interval& ci) {
+  j.key(name).begin_array().value(ci.lo).value(ci.hi).end_array();
+}
+
+}  // namespace
+
+std::string run_summary_json(const Study& study, const RunResult& r, const std::string& out_path) {
+  JsonWriter j;
+  j.begin_object();
+  j.field("format", "h2vtol-run-summary").field("format_version", "1.0");
+  j.field("study", study.name).field("kind", study_kind_name(r.kind));
+  j.field("sampler", sampler_kind_name(study.run.sampler)).field("seed", r.seed);
+  j.field("samples", r.samples).field("completed", r.completed).field("max_samples", r.max_samples);
+  j.field("unit", r.kind == StudyKind::nested ? "designs" : "samples");
+  j.field("threads", r.threads).field("seconds", r.seconds);
+  j.field("samples_per_second",
+          r.seconds > 0 ? static_cast<double>(r.samples - r.resumed_from) / r.seconds : 0.0);
+  j.field("resumed_from", r.resumed_from);
+  if (r.has_nominal) {
+    j.key("nominal_design").begin_object();
+    j.field("source", study.run.nominal_design == NominalDesignChoice::as_built ? "as_built" : "sized");
+    j.field("takeoff_mass_kg", r.nominal.masses.total_kg).field("hydrogen_kg", r.nominal.masses.hydrogen_kg);
+    j.field("sizing_iterations", r.nominal.iterations);
+    j.end_object();
+  }
+  j.field("p_success", r.p_success());
+  interval(j, "p_success_ci95", r.p_success_ci95);
+  j.field("interval_method", interval_method_name(r.p_success_ci95_method));
+  j.field("p_failure", r.trials > 0 ? 1.0 - r.p_success() : 0.0);
+  interval(j, "p_failure_ci95", {1.0 - r.p_success_ci95.hi, 1.0 - r.p_success_ci95.lo});
+  j.field("successes", r.successes).field("trials", r.trials);
+  interval(j, "wilson", r.wilson);
+  interval(j, "clopper_pearson", r.clopper_pearson);
+  j.field("replicates", r.replicates);
+  if (r.adaptive) {
+    j.key("stop").begin_object();
+    j.field("met", r.stop_met).field("samples_needed", r.stop_needed);
+    j.end_object();
+  }
+  j.key("status_counts").begin_object();
+  for (int s = 0; s < kStatusCount; ++s) j.field(status_name(s), r.status_counts[static_cast<size_t>(s)]);
+  j.end_object();
+  j.key("failure_modes").begin_array();
+  for (int f = 0; f < kFailureBitCount; ++f) {
+    if (!r.failure_counts[static_cast<size_t>(f)]) continue;
+    j.begin_object();
+    j.field("name", failure_bit_name(f)).field("count", r.failure_counts[static_cast<size_t>(f)]);
+    j.field("share", failure_share(r, f));
+    interval(j, "share_ci95", failure_share_interval(r, f));
+    j.end_object();
+  }
+  j.end_array();
+  j.key("outputs").begin_array();
+  for (size_t k = 0; k < r.outputs.size(); ++k) {
+    const OutputStatistics& o = r.outputs[k];
+    j.begin_object();
+    j.field("name", o.name).field("unit", o.unit);
+    j.field("count", o.moments.count);
+    j.field("mean", o.moments.mean);
+    interval(j, "mean_ci95", output_mean_interval(r, static_cast<int>(k)));
+    j.field("std", o.moments.std()).field("min", o.moments.min).field("max", o.moments.max);
+    j.key("quantiles").begin_array();
+    for (const double q : kSummaryQuantiles) {
+      j.begin_object();
+      j.field("probability", q).field("value", o.sketch.quantile(q));
+      interval(j, "ci95", output_quantile_interval(r, static_cast<int>(k), q));
+      j.end_object();
+    }
+    j.end_array();
+    j.end_object();
+  }
+  j.end_array();
+  if (out_path.empty()) {
+    j.key("file").value("");
+  } else {
+    j.field("file", out_path);
+  }
+  j.end_object();
+  return j.str() + "\n";
 }
 
 }  // namespace h2vtol

@@ -1,6 +1,7 @@
 #pragma once
 // A small JSON writer for the CLI's --json output (no JSON library in the dependency list).
 // Non-finite numbers are written as null: a NaN never reaches the output as a number.
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -16,6 +17,7 @@ class JsonWriter {
   JsonWriter& key(std::string_view name);
   JsonWriter& value(double v);
   JsonWriter& value(int v);
+  JsonWriter& value(std::uint64_t v);  // exact (a seed, a count past 2^53)
   JsonWriter& value(bool v);
   JsonWriter& value(std::string_view v);
   JsonWriter& value(const char* v) { return value(std::string_view(v)); }
