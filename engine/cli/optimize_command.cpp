@@ -43,6 +43,9 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
   c.app->add_flag("--force", c.force, "overwrite an existing results file");
   c.app->add_flag("--no-write", c.no_write, "write no file (report only)");
   c.app->add_flag("--quiet", c.quiet, "no progress line per evaluation");
+  c.app->add_flag("--json", c.json,
+                  "print the summary as one JSON object on stdout (other lines go to stderr); "
+                  "layout in results/README.md");
   c.app->add_option("--set", c.sets, "override a field: --set path=value (repeatable)");
 }
 
@@ -76,10 +79,14 @@ int run_optimize_command(const OptimizeCommand& c) {
     };
   }
   const OptimizeResult result = optimize_study(study, options);
-  std::cout << optimize_summary_text(study, result);
+  if (c.json) {
+    std::cout << optimize_summary_json(study, result, out_path);
+  } else {
+    std::cout << optimize_summary_text(study, result);
+  }
   if (!out_path.empty()) {
     write_optimize_h5(out_path, study, result);
-    std::cout << "wrote " << out_path << "\n";
+    (c.json ? std::cerr : std::cout) << "wrote " << out_path << "\n";
   }
   if (!result.feasible) {
     std::cerr << c.study_path << ": " << result.message << "\n";

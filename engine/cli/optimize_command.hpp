@@ -22,6 +22,7 @@ struct OptimizeCommand {
   bool force = false;
   bool no_write = false;
   bool quiet = false;
+  bool json = false;         // --json: the summary as one JSON object
 };
 
 // Registers the subcommand and its options on `app`.

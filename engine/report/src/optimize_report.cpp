@@ -1,5 +1,9 @@
 #include "h2vtol/engine/report/optimize_report.hpp"
 
+#include "h2vtol/engine/io/json.hpp"
+
+#include <limits>
+
 #include <algorithm>
 
 #include "h2vtol/engine/report/format.hpp"
@@ -203,6 +207,128 @@ std::string optimize_summary_text(const Study& study, const OptimizeResult& r) {
                o.quantiles[3]);
   }
   return out;
+}
+
+namespace {
+
+void json_interval(JsonWriter& j, std::string_view name, const Interval& ci) {
+  j.key(name).begin_array().value(ci.lo).value(ci.hi).end_array();
+}
+
+void json_probability(JsonWriter& j, const DetailedEvaluation& d, uint64_t seed) {
+  j.begin_object();
+  j.field("seed", seed).field("trials", d.evaluation.trials).field("successes", d.evaluation.successes);
+  j.field("p_success", d.evaluation.p_success);
+  json_interval(j, "wilson", d.wilson);
+  json_interval(j, "clopper_pearson", d.clopper_pearson);
+  j.key("failure_modes").begin_object();
+  for (int f = 0; f < kFailureBitCount; ++f) {
+    if (d.failure_counts[static_cast<size_t>(f)]) {
+      j.field(failure_bit_name(f), d.failure_counts[static_cast<size_t>(f)]);
+    }
+  }
+  j.end_object();
+  j.end_object();
+}
+
+}  // namespace
+
+std::string optimize_summary_json(const Study& study, const OptimizeResult& r, const std::string& out_path) {
+  const OptimizeSpec& spec = study.optimize;
+  JsonWriter j;
+  j.begin_object();
+  j.field("format", "h2vtol-optimize-summary").field("format_version", "1.0");
+  j.field("study", study.name);
+  j.field("objective", (spec.objective.sense == OptimizeSense::minimize ? "minimize " : "maximize ") +
+                           objective_description(spec.objective));
+  j.field("objective_unit", output_unit(spec.objective.output));
+  j.field("algorithm", optimize_algorithm_name(spec.algorithm));
+  j.field("constraint_handling", r.constraint_handling);
+  j.field("chance_form", chance_form_name(spec.chance_form));
+  j.field("inner_samples", r.inner_samples).field("seed", r.seed).field("threads", r.threads);
+  j.field("evaluations", static_cast<uint64_t>(r.history.size())).field("seconds", r.seconds);
+  j.key("runs").begin_array();
+  for (const OptimizeRunRecord& run : r.runs) {
+    j.begin_object();
+    j.field("phase", optimize_phase_name(static_cast<int>(run.phase))).field("algorithm", run.algorithm);
+    j.field("termination", run.termination).field("evaluations", run.evaluations);
+    j.end_object();
+  }
+  j.end_array();
+  j.field("feasible", r.feasible).field("message", r.message);
+  const Evaluation& b = r.best_evaluation();
+  const Evaluation& s0 = r.history.front();
+  j.key("best").begin_object();
+  j.field("evaluation", b.index).field("phase", optimize_phase_name(static_cast<int>(b.phase)));
+  j.key("variables").begin_array();
+  for (size_t k = 0; k < spec.variables.size(); ++k) {
+    const DesignVariable& v = spec.variables[k];
+    j.begin_object();
+    j.field("path", v.path).field("unit", v.field->unit);
+    j.field("start", s0.x[k]).field("best", b.x[k]).field("min", v.min).field("max", v.max);
+    j.end_object();
+  }
+  j.end_array();
+  j.field("objective", b.objective);
+  if (s0.status == CandidateStatus::evaluated) {
+    j.field("objective_at_start", s0.objective);
+  } else {
+    j.key("objective_at_start").value(std::numeric_limits<double>::quiet_NaN());  // null
+  }
+  j.field("status", candidate_status_name(static_cast<int>(b.status)));
+  j.field("nominal_takeoff_mass_kg", b.nominal_takeoff_mass_kg).field("hydrogen_loaded_kg", b.hydrogen_loaded_kg);
+  j.key("constraints").begin_array();
+  for (size_t c = 0; c < spec.constraints.size(); ++c) {
+    j.begin_object();
+    j.field("name", spec.constraints[c].name).field("bound", bound_text(spec.constraints[c]));
+    j.field("value", b.constraint_values[c]).field("violation", b.violations[c]);
+    j.field("holds", b.violations[c] <= kFeasibilityTolerance);
+    j.end_object();
+  }
+  j.end_array();
+  j.end_object();
+  j.key("in_sample");
+  json_probability(j, r.best_detail, r.seed);
+  if (r.has_check) {
+    j.key("check").begin_object();
+    j.key("seeds").begin_array();
+    for (const OptimizeResult::CheckRun& k : r.checks) {
+      j.begin_object();
+      j.field("seed", k.seed).field("trials", k.trials).field("successes", k.successes);
+      j.field("p_success", k.trials ? static_cast<double>(k.successes) / static_cast<double>(k.trials) : 0.0);
+      json_interval(j, "wilson", k.wilson);
+      j.end_object();
+    }
+    j.end_array();
+    j.field("pooled_trials", r.check_trials).field("pooled_successes", r.check_successes);
+    j.field("pooled_p_success", r.check_trials ? static_cast<double>(r.check_successes) /
+                                                     static_cast<double>(r.check_trials)
+                                               : 0.0);
+    json_interval(j, "pooled_wilson", r.check_wilson);
+    j.field("verdict", check_verdict_name(r.check_verdict));
+    j.field("seconds", r.check_seconds);
+    j.key("first_seed");
+    json_probability(j, r.check, r.check_seed);
+    j.end_object();
+  }
+  const DetailedEvaluation& stats = r.has_check ? r.check : r.best_detail;
+  j.field("outputs_from", r.has_check ? "check" : "in_sample");
+  j.key("outputs").begin_array();
+  for (const OutputSummary& o : stats.outputs) {
+    j.begin_object();
+    j.field("name", o.name).field("unit", o.unit).field("count", o.count);
+    j.field("mean", o.mean).field("std", o.std).field("min", o.min).field("max", o.max);
+    j.key("quantiles").begin_array();
+    for (size_t q = 0; q < kSummaryQuantiles.size(); ++q) {
+      j.begin_object().field("probability", kSummaryQuantiles[q]).field("value", o.quantiles[q]).end_object();
+    }
+    j.end_array();
+    j.end_object();
+  }
+  j.end_array();
+  j.field("file", out_path);
+  j.end_object();
+  return j.str() + "\n";
 }
 
 }  // namespace h2vtol
