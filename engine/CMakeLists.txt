@@ -25,7 +25,7 @@ target_link_libraries(h2vtol_uq PUBLIC h2vtol::models h2vtol::numerics TBB::tbb 
                       PRIVATE ${H2VTOL_NLOPT})
 
 h2vtol_engine_layer(study study/src/study.cpp study/src/fields.cpp study/src/optimize_spec.cpp
-                    study/src/outputs.cpp)
+                    study/src/outputs.cpp study/src/section_keys.cpp)
 target_link_libraries(h2vtol_study PUBLIC h2vtol::uq PRIVATE $<BUILD_INTERFACE:tomlplusplus::tomlplusplus>)
 target_compile_definitions(h2vtol_study PUBLIC H2VTOL_VERSION="${PROJECT_VERSION}")
 
@@ -36,7 +36,7 @@ target_link_libraries(h2vtol_evaluation PUBLIC h2vtol::study)
 set_source_files_properties(evaluation/src/reliability_batch.cpp evaluation/src/design_space_batch.cpp PROPERTIES COMPILE_OPTIONS "${H2VTOL_BATCH_FLAGS}")
 
 h2vtol_engine_layer(exec exec/src/sample_loop.cpp exec/src/run.cpp exec/src/optimize.cpp
-                    exec/src/sensitivity_run.cpp exec/src/rare_event_run.cpp)
+                    exec/src/sensitivity_run.cpp exec/src/rare_event_run.cpp exec/src/progress.cpp)
 target_link_libraries(h2vtol_exec PUBLIC h2vtol::evaluation PRIVATE ${H2VTOL_NLOPT})
 
 h2vtol_engine_layer(io io/src/output_path.cpp io/src/h5file.cpp io/src/json.cpp io/src/results_file.cpp
@@ -56,6 +56,6 @@ add_library(h2vtol::engine ALIAS h2vtol_engine)
 set_target_properties(h2vtol_engine PROPERTIES EXPORT_NAME engine)
 target_link_libraries(h2vtol_engine INTERFACE h2vtol::report)
 
-add_executable(h2vtol cli/main.cpp cli/optimize_command.cpp cli/analyze_run_command.cpp
+add_executable(h2vtol cli/main.cpp cli/cli_common.cpp cli/optimize_command.cpp cli/analyze_run_command.cpp
                cli/rare_event_command.cpp)
 target_link_libraries(h2vtol PRIVATE h2vtol::engine CLI11::CLI11 h2vtol_warnings)

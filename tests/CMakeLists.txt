@@ -37,7 +37,7 @@ h2vtol_test_suite(models test_atmosphere_rotor test_wing_fuel_cell test_mission_
 h2vtol_test_suite(engine test_study test_defaults test_audit test_statistics test_distributions test_inverse_cdf
                   test_run test_reliability_batch test_design_space_batch test_sampler test_counter_rng test_flight test_optimize
                   test_criteria test_readme_numbers test_sensitivity test_rare_event test_sensitivity_run
-                  test_rare_event_run)
+                  test_rare_event_run test_progress)
 h2vtol_test_suite(cli test_cli test_cli_flight test_cli_optimize test_cli_faults test_cli_analyze
                   test_cli_rare_event)
 
@@ -116,6 +116,12 @@ set_tests_properties(run_interrupted_and_resumed PROPERTIES TIMEOUT 900)
 # < exec < io < report < cli), and no include cycle.
 add_test(NAME layers_include_downward_only
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
+
+# Issue 15, 7g: .ci/setup with a package missing, as root (--check) and as a user (nobody, by
+# setpriv when ctest runs as root), prints the apt-get line to run and exits 1 without building.
+add_test(NAME ci_setup_names_the_apt_get_line
+  COMMAND sh -c "out=$(H2VTOL_SETUP_EXTRA=h2vtol-no-such-package bash \"$0/.ci/setup\" --check 2>&1); [ $? -eq 1 ] && echo \"$out\" | grep -q 'apt-get install -y --no-install-recommends h2vtol-no-such-package' || { echo \"$out\"; exit 1; }; if [ $(id -u) -eq 0 ]; then user='setpriv --reuid=65534 --regid=65534 --clear-groups'; else user=''; fi; out=$($user env H2VTOL_SETUP_EXTRA=h2vtol-no-such-package bash \"$0/.ci/setup\" 2>&1); [ $? -eq 1 ] && echo \"$out\" | grep -q 'not root' && echo \"$out\" | grep -q 'apt-get install -y --no-install-recommends h2vtol-no-such-package' || { echo \"$out\"; exit 1; }"
+          ${PROJECT_SOURCE_DIR})
 
 # Designs kept under version control are tests: each study's [expect] must hold (exit 5 if not).
 add_test(NAME study_expectations_baseline

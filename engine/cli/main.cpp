@@ -37,25 +37,18 @@
 #include "h2vtol/models/error.hpp"
 #include "analyze_run_command.hpp"
 #include "optimize_command.hpp"
+#include "cli_common.hpp"
 #include "rare_event_command.hpp"
 
 namespace {
 
-// Exit codes: 0 success; 1 unexpected failure; 2 bad input (study file, flag, field);
-// 3 the sizing did not converge (status diverged, max_iterations or infeasible);
-// 4 it converged but a design check failed (thrust-to-weight, stall, battery, fuel cell curve).
-// analyze: 3 the mission cannot be flown (a headwind), 4 a check fails.
-constexpr int kExitInternal = 1;
-constexpr int kExitInput = 2;
-constexpr int kExitNotConverged = 3;
-constexpr int kExitCheckFailed = 4;
-// 5 (run): an [expect] of the study file did not hold.
-constexpr int kExitExpectFailed = 5;
-// 6: the output could not be written (disk full, permission, name too long, I/O error); the
-// message names the path and the reason; nothing was renamed onto the target.
-constexpr int kExitOutput = 6;
-// 130 / 143 (run): stopped by SIGINT / SIGTERM; the results file's ".partial" is resumable
-// (h2vtol run --resume).
+// The exit codes: one table, cli_common.cpp's, printed by --help.
+using h2vtol::cli::kExitCheckFailed;
+using h2vtol::cli::kExitExpectFailed;
+using h2vtol::cli::kExitInput;
+using h2vtol::cli::kExitInternal;
+using h2vtol::cli::kExitNotConverged;
+using h2vtol::cli::kExitOutput;
 
 std::vector<h2vtol::Override> overrides_of(const std::vector<std::string>& sets) {
   std::vector<h2vtol::Override> overrides;
@@ -139,10 +132,17 @@ int report_interrupted(const h2vtol::RunResult& result, const std::string& out_p
   return 128 + (g_stop_signal ? static_cast<int>(g_stop_signal) : SIGINT);
 }
 
+h2vtol::ProgressStyle progress_style(h2vtol::cli::ProgressChoice choice) {
+  const h2vtol::cli::ProgressDisplay d = h2vtol::cli::progress_display(choice);
+  if (!d.shown) return h2vtol::ProgressStyle::none;
+  return d.terminal ? h2vtol::ProgressStyle::terminal : h2vtol::ProgressStyle::lines;
+}
+
 struct RunFlags {
   std::string resume;
   uint64_t samples = 0;
-  int64_t seed = -1;
+  std::string seed;          // --seed as given ("" : study.seed); cli::parse_seed reads it
+  h2vtol::cli::ProgressChoice progress = h2vtol::cli::ProgressChoice::automatic;
   int threads = 0;
   uint64_t chunk = 4096;
   std::string out;
@@ -208,7 +208,7 @@ int run_resume(const RunFlags& flags) {
   options.seed = p.seed;
   options.chunk = p.chunk;
   options.threads = flags.threads;
-  options.progress = isatty(fileno(stderr)) != 0;
+  options.progress = progress_style(flags.progress);
   options.stop = &g_stop;
   std::fprintf(stderr, "h2vtol run: resuming %s at sample %llu of %llu\n", out_path.c_str(),
                static_cast<unsigned long long>(p.completed_rows),
@@ -227,17 +227,19 @@ int run_run(const std::string& path, const std::vector<std::string>& sets, const
     return run_resume(flags);
   }
   if (path.empty()) throw h2vtol::InputError("run needs a study file (or --resume FILE)");
+  const uint64_t seed = flags.seed.empty() ? 0 : h2vtol::cli::parse_seed("--seed", flags.seed);
   const h2vtol::Study study = h2vtol::load_study(path, overrides_of(sets));
+  for (const std::string& w : h2vtol::study_warnings(study)) std::cerr << "warning: " << w << "\n";
   h2vtol::RunOptions options;
   options.stop = &g_stop;
   options.samples = flags.samples;
-  if (flags.seed >= 0) {
+  if (!flags.seed.empty()) {
     options.has_seed = true;
-    options.seed = static_cast<uint64_t>(flags.seed);
+    options.seed = seed;
   }
   options.threads = flags.threads;
   options.chunk = flags.chunk;
-  options.progress = isatty(fileno(stderr)) != 0;
+  options.progress = progress_style(flags.progress);
   if (study.run.kind == h2vtol::StudyKind::sensitivity) {
     return run_sensitivity_study(study, options, flags);
   }
@@ -269,7 +271,7 @@ int finish_run(const std::string& path, const h2vtol::Study& study,
   if (result.interrupted) return report_interrupted(result, out_path);
   std::cout << h2vtol::run_summary_text(study, result);
   if (!out_path.empty()) std::cout << "wrote " << out_path << "\n";
-  if (!options.progress) {
+  if (options.progress == h2vtol::ProgressStyle::none) {
     const uint64_t evaluated = result.samples - result.resumed_from;
     std::fprintf(stderr, "h2vtol run: %llu samples in %.2f s (%.3g samples/s, %d threads)\n",
                  static_cast<unsigned long long>(evaluated), result.seconds,
@@ -391,17 +393,42 @@ int run_simulate(const std::string& path, const std::vector<std::string>& sets, 
   return r.success() ? 0 : kExitCheckFailed;
 }
 
-int run_fields(bool json) {
+// h2vtol fields [FILTER]: the field table, then the keys outside it (section_keys: [expect],
+// [[correlation]], [optimize], distribution tables); FILTER keeps the paths that contain it.
+int run_fields(bool json, const std::string& filter) {
+  auto kept = [&](std::string_view path) { return path.find(filter) != std::string_view::npos; };
+  const bool any =
+      std::any_of(h2vtol::study_fields().begin(), h2vtol::study_fields().end(),
+                  [&](const h2vtol::FieldSpec& f) { return kept(f.path); }) ||
+      std::any_of(h2vtol::section_keys().begin(), h2vtol::section_keys().end(),
+                  [&](const h2vtol::SectionKey& k) { return kept(k.path); });
+  if (!any) {
+    throw h2vtol::InputError("fields " + filter + ": no field or key path contains \"" + filter +
+                             "\"; `h2vtol fields` lists them all");
+  }
   if (json) {
     h2vtol::JsonWriter j;
     j.begin_array();
     for (const h2vtol::FieldSpec& f : h2vtol::study_fields()) {
+      if (!kept(f.path)) continue;
       j.begin_object();
       j.field("path", f.path);
       j.field("unit", f.unit);
       j.field("range", f.range_text());
       j.field("default", f.default_string());
       j.field("meaning", f.meaning);
+      j.field("kind", "field");
+      j.end_object();
+    }
+    for (const h2vtol::SectionKey& k : h2vtol::section_keys()) {
+      if (!kept(k.path)) continue;
+      j.begin_object();
+      j.field("path", k.path);
+      j.field("unit", k.unit);
+      j.field("range", k.range);
+      j.field("default", k.default_text);
+      j.field("meaning", k.meaning);
+      j.field("kind", k.path.starts_with("<field>") ? "distribution" : "section");
       j.end_object();
     }
     j.end_array();
@@ -410,10 +437,24 @@ int run_fields(bool json) {
   }
   std::printf("%-44s %-8s %-26s %-20s %s\n", "field", "unit", "range", "default", "meaning");
   for (const h2vtol::FieldSpec& f : h2vtol::study_fields()) {
+    if (!kept(f.path)) continue;
     std::string range = f.range_text();
     std::printf("%-44s %-8s %-26s %-20s %s\n", std::string(f.path).c_str(),
                 std::string(f.unit).c_str(), range.c_str(), f.default_string().c_str(),
                 std::string(f.meaning).c_str());
+  }
+  bool header = false;
+  for (const h2vtol::SectionKey& k : h2vtol::section_keys()) {
+    if (!kept(k.path)) continue;
+    if (!header) {
+      std::printf("\n%-44s %-8s %-26s %-20s %s\n",
+                  "key of [expect], [[correlation]], [optimize], FIELD = { dist = ... }", "", "",
+                  "", "");
+      header = true;
+    }
+    std::printf("%-44s %-8s %-26s %-20s %s\n", std::string(k.path).c_str(),
+                std::string(k.unit).c_str(), std::string(k.range).c_str(),
+                std::string(k.default_text).c_str(), std::string(k.meaning).c_str());
   }
   return 0;
 }
@@ -427,9 +468,10 @@ int run_audit(bool json) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"h2vtol: sizing and mission engine for hydrogen fuel cell VTOL UAVs"};
+  CLI::App app{"h2vtol: sizing and mission engine for hydrogen fuel cell VTOL UAVs", "h2vtol"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(H2VTOL_VERSION));
+  app.footer(h2vtol::cli::exit_codes_text());
 
   std::string study_path;
   std::vector<std::string> sets;
@@ -456,8 +498,8 @@ int main(int argc, char** argv) {
   run->add_option("study", study_path, "study file (TOML); not with --resume");
   CLI::Option* run_samples = run->add_option("--samples", run_flags.samples, "samples (default: study.samples)")
       ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 40));
-  CLI::Option* run_seed = run->add_option("--seed", run_flags.seed, "seed (default: study.seed)")
-      ->check(CLI::Range(int64_t{0}, int64_t{2147483647}));
+  CLI::Option* run_seed = h2vtol::cli::add_seed_option(run, run_flags.seed, "seed (default: study.seed)");
+  h2vtol::cli::add_progress_option(run, run_flags.progress);
   run->add_option("--threads", run_flags.threads, "threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   CLI::Option* run_chunk = run->add_option("--chunk", run_flags.chunk, "samples per block and HDF5 chunk (default 4096)")
@@ -539,12 +581,21 @@ int main(int argc, char** argv) {
   simulate->add_option("--set", sets, "override a field: --set path=value (repeatable)");
   simulate->add_flag("--json", json, "print one JSON object");
 
-  CLI::App* fields = app.add_subcommand("fields", "print the table of study fields");
+  std::string fields_filter;
+  CLI::App* fields = app.add_subcommand(
+      "fields", "print the table of study fields and the keys of [expect], [[correlation]], "
+                "[optimize] and distribution tables");
+  fields->add_option("filter", fields_filter, "only the paths that contain this text (e.g. wind)");
   fields->add_flag("--json", json, "print JSON");
 
   CLI::App* audit = app.add_subcommand("audit", "recompute the seed's section 13 numbers");
   audit->add_flag("--json", json, "print JSON rows");
 
+  // Bare `h2vtol`: the help (commands, exit codes), exit 0.
+  if (argc == 1) {
+    std::cout << app.help();
+    return 0;
+  }
   // An unknown command is named (CLI11 alone would only say that a subcommand is required).
   if (argc > 1 && argv[1][0] != '-') {
     std::string names;
@@ -588,7 +639,7 @@ int main(int argc, char** argv) {
     if (*trim) return run_trim(study_path, sets, json);
     if (*stability) return run_stability(study_path, sets, json);
     if (*simulate) return run_simulate(study_path, sets, json, sim_out, sim_force, sim_every);
-    if (*fields) return run_fields(json);
+    if (*fields) return run_fields(json, fields_filter);
     if (*audit) return run_audit(json);
   } catch (const h2vtol::DesignNotSized& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <map>
 
 #include "h2vtol/engine/io/h5file.hpp"
 #include "h2vtol/engine/io/optimize_file.hpp"
@@ -15,10 +16,9 @@
 namespace h2vtol::cli {
 namespace {
 
-constexpr int kExitNoFeasibleDesign = 3;
+constexpr int kExitNoFeasibleDesign = kExitNotConverged;
 // The out-of-sample check missed the target: the pooled Wilson upper bound of the check seeds
-// lies below it (README.md, "Exit codes"). No feasible design (3) takes precedence.
-constexpr int kExitCheckFailed = 7;
+// lies below it (cli_common.cpp's exit codes). No feasible design (3) takes precedence.
 
 }  // namespace
 
@@ -28,8 +28,8 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
   c.app->add_option("study", c.study_path, "study file (TOML) with an [optimize] section")->required();
   c.app->add_option("--samples", c.samples, "inner samples per evaluation (default: optimize.inner_samples)")
       ->check(CLI::Range(uint64_t{1}, uint64_t{10000000}));
-  c.app->add_option("--seed", c.seed, "seed of the common random numbers (default: optimize.seed, else study.seed)")
-      ->check(CLI::Range(int64_t{0}, int64_t{2147483647}));
+  add_seed_option(c.app, c.seed,
+                  "seed of the common random numbers (default: optimize.seed, else study.seed)");
   c.app->add_option("--threads", c.threads, "threads (default: all cores)")->check(CLI::Range(1, 1024));
   c.app->add_option("--max-evaluations", c.max_evaluations, "evaluation budget (default: optimize.max_evaluations)")
       ->check(CLI::Range(1, 1000000));
@@ -42,11 +42,26 @@ void add_optimize_command(CLI::App& app, OptimizeCommand& c) {
   c.app->add_option("--out", c.out, "results file (default results/<study.name>_optimize.h5)");
   c.app->add_flag("--force", c.force, "overwrite an existing results file");
   c.app->add_flag("--no-write", c.no_write, "write no file (report only)");
-  c.app->add_flag("--quiet", c.quiet, "no progress line per evaluation");
+  CLI::Option* quiet = c.app->add_flag("--quiet", c.quiet, "no progress line per evaluation (--progress never)");
+  c.app
+      ->add_option("--progress", c.progress,
+                   "a progress line per evaluation on stderr: auto and always (the default: the "
+                   "lines are whole lines, for a terminal or a file alike), never (--quiet)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, ProgressChoice>{{"auto", ProgressChoice::automatic},
+                                                {"always", ProgressChoice::always},
+                                                {"never", ProgressChoice::never}},
+          CLI::ignore_case))
+      ->excludes(quiet);
   c.app->add_option("--set", c.sets, "override a field: --set path=value (repeatable)");
 }
 
 int run_optimize_command(const OptimizeCommand& c) {
+  OptimizeOptions options;
+  if (!c.seed.empty()) {  // the flags first, before the study is read
+    options.has_seed = true;
+    options.seed = parse_seed("--seed", c.seed);
+  }
   std::vector<Override> overrides;
   for (const std::string& s : c.sets) overrides.push_back(parse_override(s));
   const Study study = load_study(c.study_path, overrides);
@@ -59,17 +74,12 @@ int run_optimize_command(const OptimizeCommand& c) {
     out_path = c.out.empty() ? "results/" + study.name + "_optimize.h5" : c.out;
     check_output_path(out_path, c.force);
   }
-  OptimizeOptions options;
   options.inner_samples = c.samples;
-  if (c.seed >= 0) {
-    options.has_seed = true;
-    options.seed = static_cast<uint64_t>(c.seed);
-  }
   options.threads = c.threads;
   options.max_evaluations = c.max_evaluations;
   options.check_samples = c.check_samples;
   options.check_seeds = c.check_seeds;
-  if (!c.quiet) {
+  if (!c.quiet && c.progress != ProgressChoice::never) {
     options.on_evaluation = [&study](const Evaluation& e) {
       std::fputs(optimize_evaluation_line(study, e).c_str(), stderr);
       std::fflush(stderr);
@@ -90,7 +100,7 @@ int run_optimize_command(const OptimizeCommand& c) {
               << "Wilson 95 % interval [" << exact_number_text(result.check_wilson.lo) << ", "
               << exact_number_text(result.check_wilson.hi) << "] lies below p_success min = "
               << exact_number_text(p_success_target(study.optimize)) << "\n";
-    return kExitCheckFailed;
+    return kExitCheckMissed;
   }
   return 0;
 }

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "cli_common.hpp"
+
 namespace h2vtol::cli {
 
 struct OptimizeCommand {
@@ -13,7 +15,8 @@ struct OptimizeCommand {
   std::string study_path;
   std::vector<std::string> sets;
   uint64_t samples = 0;      // inner samples (0: optimize.inner_samples)
-  int64_t seed = -1;         // common random numbers' seed (-1: optimize.seed / study.seed)
+  std::string seed;          // common random numbers' seed ("": optimize.seed / study.seed)
+  ProgressChoice progress = ProgressChoice::automatic;
   int threads = 0;
   int max_evaluations = 0;
   uint64_t check_samples = 0;

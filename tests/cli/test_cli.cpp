@@ -1,7 +1,9 @@
 // The h2vtol executable: exit codes, JSON keys, and messages for bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <iterator>
 #include <fstream>
 #include <string>
 
@@ -77,9 +79,111 @@ TEST(Cli, UnknownFlagExitsNonZero) {
   const CliRun flag = run_cli("size " + kSeed + " --frobnicate");
   EXPECT_EQ(flag.exit_code, 2);
   EXPECT_TRUE(has(flag.output, "The following argument was not expected: --frobnicate")) << flag.output;
+}
+
+// Issue 15, 7e: bare `h2vtol` prints the help (commands and exit codes), exit 0.
+TEST(Cli, BareCommandPrintsTheHelp) {
   const CliRun none = run_cli("");
-  EXPECT_EQ(none.exit_code, 2);
-  EXPECT_TRUE(has(none.output, "A subcommand is required")) << none.output;
+  EXPECT_EQ(none.exit_code, 0) << none.output;
+  EXPECT_TRUE(has(none.output, "simulate")) << none.output;
+  EXPECT_TRUE(has(none.output, "Exit codes:")) << none.output;
+  EXPECT_EQ(none.output, run_cli("--help").output);
+}
+
+// Issue 15, 7d: README's exit codes are the list `h2vtol --help` prints (cli_common.cpp's table),
+// character for character: README quotes it in a ```text block that starts "Exit codes:".
+TEST(Cli, ReadmeExitCodesAreHelps) {
+  std::ifstream in(std::string(H2VTOL_SOURCE_DIR) + "/README.md");
+  const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = readme.find("```text\nExit codes:\n");
+  ASSERT_NE(at, std::string::npos) << "README.md has no ```text block starting \"Exit codes:\"";
+  const size_t from = at + std::string("```text\n").size();
+  const std::string block = readme.substr(from, readme.find("```", from) - from);
+  const CliRun help = run_cli("--help");
+  ASSERT_EQ(help.exit_code, 0);
+  const size_t list = help.output.find("Exit codes:\n");
+  ASSERT_NE(list, std::string::npos) << help.output;
+  EXPECT_EQ(block, help.output.substr(list, block.size()));
+  // ... and the list ends there (nothing --help prints after it is missing from README).
+  std::string rest = help.output.substr(list + block.size());
+  rest.erase(std::remove(rest.begin(), rest.end(), '\n'), rest.end());
+  EXPECT_EQ(rest, "") << help.output;
+  for (const char* code : {"  0 ", "  1 ", "  2 ", "  3 ", "  4 ", "  5 ", "  6 ", "  7 ", "  130 / 143 "}) {
+    EXPECT_TRUE(has(block, code)) << code;
+  }
+}
+
+// Issue 15, 7f: --seed takes every uint64 the results file stores; anything else names the range.
+TEST(Cli, SeedTakesTheFullUint64Range) {
+  // The seed example as a reliability study (no [expect]; nothing sampled: a warning, exit 0).
+  const std::string base = "run " + kSeed + " --set study.kind=reliability --samples 20 --no-write";
+  for (const char* ok : {"0", "18446744073709551615", "4294967296"}) {
+    const CliRun r = run_cli(base + " --seed " + ok);
+    EXPECT_EQ(r.exit_code, 0) << ok << r.output;
+  }
+  for (const char* bad : {"18446744073709551616", "-1", "abc", "1e3", "99999999999999999999999"}) {
+    const CliRun r = run_cli(base + " --seed " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << r.output;
+    EXPECT_TRUE(has(r.output, std::string("--seed ") + bad +
+                                  ": must be an integer in [0, 18446744073709551615]")) << r.output;
+  }
+  const CliRun opt = run_cli("optimize " + std::string(H2VTOL_SOURCE_DIR) +
+                             "/studies/robust_design.toml --no-write --seed -5");
+  EXPECT_EQ(opt.exit_code, 2) << opt.output;
+  EXPECT_TRUE(has(opt.output, "--seed -5: must be an integer in [0, 18446744073709551615]")) << opt.output;
+}
+
+// Issue 15, 5: --progress always on a pipe prints whole lines (samples done, rate, ETA), no '\r';
+// auto on a pipe prints none; a bad choice is refused.
+TEST(Cli, ProgressAlwaysPrintsLinesOnAPipe) {
+  const std::string base = "run " + std::string(H2VTOL_SOURCE_DIR) +
+                           "/studies/baseline.toml --samples 100000 --no-write --threads 1";
+  const CliRun always = run_cli(base + " --progress always");
+  ASSERT_EQ(always.exit_code, 0) << always.output;
+  EXPECT_TRUE(has(always.output, "h2vtol run: 100000/100000 samples (100.0 %), ")) << always.output;
+  EXPECT_TRUE(has(always.output, " samples/s, ETA 0 s\n")) << always.output;
+  EXPECT_FALSE(has(always.output, "\r")) << always.output;
+  EXPECT_FALSE(has(always.output, " ss")) << always.output;
+  // 100000 samples in blocks of 4096: a line at each tenth, at most 11 lines.
+  size_t lines = 0;
+  for (size_t at = 0; (at = always.output.find("samples (", at)) != std::string::npos; ++at) ++lines;
+  EXPECT_GE(lines, 10u) << always.output;
+  EXPECT_LE(lines, 11u) << always.output;
+  for (const char* quiet : {"", " --progress auto", " --progress never"}) {
+    const CliRun r = run_cli(base + quiet);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_FALSE(has(r.output, "samples (")) << quiet << r.output;
+  }
+  const CliRun bad = run_cli(base + " --progress sometimes");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_TRUE(has(bad.output, "--progress")) << bad.output;
+}
+
+// Issue 15, 7b and 7c through the executable.
+TEST(CliRun, NothingSampledWarnsAndRuns) {
+  const std::string path = ::testing::TempDir() + "h2vtol_flat_study.toml";
+  std::ofstream(path) << "[study]\nname = \"flat\"\nkind = \"reliability\"\nsamples = 100\n";
+  const CliRun r = run_cli("run " + path + " --no-write");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(has(r.output, "warning: " + path + ": study.kind = \"reliability\" samples nothing "
+                            "(no field has a distribution): every sample is the same flight")) << r.output;
+  EXPECT_TRUE(has(r.output, "P(success) = 1.00000")) << r.output;
+}
+
+TEST(CliRun, TransitionStudyWithFourRotorsIsRefusedAsSimulateRefusesIt) {
+  const std::string path = ::testing::TempDir() + "h2vtol_four_rotors.toml";
+  std::ofstream(path) << "[study]\nname = \"four\"\nkind = \"transition\"\nsamples = 4\n"
+                         "[rotor]\ncount = 4\nlayout = \"multirotor\"\n"
+                         "[payload]\nmass_kg = { dist = \"uniform\", min = 1.9, max = 2.1 }\n";
+  const std::string message =
+      path + ":6: rotor.count = 4: the 6-DOF model has the seed's five rotors (rotor.count = 5)";
+  for (const std::string& args : {"run " + path + " --no-write", "simulate " + path,
+                                  "run " + path + " --no-write --set study.estimator=subset"}) {
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.exit_code, 2) << args << r.output;
+    EXPECT_TRUE(has(r.output, message)) << args << r.output;
+    EXPECT_FALSE(has(r.output, "input_out_of_range")) << r.output;
+  }
 }
 
 TEST(Cli, RunawayDesignReportsNoClosureWithExit3AndFiniteNumbers) {
@@ -194,6 +298,27 @@ TEST(Cli, FieldsPrintsTheTable) {
   const CliRun j = run_cli("fields --json");
   ASSERT_EQ(j.exit_code, 0);
   EXPECT_TRUE(has(j.output, "\"path\":\"wing.area_m2\""));
+  // Issue 15, 7h: the keys outside the field table, and a filter.
+  for (const char* key : {"expect.p_success_min", "expect.output.statistic", "correlation.rank",
+                          "optimize.inner_samples", "optimize.variables.path",
+                          "optimize.constraints.type", "<field>.dist", "<field>.nominal",
+                          "<field>.shape", "<field>.mode"}) {
+    EXPECT_TRUE(has(r.output, key)) << key;
+    EXPECT_TRUE(has(j.output, std::string("\"path\":\"") + key + "\"")) << key;
+  }
+  const CliRun wind = run_cli("fields wind");
+  ASSERT_EQ(wind.exit_code, 0) << wind.output;
+  EXPECT_TRUE(has(wind.output, "wind.speed_m_s"));
+  EXPECT_TRUE(has(wind.output, "transition.turbulence_wind_at_20ft_m_s"));
+  EXPECT_FALSE(has(wind.output, "wing.area_m2"));
+  EXPECT_FALSE(has(wind.output, "<field>"));
+  const CliRun wind_json = run_cli("fields wind --json");
+  ASSERT_EQ(wind_json.exit_code, 0);
+  EXPECT_TRUE(has(wind_json.output, "\"path\":\"wind.speed_m_s\""));
+  EXPECT_FALSE(has(wind_json.output, "wing.area_m2"));
+  const CliRun none = run_cli("fields no_such_thing");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_TRUE(has(none.output, "fields no_such_thing: no field or key path contains")) << none.output;
 }
 
 TEST(Cli, AuditPrintsTheTableAndJson) {

@@ -1,6 +1,8 @@
 // Study files: the field table, defaults, the seed example, and bad input naming file:line:field.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <set>
 #include <string>
 
@@ -270,6 +272,133 @@ kind = "design_space"
   const Study r = parse_study("[airframe]\nmass_kg = { dist = \"uniform\", min = 4.5, max = 5.5 }\n"
                               "[study]\nkind = \"nested\"\n", "stage.toml");
   EXPECT_EQ(r.sampled[0].stage, Stage::flight);
+}
+
+// Issue 15, 7a: a sampled field's nominal value must be a value its distribution draws.
+TEST(BadInput, NominalOutsideTheDistributionsSupport) {
+  EXPECT_NE(error_of("[payload]\n\nmass_kg = { dist = \"uniform\", min = 1, max = 2, nominal = 3 }\n")
+                .find("bad.toml:3: payload.mass_kg: nominal 3 lies outside the support [1, 2] of "
+                      "its uniform distribution"),
+            std::string::npos);
+  EXPECT_NE(error_of("[payload]\nmass_kg = { dist = \"truncated_normal\", mean = 2, std = 0.1, "
+                     "min = 1.8, max = 2.2, nominal = 2.5 }\n")
+                .find("payload.mass_kg: nominal 2.5 lies outside the support [1.8, 2.2] of its "
+                      "truncated_normal distribution"),
+            std::string::npos);
+  EXPECT_NE(error_of("[wind]\nspeed_m_s = { dist = \"weibull\", shape = 2, scale = 4, nominal = -1 }\n")
+                .find("wind.speed_m_s: nominal -1 lies outside the support [0, inf) of its weibull "
+                      "distribution"),
+            std::string::npos);
+  EXPECT_NE(error_of("[payload]\nmass_kg = { dist = \"triangular\", min = 1.8, mode = 2, max = 2.4, "
+                     "nominal = 1.7 }\n")
+                .find("nominal 1.7 lies outside the support [1.8, 2.4] of its triangular"),
+            std::string::npos);
+  EXPECT_NE(error_of("[payload]\nmass_kg = { dist = \"lognormal\", mu = 0.7, sigma = 0.1, nominal = 0 }\n")
+                .find("nominal 0 lies outside the support (0, inf) of its lognormal"),
+            std::string::npos);
+  // Inside (a Weibull wind's 0 is its lower end): loads.
+  EXPECT_EQ(error_of("[wind]\nspeed_m_s = { dist = \"weibull\", shape = 2, scale = 4, nominal = 0 }\n"), "");
+  EXPECT_EQ(error_of("[payload]\nmass_kg = { dist = \"uniform\", min = 1, max = 2, nominal = 2 }\n"), "");
+}
+
+TEST(Studies, EveryStudyOfTheRepositoryLoads) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(H2VTOL_SOURCE_DIR) + "/studies")) {
+    if (e.path().extension() != ".toml") continue;
+    EXPECT_NO_THROW(load_study(e.path().string())) << e.path();
+    ++n;
+  }
+  EXPECT_GT(n, 5);
+}
+
+// Issue 15, 7b: nothing sampled is allowed but said.
+TEST(Warnings, AStudyWithNothingSampledSaysEverySampleIsTheSameFlight) {
+  const std::vector<std::string> w =
+      study_warnings(parse_study("[study]\nkind = \"reliability\"\n", "flat.toml"));
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("flat.toml: study.kind = \"reliability\" samples nothing"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("every sample is the same flight"), std::string::npos) << w[0];
+  EXPECT_EQ(study_warnings(parse_study("[study]\nkind = \"transition\"\n", "t.toml")).size(), 1u);
+  // Dryden turbulence is drawn per sample: a transition study's samples differ without fields.
+  EXPECT_TRUE(study_warnings(parse_study("[study]\nkind = \"transition\"\n[transition]\n"
+                                         "turbulence_wind_at_20ft_m_s = 5\n", "t.toml")).empty());
+  EXPECT_TRUE(study_warnings(load_study(std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline.toml")).empty());
+  EXPECT_TRUE(study_warnings(default_study()).empty());  // a sizing study samples nothing anyway
+}
+
+// Issue 15, 7c: a transition study flies the five-rotor 6-DOF model: rotor.count is checked once,
+// when the study is loaded (it was input_out_of_range in every sample).
+TEST(BadInput, TransitionStudyNeedsFiveRotors) {
+  const std::string rotors = "[rotor]\ncount = 4\nlayout = \"multirotor\"\n";
+  const std::string sampled = "[payload]\nmass_kg = { dist = \"uniform\", min = 1.9, max = 2.1 }\n";
+  const std::string message = "rotor.count = 4: the 6-DOF model has the seed's five rotors (rotor.count = 5)";
+  EXPECT_NE(error_of(rotors + sampled + "[study]\nkind = \"transition\"\n").find("bad.toml:2: " + message),
+            std::string::npos);
+  EXPECT_NE(error_of(rotors + sampled + "[study]\nkind = \"sensitivity\"\n[sensitivity]\nbase = \"transition\"\n")
+                .find("bad.toml:2: " + message),
+            std::string::npos);
+  EXPECT_NE(error_of(rotors + sampled + "[study]\nkind = \"transition\"\nestimator = \"subset\"\n").find(message),
+            std::string::npos);
+  EXPECT_NE(error_of(sampled + "[study]\nkind = \"transition\"\n",
+                     {parse_override("rotor.layout=multirotor"), parse_override("rotor.count=6")})
+                .find("rotor.count = 6: the 6-DOF model"),
+            std::string::npos);
+  EXPECT_EQ(error_of(rotors + sampled + "[study]\nkind = \"reliability\"\n"), "");  // no 6-DOF flight
+}
+
+// The keys a parser accepts, from its "unknown key (allowed: a, b, ...)" message.
+std::vector<std::string> allowed_keys(const std::string& text) {
+  const std::string message = error_of(text);
+  const size_t at = message.find("(allowed: ");
+  EXPECT_NE(at, std::string::npos) << text << "\n" << message;
+  std::vector<std::string> keys;
+  if (at == std::string::npos) return keys;
+  const std::string list = message.substr(at + 10, message.find(')', at) - at - 10);
+  size_t from = 0;
+  while (from <= list.size()) {
+    const size_t comma = std::min(list.find(", ", from), list.size());
+    keys.push_back(list.substr(from, comma - from));
+    from = comma + 2;
+  }
+  return keys;
+}
+
+// `h2vtol fields` lists the keys outside the field table (section_keys); each parser's allowed
+// keys must be there, and each listed key must be one some parser allows.
+TEST(SectionKeys, EqualTheKeysTheParsersAllow) {
+  std::set<std::string> listed, allowed;
+  for (const SectionKey& k : section_keys()) {
+    EXPECT_TRUE(listed.insert(std::string(k.path)).second) << "duplicate " << k.path;
+    EXPECT_FALSE(k.meaning.empty()) << k.path;
+  }
+  auto add = [&](const std::string& prefix, const std::string& text,
+                 std::set<std::string> tables = {}) {
+    for (const std::string& key : allowed_keys(text)) {
+      if (tables.count(key) || key.starts_with("[[")) continue;  // a sub-table, listed by its keys
+      allowed.insert(prefix + key);
+    }
+  };
+  add("expect.", "[expect]\nzz = 1\n");
+  add("expect.output.", "[[expect.output]]\nzz = 1\n");
+  add("correlation.", "[[correlation]]\nzz = 1\n");
+  const std::string reliability = "[study]\nkind = \"reliability\"\n";
+  add("optimize.", reliability + "[optimize]\nzz = 1\n", {"variables", "objective", "constraints"});
+  const std::string variables = reliability +
+      "[optimize]\n[[optimize.variables]]\npath = \"wing.area_m2\"\nmin = 0.5\nmax = 1.0\n";
+  add("optimize.variables.", reliability + "[optimize]\n[[optimize.variables]]\nzz = 1\n");
+  add("optimize.objective.", variables + "[optimize.objective]\nzz = 1\n");
+  const std::string objective = variables + "[optimize.objective]\noutput = \"takeoff_mass_kg\"\n";
+  for (const char* type : {"p_success", "quantile", "mean", "thrust_to_weight", "wing_loading",
+                           "stall_speed", "disk_loading"}) {
+    add("optimize.constraints.",
+        objective + "[[optimize.constraints]]\ntype = \"" + type + "\"\nzz = 1\n");
+  }
+  for (const char* dist : {"fixed", "uniform", "normal", "truncated_normal", "lognormal",
+                           "triangular", "beta", "weibull", "choice"}) {
+    add("<field>.", std::string("[payload]\nmass_kg = { dist = \"") + dist + "\", zz = 1 }\n");
+  }
+  allowed.insert("<field>.dist");  // the key that picks the kind (skipped, not listed, by the loop)
+  EXPECT_EQ(listed, allowed);
 }
 
 }  // namespace

@@ -44,6 +44,9 @@ def main():
             return
     fields = json.loads(subprocess.run([exe, "fields", "--json"], check=True,
                                        stdout=subprocess.PIPE).stdout)
+    # The field table only: not the keys of [expect], [optimize], distributions (kind "section",
+    # "distribution"), whose ranges their own parsers check.
+    fields = [f for f in fields if f.get("kind", "field") == "field"]
     for f in os.listdir(out):
         if f.startswith("r") and f.endswith(".toml"):
             os.remove(os.path.join(out, f))

@@ -119,7 +119,7 @@ def main():
     jobs = int(sys.argv[sys.argv.index("--jobs") + 1]) if "--jobs" in sys.argv else 2
     only = sys.argv[sys.argv.index("--only") + 1] if "--only" in sys.argv else ""
     fields = json.loads(subprocess.run([exe, "fields", "--json"], check=True, stdout=subprocess.PIPE).stdout)
-    cases = [(f["path"], v) for f in fields if only in f["path"]
+    cases = [(f["path"], v) for f in fields if f.get("kind", "field") == "field" and only in f["path"]
              and not f["path"].startswith(("study.", "sizing.max_iterations")) for v in ends(f["range"])]
     with tempfile.TemporaryDirectory(prefix="h2vtol_sweep_") as scratch:
         with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:

@@ -63,9 +63,9 @@ def default_binary():
     env = os.environ.get("H2VTOL")
     if env:
         return env
-    for p in ("build-opt/engine/h2vtol", "build/engine/h2vtol"):
-        if os.path.exists(os.path.join(ROOT, p)):
-            return os.path.join(ROOT, p)
+    p = os.path.join(ROOT, "build/engine/h2vtol")  # the folder .ci/setup builds into
+    if os.path.exists(p):
+        return p
     return "h2vtol"
 
 
@@ -256,7 +256,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--h5", default=os.path.join(ROOT, "results", "tradeoffs.h5"))
     ap.add_argument("--study", default=os.path.join(ROOT, "studies", "tradeoffs.toml"))
-    ap.add_argument("--bin", default=default_binary(), help="h2vtol binary (default: $H2VTOL, build-opt/, build/)")
+    ap.add_argument("--bin", default=default_binary(), help="h2vtol binary (default: $H2VTOL, else build/engine/h2vtol, the build of .ci/setup)")
     ap.add_argument("--run", action="store_true", help="run the study first (overwrites --h5)")
     a = ap.parse_args()
     global FLOOR

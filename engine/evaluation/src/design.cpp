@@ -50,10 +50,7 @@ std::string failed_criteria(const CriteriaResult& criteria) {
 }
 
 AircraftDynamicsParams flight_model(const ModelParams& p, double mass_kg) {
-  if (p.aircraft.rotor.count != kRotorCount) {
-    throw InputError("rotor.count = " + std::to_string(p.aircraft.rotor.count) +
-                     ": the 6-DOF model has the seed's five rotors (rotor.count = 5)");
-  }
+  validate_six_dof_rotor_count(p.aircraft.rotor.count);
   const FlightStudyParams& f = p.flight;
   AircraftDynamicsParams m;
   m.body.mass_kg = mass_kg;

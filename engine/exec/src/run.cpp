@@ -169,20 +169,6 @@ bool row_reproduces(const SampleKernel& kernel, uint64_t index, const Block& sto
          fresh.status == stored.status && fresh.failures == stored.failures;
 }
 
-void print_progress(uint64_t done, uint64_t total, double seconds, bool final_line) {
-  const double rate = seconds > 0 ? static_cast<double>(done) / seconds : 0.0;
-  const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
-  const int width = 30;
-  const int filled = total ? static_cast<int>(width * static_cast<double>(done) / static_cast<double>(total)) : width;
-  std::string bar(static_cast<size_t>(filled), '#');
-  bar.resize(width, ' ');
-  std::fprintf(stderr, "\r[%s] %5.1f%% %llu/%llu  %.3g samples/s  ETA %.0f s%s", bar.c_str(),
-               total ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0,
-               static_cast<unsigned long long>(done), static_cast<unsigned long long>(total), rate,
-               eta, final_line ? "\n" : "");
-  std::fflush(stderr);
-}
-
 // What study.stop asks for, resolved against the run's outputs.
 struct StopRule {
   bool active = false;
@@ -496,7 +482,7 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  double last_progress = -1.0;
+  ProgressMeter progress(options.progress, result.samples - begin);
   uint64_t done = begin;
   if (!result.stop_met) {
     result.completed = loop.run(
@@ -514,13 +500,7 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
           merge(b);
           done += n;
           after_block(first + n);
-          if (options.progress) {
-            const double t = elapsed();
-            if (t - last_progress > 0.2) {
-              print_progress(done - begin, result.samples - begin, t, false);
-              last_progress = t;
-            }
-          }
+          if (options.progress != ProgressStyle::none) progress.update(done - begin, elapsed());
         },
         begin, options.stop, &halt);
   }
@@ -534,7 +514,7 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
   }
   result.interrupted = result.completed < result.samples;
   result.seconds = elapsed();
-  if (options.progress) print_progress(done - begin, result.samples - begin, result.seconds, true);
+  progress.finish(done - begin, result.seconds);
   set_p_success_interval(result, nested_p_output);
   if (sink) {
     if (result.interrupted) {

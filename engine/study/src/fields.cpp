@@ -522,12 +522,15 @@ bool FieldSpec::can_vary() const {
 
 bool FieldSpec::in_range(double v) const { return contains(range, v); }
 
+std::string range_text(const FieldRange& range) {
+  return std::string(range.min_open ? "(" : "[") + number_text(range.min) + ", " +
+         number_text(range.max) + (range.max_open ? ")" : "]");
+}
+
 std::string FieldSpec::range_text() const {
   switch (type) {
     case FieldType::real:
-    case FieldType::integer:
-      return std::string(range.min_open ? "(" : "[") + number_text(range.min) + ", " +
-             number_text(range.max) + (range.max_open ? ")" : "]");
+    case FieldType::integer: return h2vtol::range_text(range);
     case FieldType::choice: {
       std::string out = "one of ";
       for (size_t i = 0; i < choices.size(); ++i) {

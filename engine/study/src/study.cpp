@@ -19,6 +19,7 @@
 #include "h2vtol/engine/study/fields.hpp"
 #include "h2vtol/engine/uq/copula.hpp"
 #include "h2vtol/models/constants.hpp"
+#include "h2vtol/models/effectiveness.hpp"
 #include "h2vtol/models/error.hpp"
 #include "optimize_parse.hpp"
 
@@ -426,6 +427,14 @@ struct Loader {
     const std::string at = where(source, line) + sf.path + ": ";
     const Distribution& d = sf.distribution;
     if (f.type == FieldType::choice) return;  // indices come from the field's own names
+    // The nominal value (the design is sized with it) must be a value the distribution draws.
+    const FieldRange values = support(d);
+    if (!contains(values, sf.nominal)) {
+      throw InputError(sf.path, at + "nominal " + detail_number(sf.nominal) +
+                                    " lies outside the support " + range_text(values) + " of its " +
+                                    distribution_kind_name(d.kind) + " distribution" +
+                                    (d.kind == DistributionKind::choice ? " (its values' range)" : ""));
+    }
     if (!f.in_range(sf.nominal)) {
       throw InputError(at + "nominal " + detail_number(sf.nominal) + " outside the field's range " +
                        f.range_text());
@@ -834,6 +843,17 @@ struct Loader {
       validate(s.mission);
       validate(s.sizing);
       validate(s.atmosphere);
+      // A transition study (or a sensitivity or rare-event study of one) flies every sample
+      // through the 6-DOF model: its rotor count is checked here, once, not per sample.
+      if (model_kind(s.run) == StudyKind::transition) {
+        validate_six_dof_rotor_count(s.aircraft.rotor.count);
+        for (const SampledField& sf : s.sampled) {
+          if (sf.path != "rotor.count") continue;
+          for (const double v : sf.distribution.values) {
+            validate_six_dof_rotor_count(static_cast<int>(v));
+          }
+        }
+      }
     } catch (const InputError& e) {
       throw InputError(e.field(), where_field(e) + e.what());
     }
@@ -897,6 +917,25 @@ Study load_study(const std::string& path, const std::vector<Override>& overrides
                      " bytes: a study file must be at most that (a study is a few kB)");
   }
   return parse_study(text, path, overrides);
+}
+
+std::vector<std::string> study_warnings(const Study& study) {
+  std::vector<std::string> out;
+  const StudyKind k = study.run.kind;
+  const bool monte_carlo = k == StudyKind::reliability || k == StudyKind::transition ||
+                           k == StudyKind::design_space || k == StudyKind::nested;
+  // A transition study's Dryden turbulence is drawn per sample: its samples differ without any.
+  const bool turbulent = k == StudyKind::transition && study.flight.turbulence_wind_at_20ft_m_s > 0.0;
+  if (monte_carlo && study.sampled.empty() && !turbulent) {
+    const char* what = k == StudyKind::design_space || k == StudyKind::nested
+                           ? "the same design flying the same flight"
+                           : "the same flight";
+    out.push_back(study.source_path + ": study.kind = \"" + study_kind_name(k) +
+                  "\" samples nothing (no field has a distribution): every sample is " + what +
+                  ", so P(success) is 0 or 1; give the uncertain fields a distribution, e.g. "
+                  "speed_m_s = { dist = \"weibull\", shape = 2, scale = 4, nominal = 0 } in [wind]");
+  }
+  return out;
 }
 
 Override parse_override(const std::string& text) {

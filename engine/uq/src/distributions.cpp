@@ -865,4 +865,24 @@ double cdf(const Distribution& d, double x) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+FieldRange support(const Distribution& d) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  switch (d.kind) {
+    case DistributionKind::fixed: return {d.value, false, d.value, false};
+    case DistributionKind::normal: return {-inf, true, inf, true};
+    case DistributionKind::lognormal: return {0.0, true, inf, true};
+    case DistributionKind::weibull: return {d.min, false, inf, true};
+    case DistributionKind::uniform:
+    case DistributionKind::truncated_normal:
+    case DistributionKind::triangular:
+    case DistributionKind::beta: return {d.min, false, d.max, false};
+    case DistributionKind::choice: {
+      if (d.values.empty()) return {-inf, true, inf, true};
+      const auto [lo, hi] = std::minmax_element(d.values.begin(), d.values.end());
+      return {*lo, false, *hi, false};
+    }
+  }
+  return {-inf, true, inf, true};
+}
+
 }  // namespace h2vtol

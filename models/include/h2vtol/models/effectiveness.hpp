@@ -3,12 +3,24 @@
 // geometry (eq. 4, 27-31) for any tilt state, kept apart from the allocators (allocation.hpp).
 #include <Eigen/Dense>
 #include <array>
+#include <string>
 
+#include "h2vtol/models/error.hpp"
 #include "h2vtol/models/field_range.hpp"
 
 namespace h2vtol {
 
 inline constexpr int kRotorCount = 5;
+
+// The 6-DOF model's layout (three tilt rotors, two wing rotors) has kRotorCount rotors: a study
+// flown by it (h2vtol simulate, trim, stability; study.kind = "transition") needs rotor.count = 5.
+inline void validate_six_dof_rotor_count(int rotor_count) {
+  if (rotor_count != kRotorCount) {
+    throw InputError("rotor.count", "rotor.count = " + std::to_string(rotor_count) +
+                                        ": the 6-DOF model has the seed's five rotors (rotor.count "
+                                        "= " + std::to_string(kRotorCount) + ")");
+  }
+}
 
 struct RotorGeometry {
   Eigen::Vector3d position_m;  // r_i from the CG in body axes (eq. 3)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "h2vtol/engine/evaluation/kernels.hpp"
+#include "h2vtol/engine/exec/progress.hpp"
 #include "h2vtol/engine/uq/statistics.hpp"
 #include "h2vtol/engine/study/study.hpp"
 
@@ -21,7 +22,7 @@ struct RunOptions {
   uint64_t seed = 0;
   int threads = 0;            // 0: all cores
   uint64_t chunk = 4096;      // samples per block (nested: designs per block = chunk / inner)
-  bool progress = false;      // live progress on stderr
+  ProgressStyle progress = ProgressStyle::none;  // progress on stderr (exec/progress.hpp)
   // Set (from a signal handler: SIGINT, SIGTERM) to stop the run: no block is started any more,
   // those in flight are finished and the sink is suspended (RunSink::suspend) instead of finished.
   const std::atomic<bool>* stop = nullptr;

@@ -44,6 +44,21 @@ struct FieldSpec {
 
 std::span<const FieldSpec> study_fields();
 
+// "[0.01, 1000]", "(0, inf)": a range as the messages and `h2vtol fields` show it.
+std::string range_text(const FieldRange& range);
+
+// A key of a study file outside the field table: [expect], [[expect.output]], [[correlation]],
+// [optimize] and its tables, and the keys of a distribution table ("<field>.dist", ...).
+// `h2vtol fields` lists them after the fields (section_keys.cpp).
+struct SectionKey {
+  std::string_view path;     // "optimize.inner_samples", "<field>.nominal"
+  std::string_view unit;
+  std::string_view range;    // allowed values, as text
+  std::string_view default_text;
+  std::string_view meaning;
+};
+std::span<const SectionKey> section_keys();
+
 // nullptr when unknown.
 const FieldSpec* find_field(std::string_view path);
 

@@ -247,6 +247,11 @@ Study load_study(const std::string& path, const std::vector<Override>& overrides
 Study parse_study(const std::string& toml_text, const std::string& source_name,
                   const std::vector<Override>& overrides = {});
 
+// What a loaded study is allowed to be but probably should not: a reliability or transition
+// study (or design space, nested) with no sampled field, whose samples are all the same flight.
+// One message per warning, naming the file; `h2vtol run` prints them on stderr and runs.
+std::vector<std::string> study_warnings(const Study& study);
+
 // Parses "path=value" (the --set syntax). Throws InputError.
 Override parse_override(const std::string& text);
 

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "h2vtol/models/field_range.hpp"
+
 namespace h2vtol {
 
 enum class DistributionKind {
@@ -65,5 +67,11 @@ void quantile_block(const Distribution& d, const double* u, double* x, std::size
 double mean(const Distribution& d);
 double variance(const Distribution& d);
 double cdf(const Distribution& d, double x);
+
+// The support: the values a draw can take (a prepared distribution). normal (-inf, inf),
+// lognormal (0, inf), weibull [min, inf), uniform, truncated_normal, triangular and beta
+// [min, max], fixed [value, value], choice [smallest value, largest value]. A sampled field's
+// nominal value must lie in it (the study loader checks it).
+FieldRange support(const Distribution& d);
 
 }  // namespace h2vtol
