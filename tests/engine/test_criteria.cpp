@@ -60,7 +60,10 @@ std::vector<Case> cases() {
   c.push_back({"rotor_clearance", Criterion::rotor_clearance, kFailRotorClearance,
                {"geometry.rear_rotor_x_m=-0.45"}});
   Case wind{"ground_speed", Criterion::ground_speed, kFailWind, {}};
-  wind.sampled = "[wind]\nspeed_m_s = { dist = \"uniform\", min = 20.0, max = 20.5, nominal = 0.0 }\n";
+  // A nominal must lie in its distribution's support (issue 15): a normal of 20.25 +- 0.05 m/s
+  // truncated to [0, 20.5], whose draws are all 20-20.5 m/s (20 is 5 std below the mean).
+  wind.sampled = "[wind]\nspeed_m_s = { dist = \"truncated_normal\", mean = 20.25, std = 0.05, "
+                 "min = 0.0, max = 20.5, nominal = 0.0 }\n";
   wind.size_sizes = false;
   c.push_back(wind);
   return c;
@@ -170,7 +173,9 @@ TEST(Criteria, FuelCellCurveBindsAloneInTheSamples) {
   Case c{"fuel_cell_curve", Criterion::fuel_cell_curve, kFailFuelCellCurve,
          {"fuel_cell.model=\"polarization\"", "fuel_cell.cell_count=10",
           "fuel_cell.rated_power_W=500"}};
-  c.sampled = "[fuel_cell]\ncell_area_cm2 = { dist = \"uniform\", min = 50.0, max = 51.0, nominal = 120.0 }\n";
+  // The nominal 120 cm2 in the support (issue 15): 50.5 +- 0.1 cm2 truncated to [50, 120].
+  c.sampled = "[fuel_cell]\ncell_area_cm2 = { dist = \"truncated_normal\", mean = 50.5, std = 0.1, "
+              "min = 50.0, max = 120.0, nominal = 120.0 }\n";
   const Study s = study_of(c, true);
   const RunResult r = run_study(s, {});
   EXPECT_EQ(r.successes, 0u);
