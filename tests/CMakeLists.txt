@@ -96,6 +96,12 @@ add_test(NAME hdf5_simulate_h5py_h5dump
           $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/simulate.h5
           ${PROJECT_SOURCE_DIR}/studies/seed_example.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/read_simulation.py)
 
+# Issue 15: `optimize --json` carries the numbers of the optimize file (exit 0 or 3: feasible or not).
+add_test(NAME optimize_json_matches_the_file
+  COMMAND sh -c "rm -f \"$1\" \"$1.json\"; \"$0\" optimize \"$2\" --quiet --samples 500 --max-evaluations 20 --check-samples 2000 --check-seeds 2 --out \"$1\" --json > \"$1.json\"; rc=$?; { [ $rc -eq 0 ] || [ $rc -eq 3 ]; } && /usr/bin/python3 \"$3\" \"$1.json\" \"$1\""
+          $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/optimize_json.h5
+          ${PROJECT_SOURCE_DIR}/studies/robust_design.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_optimize_json.py)
+
 # The optimize file read by h5py and h5dump alone.
 add_test(NAME optimize_hdf5_readback_h5py_h5dump
   COMMAND sh -c "rm -f \"$1\"; \"$0\" optimize \"$2\" --quiet --samples 1000 --max-evaluations 60 --check-samples 5000 --out \"$1\" > /dev/null; rc=$?; [ $rc -eq 0 ] || [ $rc -eq 3 ] && /usr/bin/python3 \"$3\" \"$1\""
