@@ -77,8 +77,11 @@ TEST(CliRareEvent, RefusesTheMonteCarloFlags) {
     EXPECT_EQ(r.exit_code, 2) << flag << ": " << r.output;
     EXPECT_TRUE(has(r.output, "not with study.estimator = \"form\"")) << r.output;
   }
+  // --json is a Monte Carlo run's flag too (issue 15): its summary object, and exit 5 because
+  // 10 samples cannot demonstrate the study's expect.p_success_min = 0.99.
   const CliRun json_mc = run_cli("run " + kRare + " --no-write --json --set study.estimator=monte_carlo --samples 10");
-  EXPECT_EQ(json_mc.exit_code, 2) << json_mc.output;
+  EXPECT_EQ(json_mc.exit_code, 5) << json_mc.output;
+  EXPECT_TRUE(has(json_mc.output, "\"format\":\"h2vtol-run-summary\"")) << json_mc.output;
 }
 
 }  // namespace
