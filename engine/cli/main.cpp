@@ -1,4 +1,4 @@
-// h2vtol command line: size, analyze, run, bench, inputs, analyze-run, optimize, trim, stability,
+// h2vtol command line: size, analyze, run, bench, inputs, analyze-run, eval, optimize, trim, stability,
 // simulate, fields, audit.
 #include <CLI/CLI.hpp>
 #include <sys/resource.h>
@@ -36,6 +36,7 @@
 #include "h2vtol/engine/study/study.hpp"
 #include "h2vtol/models/error.hpp"
 #include "analyze_run_command.hpp"
+#include "eval_command.hpp"
 #include "optimize_command.hpp"
 #include "cli_common.hpp"
 #include "rare_event_command.hpp"
@@ -556,6 +557,8 @@ int main(int argc, char** argv) {
 
   h2vtol::cli::AnalyzeRunCommand analyze_run;
   h2vtol::cli::add_analyze_run_command(app, analyze_run);
+  h2vtol::cli::EvalCommand eval;
+  h2vtol::cli::add_eval_command(app, eval);
 
   h2vtol::cli::OptimizeCommand optimize;
   h2vtol::cli::add_optimize_command(app, optimize);
@@ -635,6 +638,7 @@ int main(int argc, char** argv) {
     }
     if (*inputs) return run_inputs(inputs_file, inputs_range, inputs_out, inputs_csv, inputs_force);
     if (*analyze_run.app) return h2vtol::cli::run_analyze_run_command(analyze_run);
+    if (*eval.app) return h2vtol::cli::run_eval_command(eval);
     if (*optimize.app) return h2vtol::cli::run_optimize_command(optimize);
     if (*trim) return run_trim(study_path, sets, json);
     if (*stability) return run_stability(study_path, sets, json);
