@@ -24,6 +24,7 @@
 #include "h2vtol/engine/io/history_file.hpp"
 #include "h2vtol/engine/io/inputs_file.hpp"
 #include "h2vtol/engine/io/json.hpp"
+#include "h2vtol/engine/study/overrides.hpp"
 #include "h2vtol/engine/io/results_file.hpp"
 #include "h2vtol/engine/io/sensitivity_file.hpp"
 #include "h2vtol/engine/report/analysis_report.hpp"
@@ -55,6 +56,15 @@ std::vector<h2vtol::Override> overrides_of(const std::vector<std::string>& sets)
   std::vector<h2vtol::Override> overrides;
   for (const std::string& s : sets) overrides.push_back(h2vtol::parse_override(s));
   return overrides;
+}
+
+// README "--set": a --set that fixes a field the file samples says what it did (stderr).
+void print_override_notes(const std::string& path, const std::vector<std::string>& sets) {
+  if (sets.empty()) return;
+  const std::vector<h2vtol::Override> overrides = overrides_of(sets);
+  for (const std::string& n : h2vtol::override_notes(h2vtol::load_study(path, {}), overrides)) {
+    std::cerr << "note: " << n << "\n";
+  }
 }
 
 int run_size(const std::string& path, const std::vector<std::string>& sets, bool json,
@@ -231,6 +241,7 @@ int run_run(const std::string& path, const std::vector<std::string>& sets, const
   const uint64_t seed = flags.seed.empty() ? 0 : h2vtol::cli::parse_seed("--seed", flags.seed);
   const h2vtol::Study study = h2vtol::load_study(path, overrides_of(sets));
   for (const std::string& w : h2vtol::study_warnings(study)) std::cerr << "warning: " << w << "\n";
+  print_override_notes(path, sets);
   h2vtol::RunOptions options;
   options.stop = &g_stop;
   options.samples = flags.samples;

@@ -9,6 +9,7 @@
 #include "h2vtol/engine/evaluation/audit.hpp"
 #include "h2vtol/engine/study/fields.hpp"
 #include "h2vtol/engine/study/study.hpp"
+#include "h2vtol/engine/study/overrides.hpp"
 #include "h2vtol/models/error.hpp"
 
 namespace h2vtol {
@@ -399,6 +400,96 @@ TEST(SectionKeys, EqualTheKeysTheParsersAllow) {
   }
   allowed.insert("<field>.dist");  // the key that picks the kind (skipped, not listed, by the loop)
   EXPECT_EQ(listed, allowed);
+}
+
+}  // namespace
+}  // namespace h2vtol
+
+// Issue 15 item 6: what --set does to a sampled field (engine/study/overrides.hpp).
+namespace h2vtol {
+namespace {
+
+const std::string kBaselinePath = std::string(H2VTOL_SOURCE_DIR) + "/studies/baseline.toml";
+
+const SampledField* sampled(const Study& s, const std::string& path) {
+  for (const SampledField& sf : s.sampled) {
+    if (sf.path == path) return &sf;
+  }
+  return nullptr;
+}
+
+TEST(SetSemantics, ANumberFixesTheFlownAndTheDesignValueAndSaysSo) {
+  const Study file = load_study(kBaselinePath, {});
+  ASSERT_NE(sampled(file, "wind.speed_m_s"), nullptr);  // the baseline's Weibull headwind
+  const std::vector<Override> set{{"wind.speed_m_s", "8"}};
+  const Study s = load_study(kBaselinePath, set);
+  EXPECT_EQ(sampled(s, "wind.speed_m_s"), nullptr);
+  EXPECT_EQ(s.mission.wind.speed_m_s, 8.0);
+  const std::vector<std::string> notes = override_notes(file, set);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("fixed at 8 in every sample AND the nominal design is sized at it"), std::string::npos) << notes[0];
+  EXPECT_NE(notes[0].find("--set wind.speed_m_s.nominal=8"), std::string::npos) << notes[0];
+  // A field the file does not sample: nothing to say.
+  EXPECT_TRUE(override_notes(file, {{"wing.area_m2", "0.9"}}).empty());
+}
+
+TEST(SetSemantics, ParameterNominalAndWholeDistribution) {
+  const Study file = load_study(kBaselinePath, {});
+  const SampledField* w0 = sampled(file, "wind.speed_m_s");
+  ASSERT_NE(w0, nullptr);
+  ASSERT_EQ(w0->distribution.kind, DistributionKind::weibull);
+
+  // One parameter: the scale changes, the shape and the nominal stay.
+  const Study a = load_study(kBaselinePath, {{"wind.speed_m_s.scale", "5"}});
+  const SampledField* wa = sampled(a, "wind.speed_m_s");
+  ASSERT_NE(wa, nullptr);
+  EXPECT_EQ(wa->distribution.scale, 5.0);
+  EXPECT_EQ(wa->distribution.shape, w0->distribution.shape);
+  EXPECT_EQ(wa->nominal, w0->nominal);
+
+  // The nominal only: the distribution stays, the design is sized at 8 m/s.
+  const Study b = load_study(kBaselinePath, {{"wind.speed_m_s.nominal", "8"}});
+  const SampledField* wb = sampled(b, "wind.speed_m_s");
+  ASSERT_NE(wb, nullptr);
+  EXPECT_EQ(wb->nominal, 8.0);
+  EXPECT_EQ(wb->distribution.scale, w0->distribution.scale);
+  EXPECT_EQ(b.mission.wind.speed_m_s, 8.0);  // the design value
+  EXPECT_TRUE(override_notes(file, {{"wind.speed_m_s.nominal", "8"}}).empty());
+
+  // A whole distribution, on a field the file fixes (the payload is triangular; the wing area fixed).
+  const Study c = load_study(kBaselinePath, {{"wing.area_m2", "{dist = \"uniform\", min = 0.7, max = 0.9, nominal = 0.8}"}});
+  const SampledField* wc = sampled(c, "wing.area_m2");
+  ASSERT_NE(wc, nullptr);
+  EXPECT_EQ(wc->distribution.kind, DistributionKind::uniform);
+  EXPECT_EQ(wc->distribution.min, 0.7);
+  EXPECT_EQ(wc->distribution.max, 0.9);
+  // A parameter after the whole distribution edits that one.
+  const Study d = load_study(kBaselinePath, {{"wing.area_m2", "{dist = \"uniform\", min = 0.7, max = 0.9, nominal = 0.8}"},
+                                             {"wing.area_m2.max", "1.0"}});
+  EXPECT_EQ(sampled(d, "wing.area_m2")->distribution.max, 1.0);
+  // dist as a bare word.
+  const Study e = load_study(kBaselinePath, {{"wind.speed_m_s.dist", "weibull"}});
+  EXPECT_EQ(sampled(e, "wind.speed_m_s")->distribution.kind, DistributionKind::weibull);
+}
+
+TEST(SetSemantics, RefusalsNameTheSetAndTheProblem) {
+  auto message = [](const std::vector<Override>& set) {
+    try {
+      load_study(kBaselinePath, set);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message({{"wind.speed_m_s.scal", "5"}}).find("unknown key"), std::string::npos);
+  EXPECT_NE(message({{"wing.area_m2.min", "0.5"}}).find("has no distribution whose min could be set"), std::string::npos);
+  EXPECT_NE(message({{"payload.mass_kg.min", "3"}}).find("must be min < max"), std::string::npos);
+  EXPECT_NE(message({{"wind.speed_m_s", "{dist = \"weibull\", shape = 2"}}).find("not a TOML value"), std::string::npos);
+  EXPECT_NE(message({{"wind.speed_m_s", "{dist = \"uniform\", min = 1, max = 2, nominal = 3}"}}).find("outside the support"),
+            std::string::npos);
+  for (const std::string& m : {message({{"wind.speed_m_s.scal", "5"}}), message({{"wing.area_m2.min", "0.5"}})}) {
+    EXPECT_NE(m.find("--set"), std::string::npos) << m;
+  }
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "h2vtol/engine/study/study.hpp"
+#include "h2vtol/engine/study/overrides.hpp"
 
 #include <charconv>
 #include <filesystem>
@@ -85,6 +86,9 @@ struct Loader {
   Study study;
   std::string source;
   std::map<std::string, int> lines;  // path -> line (0: --set)
+  // The distribution table each sampled field was given (file or --set): what
+  // --set path.parameter=value edits and parses again.
+  std::map<std::string, toml::table> dist_tables;
 
   void set_number(const FieldSpec& f, double v, int line, const std::string& shown) {
     if (!f.in_range(v)) {
@@ -126,6 +130,7 @@ struct Loader {
                          ", got a table (this field cannot be given a distribution)");
       }
       add_sampled(parse_distribution(f, *t, line));
+      dist_tables[path] = *t;
       return;
     }
     auto wrong_type = [&]() {
@@ -217,11 +222,73 @@ struct Loader {
     }
   }
 
+  // A TOML value from a --set (an inline table, a number, a quoted string); a bare word is a
+  // string (--set wind.speed_m_s.dist=weibull).
+  toml::table parse_set_value(const Override& o, bool bare_word_is_string) const {
+    try {
+      return toml::parse(std::string_view(std::string("v = ") + o.value), std::string_view("--set"));
+    } catch (const toml::parse_error& e) {
+      if (bare_word_is_string && !o.value.empty() && o.value.find_first_of("{}[]=\"'\n") == std::string::npos) {
+        toml::table t;
+        t.insert("v", o.value);
+        return t;
+      }
+      throw InputError("--set " + o.path + "=" + o.value + ": not a TOML value (" +
+                       std::string(e.description()) + "); a distribution is an inline table, e.g. "
+                       "--set '" + o.path + "={dist = \"uniform\", min = 1, max = 2, nominal = 1.5}'");
+    }
+  }
+
+  // --set path.parameter=value: one parameter of a sampled field's distribution (dist, min,
+  // max, mean, std, shape, scale, mode, nominal, ...), the distribution parsed again with it.
+  void apply_parameter_override(const FieldSpec& f, const std::string& key, const Override& o) {
+    const std::string path(f.path);
+    const auto it = dist_tables.find(path);
+    const bool sampled = std::any_of(study.sampled.begin(), study.sampled.end(),
+                                     [&](const SampledField& sf) { return sf.path == path; });
+    if (!sampled || it == dist_tables.end()) {
+      throw InputError(path, "--set " + o.path + "=" + o.value + ": " + path +
+                                   " has no distribution whose " + key + " could be set; give it one: --set '" +
+                                   path + "={dist = \"uniform\", min = ..., max = ..., nominal = ...}'");
+    }
+    toml::table t = it->second;
+    const toml::table v = parse_set_value(o, true);
+    t.insert_or_assign(key, *v.get("v"));
+    const std::string src = source;
+    source = "--set " + o.path + "=" + o.value;
+    apply_node(f, t, 0);
+    source = src;
+  }
+
   void apply_override(const Override& o) {
     const FieldSpec* f = find_field(o.path);
-    if (!f) throw InputError("--set " + o.path + "=" + o.value + ": " + unknown_field_message(o.path));
-    // --set fixes the field: a distribution it had in the file is dropped.
+    if (!f) {
+      const size_t dot = o.path.rfind('.');
+      if (dot != std::string::npos) {
+        if (const FieldSpec* base = find_field(o.path.substr(0, dot)); base && base->can_vary()) {
+          apply_parameter_override(*base, o.path.substr(dot + 1), o);
+          return;
+        }
+      }
+      throw InputError("--set " + o.path + "=" + o.value + ": " + unknown_field_message(o.path));
+    }
+    if (!o.value.empty() && o.value.front() == '{') {  // a whole distribution
+      const toml::table v = parse_set_value(o, false);
+      const toml::node* node = v.get("v");
+      if (!node->as_table()) {
+        throw InputError("--set " + o.path + "=" + o.value + ": expected an inline table {dist = ...}");
+      }
+      std::erase_if(study.sampled, [&](const SampledField& sf) { return sf.path == o.path; });
+      const std::string src = source;
+      source = "--set " + o.path + "=" + o.value;
+      apply_node(*f, *node, 0);
+      source = src;
+      return;
+    }
+    // --set path=value fixes the field (see override_notes): a distribution it had is dropped,
+    // so every sample flies the value and the nominal design is sized at it.
     std::erase_if(study.sampled, [&](const SampledField& sf) { return sf.path == o.path; });
+    dist_tables.erase(o.path);
     const std::string src = source;
     source = "--set " + o.path + "=" + o.value;
     switch (f->type) {
@@ -881,7 +948,7 @@ Study default_study() {
 
 Study parse_study(const std::string& text, const std::string& source_name,
                   const std::vector<Override>& overrides) {
-  Loader loader{default_study(), source_name, {}};
+  Loader loader{default_study(), source_name, {}, {}};
   loader.study.source_path = source_name;
   toml::table root;
   try {
@@ -936,6 +1003,24 @@ std::vector<std::string> study_warnings(const Study& study) {
                   "speed_m_s = { dist = \"weibull\", shape = 2, scale = 4, nominal = 0 } in [wind]");
   }
   return out;
+}
+
+std::vector<std::string> override_notes(const Study& file_study, const std::vector<Override>& overrides) {
+  std::vector<std::string> notes;
+  for (const Override& o : overrides) {
+    if (!o.value.empty() && o.value.front() == '{') continue;  // a distribution replaced: said by itself
+    const auto it = std::find_if(file_study.sampled.begin(), file_study.sampled.end(),
+                                 [&](const SampledField& sf) { return sf.path == o.path; });
+    if (it == file_study.sampled.end()) continue;
+    notes.push_back("--set " + o.path + "=" + o.value + ": " + o.path + " had a " +
+                    distribution_kind_name(it->distribution.kind) +
+                    " distribution; it is now fixed at " + o.value +
+                    " in every sample AND the nominal design is sized at it. To change only the "
+                    "design value, --set " + o.path + ".nominal=" + o.value +
+                    "; to change the distribution, --set '" + o.path + "={dist = ...}' or --set " +
+                    o.path + ".<parameter>=...");
+  }
+  return notes;
 }
 
 Override parse_override(const std::string& text) {
