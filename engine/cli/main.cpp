@@ -62,7 +62,13 @@ std::vector<h2vtol::Override> overrides_of(const std::vector<std::string>& sets)
 void print_override_notes(const std::string& path, const std::vector<std::string>& sets) {
   if (sets.empty()) return;
   const std::vector<h2vtol::Override> overrides = overrides_of(sets);
-  for (const std::string& n : h2vtol::override_notes(h2vtol::load_study(path, {}), overrides)) {
+  h2vtol::Study file_study;
+  try {
+    file_study = h2vtol::load_study(path, {});
+  } catch (const h2vtol::InputError&) {
+    return;  // a file that only loads with its --set (they repair it): nothing it sampled to note
+  }
+  for (const std::string& n : h2vtol::override_notes(file_study, overrides)) {
     std::cerr << "note: " << n << "\n";
   }
 }

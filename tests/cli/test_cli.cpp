@@ -415,4 +415,17 @@ TEST(CliAnalyze, BadAircraftExitTwoNamingTheField) {
   EXPECT_TRUE(has(nested.output, "study.nominal_design = \"as_built\"")) << nested.output;
 }
 
+// Issue 15 item 6: a --set that fixes a field the file samples says so on stderr; .nominal does not.
+TEST(CliSet, FixingASampledFieldPrintsTheRule) {
+  const CliRun fixed = run_cli("run " + kBaseline + " --samples 1024 --no-write --set wind.speed_m_s=8");
+  EXPECT_EQ(fixed.exit_code, 0) << fixed.output;
+  EXPECT_TRUE(has(fixed.output, "note: --set wind.speed_m_s=8: wind.speed_m_s had a weibull distribution")) << fixed.output;
+  const CliRun nominal = run_cli("run " + kBaseline + " --samples 1024 --no-write --set wind.speed_m_s.nominal=8");
+  EXPECT_EQ(nominal.exit_code, 0) << nominal.output;
+  EXPECT_FALSE(has(nominal.output, "note:")) << nominal.output;
+  const CliRun bad = run_cli("run " + kBaseline + " --no-write --set wind.speed_m_s.scal=5");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_TRUE(has(bad.output, "unknown key")) << bad.output;
+}
+
 }  // namespace
