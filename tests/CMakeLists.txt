@@ -99,21 +99,21 @@ add_test(NAME hdf5_simulate_h5py_h5dump
 # Issue 15: `h2vtol eval` on the points of a finished run reproduces its rows bit for bit (the
 # batch path of reliability, design_space; the 6-DOF transition with its per-sample turbulence;
 # 6 transition samples cannot demonstrate its [expect], so that run exits 5 and the file counts).
-add_test(NAME eval_reproduces_a_run_reliability
-  COMMAND sh -c "rm -f \"$1\" && \"$0\" run \"$2\" --samples 3000 --out \"$1\" > /dev/null 2>&1 && /usr/bin/python3 \"$3\" \"$0\" \"$2\" \"$1\" \"$4\""
-          $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/eval_reliability.h5
-          ${PROJECT_SOURCE_DIR}/studies/baseline.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_eval.py
-          ${CMAKE_CURRENT_BINARY_DIR})
-add_test(NAME eval_reproduces_a_run_design_space
-  COMMAND sh -c "rm -f \"$1\" && \"$0\" run \"$2\" --samples 2000 --out \"$1\" > /dev/null 2>&1 && /usr/bin/python3 \"$3\" \"$0\" \"$2\" \"$1\" \"$4\""
-          $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/eval_design_space.h5
-          ${PROJECT_SOURCE_DIR}/studies/design_space.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_eval.py
-          ${CMAKE_CURRENT_BINARY_DIR})
-add_test(NAME eval_reproduces_a_run_transition
-  COMMAND sh -c "rm -f \"$1\"; \"$0\" run \"$2\" --samples 6 --set transition.step_s=0.01 --out \"$1\" > /dev/null 2>&1; /usr/bin/python3 \"$3\" \"$0\" \"$2\" \"$1\" \"$4\" --set transition.step_s=0.01"
-          $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/eval_transition.h5
-          ${PROJECT_SOURCE_DIR}/studies/transition.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_eval.py
-          ${CMAKE_CURRENT_BINARY_DIR})
+# (kind, study, samples, --set): the run's exit code is not checked (6 transition samples exit 5),
+# the script fails on a missing file.
+foreach(case "reliability;baseline.toml;3000;study.seed=20261214"
+             "design_space;design_space.toml;2000;study.seed=20261214"
+             "transition;transition.toml;6;transition.step_s=0.01")
+  list(GET case 0 kind)
+  list(GET case 1 study)
+  list(GET case 2 samples)
+  list(GET case 3 set)
+  add_test(NAME eval_reproduces_a_run_${kind}
+    COMMAND sh -c "rm -f \"$1\"; \"$0\" run \"$2\" --samples $5 --set $6 --out \"$1\" > /dev/null 2>&1; /usr/bin/python3 \"$3\" \"$0\" \"$2\" \"$1\" \"$4\" --set $6"
+            $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/eval_${kind}.h5
+            ${PROJECT_SOURCE_DIR}/studies/${study} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_eval.py
+            ${CMAKE_CURRENT_BINARY_DIR} ${samples} ${set})
+endforeach()
 
 # Issue 15: `optimize --json` carries the numbers of the optimize file (exit 0 or 3: feasible or not).
 add_test(NAME optimize_json_matches_the_file
