@@ -68,7 +68,8 @@ int run_eval_command(const EvalCommand& c) {
                      "\": eval evaluates the points of a reliability, design_space, transition or "
                      "nested study (a sensitivity study: of its [sensitivity] base kind)");
   }
-  const std::vector<std::string> fields = point_fields(study);
+  const std::unique_ptr<SampleKernel> kernel = eval_kernel(study);  // sized once, used twice
+  const std::vector<std::string> fields = point_fields(study, *kernel);
   if (c.fields) {
     PointColumns header;
     header.fields = fields;
@@ -78,7 +79,7 @@ int run_eval_command(const EvalCommand& c) {
   if (c.points.empty()) throw InputError("eval needs --points FILE (or --fields to list the columns)");
   if (!c.out.empty()) check_output_path(c.out, c.force);
   const PointColumns points = read_points(c.points, fields);
-  const EvalResult r = evaluate_points(study, points, c.first_index, c.threads);
+  const EvalResult r = evaluate_points(*kernel, study, points, c.first_index, c.threads);
   const std::string csv = result_csv(r);
   if (c.out.empty()) {
     std::cout << csv;

@@ -11,29 +11,30 @@
 
 namespace h2vtol {
 
-std::vector<std::string> point_fields(const Study& study) {
-  const std::unique_ptr<SampleKernel> kernel = make_kernel(study, static_cast<uint64_t>(study.run.samples), static_cast<uint64_t>(study.run.seed));
+std::unique_ptr<SampleKernel> eval_kernel(const Study& study) {
+  return make_kernel(study, static_cast<uint64_t>(study.run.samples), static_cast<uint64_t>(study.run.seed));
+}
+
+std::vector<std::string> point_fields(const Study& study, const SampleKernel& kernel) {
   std::vector<std::string> out;
-  for (const int f : kernel->input_fields()) out.push_back(study.sampled[static_cast<size_t>(f)].path);
+  for (const int f : kernel.input_fields()) out.push_back(study.sampled[static_cast<size_t>(f)].path);
   return out;
 }
 
-EvalResult evaluate_points(const Study& study, const PointColumns& points, uint64_t first_index,
-                           int threads) {
+EvalResult evaluate_points(const SampleKernel& kernel, const Study& study, const PointColumns& points,
+                           uint64_t first_index, int threads) {
   const uint64_t n = points.points;
   if (first_index > (uint64_t{1} << 63) || n > (uint64_t{1} << 63) - first_index) {
     throw InputError("eval --first-index " + std::to_string(first_index) + " with " +
                      std::to_string(n) + " points: the sample indices must stay below 2^63");
   }
   const auto start = std::chrono::steady_clock::now();
-  const std::unique_ptr<SampleKernel> kernel =
-      make_kernel(study, static_cast<uint64_t>(study.run.samples), static_cast<uint64_t>(study.run.seed));
   EvalResult r;
-  for (const int f : kernel->input_fields()) r.fields.push_back(study.sampled[static_cast<size_t>(f)].path);
+  r.fields = point_fields(study, kernel);
   if (r.fields != points.fields) {
     throw std::logic_error("evaluate_points: the points' fields are not the kernel's");
   }
-  r.outputs = kernel->outputs();
+  r.outputs = kernel.outputs();
   r.points = n;
   r.first_index = first_index;
   const size_t n_out = r.outputs.size();
@@ -48,7 +49,7 @@ EvalResult evaluate_points(const Study& study, const PointColumns& points, uint6
       for (uint64_t b = br.begin(); b != br.end(); ++b) {
         const uint64_t first = b * kEvalBlock;
         const uint64_t nb = std::min<uint64_t>(kEvalBlock, n - first);
-        kernel->evaluate_values(first_index + first, nb, points.values.data() + first, n,
+        kernel.evaluate_values(first_index + first, nb, points.values.data() + first, n,
                                 r.outputs_values.data() + first, r.status.data() + first,
                                 r.failures.data() + first);
       }

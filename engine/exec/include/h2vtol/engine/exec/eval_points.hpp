@@ -10,6 +10,7 @@
 // run, given with first_index 0, reproduce its rows bit for bit. Blocks of kEvalBlock points run
 // in parallel with TBB, each into its own slots: the result does not depend on the thread count.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,13 +39,15 @@ struct EvalResult {
   double seconds = 0.0;
 };
 
-// The sampled-field paths a study's points must give (the kernel's input_fields(), in order).
-std::vector<std::string> point_fields(const Study& study);
+// The kernel eval runs: the one a run of study.samples from study.seed builds (its sampler is
+// not used: the points are given). Throws InputError for a study that cannot run (as run).
+std::unique_ptr<SampleKernel> eval_kernel(const Study& study);
+// The sampled-field paths its points must give (the kernel's input_fields(), in order).
+std::vector<std::string> point_fields(const Study& study, const SampleKernel& kernel);
 
-// Evaluates the points (points.fields must equal point_fields(study)); the kernel is the one a
-// run of study.samples from study.seed builds (its sampler is not used: the points are given). Throws InputError for a
-// study that cannot run (as run), for a first_index + points past 2^63.
-EvalResult evaluate_points(const Study& study, const PointColumns& points, uint64_t first_index,
-                           int threads);
+// Evaluates the points with eval_kernel(study)'s kernel (points.fields must equal point_fields).
+// Throws InputError for a first_index + points past 2^63.
+EvalResult evaluate_points(const SampleKernel& kernel, const Study& study, const PointColumns& points,
+                           uint64_t first_index, int threads);
 
 }  // namespace h2vtol
