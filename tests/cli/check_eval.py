@@ -46,27 +46,30 @@ def compare(csv_path, h5):
 
 def main():
     exe, study, results, work = sys.argv[1:5]
+    # Scratch files carry the results file's stem: ctest runs one of these per kind in parallel
+    # in the same folder (a shared name raced in CI, stop 26).
+    stem = os.path.splitext(os.path.basename(results))[0]
     sets = sys.argv[5:]
-    out1 = os.path.join(work, "eval_from_h5.csv")
+    out1 = os.path.join(work, stem + "_from_h5.csv")
     p = run([exe, "eval", study, "--points", results, "--out", out1, "--force"] + sets)
     assert p.returncode == 0, p.stderr
     with h5py.File(results, "r") as h5:
         n = compare(out1, h5)
         fields = [l.strip() for l in run([exe, "eval", study, "--fields"] + sets).stdout.strip().split(",")]
         assert sorted(fields) == sorted(h5["inputs"].keys()), (fields, list(h5["inputs"].keys()))
-        points = os.path.join(work, "eval_points.csv")
+        points = os.path.join(work, stem + "_points.csv")
         with open(points, "w") as f:
             f.write("# points of " + results + "\n")
             f.write(",".join(reversed(fields)) + "\n")
             cols = [h5["inputs"][k][()] for k in reversed(fields)]
             for j in range(n):
                 f.write(",".join(repr(float(c[j])) for c in cols) + "\n")
-        out2 = os.path.join(work, "eval_from_csv.csv")
+        out2 = os.path.join(work, stem + "_from_csv.csv")
         p = run([exe, "eval", study, "--points", points, "--out", out2, "--force", "--threads", "1"] + sets)
         assert p.returncode == 0, p.stderr
         compare(out2, h5)
     # Refusals name the problem.
-    bad = os.path.join(work, "eval_bad.csv")
+    bad = os.path.join(work, stem + "_bad.csv")
     for header, row, needle in ((",".join(fields[1:]), ",".join(["1"] * (len(fields) - 1)), fields[0]),
                                 (",".join(fields + ["no.such_field"]), ",".join(["1"] * (len(fields) + 1)), "no.such_field"),
                                 (",".join(fields), ",".join(["1"] * (len(fields) - 1) + ["abc"]), "not a finite number")):
