@@ -161,6 +161,11 @@ add_test(NAME ci_setup_names_the_apt_get_line
 add_test(NAME study_expectations_baseline
   COMMAND $<TARGET_FILE:h2vtol> run ${PROJECT_SOURCE_DIR}/studies/baseline.toml --no-write)
 
+# Issue 15, 8: README's "Your first study in five minutes" prints what this build prints.
+add_test(NAME readme_walkthrough
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_walkthrough.py $<TARGET_FILE:h2vtol>
+          ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_BINARY_DIR}/readme_walkthrough)
+
 # The transition study's [expect] on a 300-sample run (the study's own 2000 are for h2vtol run).
 add_test(NAME study_expectations_transition
   COMMAND $<TARGET_FILE:h2vtol> run ${PROJECT_SOURCE_DIR}/studies/transition.toml --samples 300 --no-write)
