@@ -371,6 +371,7 @@ TEST(SectionKeys, EqualTheKeysTheParsersAllow) {
   for (const SectionKey& k : section_keys()) {
     EXPECT_TRUE(listed.insert(std::string(k.path)).second) << "duplicate " << k.path;
     EXPECT_FALSE(k.meaning.empty()) << k.path;
+    EXPECT_FALSE(k.unit.empty() || k.range.empty() || k.default_text.empty()) << k.path;
   }
   auto add = [&](const std::string& prefix, const std::string& text,
                  std::set<std::string> tables = {}) {

@@ -73,6 +73,13 @@ class TableReader {
     return where(source_, n ? line_of(*n) : line_) + prefix_ + "." + std::string(key);
   }
 
+  // A number of the key's range (message: "must be in RANGE SUFFIX").
+  double number(std::string_view key, const FieldRange& range, std::string_view suffix = "") const {
+    std::string text = range_text(range);
+    if (!suffix.empty()) text += " " + std::string(suffix);
+    return number(key, range.min, range.min_open, range.max, range.max_open, text.c_str());
+  }
+
   double number(std::string_view key, double lo, bool lo_open, double hi, bool hi_open,
                 const char* range) const {
     const toml::node* n = table_.get(key);
@@ -87,6 +94,10 @@ class TableReader {
     const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
     if (!ok) throw InputError(at(key) + " = " + number_text(v) + ": must be in " + range);
     return v;
+  }
+
+  int integer(std::string_view key, const FieldRange& range) const {
+    return integer(key, static_cast<int64_t>(range.min), static_cast<int64_t>(range.max));
   }
 
   int integer(std::string_view key, int64_t lo, int64_t hi) const {
@@ -442,40 +453,23 @@ void parse_optimize_table(const toml::node& node, const std::string& source, Opt
                        "\": must be a local algorithm: \"cobyla\", \"bobyqa\", \"sbplx\" or \"none\"");
     }
   }
-  if (r.has("polish_runs")) spec.polish_runs = r.integer("polish_runs", 0, 100);
-  if (r.has("multistart")) spec.multistart = r.integer("multistart", 0, 1000);
-  if (r.has("inner_samples")) spec.inner_samples = r.integer("inner_samples", 1, 10000000);
-  if (r.has("seed")) {
-    spec.seed = r.integer("seed", 0, 2147483647);
-    spec.has_seed = true;
+  for (const OptimizeNumberKey& k : optimize_number_keys()) {
+    if (!r.has(k.key)) continue;
+    if (k.int_member) {
+      spec.*k.int_member = r.integer(k.key, k.range);
+    } else {
+      std::string suffix = k.unit == "-" ? "" : std::string(k.unit);
+      if (!k.note.empty()) suffix += (suffix.empty() ? "" : " ") + std::string(k.note);
+      spec.*k.double_member = r.number(k.key, k.range, suffix);
+    }
+    if (k.given_member) spec.*k.given_member = true;
   }
-  if (r.has("check_samples")) spec.check_samples = r.integer("check_samples", 1, 10000000);
-  if (r.has("check_seeds")) spec.check_seeds = r.integer("check_seeds", kCheckSeedsMin, kCheckSeedsMax);
-  if (r.has("check_seed")) {
-    spec.check_seed = r.integer("check_seed", 0, 2147483647);
-    spec.has_check_seed = true;
-  }
-  if (r.has("max_evaluations")) spec.max_evaluations = r.integer("max_evaluations", 1, 1000000);
-  if (r.has("max_time_s")) spec.max_time_s = r.number("max_time_s", 0.0, false, 1e7, false, "[0, 1e7] s (0: no limit)");
-  if (r.has("relative_tolerance")) {
-    spec.relative_tolerance = r.number("relative_tolerance", 0.0, true, 0.5, false, "(0, 0.5]");
-  }
-  if (r.has("objective_tolerance")) {
-    spec.objective_tolerance = r.number("objective_tolerance", 0.0, false, 0.5, false, "[0, 0.5]");
-  }
-  if (r.has("initial_step")) spec.initial_step = r.number("initial_step", 0.0, true, 1.0, false, "(0, 1]");
   if (r.has("chance_form")) {
     spec.chance_form = static_cast<ChanceForm>(r.choice("chance_form", {"quantile", "indicator"}));
   }
   if (r.has("chance_bound")) {
     spec.chance_bound = static_cast<ChanceBound>(
         r.choice("chance_bound", {kChanceBoundNames[0], kChanceBoundNames[1], kChanceBoundNames[2]}));
-  }
-  if (r.has("penalty_weight")) {
-    spec.penalty_weight = r.number("penalty_weight", 0.0, true, 1e12, false, "(0, 1e12]");
-  }
-  if (r.has("sizing_tolerance_kg")) {
-    spec.sizing_tolerance_kg = r.number("sizing_tolerance_kg", 0.0, true, 1.0, false, "(0, 1] kg");
   }
   if (!r.has("variables")) {
     throw InputError(where(source, spec.line) +
@@ -568,6 +562,29 @@ std::string optimize_spec_toml(const OptimizeSpec& spec) {
     key(c.is_max ? "max" : "min", toml_number(c.limit));
   }
   return out;
+}
+
+std::span<const OptimizeNumberKey> optimize_number_keys() {
+  static constexpr FieldRange kSeedRange{0, false, 2147483647, false};
+  static const OptimizeNumberKey kKeys[] = {
+      {"polish_runs", {0, false, 100, false}, &OptimizeSpec::polish_runs},
+      {"multistart", {0, false, 1000, false}, &OptimizeSpec::multistart},
+      {"inner_samples", {1, false, 1e7, false}, &OptimizeSpec::inner_samples},
+      {"seed", kSeedRange, &OptimizeSpec::seed, nullptr, &OptimizeSpec::has_seed},
+      {"check_samples", {1, false, 1e7, false}, &OptimizeSpec::check_samples},
+      {"check_seeds", {kCheckSeedsMin, false, kCheckSeedsMax, false}, &OptimizeSpec::check_seeds},
+      {"check_seed", kSeedRange, &OptimizeSpec::check_seed, nullptr, &OptimizeSpec::has_check_seed},
+      {"max_evaluations", {1, false, 1e6, false}, &OptimizeSpec::max_evaluations},
+      {"max_time_s", {0, false, 1e7, false}, nullptr, &OptimizeSpec::max_time_s, nullptr, "s",
+       "(0: no limit)"},
+      {"relative_tolerance", {0, true, 0.5, false}, nullptr, &OptimizeSpec::relative_tolerance},
+      {"objective_tolerance", {0, false, 0.5, false}, nullptr, &OptimizeSpec::objective_tolerance},
+      {"initial_step", {0, true, 1, false}, nullptr, &OptimizeSpec::initial_step},
+      {"penalty_weight", {0, true, 1e12, false}, nullptr, &OptimizeSpec::penalty_weight},
+      {"sizing_tolerance_kg", {0, true, 1, false}, nullptr, &OptimizeSpec::sizing_tolerance_kg,
+       nullptr, "kg"},
+  };
+  return kKeys;
 }
 
 std::string_view chance_form_name(ChanceForm f) {

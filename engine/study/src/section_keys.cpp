@@ -2,10 +2,16 @@
 // [[expect.output]], [[correlation]], [optimize] with its variables, objective and constraints,
 // and the keys of a distribution table. `h2vtol fields` lists them after the fields; the parsers
 // (study.cpp, optimize_spec.cpp) name the same keys in their "unknown key (allowed: ...)"
-// messages, which tests/engine/test_study.cpp holds equal to this table.
+// messages, which tests/engine/test_study.cpp holds equal to this table. The numeric [optimize]
+// keys take their range and default from the parser's own table (optimize_number_keys) and
+// OptimizeSpec's in-class values, and their unit: written "" here.
 #include <array>
+#include <deque>
+#include <string>
+#include <vector>
 
 #include "h2vtol/engine/study/fields.hpp"
+#include "h2vtol/engine/study/optimize_spec.hpp"
 
 namespace h2vtol {
 namespace {
@@ -38,35 +44,35 @@ constexpr std::array kSectionKeys{
                "\"cobyla\"", "NLopt algorithm of the search"},
     SectionKey{"optimize.local_algorithm", "-", "one of \"cobyla\", \"bobyqa\", \"sbplx\", \"none\"",
                "\"cobyla\"", "local polish after a global algorithm"},
-    SectionKey{"optimize.polish_runs", "-", "[0, 100]", "3", "local restarts at most"},
-    SectionKey{"optimize.multistart", "-", "[0, 1000]", "0",
+    SectionKey{"optimize.polish_runs", "", "", "", "local restarts at most"},
+    SectionKey{"optimize.multistart", "", "", "",
                "extra local runs from Halton points of the box"},
-    SectionKey{"optimize.inner_samples", "-", "[1, 10000000]", "2000",
+    SectionKey{"optimize.inner_samples", "", "", "",
                "samples per evaluation (the sample-average approximation)"},
-    SectionKey{"optimize.seed", "-", "[0, 2147483647]", "study.seed",
+    SectionKey{"optimize.seed", "", "", "study.seed",
                "seed of the common random numbers"},
-    SectionKey{"optimize.check_samples", "-", "[1, 10000000]", "100000",
+    SectionKey{"optimize.check_samples", "", "", "",
                "samples of each out-of-sample check seed"},
-    SectionKey{"optimize.check_seeds", "-", "[1, 64]", "4",
+    SectionKey{"optimize.check_seeds", "", "", "",
                "independent seeds of the out-of-sample check"},
-    SectionKey{"optimize.check_seed", "-", "[0, 2147483647]", "optimize.seed",
+    SectionKey{"optimize.check_seed", "", "", "optimize.seed",
                "seed the check seeds derive from"},
     SectionKey{"optimize.chance_bound", "-", "one of \"none\", \"wilson_lower\", \"order_statistic\"",
                "\"wilson_lower\"", "how the p_success constraint is bounded"},
-    SectionKey{"optimize.max_evaluations", "-", "[1, 1000000]", "400",
+    SectionKey{"optimize.max_evaluations", "", "", "",
                "evaluation budget, all phases together"},
-    SectionKey{"optimize.max_time_s", "s", "[0, 1e7]", "0", "time budget (0: no limit)"},
-    SectionKey{"optimize.relative_tolerance", "-", "(0, 0.5]", "1e-4",
+    SectionKey{"optimize.max_time_s", "", "", "", "time budget (0: no limit)"},
+    SectionKey{"optimize.relative_tolerance", "", "", "",
                "stop when the design moves less than this"},
-    SectionKey{"optimize.objective_tolerance", "-", "[0, 0.5]", "1e-9",
+    SectionKey{"optimize.objective_tolerance", "", "", "",
                "stop when the objective improves less than this"},
-    SectionKey{"optimize.initial_step", "-", "(0, 1]", "0.1",
+    SectionKey{"optimize.initial_step", "", "", "",
                "first step of local runs, share of each variable's range"},
     SectionKey{"optimize.chance_form", "-", "one of \"quantile\", \"indicator\"", "\"quantile\"",
                "how the p_success constraint is written"},
-    SectionKey{"optimize.penalty_weight", "-", "(0, 1e12]", "100",
+    SectionKey{"optimize.penalty_weight", "", "", "",
                "exact penalty per unit violation (direct_l, esch, crs2)"},
-    SectionKey{"optimize.sizing_tolerance_kg", "kg", "(0, 1]", "1e-9",
+    SectionKey{"optimize.sizing_tolerance_kg", "", "", "",
                "tolerance of each candidate's nominal sizing"},
     SectionKey{"optimize.variables.path", "-", "a real field", "required",
                "[[optimize.variables]]: the design variable"},
@@ -132,6 +138,28 @@ constexpr std::array kSectionKeys{
 
 }  // namespace
 
-std::span<const SectionKey> section_keys() { return kSectionKeys; }
+std::span<const SectionKey> section_keys() {
+  // Built once (thread-safe static); `text` owns the strings the rows' string_views point into.
+  static std::deque<std::string> text;
+  static const std::vector<SectionKey> keys = [] {
+    std::vector<SectionKey> rows(kSectionKeys.begin(), kSectionKeys.end());
+    const OptimizeSpec defaults{};
+    for (const OptimizeNumberKey& k : optimize_number_keys()) {
+      const std::string path = "optimize." + std::string(k.key);
+      for (SectionKey& row : rows) {
+        if (row.path != path) continue;
+        row.unit = k.unit;
+        row.range = text.emplace_back(range_text(k.range));
+        if (row.default_text.empty()) {
+          row.default_text = text.emplace_back(
+              k.int_member ? std::to_string(defaults.*k.int_member)
+                           : exact_number_text(defaults.*k.double_member));
+        }
+      }
+    }
+    return rows;
+  }();
+  return keys;
+}
 
 }  // namespace h2vtol

@@ -3,9 +3,12 @@
 // constraints, the NLopt algorithm and its stop criteria, and the estimators' sample sizes.
 // Plain data; the loader (study.cpp) fills it through parse_optimize_table (optimize_parse.hpp)
 // and checks it against the rest of the study with finish_optimize_spec.
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "h2vtol/models/field_range.hpp"
 
 namespace h2vtol {
 
@@ -140,6 +143,20 @@ struct OptimizeSpec {
   std::vector<OptimizeConstraint> constraints;
   int line = 0;
 };
+
+// The numeric keys of [optimize], each once: the parser reads them through this table (range
+// checked, message "must be in RANGE UNIT NOTE") and `h2vtol fields` lists their ranges and
+// defaults (OptimizeSpec's in-class values) from it.
+struct OptimizeNumberKey {
+  std::string_view key;                       // "polish_runs"
+  FieldRange range;
+  int OptimizeSpec::*int_member = nullptr;    // an integer key, or
+  double OptimizeSpec::*double_member = nullptr;  // a real one
+  bool OptimizeSpec::*given_member = nullptr; // set when the key is given (seed, check_seed)
+  std::string_view unit = "-";
+  std::string_view note = "";                 // after the range in the message
+};
+std::span<const OptimizeNumberKey> optimize_number_keys();
 
 // Names as written in study files and results: "quantile" / "indicator"; "mean", "quantile",
 // "mean_plus_k_std".
