@@ -42,7 +42,8 @@ target_link_libraries(h2vtol_exec PUBLIC h2vtol::evaluation PRIVATE ${H2VTOL_NLO
 
 h2vtol_engine_layer(io io/src/output_path.cpp io/src/h5file.cpp io/src/json.cpp io/src/results_file.cpp
                     io/src/optimize_file.cpp io/src/history_file.cpp io/src/sensitivity_file.cpp io/src/inputs_file.cpp
-                    io/src/run_analysis_file.cpp io/src/rare_event_file.cpp io/src/points_file.cpp)
+                    io/src/run_analysis_file.cpp io/src/rare_event_file.cpp io/src/points_file.cpp
+                    io/src/merge_file.cpp io/src/export_file.cpp)
 target_link_libraries(h2vtol_io PUBLIC h2vtol::exec PRIVATE HDF5::HDF5)
 
 h2vtol_engine_layer(report report/src/format.cpp report/src/sizing_report.cpp
@@ -58,5 +59,5 @@ set_target_properties(h2vtol_engine PROPERTIES EXPORT_NAME engine)
 target_link_libraries(h2vtol_engine INTERFACE h2vtol::report)
 
 add_executable(h2vtol cli/main.cpp cli/cli_common.cpp cli/optimize_command.cpp cli/analyze_run_command.cpp
-               cli/rare_event_command.cpp cli/eval_command.cpp)
+               cli/rare_event_command.cpp cli/eval_command.cpp cli/merge_command.cpp cli/export_command.cpp)
 target_link_libraries(h2vtol PRIVATE h2vtol::engine CLI11::CLI11 h2vtol_warnings)

@@ -180,3 +180,14 @@ add_test(NAME install_find_package_consumer
           -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(install_find_package_consumer PROPERTIES TIMEOUT 600)
+
+# Issue 15, items 2 and 3: `run --range` shards joined by `h2vtol merge` equal one run (every
+# kind, monte_carlo / sobol / latin_hypercube samplers, --no-inputs --compress), the merge's
+# refusals, a shard interrupted and resumed; run --outputs, --failures-only and export --csv
+# against the full file's values.
+foreach(case reliability sobol design_space nested transition no_inputs refusals range_resume
+        outputs failures_only export)
+  add_test(NAME shards_merge_${case}
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/shards_merge.py $<TARGET_FILE:h2vtol>
+            ${CMAKE_CURRENT_BINARY_DIR}/shards_merge_${case} ${case})
+endforeach()

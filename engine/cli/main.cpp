@@ -38,6 +38,8 @@
 #include "h2vtol/models/error.hpp"
 #include "analyze_run_command.hpp"
 #include "eval_command.hpp"
+#include "export_command.hpp"
+#include "merge_command.hpp"
 #include "optimize_command.hpp"
 #include "cli_common.hpp"
 #include "rare_event_command.hpp"
@@ -174,6 +176,9 @@ struct RunFlags {
   // Row-storage flags given (--chunk, --compress, --no-inputs, --float32, --checkpoint): the
   // kinds that store no rows (sensitivity) refuse them.
   std::string row_flags_given;
+  std::string range;         // --range START:END (a shard, h2vtol merge joins them)
+  std::vector<std::string> outputs;  // --outputs a,b,c
+  bool failures_only = false;
 };
 
 // study.kind = "sensitivity": the Sobol indices (exec/sensitivity_run.hpp) printed, or one JSON
@@ -224,11 +229,13 @@ int run_resume(const RunFlags& flags) {
   options.has_seed = true;
   options.seed = p.seed;
   options.chunk = p.chunk;
+  options.range_first = p.first_row;  // a shard (run --range) resumes as one
+  options.range_end = p.end_row;
   options.threads = flags.threads;
   options.progress = progress_style(flags.progress);
   options.stop = &g_stop;
   std::fprintf(stderr, "h2vtol run: resuming %s at sample %llu of %llu\n", out_path.c_str(),
-               static_cast<unsigned long long>(p.completed_rows),
+               static_cast<unsigned long long>(p.first_row + p.completed_rows),
                static_cast<unsigned long long>(p.samples));
   const h2vtol::RunResult result = h2vtol::run_study(study, options, file.get());
   return finish_run(h2vtol::partial_path(out_path), study, options, result, out_path, flags.json);
@@ -258,6 +265,9 @@ int run_run(const std::string& path, const std::vector<std::string>& sets, const
   options.threads = flags.threads;
   options.chunk = flags.chunk;
   options.progress = progress_style(flags.progress);
+  if (!flags.range.empty()) {
+    h2vtol::cli::parse_sample_range(flags.range, study, options);
+  }
   if (study.run.kind == h2vtol::StudyKind::sensitivity) {
     return run_sensitivity_study(study, options, flags);
   }
@@ -272,8 +282,11 @@ int run_run(const std::string& path, const std::vector<std::string>& sets, const
     h2vtol::check_no_interrupted_run(out_path, flags.force);
   }
   const h2vtol::H5RowLayout layout{flags.compress, !flags.no_inputs, flags.float32};
+  h2vtol::StoredRows rows;
+  rows.outputs = flags.outputs;
+  rows.failures_only = flags.failures_only;
   const h2vtol::RunResult result =
-      h2vtol::run_study_to_file(study, options, out_path, layout, flags.checkpoint_s);
+      h2vtol::run_study_to_file(study, options, out_path, layout, rows, flags.checkpoint_s);
   return finish_run(path, study, options, result, out_path, flags.json);
 }
 
@@ -288,15 +301,20 @@ int finish_run(const std::string& path, const h2vtol::Study& study,
   } else {
     std::cout << h2vtol::run_summary_text(study, result);
   }
+  if (result.shard()) {
+    lines << "shard: samples " << result.first_row << " to " << result.end_row - 1 << " of "
+          << result.samples << " (its summary is of these; h2vtol merge joins the shards)\n";
+  }
   if (!out_path.empty()) lines << "wrote " << out_path << "\n";
   if (options.progress == h2vtol::ProgressStyle::none) {
-    const uint64_t evaluated = result.samples - result.resumed_from;
+    const uint64_t evaluated = result.end_row - result.resumed_from;
     std::fprintf(stderr, "h2vtol run: %llu samples in %.2f s (%.3g samples/s, %d threads)\n",
                  static_cast<unsigned long long>(evaluated), result.seconds,
                  result.seconds > 0 ? static_cast<double>(evaluated) / result.seconds : 0.0,
                  result.threads);
   }
   std::string message;
+  if (result.shard()) return 0;  // [expect] is of the whole run: checked by h2vtol merge
   if (!h2vtol::check_expectations(study, result, &message)) {
     std::cerr << path << ": " << message;
     return kExitExpectFailed;
@@ -543,6 +561,22 @@ int main(int argc, char** argv) {
                   "from FILE.partial; its study, samples, seed and chunk are in it")
       ->excludes(run_samples, run_seed, run_chunk, run_out, run_compress, run_no_write, run_set,
                  run_no_inputs, run_float32);
+  CLI::Option* run_range = run->add_option(
+      "--range", run_flags.range,
+      "only the samples START:END (END excluded) of the study's samples: a shard, joined by "
+      "`h2vtol merge` into the file of one run");
+  CLI::Option* run_outputs = run->add_option(
+      "--outputs", run_flags.outputs,
+      "store only these /outputs columns (comma-separated; the summary still covers every output)")
+      ->delimiter(',');
+  CLI::Option* run_failures_only = run->add_flag(
+      "--failures-only", run_flags.failures_only,
+      "store only the rows of samples that did not succeed, with /index (their sample indices); "
+      "the summary is of every sample");
+  run_range->excludes(run_no_write);
+  run_outputs->excludes(run_no_write);
+  run_failures_only->excludes(run_no_write);
+  run->get_option("--resume")->excludes(run_range, run_outputs, run_failures_only);
   run->add_flag("--json", run_flags.json,
                 "print the summary as one JSON object on stdout (other lines go to stderr); layouts in results/README.md");
 
@@ -576,6 +610,10 @@ int main(int argc, char** argv) {
   h2vtol::cli::add_analyze_run_command(app, analyze_run);
   h2vtol::cli::EvalCommand eval;
   h2vtol::cli::add_eval_command(app, eval);
+  h2vtol::cli::MergeCommand merge;
+  h2vtol::cli::add_merge_command(app, merge);
+  h2vtol::cli::ExportCommand export_rows;
+  h2vtol::cli::add_export_command(app, export_rows);
 
   h2vtol::cli::OptimizeCommand optimize;
   h2vtol::cli::add_optimize_command(app, optimize);
@@ -641,10 +679,12 @@ int main(int argc, char** argv) {
     if (*size) return run_size(study_path, sets, json, as_built_out, size_force);
     if (*analyze) return run_analyze(study_path, sets, json);
     if (*run) {
-      for (const CLI::Option* o : {run_chunk, run_compress, run_no_inputs, run_float32}) {
+      for (const CLI::Option* o : {run_chunk, run_compress, run_no_inputs, run_float32, run_range,
+                                   run_outputs, run_failures_only}) {
         if (o->count() > 0) run_flags.row_flags_given += (run_flags.row_flags_given.empty() ? "" : " ") + o->get_name();
       }
-      for (const CLI::Option* o : {run_samples, run_chunk, run_compress, run_no_inputs, run_float32}) {
+      for (const CLI::Option* o : {run_samples, run_chunk, run_compress, run_no_inputs, run_float32,
+                                   run_range, run_outputs, run_failures_only}) {
         if (o->count() > 0) run_flags.mc_only += (run_flags.mc_only.empty() ? "" : ", ") + o->get_name();
       }
       return run_run(study_path, sets, run_flags);
@@ -656,6 +696,8 @@ int main(int argc, char** argv) {
     if (*inputs) return run_inputs(inputs_file, inputs_range, inputs_out, inputs_csv, inputs_force);
     if (*analyze_run.app) return h2vtol::cli::run_analyze_run_command(analyze_run);
     if (*eval.app) return h2vtol::cli::run_eval_command(eval);
+    if (*merge.app) return h2vtol::cli::run_merge_command(merge);
+    if (*export_rows.app) return h2vtol::cli::run_export_command(export_rows);
     if (*optimize.app) return h2vtol::cli::run_optimize_command(optimize);
     if (*trim) return run_trim(study_path, sets, json);
     if (*stability) return run_stability(study_path, sets, json);

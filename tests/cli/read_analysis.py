@@ -14,7 +14,7 @@ with h5py.File(path, "r") as f:
     for name in ("h2vtol_version", "source", "source_format_version", "study_name", "study_kind",
                  "created_utc"):
         assert isinstance(a[name], str) and a[name], name
-    assert a["source_format_version"] == "1.4"
+    assert a["source_format_version"] == "1.5"
     samples, flown, failures = int(a["samples"]), int(a["flown"]), int(a["failures"])
     assert 0 < flown <= samples and 0 <= failures <= samples, (samples, flown, failures)
     assert int(a["resamples"]) >= 1 and 0 < float(a["confidence"]) < 1

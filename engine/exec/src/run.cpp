@@ -336,6 +336,16 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
   RunLayout layout;
   layout.samples = result.samples;
   layout.chunk = options.chunk;
+  // run --range: the shard's rows (checked against N here; the CLI parses START:END).
+  const uint64_t range_first = options.range_first;
+  const uint64_t range_end = options.range_end ? options.range_end : result.samples;
+  if (range_first >= range_end || range_end > result.samples) {
+    throw InputError("--range " + std::to_string(range_first) + ":" + std::to_string(range_end) +
+                     ": START must be below END and END at most the study's samples (" +
+                     std::to_string(result.samples) + ")");
+  }
+  result.first_row = layout.first_row = range_first;
+  result.end_row = layout.end_row = range_end;
   layout.input_fields = kernel->input_fields();
   layout.outputs = kernel->outputs();
   const int k_sum = kernel->summarised_outputs();
@@ -371,6 +381,10 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
     }
   }
   result.adaptive = rule.active;
+  if (rule.active && result.shard()) {
+    throw InputError(study.source_path + ": --range with study.stop: an adaptive run ends where "
+                     "its own statistics say, which a shard of it cannot know; run it whole");
+  }
 
   // Convergence checkpoints (blocks end at each): every study.stop.every samples in an adaptive
   // run, else at leaf 2^k; and the last sample.
@@ -381,8 +395,18 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
     for (uint64_t c = leaf; c < result.samples; c *= 2) checkpoints.push_back(c);
   }
   checkpoints.push_back(result.samples);
+  // A shard: the checkpoints inside its rows, and its end (its blocks are then the whole run's
+  // blocks inside its rows when it starts on one).
+  if (result.shard()) {
+    std::vector<uint64_t> inside;
+    for (uint64_t c : checkpoints) {
+      if (c > range_first && c < range_end) inside.push_back(c);
+    }
+    inside.push_back(range_end);
+    checkpoints = std::move(inside);
+  }
   auto block_end = [&](uint64_t first) {
-    uint64_t end = std::min(result.samples, (first / block + 1) * block);
+    uint64_t end = std::min(range_end, (first / block + 1) * block);
     const auto it = std::upper_bound(checkpoints.begin(), checkpoints.end(), first);
     if (it != checkpoints.end()) end = std::min(end, *it);
     return end;
@@ -390,7 +414,7 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
 
   const SampleLoop loop(options.threads);
   result.threads = loop.threads();
-  const uint64_t stored = sink ? sink->begin(study, layout, result) : 0;
+  const uint64_t stored = sink ? sink->begin(study, layout, result) : range_first;
 
   auto merge = [&](const Block& b) {
     for (uint64_t l = 0; l < b.leaves; ++l) {
@@ -438,10 +462,11 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
   // A resumed file: its rows up to the last whole block are reduced again, block by block as
   // the uninterrupted run reduced them (the statistics are bit-identical); the run goes on from
   // there. Its last row must be what this build evaluates.
-  uint64_t begin = 0;
-  if (stored > 0) {
-    begin = std::min(stored, result.samples) / leaf * leaf;
-    if (begin > 0) {
+  // Rows held to the end (h2vtol merge) are all re-reduced: the last leaf is whole in the file.
+  uint64_t begin = range_first;
+  if (stored > range_first) {
+    begin = stored >= range_end ? range_end : std::max(range_first, stored / leaf * leaf);
+    if (begin > range_first) {
       Block last;
       last.reset(1, n_in, n_out);
       sink->read_rows(begin - 1, 1, last.inputs.data(), last.outputs.data(), last.status.data(),
@@ -453,7 +478,7 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
       }
     }
     Block b;
-    for (uint64_t first = 0; first < begin && !result.stop_met;) {
+    for (uint64_t first = range_first; first < begin && !result.stop_met;) {
       const uint64_t n = std::min(block_end(first), begin) - first;
       b.reset(n, n_in, n_out);
       sink->read_rows(first, n, b.inputs.data(), b.outputs.data(), b.status.data(),
@@ -482,11 +507,13 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  ProgressMeter progress(options.progress, result.samples - begin);
+  ProgressMeter progress(options.progress, range_end - begin);
   uint64_t done = begin;
-  if (!result.stop_met) {
+  if (begin == range_end) {
+    result.completed = range_end;  // every row re-reduced (h2vtol merge)
+  } else if (!result.stop_met) {
     result.completed = loop.run(
-        result.samples, block_end,
+        range_end, block_end,
         [&](int slot, uint64_t first, uint64_t n) {
           compute_block(*kernel, first, n, blocks[static_cast<size_t>(slot)]);
         },
@@ -507,12 +534,13 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
   if (result.stop_met) {
     result.completed = stop_at;
     result.samples = stop_at;  // the run is the samples [0, stop_at)
+    result.end_row = stop_at;
   } else if (rule.active && result.completed == result.samples) {
     result.stop_needed = std::isfinite(need_factor)
                              ? static_cast<uint64_t>(std::ceil(need_factor * static_cast<double>(result.samples)))
                              : 0;
   }
-  result.interrupted = result.completed < result.samples;
+  result.interrupted = result.completed < result.end_row;
   result.seconds = elapsed();
   progress.finish(done - begin, result.seconds);
   set_p_success_interval(result, nested_p_output);

@@ -209,7 +209,13 @@ bool read_partial_run(const std::string& partial, PartialRun* run) {
     if (go >= 0) {
       if (read_uint64_attribute(go, "float32", &flag)) r.outputs_float32 = flag != 0;
       H5Gclose(go);
-    }
+    }    // Format 1.5: shards, --outputs, --failures-only.
+    if (!read_uint64_attribute(file, "first_row", &r.first_row)) r.first_row = 0;
+    if (!read_uint64_attribute(file, "end_row", &r.end_row)) r.end_row = r.samples;
+    read_string_attribute(file, "output_columns", &r.output_columns);
+    if (read_uint64_attribute(file, "failures_only", &flag)) r.failures_only = flag != 0;
+    ok = r.first_row < r.end_row && r.end_row <= r.samples &&
+         r.completed_rows <= r.end_row - r.first_row;
   }
   H5Fclose(file);
   if (ok) *run = std::move(r);
@@ -257,6 +263,10 @@ StoredRun read_stored_run(const std::string& path) {
   need(read_uint64_attribute(file, "samples", &r.samples), "samples");
   need(read_uint64_attribute(file, "seed", &r.seed), "seed");
   if (!read_uint64_attribute(file, "max_samples", &r.max_samples)) r.max_samples = r.samples;
+  if (!read_uint64_attribute(file, "first_row", &r.first_row)) r.first_row = 0;
+  if (!read_uint64_attribute(file, "end_row", &r.end_row)) r.end_row = r.samples;
+  uint64_t failures_only = 0;
+  r.failures_only = read_uint64_attribute(file, "failures_only", &failures_only) && failures_only != 0;
   const hid_t gi = H5Lexists(file, "inputs", H5P_DEFAULT) > 0 ? H5Gopen2(file, "inputs", H5P_DEFAULT) : -1;
   need(gi >= 0, "/inputs");
   if (gi >= 0) {
@@ -342,6 +352,7 @@ struct H5ResultWriter::Impl {
   size_t first_output = 0, status_col = 0;  // indices into columns
   bool created = false;            // the row datasets exist (a resumed file: always)
   bool metadata_dirty = false;     // a late chunk was written since the last flush
+  bool as_written = false;         // allocate_as_written(): every column late
   hid_t progress = -1;  // /progress/completed_rows
   uint64_t samples = 0;
   bool committed = false;
@@ -455,7 +466,7 @@ struct H5ResultWriter::Impl {
       RowColumn& c = columns[k];
       const unsigned char* data = staged_data(k);
       const bool constant = staged >= decide && all_equal(data, staged, c.bytes, data);
-      c.late = layout.compress || constant;
+      c.late = layout.compress || as_written || constant;
       if (c.late && staged > 0) std::memcpy(c.fill, data, c.bytes);
       c.id = column(c.path, c.file_type, c.mem_type, c.late ? c.fill : nullptr);
       for (size_t a = 0; a + 1 < c.string_attrs.size(); a += 2) {
@@ -690,7 +701,7 @@ H5ResultWriter::H5ResultWriter(const std::string& path, Resume) : impl_(new Impl
                            : "no interrupted run of " + path + ": " + impl_->temp_path +
                                  " does not exist");
     }
-    impl_->samples = impl_->partial.samples;
+    impl_->samples = impl_->partial.end_row - impl_->partial.first_row;  // its rows (a shard's)
     impl_->layout.compress = impl_->partial.compressed;
     impl_->layout.store_inputs = impl_->partial.inputs_stored;
     impl_->layout.float32_outputs = impl_->partial.outputs_float32;
@@ -804,6 +815,7 @@ void H5ResultWriter::start() {
 }
 
 void H5ResultWriter::set_checkpoint_interval(double seconds) { impl_->checkpoint_s = seconds; }
+void H5ResultWriter::allocate_as_written() { impl_->as_written = true; }
 
 void H5ResultWriter::read_rows(uint64_t first, uint64_t n, double* inputs, double* outputs,
                                uint8_t* status, uint32_t* failures) {
@@ -1143,6 +1155,166 @@ void H5FileWriter::commit() {
                       "error); nothing was written to " + impl_->final_path);
   }
   durable_rename(impl_->temp_path, impl_->final_path);
+}
+
+H5Reader::H5Reader(const std::string& path) : path_(path) {
+  quiet_hdf5();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
+  if (!std::filesystem::is_regular_file(path, ec) || H5Fis_hdf5(path.c_str()) <= 0) {
+    throw InputError(path + ": not an HDF5 file (a results file of `h2vtol run` is)");
+  }
+  file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file_ < 0) throw InputError(path + ": cannot open it (a damaged HDF5 file?)");
+}
+
+H5Reader::~H5Reader() {
+  if (file_ >= 0) H5Fclose(static_cast<hid_t>(file_));
+}
+
+namespace {
+// `object` of `file` opened (the root: the file itself), or -1; close_object() closes it.
+hid_t open_object(hid_t file, const std::string& object) {
+  if (object == "/" || object.empty()) return file;
+  if (H5Lexists(file, object.c_str(), H5P_DEFAULT) <= 0) return -1;
+  return H5Oopen(file, object.c_str(), H5P_DEFAULT);
+}
+void close_object(hid_t file, hid_t id) {
+  if (id >= 0 && id != file) H5Oclose(id);
+}
+}  // namespace
+
+bool H5Reader::string_attribute(const std::string& name, std::string* value,
+                                const std::string& object) const {
+  const hid_t file = static_cast<hid_t>(file_);
+  const hid_t id = open_object(file, object);
+  const bool ok = id >= 0 && read_string_attribute(id, name.c_str(), value);
+  close_object(file, id);
+  return ok;
+}
+
+bool H5Reader::uint64_attribute(const std::string& name, uint64_t* value,
+                                const std::string& object) const {
+  const hid_t file = static_cast<hid_t>(file_);
+  const hid_t id = open_object(file, object);
+  const bool ok = id >= 0 && read_uint64_attribute(id, name.c_str(), value);
+  close_object(file, id);
+  return ok;
+}
+
+std::vector<std::string> H5Reader::string_array_attribute(const std::string& object,
+                                                          const std::string& name) const {
+  std::vector<std::string> values;
+  const hid_t file = static_cast<hid_t>(file_);
+  const hid_t id = open_object(file, object);
+  if (id < 0) return values;
+  if (H5Aexists(id, name.c_str()) > 0) {
+    const hid_t attr = H5Aopen(id, name.c_str(), H5P_DEFAULT);
+    const hid_t space = H5Aget_space(attr);
+    const hssize_t n = H5Sget_simple_extent_npoints(space);
+    const hid_t type = string_type();
+    std::vector<char*> text(static_cast<size_t>(std::max<hssize_t>(n, 0)), nullptr);
+    if (n > 0 && H5Aread(attr, type, text.data()) >= 0) {
+      for (char* t : text) values.emplace_back(t ? t : "");
+      H5Dvlen_reclaim(type, space, H5P_DEFAULT, text.data());
+    }
+    H5Tclose(type);
+    H5Sclose(space);
+    H5Aclose(attr);
+  }
+  close_object(file, id);
+  return values;
+}
+
+bool H5Reader::exists(const std::string& path) const {
+  const hid_t file = static_cast<hid_t>(file_);
+  // Each link of the path in turn (H5Lexists needs the parents to exist).
+  size_t at = 1;
+  while (at <= path.size()) {
+    const size_t slash = path.find('/', at);
+    const std::string prefix = path.substr(0, slash == std::string::npos ? path.size() : slash);
+    if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (slash == std::string::npos) break;
+    at = slash + 1;
+  }
+  return true;
+}
+
+std::vector<std::string> H5Reader::members(const std::string& group) const {
+  std::vector<std::string> names;
+  if (!exists(group)) return names;
+  const hid_t g = H5Gopen2(static_cast<hid_t>(file_), group.c_str(), H5P_DEFAULT);
+  if (g < 0) return names;
+  H5G_info_t info{};
+  if (H5Gget_info(g, &info) >= 0) {
+    for (hsize_t i = 0; i < info.nlinks; ++i) {
+      const ssize_t len = H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+      if (len < 0) continue;
+      std::string name(static_cast<size_t>(len), '\0');
+      H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size() + 1, H5P_DEFAULT);
+      names.push_back(name);
+    }
+  }
+  H5Gclose(g);
+  return names;
+}
+
+uint64_t H5Reader::rows(const std::string& dataset) const {
+  if (!exists(dataset)) throw InputError(path_ + ": has no dataset " + dataset);
+  const hid_t d = H5Dopen2(static_cast<hid_t>(file_), dataset.c_str(), H5P_DEFAULT);
+  if (d < 0) throw InputError(path_ + ": cannot open " + dataset);
+  const hid_t space = H5Dget_space(d);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  H5Sclose(space);
+  H5Dclose(d);
+  return n < 0 ? 0 : static_cast<uint64_t>(n);
+}
+
+bool H5Reader::filtered(const std::string& dataset) const {
+  if (!exists(dataset)) return false;
+  const hid_t d = H5Dopen2(static_cast<hid_t>(file_), dataset.c_str(), H5P_DEFAULT);
+  if (d < 0) return false;
+  const hid_t dcpl = H5Dget_create_plist(d);
+  const bool f = H5Pget_nfilters(dcpl) > 0;
+  H5Pclose(dcpl);
+  H5Dclose(d);
+  return f;
+}
+
+void H5Reader::read_raw(const std::string& dataset, uint64_t first, uint64_t n, int64_t mem_type,
+                        void* out) const {
+  if (n == 0) return;
+  const hid_t d = exists(dataset) ? H5Dopen2(static_cast<hid_t>(file_), dataset.c_str(), H5P_DEFAULT) : -1;
+  bool ok = d >= 0;
+  if (ok) {
+    const hid_t file_space = H5Dget_space(d);
+    const hsize_t start = first, count = n;
+    ok = H5Sget_simple_extent_ndims(file_space) == 1 &&
+         static_cast<uint64_t>(H5Sget_simple_extent_npoints(file_space)) >= first + n &&
+         H5Sselect_hyperslab(file_space, H5S_SELECT_SET, &start, nullptr, &count, nullptr) >= 0;
+    const hid_t mem_space = H5Screate_simple(1, &count, nullptr);
+    ok = ok && H5Dread(d, static_cast<hid_t>(mem_type), mem_space, file_space, H5P_DEFAULT, out) >= 0;
+    H5Sclose(mem_space);
+    H5Sclose(file_space);
+    H5Dclose(d);
+  }
+  if (!ok) {
+    throw InputError(path_ + ": cannot read rows " + std::to_string(first) + " to " +
+                     std::to_string(first + n - 1) + " of " + dataset + " (missing or damaged)");
+  }
+}
+
+void H5Reader::read(const std::string& dataset, uint64_t first, uint64_t n, double* out) const {
+  read_raw(dataset, first, n, static_cast<int64_t>(H5T_NATIVE_DOUBLE), out);
+}
+void H5Reader::read(const std::string& dataset, uint64_t first, uint64_t n, uint8_t* out) const {
+  read_raw(dataset, first, n, static_cast<int64_t>(H5T_NATIVE_UINT8), out);
+}
+void H5Reader::read(const std::string& dataset, uint64_t first, uint64_t n, uint32_t* out) const {
+  read_raw(dataset, first, n, static_cast<int64_t>(H5T_NATIVE_UINT32), out);
+}
+void H5Reader::read(const std::string& dataset, uint64_t first, uint64_t n, uint64_t* out) const {
+  read_raw(dataset, first, n, static_cast<int64_t>(H5T_NATIVE_UINT64), out);
 }
 
 std::string utc_now() {

@@ -33,26 +33,40 @@ StoredInputs::StoredInputs(const std::string& path) : path_(path), run_(read_sto
   const std::vector<int> fields = kernel->input_fields();
   sampler_ = std::make_unique<StudySampler>(*study_, fields, run_.max_samples, run_.seed);
   columns_ = input_columns(*study_, fields);
-  if (run_.samples == 0 || columns_.empty()) return;
+  rows_ = run_.end_row - run_.first_row;
+  if (run_.failures_only) {
+    const H5Reader file(path);
+    rows_ = file.exists("/index") ? file.rows("/index") : 0;
+    index_.resize(rows_);
+    file.read("/index", 0, rows_, index_.data());
+    for (uint64_t i = 0; i < rows_; ++i) {
+      if (index_[i] >= run_.max_samples || (i > 0 && index_[i] <= index_[i - 1])) {
+        throw InputError(path + ": /index[" + std::to_string(i) + "] = " + std::to_string(index_[i]) +
+                         " is not an increasing sample index below " + std::to_string(run_.max_samples) +
+                         " (a damaged file)");
+      }
+    }
+  }
+  if (rows_ == 0 || columns_.empty()) return;
   // What the run drew, where the file says: this build must draw the same.
   const size_t d = columns_.size();
   std::vector<double> first(d), last(d);
   draw(0, 1, first.data());
-  draw(run_.samples - 1, 1, last.data());
+  draw(rows_ - 1, 1, last.data());
   std::vector<double> stored_first = run_.check_first_row, stored_last = run_.check_last_row;
   if (run_.inputs_stored) {
     stored_first.clear();
     stored_last.clear();
     for (const H5Column& c : columns_) {
       stored_first.push_back(read_f64_rows(path, "inputs/" + c.name, 0, 1)[0]);
-      stored_last.push_back(read_f64_rows(path, "inputs/" + c.name, run_.samples - 1, 1)[0]);
+      stored_last.push_back(read_f64_rows(path, "inputs/" + c.name, rows_ - 1, 1)[0]);
     }
   }
   const bool first_ok = stored_first.empty() || same_bits(first, stored_first);
   const bool last_ok = stored_last.empty() || same_bits(last, stored_last);
   if (!first_ok || !last_ok) {
     throw InputError(path + ": this build does not draw the inputs the run drew (row " +
-                     std::to_string(first_ok ? run_.samples - 1 : 0) +
+                     std::to_string(first_ok ? rows_ - 1 : 0) +
                      " differs: another h2vtol build or a damaged file); cannot draw them again");
   }
 }
@@ -63,7 +77,7 @@ void StoredInputs::draw(uint64_t first, uint64_t n, double* values) const {
   const size_t d = columns_.size();
   std::vector<double> row(d);
   for (uint64_t j = 0; j < n; ++j) {
-    sampler_->draw(first + j, row.data());
+    sampler_->draw(sample_of(first + j), row.data());
     for (size_t k = 0; k < d; ++k) values[k * n + j] = row[k];
   }
 }
@@ -108,7 +122,7 @@ void write_inputs_csv(const StoredInputs& inputs, uint64_t first, uint64_t end, 
     values.assign(d * n, 0.0);
     inputs.draw(at, n, values.data());
     for (uint64_t j = 0; j < n; ++j) {
-      line = std::to_string(at + j);
+      line = std::to_string(inputs.sample_of(at + j));
       for (size_t k = 0; k < d; ++k) {
         std::snprintf(buf, sizeof buf, ",%.17g", values[k * n + j]);
         line += buf;
@@ -139,7 +153,7 @@ void write_inputs_file(const StoredInputs& inputs, uint64_t first, uint64_t end,
   w.attr_u64("/", "first_row", first);
   w.attr_u64("/", "end_row", end);
   std::vector<uint64_t> index(n);
-  for (uint64_t j = 0; j < n; ++j) index[j] = first + j;
+  for (uint64_t j = 0; j < n; ++j) index[j] = inputs.sample_of(first + j);
   w.u64("/index", index, {"units", "-", "meaning", "the sample index of each row"});
   w.group("/inputs");
   for (size_t k = 0; k < d; ++k) {

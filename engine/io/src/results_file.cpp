@@ -73,25 +73,59 @@ std::vector<H5Column> input_columns(const Study& study, const std::vector<int>& 
 }
 
 uint64_t ResultsFile::begin(const Study& study, const RunLayout& layout, const RunResult& result) {
-  std::vector<H5Column> inputs, outputs;
-  columns_of(study, layout, &inputs, &outputs);
+  std::vector<H5Column> inputs, all_outputs;
+  columns_of(study, layout, &inputs, &all_outputs);
   input_columns_ = inputs.size();
-  output_columns_ = outputs.size();
+  output_columns_ = all_outputs.size();
+  first_row_ = layout.first_row;
+  const bool shard = layout.first_row != 0 || layout.end_row != layout.samples;
+  // run --outputs: the columns kept, in the order given (each named once).
+  kept_outputs_.clear();
+  std::vector<H5Column> outputs;
+  for (const std::string& name : stored_rows_.outputs) {
+    size_t k = 0;
+    while (k < all_outputs.size() && all_outputs[k].name != name) ++k;
+    if (k == all_outputs.size()) {
+      std::string names;
+      for (const H5Column& c : all_outputs) names += (names.empty() ? "" : ", ") + c.name;
+      throw InputError("--outputs " + name + ": not an output of " + study.source_path +
+                       " (a " + study_kind_name(study.run.kind) + " study; its outputs: " + names + ")");
+    }
+    if (std::find(kept_outputs_.begin(), kept_outputs_.end(), k) != kept_outputs_.end()) {
+      throw InputError("--outputs: " + name + " is named twice");
+    }
+    kept_outputs_.push_back(k);
+    outputs.push_back(all_outputs[k]);
+  }
+  if (stored_rows_.outputs.empty()) outputs = all_outputs;
   if (writer_) {  // resumed: the file must hold this run's columns
     const PartialRun& p = writer_->partial();
+    if (!p.output_columns.empty() || p.failures_only) {
+      throw InputError(partial_path(path_) + ": a run with " +
+                       (p.failures_only ? "--failures-only" : "--outputs") +
+                       " cannot be resumed (its rows do not hold what its summary needs); "
+                       "run it again (with --force)");
+    }
     if (p.samples != layout.samples || p.chunk != layout.chunk) {
       throw InputError(partial_path(path_) + ": holds a run of " + std::to_string(p.samples) +
                        " samples in chunks of " + std::to_string(p.chunk) + ", not " +
                        std::to_string(layout.samples) + " in chunks of " +
                        std::to_string(layout.chunk));
     }
+    if (p.first_row != layout.first_row || p.end_row != layout.end_row) {
+      throw InputError(partial_path(path_) + ": holds the rows " + std::to_string(p.first_row) +
+                       ":" + std::to_string(p.end_row) + ", not " +
+                       std::to_string(layout.first_row) + ":" + std::to_string(layout.end_row));
+    }
     writer_->open_columns(inputs, outputs);
-    return p.completed_rows;
+    return p.first_row + p.completed_rows;
   }
   // HDF5 chunks of 65536 rows (512 KiB of float64), whatever the block size.
-  writer_ = std::make_unique<H5ResultWriter>(path_, layout.samples, uint64_t{1} << 16, layout_,
-                                             inputs, outputs, status_names_, bit_names_);
+  writer_ = std::make_unique<H5ResultWriter>(path_, layout.end_row - layout.first_row,
+                                             uint64_t{1} << 16, layout_, inputs, outputs,
+                                             status_names_, bit_names_);
   writer_->set_checkpoint_interval(checkpoint_s_);
+  if (stored_rows_.failures_only) writer_->allocate_as_written();
   // What the run is, written first: an interrupted run is resumed from these.
   try {
     writer_->root_string_attribute("h2vtol_version", H2VTOL_VERSION);
@@ -107,26 +141,74 @@ uint64_t ResultsFile::begin(const Study& study, const RunLayout& layout, const R
                                      static_cast<uint64_t>(study.run.inner_samples));
     }
     writer_->root_uint64_attribute("chunk", layout.chunk);
+    if (shard) {
+      writer_->root_uint64_attribute("first_row", layout.first_row);
+      writer_->root_uint64_attribute("end_row", layout.end_row);
+    }
+    if (!stored_rows_.outputs.empty()) {
+      std::string names;
+      for (const H5Column& c : outputs) names += (names.empty() ? "" : ",") + c.name;
+      writer_->root_string_attribute("output_columns", names);
+    }
+    if (stored_rows_.failures_only) writer_->root_uint64_attribute("failures_only", 1);
     writer_->root_uint64_attribute("complete", 0);
     writer_->root_string_attribute("created_utc", utc_now());
   } catch (const OutputError& e) {
     throw OutputError(path_ + ": " + e.what() + "; nothing was written to it");
   }
   writer_->start();
-  return 0;
+  index_.clear();
+  rows_written_ = 0;
+  return layout.first_row;
 }
 
 void ResultsFile::block(uint64_t first, uint64_t n, const double* inputs, const double* outputs,
                         const uint8_t* status, const uint32_t* failures) {
-  writer_->write_block(first, n, inputs, outputs, status, failures);
+  if (kept_outputs_.empty() && !stored_rows_.failures_only) {
+    writer_->write_block(first - first_row_, n, inputs, outputs, status, failures);
+    return;
+  }
+  // The rows kept (all, or the failed ones) and the columns kept, gathered column-major.
+  std::vector<uint64_t> rows;
+  for (uint64_t j = 0; j < n; ++j) {
+    if (!stored_rows_.failures_only || status[j] != static_cast<uint8_t>(SampleStatus::success)) {
+      rows.push_back(j);
+    }
+  }
+  const uint64_t m = rows.size();
+  if (m == 0) return;
+  const size_t n_out = kept_outputs_.empty() ? output_columns_ : kept_outputs_.size();
+  scratch_in_.resize(input_columns_ * m);
+  scratch_out_.resize(n_out * m);
+  scratch_status_.resize(m);
+  scratch_failures_.resize(m);
+  for (uint64_t i = 0; i < m; ++i) {
+    const uint64_t j = rows[i];
+    for (size_t k = 0; k < input_columns_; ++k) scratch_in_[k * m + i] = inputs[k * n + j];
+    for (size_t k = 0; k < n_out; ++k) {
+      const size_t src = kept_outputs_.empty() ? k : kept_outputs_[k];
+      scratch_out_[k * m + i] = outputs[src * n + j];
+    }
+    scratch_status_[i] = status[j];
+    scratch_failures_[i] = failures[j];
+  }
+  if (stored_rows_.failures_only) {
+    for (uint64_t j : rows) index_.push_back(first + j);
+    writer_->write_block(rows_written_, m, scratch_in_.data(), scratch_out_.data(),
+                         scratch_status_.data(), scratch_failures_.data());
+    rows_written_ += m;
+  } else {
+    writer_->write_block(first - first_row_, m, scratch_in_.data(), scratch_out_.data(),
+                         scratch_status_.data(), scratch_failures_.data());
+  }
 }
 
 void ResultsFile::read_rows(uint64_t first, uint64_t n, double* inputs, double* outputs,
                             uint8_t* status, uint32_t* failures) {
-  writer_->read_rows(first, n, inputs, outputs, status, failures);
+  writer_->read_rows(first - first_row_, n, inputs, outputs, status, failures);
 }
 
-void ResultsFile::continue_at(uint64_t first) { writer_->continue_at(first); }
+void ResultsFile::continue_at(uint64_t first) { writer_->continue_at(first - first_row_); }
 
 void ResultsFile::as_stored(uint64_t n, double* inputs, double* outputs) const {
   if (!layout_.store_inputs) std::fill_n(inputs, n * input_columns_, 0.0);
@@ -141,9 +223,16 @@ void ResultsFile::suspend(const Study&, const RunResult&) { writer_->suspend(); 
 
 void ResultsFile::finish(const Study& study, const RunResult& result) {
   try {
+    if (stored_rows_.failures_only) {
+      // Only the failed samples' rows: the datasets shrink to them, /index says which they are.
+      writer_->truncate_rows(rows_written_);
+      writer_->dataset_u64("/index", index_);
+    }
     if (result.adaptive) {
       // study.stop: the run is the samples [0, completed); study.samples was its maximum.
-      if (result.completed < result.max_samples) writer_->truncate_rows(result.completed);
+      if (result.completed < result.max_samples && !stored_rows_.failures_only) {
+        writer_->truncate_rows(result.completed);
+      }
       writer_->root_uint64_attribute("samples", result.completed);
       writer_->root_uint64_attribute("max_samples", result.max_samples);
       writer_->root_uint64_attribute("stop_met", result.stop_met ? 1 : 0);
@@ -265,8 +354,14 @@ RunResult run_study_to_file(const Study& study, const RunOptions& options, const
 
 RunResult run_study_to_file(const Study& study, const RunOptions& options, const std::string& path,
                             const H5RowLayout& layout, double checkpoint_s) {
+  return run_study_to_file(study, options, path, layout, StoredRows{}, checkpoint_s);
+}
+
+RunResult run_study_to_file(const Study& study, const RunOptions& options, const std::string& path,
+                            const H5RowLayout& layout, const StoredRows& rows, double checkpoint_s) {
   if (path.empty()) return run_study(study, options);
   ResultsFile file(path, layout, checkpoint_s);
+  file.set_stored_rows(rows);
   return run_study(study, options, &file);
 }
 

@@ -185,6 +185,11 @@ RunColumns read_run_columns(const std::string& path) {
     throw InputError(path + ": format_version \"" + version + "\"; analyze-run reads " +
                      kAnalyzedResultsFormatVersion + " (run the study again with this h2vtol)");
   }
+  if (c.run.failures_only || c.run.first_row != 0 || c.run.end_row != c.run.samples) {
+    throw InputError(path + (c.run.failures_only ? ": holds only the failed samples (run --failures-only)"
+                                                 : ": a shard (run --range)") +
+                     "; analyze-run needs every sample's row (join shards with h2vtol merge)");
+  }
   uint64_t complete = 0;
   if (!uint64_attribute(file.id(), "complete", &complete) || complete != 1) {
     throw InputError(path + ": an unfinished run (complete = 0); finish it first (h2vtol run "

@@ -23,6 +23,10 @@ struct RunOptions {
   int threads = 0;            // 0: all cores
   uint64_t chunk = 4096;      // samples per block (nested: designs per block = chunk / inner)
   ProgressStyle progress = ProgressStyle::none;  // progress on stderr (exec/progress.hpp)
+  // run --range START:END: only the samples [range_first, range_end) of the study's N are
+  // evaluated (a shard, which h2vtol merge joins); range_end 0: [0, N). Not with study.stop.
+  uint64_t range_first = 0;
+  uint64_t range_end = 0;
   // Set (from a signal handler: SIGINT, SIGTERM) to stop the run: no block is started any more,
   // those in flight are finished and the sink is suspended (RunSink::suspend) instead of finished.
   const std::atomic<bool>* stop = nullptr;
@@ -72,8 +76,13 @@ struct RunResult {
   std::vector<OutputStatistics> outputs;
   double seconds = 0.0;
   // Rows [0, completed) are done: `samples` unless the run was stopped (`interrupted`). A resumed
-  // run re-reduced rows [0, resumed_from) from its file and evaluated the rest.
+  // run re-reduced rows [0, resumed_from) from its file and evaluated the rest. A shard (run
+  // --range) is the rows [first_row, end_row) of the N `samples`: completed is then the end of
+  // its rows done (end_row when whole), and every statistic is of its rows only.
   uint64_t completed = 0;
+  uint64_t first_row = 0;
+  uint64_t end_row = 0;
+  bool shard() const { return first_row != 0 || end_row != samples; }
   bool interrupted = false;
   uint64_t resumed_from = 0;
   // study.stop: the run stopped at `completed` < samples because its target was met
@@ -92,6 +101,7 @@ struct RunResult {
 struct RunLayout {
   uint64_t samples = 0;
   uint64_t chunk = 0;  // RunOptions::chunk (a resumed run must use the same: its blocks follow)
+  uint64_t first_row = 0, end_row = 0;  // the rows of the run (a shard: RunOptions::range_*)
   std::vector<int> input_fields;
   std::vector<OutputColumn> outputs;
 };
@@ -101,7 +111,8 @@ struct RunLayout {
 // the last with the run's statistics, or suspend() when the run was stopped after `completed`
 // rows. A sink that throws stops the run.
 // A sink continuing an interrupted run (h2vtol run --resume) already holds rows: begin() returns
-// how many (0 for a new file), read_rows() gives them back for the run to re-reduce its
+// the sample index after the last one held (first_row for a new file; all rows held: a merge
+// re-reduces them), read_rows() gives them back for the run to re-reduce its
 // statistics, and continue_at() says where the run's blocks start again (a block boundary at or
 // before the rows held).
 class RunSink {

@@ -36,6 +36,11 @@ struct PartialRun {
   bool compressed = false;
   bool inputs_stored = true;     // /inputs attribute stored (absent: 1)
   bool outputs_float32 = false;  // /outputs attribute float32 (absent: 0)
+  // Format 1.5: a shard (run --range) holds the rows [first_row, end_row) of the `samples`;
+  // run --outputs, --failures-only (root attributes output_columns, failures_only).
+  uint64_t first_row = 0, end_row = 0;  // absent: 0, samples
+  std::string output_columns;           // "" : every output column
+  bool failures_only = false;
 };
 
 class H5ResultWriter {
@@ -73,6 +78,10 @@ class H5ResultWriter {
   // Besides each full HDF5 chunk, a checkpoint of the rows staged so far once `seconds` have
   // passed since the last one (0: after every block). Default 10 s.
   void set_checkpoint_interval(double seconds);
+  // Every column's chunks allocated only as written (as --compress does), before the first rows:
+  // a file whose datasets are shrunk at the end (run --failures-only) then takes only the bytes
+  // of the rows it keeps.
+  void allocate_as_written();
 
   // Rows [first, first + n): inputs[k * n + j], outputs[k * n + j] (column-major blocks).
   // Blocks must come in row order; rows are staged and written an HDF5 chunk at a time, each
@@ -123,7 +132,9 @@ struct StoredRun {
   std::string h2vtol_version;
   std::string study_toml;
   std::string study_kind;
-  uint64_t samples = 0;      // rows
+  uint64_t samples = 0;      // the run's samples (its rows, unless a shard or --failures-only)
+  uint64_t first_row = 0, end_row = 0;  // a shard (run --range): its rows; else 0, samples
+  bool failures_only = false;           // run --failures-only: rows are the samples of /index
   uint64_t max_samples = 0;  // an adaptive run's maximum (the N its sampler was built for); else samples
   uint64_t seed = 0;
   bool inputs_stored = true;
@@ -136,6 +147,38 @@ StoredRun read_stored_run(const std::string& path);
 // it cannot be read).
 std::vector<double> read_f64_rows(const std::string& path, const std::string& dataset,
                                   uint64_t first, uint64_t n);
+
+// A results file open for reading (h2vtol merge, h2vtol export): root attributes and row
+// ranges of its datasets. Throws InputError naming the file when it cannot open or read it.
+class H5Reader {
+ public:
+  explicit H5Reader(const std::string& path);
+  ~H5Reader();
+  H5Reader(const H5Reader&) = delete;
+  H5Reader& operator=(const H5Reader&) = delete;
+
+  const std::string& path() const { return path_; }
+  // A root attribute (or of the group / dataset `object`), or false when missing.
+  bool string_attribute(const std::string& name, std::string* value, const std::string& object = "/") const;
+  bool uint64_attribute(const std::string& name, uint64_t* value, const std::string& object = "/") const;
+  // A string-array attribute (the names of /status codes, /failure_modes bits), or empty.
+  std::vector<std::string> string_array_attribute(const std::string& object, const std::string& name) const;
+  bool exists(const std::string& path) const;
+  // The names of a group's members (in name order).
+  std::vector<std::string> members(const std::string& group) const;
+  uint64_t rows(const std::string& dataset) const;  // a 1-D dataset's length
+  bool filtered(const std::string& dataset) const;  // stored with filters (run --compress)
+  // Rows [first, first + n) of a 1-D dataset, converted to the memory type.
+  void read(const std::string& dataset, uint64_t first, uint64_t n, double* out) const;
+  void read(const std::string& dataset, uint64_t first, uint64_t n, uint8_t* out) const;
+  void read(const std::string& dataset, uint64_t first, uint64_t n, uint32_t* out) const;
+  void read(const std::string& dataset, uint64_t first, uint64_t n, uint64_t* out) const;
+
+ private:
+  void read_raw(const std::string& dataset, uint64_t first, uint64_t n, int64_t mem_type, void* out) const;
+  std::string path_;
+  int64_t file_ = -1;  // hid_t
+};
 
 // A small HDF5 file written whole (h2vtol optimize, h2vtol simulate): created as
 // "<path>.partial", renamed onto <path> by commit(); destroyed before that, it removes the

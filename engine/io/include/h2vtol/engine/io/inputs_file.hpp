@@ -26,10 +26,16 @@ class StoredInputs {
   const std::string& path() const { return path_; }
   const StoredRun& run() const { return run_; }
   const Study& study() const { return *study_; }
-  uint64_t samples() const { return run_.samples; }
+  // The file's rows (a shard, run --range: end_row - first_row; --failures-only: /index's).
+  uint64_t samples() const { return rows_; }
+  // The sample index of row `row` (first_row + row; --failures-only: /index[row]).
+  uint64_t sample_of(uint64_t row) const {
+    return index_.empty() ? run_.first_row + row : index_[row];
+  }
   // The input columns in the order a run stores them (the kernel's input fields).
   const std::vector<H5Column>& columns() const { return columns_; }
-  // values[k * n + j]: column k of row first + j (a choice field: its index).
+  // values[k * n + j]: column k of row first + j (sample sample_of(first + j); a choice field:
+  // its index).
   void draw(uint64_t first, uint64_t n, double* values) const;
 
  private:
@@ -38,6 +44,8 @@ class StoredInputs {
   std::unique_ptr<Study> study_;  // the sampler refers to it
   std::unique_ptr<StudySampler> sampler_;
   std::vector<H5Column> columns_;
+  uint64_t rows_ = 0;
+  std::vector<uint64_t> index_;  // --failures-only: /index
 };
 
 // Parses --range "START:END" (END exclusive; either may be empty: 0, samples) against a file of

@@ -13,8 +13,17 @@ namespace h2vtol {
 
 // The results file's format_version (results/README.md): 1.1 added the root attributes chunk
 // and complete and /progress; 1.3 the row layouts of run --no-inputs and --float32 and constant
-// columns stored as a fill value; 1.4 /outputs/limit_state and /outputs/margin_<criterion>.
-inline constexpr const char* kResultsFormatVersion = "1.4";
+// columns stored as a fill value; 1.4 /outputs/limit_state and /outputs/margin_<criterion>; 1.5
+// shards (run --range: root attributes first_row, end_row), run --outputs (output_columns) and
+// --failures-only (failures_only, /index).
+inline constexpr const char* kResultsFormatVersion = "1.5";
+
+// Which rows and output columns a results file stores (run --outputs, --failures-only); the
+// summary is always of every output over every sample (computed before the rows are stored).
+struct StoredRows {
+  std::vector<std::string> outputs;  // the /outputs columns kept (empty: all)
+  bool failures_only = false;        // only the samples whose status is not success, and /index
+};
 
 // Seconds between two checkpoints of a results file at most (run --checkpoint).
 constexpr double kDefaultCheckpointSeconds = 10.0;
@@ -34,6 +43,8 @@ class ResultsFile final : public RunSink {
   ~ResultsFile() override;
 
   const PartialRun& partial() const { return writer_->partial(); }
+  // run --outputs, --failures-only: before the run (begin() checks the output names).
+  void set_stored_rows(const StoredRows& rows) { stored_rows_ = rows; }
 
   uint64_t begin(const Study& study, const RunLayout& layout, const RunResult& result) override;
   void block(uint64_t first, uint64_t n, const double* inputs, const double* outputs,
@@ -52,6 +63,15 @@ class ResultsFile final : public RunSink {
   H5RowLayout layout_;
   double checkpoint_s_;
   size_t input_columns_ = 0, output_columns_ = 0;  // of a row (begin)
+  uint64_t first_row_ = 0;                          // a shard's first sample (run --range)
+  StoredRows stored_rows_;
+  std::vector<size_t> kept_outputs_;   // --outputs: the indices of the kept output columns
+  std::vector<uint64_t> index_;        // --failures-only: the samples of the rows stored
+  uint64_t rows_written_ = 0;          // --failures-only: rows stored so far
+  // Scratch of a block's kept columns / failed rows (block()).
+  std::vector<double> scratch_in_, scratch_out_;
+  std::vector<uint8_t> scratch_status_;
+  std::vector<uint32_t> scratch_failures_;
   std::vector<std::string> status_names_, bit_names_;
   std::unique_ptr<H5ResultWriter> writer_;
 };
@@ -67,6 +87,9 @@ RunResult run_study_to_file(const Study& study, const RunOptions& options,
 RunResult run_study_to_file(const Study& study, const RunOptions& options,
                             const std::string& path, const H5RowLayout& layout,
                             double checkpoint_s = kDefaultCheckpointSeconds);
+RunResult run_study_to_file(const Study& study, const RunOptions& options,
+                            const std::string& path, const H5RowLayout& layout,
+                            const StoredRows& rows, double checkpoint_s);
 
 // Before a new run onto `path`: its temporary holds an interrupted run (resumable) -> InputError
 // naming it and `h2vtol run --resume`, unless `force` (it is then started again). A temporary
