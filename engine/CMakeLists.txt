@@ -60,3 +60,5 @@ target_link_libraries(h2vtol_engine INTERFACE h2vtol::report)
 add_executable(h2vtol cli/main.cpp cli/cli_common.cpp cli/optimize_command.cpp cli/analyze_run_command.cpp
                cli/rare_event_command.cpp cli/eval_command.cpp)
 target_link_libraries(h2vtol PRIVATE h2vtol::engine CLI11::CLI11 h2vtol_warnings)
+
+add_subdirectory(python)

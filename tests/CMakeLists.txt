@@ -178,5 +178,40 @@ add_test(NAME install_find_package_consumer
           "-DGENERATOR=${CMAKE_GENERATOR}"
           -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
           -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+          -DPYTHON=$<$<TARGET_EXISTS:h2vtol_python>:${Python3_EXECUTABLE}>
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(install_find_package_consumer PROPERTIES TIMEOUT 600)
+
+# --- Python module (engine/python, issue 15 item 4) ---------------------------------------
+# Debian's interpreter the module was built for (Python3_EXECUTABLE, /usr/bin/python3), the
+# module from the build tree. Tests named python_*: .ci/sanitizers leaves them out of the ASan job.
+if(TARGET h2vtol_python)
+  set(H2VTOL_PYTHONPATH PYTHONPATH=$<TARGET_FILE_DIR:h2vtol_python>)
+  # h2vtol.evaluate on the /inputs of a finished run equals its rows bit for bit (the run's exit
+  # code is not checked: 4 transition samples cannot demonstrate its [expect]; the script fails
+  # on a missing file).
+  foreach(case "reliability;baseline.toml;500;study.seed=20261215"
+               "design_space;design_space.toml;200;study.seed=20261215"
+               "transition;transition.toml;4;transition.step_s=0.01")
+    list(GET case 0 kind)
+    list(GET case 1 study)
+    list(GET case 2 samples)
+    list(GET case 3 set)
+    add_test(NAME python_evaluate_reproduces_a_run_${kind}
+      COMMAND sh -c "rm -f \"$1\"; \"$0\" run \"$2\" --samples $6 --set $7 --out \"$1\" > /dev/null 2>&1; \"$3\" \"$4\" \"$0\" \"$2\" \"$1\" \"$5\" --set $7"
+              $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/python_${kind}.h5
+              ${PROJECT_SOURCE_DIR}/studies/${study} ${Python3_EXECUTABLE}
+              ${CMAKE_CURRENT_SOURCE_DIR}/python/check_evaluate.py ${CMAKE_CURRENT_BINARY_DIR} ${samples} ${set})
+    set_tests_properties(python_evaluate_reproduces_a_run_${kind} PROPERTIES ENVIRONMENT "${H2VTOL_PYTHONPATH}")
+  endforeach()
+  # size / analyze equal the tool's --json; InputError is a ValueError with the tool's message.
+  add_test(NAME python_module_api_and_errors
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_module.py
+            $<TARGET_FILE:h2vtol> ${PROJECT_SOURCE_DIR}/studies)
+  # README's OpenTURNS example, run as it is printed there, and checked.
+  add_test(NAME python_openturns_example
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_openturns_example.py
+            ${PROJECT_SOURCE_DIR}/engine/python/examples/openturns_baseline.py ${PROJECT_SOURCE_DIR}/studies/baseline.toml)
+  set_tests_properties(python_module_api_and_errors python_openturns_example PROPERTIES
+                       ENVIRONMENT "${H2VTOL_PYTHONPATH}")
+endif()

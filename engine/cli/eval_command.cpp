@@ -61,13 +61,6 @@ int run_eval_command(const EvalCommand& c) {
   std::vector<Override> overrides;
   for (const std::string& s : c.sets) overrides.push_back(parse_override(s));
   const Study study = load_study(c.study_path, overrides);
-  const StudyKind kind = study.run.kind;
-  if (kind != StudyKind::reliability && kind != StudyKind::design_space &&
-      kind != StudyKind::transition && kind != StudyKind::nested) {
-    throw InputError(c.study_path + ": study.kind = \"" + study_kind_name(kind) +
-                     "\": eval evaluates the points of a reliability, design_space, transition or "
-                     "nested study (a sensitivity study: of its [sensitivity] base kind)");
-  }
   const std::unique_ptr<SampleKernel> kernel = eval_kernel(study);  // sized once, used twice
   const std::vector<std::string> fields = point_fields(study, *kernel);
   if (c.fields) {

@@ -66,3 +66,12 @@ if(NOT consumer)
   message(FATAL_ERROR "install_find_package_consumer: no h2vtol_consumer in ${build}")
 endif()
 run(run ${consumer})
+
+# (e) With -DPYTHON=<interpreter> (the build has the Python module): the installed module, not
+# the build tree's, imports from <prefix>/lib/python3/dist-packages and sizes the seed example.
+if(PYTHON)
+  set(site ${prefix}/lib/python3/dist-packages)
+  run(python ${CMAKE_COMMAND} -E env PYTHONPATH=${site} ${PYTHON} -c
+      "import h2vtol, os, sys; assert os.path.realpath(h2vtol.__file__).startswith(os.path.realpath(sys.argv[1])), h2vtol.__file__; print(h2vtol.__file__, h2vtol.size(sys.argv[2])['status'])"
+      ${site} ${CONSUMER_SOURCE_DIR}/../../studies/seed_example.toml)
+endif()

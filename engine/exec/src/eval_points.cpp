@@ -12,6 +12,13 @@
 namespace h2vtol {
 
 std::unique_ptr<SampleKernel> eval_kernel(const Study& study) {
+  const StudyKind kind = study.run.kind;
+  if (kind != StudyKind::reliability && kind != StudyKind::design_space &&
+      kind != StudyKind::transition && kind != StudyKind::nested) {
+    throw InputError(study.source_path + ": study.kind = \"" + study_kind_name(kind) +
+                     "\": eval evaluates the points of a reliability, design_space, transition or "
+                     "nested study (a sensitivity study: of its [sensitivity] base kind)");
+  }
   return make_kernel(study, static_cast<uint64_t>(study.run.samples), static_cast<uint64_t>(study.run.seed));
 }
 

@@ -40,7 +40,8 @@ struct EvalResult {
 };
 
 // The kernel eval runs: the one a run of study.samples from study.seed builds (its sampler is
-// not used: the points are given). Throws InputError for a study that cannot run (as run).
+// not used: the points are given). Throws InputError for a study that cannot run (as run) and
+// for a kind other than reliability, design_space, transition and nested.
 std::unique_ptr<SampleKernel> eval_kernel(const Study& study);
 // The sampled-field paths its points must give (the kernel's input_fields(), in order).
 std::vector<std::string> point_fields(const Study& study, const SampleKernel& kernel);
