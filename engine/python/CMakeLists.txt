@@ -35,6 +35,11 @@ pybind11_add_module(h2vtol_python MODULE h2vtol_module.cpp)
 set_target_properties(h2vtol_python PROPERTIES OUTPUT_NAME h2vtol
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(h2vtol_python PRIVATE h2vtol::engine h2vtol_warnings)
+# The module exports PyInit_h2vtol alone: the engine's functions inside it are then not
+# interposable, so the link-time optimiser inlines across them as in the h2vtol tool (with every
+# symbol exported, evaluate ran 2.5 times slower than `h2vtol eval` on the same points).
+target_link_options(h2vtol_python PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/h2vtol_module.map)
+set_target_properties(h2vtol_python PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/h2vtol_module.map)
 
 # Installed as <prefix>/lib/python3/dist-packages/h2vtol.<abi>.so, where Debian's python3 looks for
 # a /usr or /usr/local prefix (another prefix: PYTHONPATH=<prefix>/lib/python3/dist-packages).

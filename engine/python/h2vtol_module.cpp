@@ -148,13 +148,22 @@ h2vtol::PointColumns columns_of(const py::object& inputs, const std::vector<std:
   return p;
 }
 
+// Column `offset / n` of v as a 1-D array without a copy: the arrays are views of v, moved to the
+// heap and freed with the last of them (a copy of the columns and its page faults took as long as
+// the evaluation itself for 200 000 points).
 template <typename T>
-py::array_t<T> array_of(const std::vector<T>& v, size_t offset, size_t n) {
-  py::array_t<T> a(static_cast<py::ssize_t>(n));
-  std::copy(v.begin() + static_cast<std::ptrdiff_t>(offset),
-            v.begin() + static_cast<std::ptrdiff_t>(offset + n), a.mutable_data());
-  return a;
-}
+struct Columns {
+  std::shared_ptr<std::vector<T>> values;
+  py::capsule owner;
+  explicit Columns(std::vector<T>&& v)
+      : values(std::make_shared<std::vector<T>>(std::move(v))),
+        owner(new std::shared_ptr<std::vector<T>>(values),
+              [](void* p) { delete static_cast<std::shared_ptr<std::vector<T>>*>(p); }) {}
+  py::array_t<T> column(size_t offset, size_t n) const {
+    return py::array_t<T>({static_cast<py::ssize_t>(n)}, {static_cast<py::ssize_t>(sizeof(T))},
+                          values->data() + offset, owner);
+  }
+};
 
 // The study (at a fixed address: a kernel may refer to it), its kernel and their input columns.
 struct Kernel {
@@ -191,9 +200,10 @@ py::dict evaluate_with(const Kernel& k, const py::object& inputs, int64_t first_
   }
   py::dict out;
   const size_t n = static_cast<size_t>(r.points);
-  for (size_t o = 0; o < r.outputs.size(); ++o) out[py::str(r.outputs[o].name)] = array_of(r.outputs_values, o * n, n);
-  out["status"] = array_of(r.status, 0, n);
-  out["failure_modes"] = array_of(r.failures, 0, n);
+  const Columns<double> outputs(std::move(r.outputs_values));
+  for (size_t o = 0; o < r.outputs.size(); ++o) out[py::str(r.outputs[o].name)] = outputs.column(o * n, n);
+  out["status"] = Columns<uint8_t>(std::move(r.status)).column(0, n);
+  out["failure_modes"] = Columns<uint32_t>(std::move(r.failures)).column(0, n);
   return out;
 }
 
