@@ -72,6 +72,6 @@ run(run ${consumer})
 if(PYTHON)
   set(site ${prefix}/lib/python3/dist-packages)
   run(python ${CMAKE_COMMAND} -E env PYTHONPATH=${site} ${PYTHON} -c
-      "import h2vtol, os, sys; assert os.path.realpath(h2vtol.__file__).startswith(os.path.realpath(sys.argv[1])), h2vtol.__file__; print(h2vtol.__file__, h2vtol.size(sys.argv[2])['status'])"
+      "import h2vtol, os, sys\nassert os.path.realpath(h2vtol.__file__).startswith(os.path.realpath(sys.argv[1])), h2vtol.__file__\nprint(h2vtol.__file__, h2vtol.size(sys.argv[2])['status'])"
       ${site} ${CONSUMER_SOURCE_DIR}/../../studies/seed_example.toml)
 endif()
