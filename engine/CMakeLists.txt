@@ -4,7 +4,7 @@
 #   -> study (study files, the field table, [optimize], output names)
 #   -> evaluation (sized designs, criteria, per-kind sample kernels, the 6-DOF analyses, audit)
 #   -> exec (the sample loop, run, optimize)
-#   -> io (HDF5 files, JSON writer) -> report (text and JSON reports) -> cli (the h2vtol tool).
+#   -> io (HDF5 files, JSON writer) -> report (text, JSON and HTML reports) -> cli (the h2vtol tool).
 # h2vtol::engine is all of them.
 
 # h2vtol_engine_layer(name sources...): one layer's library, h2vtol::<name>.
@@ -42,14 +42,16 @@ target_link_libraries(h2vtol_exec PUBLIC h2vtol::evaluation PRIVATE ${H2VTOL_NLO
 
 h2vtol_engine_layer(io io/src/output_path.cpp io/src/h5file.cpp io/src/json.cpp io/src/results_file.cpp
                     io/src/optimize_file.cpp io/src/history_file.cpp io/src/sensitivity_file.cpp io/src/inputs_file.cpp
-                    io/src/run_analysis_file.cpp io/src/rare_event_file.cpp io/src/points_file.cpp)
+                    io/src/run_analysis_file.cpp io/src/rare_event_file.cpp io/src/points_file.cpp
+                    io/src/h5_reader.cpp io/src/file_kind.cpp)
 target_link_libraries(h2vtol_io PUBLIC h2vtol::exec PRIVATE HDF5::HDF5)
 
 h2vtol_engine_layer(report report/src/format.cpp report/src/sizing_report.cpp
                     report/src/flight_report.cpp report/src/run_report.cpp
                     report/src/optimize_report.cpp report/src/audit_report.cpp
                     report/src/analysis_report.cpp report/src/sensitivity_report.cpp report/src/run_analysis.cpp
-                    report/src/rare_event_report.cpp)
+                    report/src/rare_event_report.cpp report/src/svg_plot.cpp report/src/html_report.cpp
+                    report/src/file_report.cpp report/src/file_report_run.cpp)
 target_link_libraries(h2vtol_report PUBLIC h2vtol::io)
 
 add_library(h2vtol_engine INTERFACE)
@@ -58,5 +60,5 @@ set_target_properties(h2vtol_engine PROPERTIES EXPORT_NAME engine)
 target_link_libraries(h2vtol_engine INTERFACE h2vtol::report)
 
 add_executable(h2vtol cli/main.cpp cli/cli_common.cpp cli/optimize_command.cpp cli/analyze_run_command.cpp
-               cli/rare_event_command.cpp cli/eval_command.cpp)
+               cli/rare_event_command.cpp cli/eval_command.cpp cli/report_command.cpp)
 target_link_libraries(h2vtol PRIVATE h2vtol::engine CLI11::CLI11 h2vtol_warnings)

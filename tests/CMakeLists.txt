@@ -37,7 +37,7 @@ h2vtol_test_suite(models test_atmosphere_rotor test_wing_fuel_cell test_mission_
 h2vtol_test_suite(engine test_study test_defaults test_audit test_statistics test_distributions test_inverse_cdf
                   test_run test_reliability_batch test_design_space_batch test_sampler test_counter_rng test_flight test_optimize
                   test_criteria test_readme_numbers test_sensitivity test_rare_event test_sensitivity_run
-                  test_rare_event_run test_progress)
+                  test_rare_event_run test_progress test_svg_plot)
 h2vtol_test_suite(cli test_cli test_cli_flight test_cli_optimize test_cli_faults test_cli_analyze
                   test_cli_rare_event)
 
@@ -126,6 +126,16 @@ add_test(NAME optimize_hdf5_readback_h5py_h5dump
   COMMAND sh -c "rm -f \"$1\"; \"$0\" optimize \"$2\" --quiet --samples 1000 --max-evaluations 60 --check-samples 5000 --out \"$1\" > /dev/null; rc=$?; [ $rc -eq 0 ] || [ $rc -eq 3 ] && /usr/bin/python3 \"$3\" \"$1\""
           $<TARGET_FILE:h2vtol> ${CMAKE_CURRENT_BINARY_DIR}/optimize_readback.h5
           ${PROJECT_SOURCE_DIR}/studies/robust_design.toml ${CMAKE_CURRENT_SOURCE_DIR}/cli/read_optimize.py)
+
+# Issue 15: `h2vtol report` on every file kind (run of each study kind and sampler, --no-inputs
+# --float32, optimize, simulate, sensitivity, the rare-event estimators, analyze-run, inputs),
+# each page well-formed XML and rendered by headless Chromium (Debian package chromium, which
+# .ci/setup installs) without a console message; a truncated, foreign, text, .partial, unfinished
+# or unknown-version file refused with exit 2 naming it.
+add_test(NAME report_pages_render
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/report_pages.py $<TARGET_FILE:h2vtol>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(report_pages_render PROPERTIES TIMEOUT 900)
 
 # Issue 11: the bad-input corpus (exit code and message of each case; no crash, hang or NaN),
 # its generated range cases kept current with the field table, and every field at both ends of

@@ -1,5 +1,5 @@
-// h2vtol command line: size, analyze, run, bench, inputs, analyze-run, eval, optimize, trim, stability,
-// simulate, fields, audit.
+// h2vtol command line: size, analyze, run, bench, inputs, analyze-run, eval, report, optimize, trim,
+// stability, simulate, fields, audit.
 #include <CLI/CLI.hpp>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -41,6 +41,7 @@
 #include "optimize_command.hpp"
 #include "cli_common.hpp"
 #include "rare_event_command.hpp"
+#include "report_command.hpp"
 
 namespace {
 
@@ -576,6 +577,8 @@ int main(int argc, char** argv) {
   h2vtol::cli::add_analyze_run_command(app, analyze_run);
   h2vtol::cli::EvalCommand eval;
   h2vtol::cli::add_eval_command(app, eval);
+  h2vtol::cli::ReportCommand report;
+  h2vtol::cli::add_report_command(app, report);
 
   h2vtol::cli::OptimizeCommand optimize;
   h2vtol::cli::add_optimize_command(app, optimize);
@@ -656,6 +659,7 @@ int main(int argc, char** argv) {
     if (*inputs) return run_inputs(inputs_file, inputs_range, inputs_out, inputs_csv, inputs_force);
     if (*analyze_run.app) return h2vtol::cli::run_analyze_run_command(analyze_run);
     if (*eval.app) return h2vtol::cli::run_eval_command(eval);
+    if (*report.app) return h2vtol::cli::run_report_command(report);
     if (*optimize.app) return h2vtol::cli::run_optimize_command(optimize);
     if (*trim) return run_trim(study_path, sets, json);
     if (*stability) return run_stability(study_path, sets, json);

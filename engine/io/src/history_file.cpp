@@ -21,8 +21,8 @@ void TransitionHistory::record(const TransitionSample& s) {
 void write_transition_history(const std::string& path, const FlightDesign& d,
                               const TransitionResult& r, const TransitionHistory& h) {
   H5FileWriter f(path);  // FILE.partial, renamed by commit(), removed on an error
-  f.attr("/", "format", std::string("h2vtol-transition"));
-  f.attr("/", "format_version", std::string("1"));
+  f.attr("/", "format", std::string(kTransitionHistoryFormat));
+  f.attr("/", "format_version", std::string(kTransitionHistoryFormatVersion));
   f.attr("/", "study_name", d.sized.study.name);
   f.attr("/", "status", std::string(transition_status_name(r.status)));
   f.attr("/", "mass_kg", d.model.body.mass_kg);

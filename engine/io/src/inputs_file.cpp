@@ -128,8 +128,8 @@ void write_inputs_file(const StoredInputs& inputs, uint64_t first, uint64_t end,
   std::vector<double> values(d * n);
   inputs.draw(first, n, values.data());
   H5FileWriter w(out);
-  w.attr("/", "format", "h2vtol-inputs");
-  w.attr("/", "format_version", "1");
+  w.attr("/", "format", kInputsFormat);
+  w.attr("/", "format_version", kInputsFormatVersion);
   w.attr("/", "h2vtol_version", H2VTOL_VERSION);
   w.attr("/", "source", inputs.path());
   w.attr("/", "study_name", inputs.study().name);

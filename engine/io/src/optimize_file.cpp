@@ -75,7 +75,7 @@ void write_optimize_h5(const std::string& path, const Study& study, const Optimi
   const OptimizeSpec& spec = study.optimize;
   H5FileWriter h5(path);  // FILE.partial, renamed by commit(), removed on an error
   h5.attr("/", "h2vtol_version", std::string(H2VTOL_VERSION));
-  h5.attr("/", "format_version", std::string("1.0"));
+  h5.attr("/", "format_version", std::string(kOptimizeFormatVersion));
   h5.attr("/", "command", std::string("optimize"));
   h5.attr("/", "study_toml", study_to_toml(study));
   h5.attr("/", "best_study_toml", study_to_toml(r.best_study));

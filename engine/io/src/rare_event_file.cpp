@@ -23,7 +23,7 @@ std::vector<double> finite(std::vector<double> v) {
 
 void write_rare_event_file(const Study& study, const RareEventRunResult& r, const std::string& out) {
   H5FileWriter w(out);
-  w.attr("/", "format", std::string("h2vtol-rare-event"));
+  w.attr("/", "format", std::string(kRareEventFormat));
   w.attr("/", "format_version", std::string(kRareEventFormatVersion));
   w.attr("/", "command", std::string("run"));
   w.attr("/", "h2vtol_version", std::string(H2VTOL_VERSION));

@@ -1,7 +1,5 @@
 #include "h2vtol/engine/io/run_analysis_file.hpp"
 
-#include <hdf5.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "h2vtol/engine/io/h5_reader.hpp"
 #include "h2vtol/engine/io/inputs_file.hpp"
 #include "h2vtol/models/error.hpp"
 
@@ -19,134 +18,15 @@ bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-// An open HDF5 file, read only; closed on every path out.
-class ReadOnlyFile {
- public:
-  explicit ReadOnlyFile(const std::string& path) : path_(path) {
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    id_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (id_ < 0) throw InputError(path + ": cannot open it (a truncated or damaged HDF5 file?)");
+// A 1-D dataset of `n` values read as float64 (HDF5 converts a float32 column); its "units"
+// attribute into *unit.
+void read_column(const H5Reader& file, const std::string& path, uint64_t n, double* data,
+                 std::string* unit = nullptr) {
+  if (file.rows(path) != n || file.shape(path).size() != 1) {
+    file.unreadable("/" + path + " (not " + std::to_string(n) + " rows)");
   }
-  ~ReadOnlyFile() { H5Fclose(id_); }
-  ReadOnlyFile(const ReadOnlyFile&) = delete;
-  ReadOnlyFile& operator=(const ReadOnlyFile&) = delete;
-  hid_t id() const { return id_; }
-  bool exists(const std::string& link) const {
-    // Each level of a path must exist before the next is asked about (HDF5's rule).
-    size_t at = 0;
-    while (true) {
-      at = link.find('/', at + 1);
-      const std::string part = link.substr(0, at);
-      if (H5Lexists(id_, part.c_str(), H5P_DEFAULT) <= 0) return false;
-      if (at == std::string::npos) return true;
-    }
-  }
-  [[noreturn]] void unreadable(const std::string& what) const {
-    throw InputError(path_ + ": cannot read " + what + " (a truncated or damaged file?)");
-  }
-
- private:
-  std::string path_;
-  hid_t id_ = -1;
-};
-
-// A variable-length string attribute of `object` (or "" when missing or not a string).
-std::string string_attribute(hid_t object, const char* name) {
-  if (H5Aexists(object, name) <= 0) return "";
-  const hid_t attr = H5Aopen(object, name, H5P_DEFAULT);
-  if (attr < 0) return "";
-  std::string value;
-  const hid_t ftype = H5Aget_type(attr);
-  if (H5Tget_class(ftype) == H5T_STRING && H5Tis_variable_str(ftype) > 0) {
-    const hid_t type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(type, H5T_VARIABLE);
-    H5Tset_cset(type, H5Tget_cset(ftype));  // HDF5 converts no string between character sets
-    char* text = nullptr;
-    if (H5Aread(attr, type, &text) >= 0 && text != nullptr) value = text;
-    if (text) H5free_memory(text);
-    H5Tclose(type);
-  }
-  H5Tclose(ftype);
-  H5Aclose(attr);
-  return value;
-}
-
-// A variable-length string array attribute of `object` (empty when missing).
-std::vector<std::string> string_array_attribute(hid_t object, const char* name) {
-  std::vector<std::string> values;
-  if (H5Aexists(object, name) <= 0) return values;
-  const hid_t attr = H5Aopen(object, name, H5P_DEFAULT);
-  if (attr < 0) return values;
-  const hid_t ftype = H5Aget_type(attr);
-  const hid_t space = H5Aget_space(attr);
-  const hssize_t n = H5Sget_simple_extent_npoints(space);
-  if (H5Tget_class(ftype) == H5T_STRING && H5Tis_variable_str(ftype) > 0 && n > 0) {
-    const hid_t type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(type, H5T_VARIABLE);
-    H5Tset_cset(type, H5Tget_cset(ftype));  // HDF5 converts no string between character sets
-    std::vector<char*> texts(static_cast<size_t>(n), nullptr);
-    if (H5Aread(attr, type, texts.data()) >= 0) {
-      for (char* t : texts) values.emplace_back(t ? t : "");
-    }
-    for (char* t : texts) {
-      if (t) H5free_memory(t);
-    }
-    H5Tclose(type);
-  }
-  H5Sclose(space);
-  H5Tclose(ftype);
-  H5Aclose(attr);
-  return values;
-}
-
-bool uint64_attribute(hid_t object, const char* name, uint64_t* value) {
-  if (H5Aexists(object, name) <= 0) return false;
-  const hid_t attr = H5Aopen(object, name, H5P_DEFAULT);
-  if (attr < 0) return false;
-  const hid_t space = H5Aget_space(attr);
-  const bool ok = H5Sget_simple_extent_npoints(space) == 1 && H5Aread(attr, H5T_NATIVE_UINT64, value) >= 0;
-  H5Sclose(space);
-  H5Aclose(attr);
-  return ok;
-}
-
-// The names of the links in group `group` (HDF5's name order).
-std::vector<std::string> group_members(const ReadOnlyFile& file, const std::string& group) {
-  std::vector<std::string> names;
-  if (!file.exists(group)) return names;
-  const hid_t g = H5Gopen2(file.id(), group.c_str(), H5P_DEFAULT);
-  if (g < 0) file.unreadable(group);
-  H5G_info_t info{};
-  if (H5Gget_info(g, &info) < 0) {
-    H5Gclose(g);
-    file.unreadable(group);
-  }
-  for (hsize_t k = 0; k < info.nlinks; ++k) {
-    const ssize_t size = H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
-    if (size < 0) continue;
-    std::string name(static_cast<size_t>(size), '\0');
-    H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size() + 1, H5P_DEFAULT);
-    names.push_back(name);
-  }
-  H5Gclose(g);
-  return names;
-}
-
-// A 1-D dataset of `n` values read as `mem_type` into `data`; its "units" attribute into *unit.
-void read_column(const ReadOnlyFile& file, const std::string& path, hid_t mem_type, uint64_t n,
-                 void* data, std::string* unit = nullptr) {
-  if (!file.exists(path)) file.unreadable("/" + path + " (missing)");
-  const hid_t d = H5Dopen2(file.id(), path.c_str(), H5P_DEFAULT);
-  if (d < 0) file.unreadable("/" + path);
-  const hid_t space = H5Dget_space(d);
-  const bool shape_ok = H5Sget_simple_extent_ndims(space) == 1 &&
-                        static_cast<uint64_t>(H5Sget_simple_extent_npoints(space)) == n;
-  const bool ok = shape_ok && H5Dread(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0;
-  if (unit) *unit = string_attribute(d, "units");
-  H5Sclose(space);
-  H5Dclose(d);
-  if (!shape_ok) file.unreadable("/" + path + " (not " + std::to_string(n) + " rows)");
-  if (!ok) file.unreadable("/" + path);
+  file.f64_rows(path, 0, n, data);
+  if (unit) *unit = file.string_attribute(path, "units");
 }
 
 }  // namespace
@@ -158,35 +38,33 @@ RunColumns read_run_columns(const std::string& path) {
   }
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
-  H5dont_atexit();  // before the library's first use, as h5file.cpp's writers do (a failed close)
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  if (!std::filesystem::is_regular_file(path, ec) || H5Fis_hdf5(path.c_str()) <= 0) {
+  if (!std::filesystem::is_regular_file(path, ec)) {
     throw InputError(path + ": not an HDF5 file (a results file of `h2vtol run` is)");
   }
   RunColumns c;
   c.path = path;
   {
-    const ReadOnlyFile file(path);
-    const std::string format = string_attribute(file.id(), "format");
+    const H5Reader file(path);  // InputError: not HDF5, truncated
+    const std::string format = file.string_attribute("/", "format");
     if (!format.empty()) {
       throw InputError(path + ": a file of format " + format +
                        ", not a results file of `h2vtol run`");
     }
-    const std::string command = string_attribute(file.id(), "command");
+    const std::string command = file.string_attribute("/", "command");
     if (!command.empty() && command != "run") {
       throw InputError(path + ": a file of `h2vtol " + command +
                        "`, not a results file of `h2vtol run`");
     }
   }
   c.run = read_stored_run(path);  // InputError naming the file and what is missing
-  const ReadOnlyFile file(path);
-  const std::string version = string_attribute(file.id(), "format_version");
+  const H5Reader file(path);
+  const std::string version = file.string_attribute("/", "format_version");
   if (version != kAnalyzedResultsFormatVersion) {
     throw InputError(path + ": format_version \"" + version + "\"; analyze-run reads " +
                      kAnalyzedResultsFormatVersion + " (run the study again with this h2vtol)");
   }
   uint64_t complete = 0;
-  if (!uint64_attribute(file.id(), "complete", &complete) || complete != 1) {
+  if (!file.uint64_attribute("/", "complete", &complete) || complete != 1) {
     throw InputError(path + ": an unfinished run (complete = 0); finish it first (h2vtol run "
                             "--resume " + path + ")");
   }
@@ -199,17 +77,17 @@ RunColumns read_run_columns(const std::string& path) {
   if (n < 4) {
     throw InputError(path + ": " + std::to_string(n) + " rows; the analysis needs 4 at least");
   }
-  c.study_name = string_attribute(file.id(), "study_name");
+  c.study_name = file.string_attribute("/", "study_name");
   c.inputs_stored = c.run.inputs_stored;
 
   // Inputs: stored, or drawn again exactly as `h2vtol inputs` draws them.
   std::vector<std::string> names, units;
   std::vector<std::vector<double>> columns;
   if (c.inputs_stored) {
-    for (const std::string& name : group_members(file, "inputs")) {
+    for (const std::string& name : file.members("inputs")) {
       std::vector<double> v(n);
       std::string unit;
-      read_column(file, "inputs/" + name, H5T_NATIVE_DOUBLE, n, v.data(), &unit);
+      read_column(file, "inputs/" + name, n, v.data(), &unit);
       names.push_back(name);
       units.push_back(unit);
       columns.push_back(std::move(v));
@@ -237,24 +115,25 @@ RunColumns read_run_columns(const std::string& path) {
     c.inputs.insert(c.inputs.end(), columns[k].begin(), columns[k].end());
   }
 
-  for (const std::string& name : group_members(file, "outputs")) {
+  for (const std::string& name : file.members("outputs")) {
     std::vector<double> v(n);
     std::string unit;
-    read_column(file, "outputs/" + name, H5T_NATIVE_DOUBLE, n, v.data(), &unit);
+    read_column(file, "outputs/" + name, n, v.data(), &unit);
     c.output_names.push_back(name);
     c.output_units.push_back(unit);
     c.outputs.push_back(std::move(v));
   }
   if (c.outputs.empty()) file.unreadable("/outputs (no datasets)");
-  c.status.resize(n);
-  read_column(file, "status", H5T_NATIVE_UINT8, n, c.status.data());
-  c.failure_modes.resize(n);
-  read_column(file, "failure_modes", H5T_NATIVE_UINT32, n, c.failure_modes.data());
-  const hid_t d = H5Dopen2(file.id(), "failure_modes", H5P_DEFAULT);
-  if (d >= 0) {
-    c.failure_bit_names = string_array_attribute(d, "bit_names");
-    H5Dclose(d);
+  for (const char* column : {"status", "failure_modes"}) {
+    if (file.rows(column) != n || file.shape(column).size() != 1) {
+      file.unreadable("/" + std::string(column) + " (not " + std::to_string(n) + " rows)");
+    }
   }
+  c.status.resize(n);
+  file.u8_rows("status", 0, n, c.status.data());
+  c.failure_modes.resize(n);
+  file.u32_rows("failure_modes", 0, n, c.failure_modes.data());
+  c.failure_bit_names = file.string_array_attribute("failure_modes", "bit_names");
   if (c.failure_bit_names.empty() || c.failure_bit_names.size() > 32) {
     file.unreadable("/failure_modes's attribute bit_names");
   }
@@ -293,7 +172,7 @@ std::vector<int32_t> as_i32(const std::vector<int>& v) { return {v.begin(), v.en
 
 void write_run_analysis_file(const RunAnalysis& a, const std::string& out) {
   H5FileWriter w(out);
-  w.attr("/", "format", std::string("h2vtol-run-analysis"));
+  w.attr("/", "format", std::string(kRunAnalysisFormat));
   w.attr("/", "format_version", std::string(kRunAnalysisFormatVersion));
   w.attr("/", "h2vtol_version", std::string(H2VTOL_VERSION));
   w.attr("/", "source", a.source);

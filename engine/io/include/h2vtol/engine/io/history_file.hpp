@@ -10,6 +10,10 @@
 
 namespace h2vtol {
 
+// The root attributes `format` and `format_version` of the time history file.
+inline constexpr const char* kTransitionHistoryFormat = "h2vtol-transition";
+inline constexpr const char* kTransitionHistoryFormatVersion = "1";
+
 struct TransitionHistory : TransitionObserver {
   std::vector<double> t;
   std::array<std::vector<double>, 12> x;

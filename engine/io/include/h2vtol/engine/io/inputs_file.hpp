@@ -15,6 +15,10 @@
 
 namespace h2vtol {
 
+// The root attributes `format` and `format_version` of the file of `h2vtol inputs --out`.
+inline constexpr const char* kInputsFormat = "h2vtol-inputs";
+inline constexpr const char* kInputsFormatVersion = "1";
+
 class StoredInputs {
  public:
   // Reads the run of the results file `path` and builds its sampler. Throws InputError naming

@@ -6,6 +6,8 @@
 // onto the target; the target is only ever a regular file.
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace h2vtol {
 
@@ -51,6 +53,22 @@ void flush_to_disk(const std::string& path);
 // Writes a text file (h2vtol size --as-built) the same way: lock, exclusive temporary, checked
 // write and close, durable rename.
 void write_text_file(const std::string& path, const std::string& text);
+
+// A folder of text files written whole (h2vtol report: index.html and summary.md), with the same
+// guarantees: check_output_folder before any work, then write_text_folder.
+// InputError: `dir` exists and `force` is false; it exists and is not a folder holding only
+// regular files named in `names` (a folder h2vtol wrote: any other is never replaced, --force or
+// not: a file, a link, a folder with other files); its parent folder does not exist. OutputError:
+// the parent is not writable, or the name is too long for it.
+void check_output_folder(const std::string& dir, const std::vector<std::string>& names, bool force);
+// Writes `files` (name, text) as the folder `dir`: under the lock "<dir>.lock", into the folder
+// "<dir>.partial" (a stale one holding only such files is removed first), each file created
+// exclusively, written, flushed to disk and closed, then the folder flushed and renamed onto
+// `dir`. An existing `dir` (a folder of only those names) is swapped with it in one step
+// (renameat2 RENAME_EXCHANGE; where the file system lacks it, moved aside first) and removed.
+// OutputError naming the path and the reason on any failure; the temporary is then removed and
+// `dir` is left as it was.
+void write_text_folder(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files);
 
 // An OutputError for `what` on `path` with errno's reason when errno is set.
 OutputError output_error(const std::string& path, const std::string& what);

@@ -13,6 +13,8 @@ namespace h2vtol {
 
 // The format_version of this layout (apart from the Monte Carlo results file's).
 inline constexpr const char* kRareEventFormatVersion = "1.0";
+// Its root attribute `format`.
+inline constexpr const char* kRareEventFormat = "h2vtol-rare-event";
 
 // Writes `out` through "<out>.partial" renamed when complete, under the output's lock
 // (output_path.hpp). The caller checks `out` first (check_output_path). Throws OutputError when

@@ -19,6 +19,8 @@ namespace h2vtol {
 inline constexpr const char* kAnalyzedResultsFormatVersion = kResultsFormatVersion;
 // The format_version of the analysis file it writes.
 inline constexpr const char* kRunAnalysisFormatVersion = "1.0";
+// Its root attribute `format`.
+inline constexpr const char* kRunAnalysisFormat = "h2vtol-run-analysis";
 
 // A finished results file's rows. Inputs are in the order of their names (sorted), whichever way
 // they were obtained, so a file and its --no-inputs twin give the same columns in the same order.
