@@ -1,5 +1,5 @@
-// h2vtol command line: size, analyze, run, bench, inputs, analyze-run, eval, optimize, trim, stability,
-// simulate, fields, audit.
+// h2vtol command line: size, analyze, run, bench, inputs, analyze-run, eval, report, optimize, trim,
+// stability, simulate, fields, audit.
 #include <CLI/CLI.hpp>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -43,6 +43,7 @@
 #include "optimize_command.hpp"
 #include "cli_common.hpp"
 #include "rare_event_command.hpp"
+#include "report_command.hpp"
 
 namespace {
 
@@ -614,6 +615,8 @@ int main(int argc, char** argv) {
   h2vtol::cli::add_merge_command(app, merge);
   h2vtol::cli::ExportCommand export_rows;
   h2vtol::cli::add_export_command(app, export_rows);
+  h2vtol::cli::ReportCommand report;
+  h2vtol::cli::add_report_command(app, report);
 
   h2vtol::cli::OptimizeCommand optimize;
   h2vtol::cli::add_optimize_command(app, optimize);
@@ -698,6 +701,7 @@ int main(int argc, char** argv) {
     if (*eval.app) return h2vtol::cli::run_eval_command(eval);
     if (*merge.app) return h2vtol::cli::run_merge_command(merge);
     if (*export_rows.app) return h2vtol::cli::run_export_command(export_rows);
+    if (*report.app) return h2vtol::cli::run_report_command(report);
     if (*optimize.app) return h2vtol::cli::run_optimize_command(optimize);
     if (*trim) return run_trim(study_path, sets, json);
     if (*stability) return run_stability(study_path, sets, json);
