@@ -110,6 +110,8 @@ def check_run_histograms(path, root, md):
         s = f["summary/outputs"]
         checked = 0
         for name in s:
+            if name not in f["outputs"]:
+                continue  # run --outputs: summarised, not stored, not plotted
             count = int(s[name]["count"][()])
             if s[name]["min"][()] == s[name]["max"][()]:
                 continue  # constant: no plot
@@ -177,6 +179,15 @@ def main(exe, source, work):
         if not os.path.isfile(out(name)):
             fail(f"{name}: {out(name)} not written")
         files.append((name, out(name), minimum))
+    # Format 1.5: a shard (run --range), a --failures-only file, an --outputs file, and the merge of
+    # two shards (it must equal the single run's page but for the file name).
+    for name, extra in (("shard_a", ["--range", "0:1700"]), ("shard_b", ["--range", "1700:3000"]),
+                        ("failures_only", ["--failures-only"]),
+                        ("outputs", ["--outputs", "hydrogen_margin_kg,limit_state"])):
+        run([exe, "run", baseline, "--samples", "3000"] + extra + ["--out", out(name)])
+    run([exe, "merge", out("merged"), out("shard_a"), out("shard_b")])
+    files += [("shard_a", out("shard_a"), 20), ("failures_only", out("failures_only"), 1),
+              ("outputs", out("outputs"), 8), ("merged", out("merged"), 20)]
     run([exe, "analyze-run", out("reliability"), "--out", out("analysis")])
     files.append(("analysis", out("analysis"), 2))
     run([exe, "inputs", out("reliability"), "--range", "0:500", "--out", out("inputs")])
@@ -191,8 +202,15 @@ def main(exe, source, work):
         with h5py.File(path, "r") as f:
             is_run = "study_kind" in f.attrs and "format" not in f.attrs and f.attrs.get("command", "run") == "run" \
                 and f.attrs["study_kind"] != "sensitivity"
-        if is_run:
+            failures_only = int(f.attrs.get("failures_only", 0)) == 1
+        if is_run and not failures_only:
             check_run_histograms(path, root, md)
+        if failures_only and "failed samples (run --failures-only)" not in md:
+            fail(f"{path}: the page does not say it holds the failed rows only")
+        if name == "shard_a" and "samples 0 to 1699 of the study's" not in md:
+            fail(f"{path}: the page does not say which samples the shard holds")
+        if name == "outputs" and "not stored (run --outputs)" not in md:
+            fail(f"{path}: the page does not name the outputs summarised but not stored")
         print("ok", name, len(root.findall(f".//{SVG}svg")), "svgs")
 
     # The report folder: refused without --force, replaced with it, never a folder of other files.
@@ -253,6 +271,12 @@ def main(exe, source, work):
         f.attrs["format_version"] = "9.9"
     refused(future, ['format_version "9.9"', "reads version"], "an unknown format_version")
     refused(os.path.join(tmp, "missing.h5"), ["no such file"], "a missing file")
+    # The merged shards' page is the single run's: the same Markdown but for the file's name.
+    def body(name):
+        return open(os.path.join(tmp, name + "_report", "summary.md"), encoding="utf-8").read().replace(
+            out(name), "FILE").replace(name + ".h5", "FILE")
+    if body("merged") != body("reliability"):
+        fail("the merged shards' summary.md differs from the single run's")
     print("ok", len(files), "reports rendered")
 
 

@@ -53,6 +53,7 @@ struct OutputColumn {
   std::string name, unit;
   bool summarised = false;
   bool all_rows = false;   // summarised over every row (limit_state; nested p_success): else flown
+  bool stored = true;      // false: summarised but not stored (run --outputs kept other columns)
   bool constant = false;   // one value (stored as the fill value, or min == max)
   double constant_value = 0.0;
   // /summary/outputs/<name>
@@ -117,16 +118,37 @@ void run_report(const H5Reader& file, const H2vtolFileIdentity& id, const FileRe
   file.uint64_attribute("inputs", "stored", &inputs_stored);
   file.uint64_attribute("outputs", "float32", &float32);
   if (nested && inner == 0) file.unreadable("the root attribute inner_samples of a nested run");
+  // Format 1.5 (results/README.md): a shard (run --range) stores rows [first_row, end_row) of the
+  // study's N and summarises them; a --failures-only file stores the failed samples' rows alone
+  // (/index: their sample indices) and summarises every sample.
+  uint64_t first_row = 0, end_row = n, failures_only = 0;
+  const bool shard = file.uint64_attribute("/", "first_row", &first_row);
+  if (shard && (!file.uint64_attribute("/", "end_row", &end_row) || !(first_row < end_row && end_row <= n))) {
+    file.unreadable("the root attributes first_row, end_row of a shard");
+  }
+  file.uint64_attribute("/", "failures_only", &failures_only);
+  const uint64_t study_samples = n;
+  if (shard) n = end_row - first_row;  // the rows this file holds and summarises
+  const uint64_t stored = failures_only ? file.rows("index") : n;
   if (n == 0) file.unreadable("/status (no rows)");
   for (const char* column : {"status", "failure_modes"}) {
-    if (file.rows(column) != n || file.shape(column).size() != 1) {
-      file.unreadable(std::string("/") + column + " (not " + std::to_string(n) + " rows)");
+    if (file.rows(column) != stored || file.shape(column).size() != 1) {
+      file.unreadable(std::string("/") + column + " (not " + std::to_string(stored) + " rows)");
     }
   }
   doc.title = "h2vtol report: " + study + " (" + kind + ")";
   doc.facts.push_back({"study", study + " (" + kind + ", sampler " + file.string_attribute("/", "sampler") + ")"});
   doc.facts.push_back({"seed", std::to_string(seed)});
   doc.facts.push_back({"samples", nested ? count(n) + " designs x " + count(inner) + " inner flights" : count(n)});
+  if (shard) {
+    doc.facts.push_back({"shard", "samples " + std::to_string(first_row) + " to " + std::to_string(end_row - 1) +
+                                      " of the study's " + count(study_samples) +
+                                      " (run --range): this page is of these rows; h2vtol merge joins the shards"});
+  }
+  if (failures_only) {
+    doc.facts.push_back({"rows stored", count(stored) + " failed samples (run --failures-only); the summary is of all " +
+                                            count(n)});
+  }
   if (adaptive) {
     doc.facts.push_back({"adaptive stop", std::string(stop_met ? "targets met" : "targets NOT met") + " at " +
                                               count(n) + " of at most " + count(max_samples)});
@@ -252,22 +274,48 @@ void run_report(const H5Reader& file, const H2vtolFileIdentity& id, const FileRe
     if (!convergence.blocks.empty()) doc.sections.push_back(std::move(convergence));
   }
 
+  if (failures_only) {
+    ReportSection s;
+    s.title = "Rows";
+    s.text("This file stores only the rows of the " + count(stored) +
+           " samples that failed (run --failures-only): the histograms, the CDFs and P(failure) per input need "
+           "every row, so they are not drawn; the numbers above are the run's summary of all " + count(n) +
+           " samples. A run without --failures-only (or h2vtol export of this file for the failed rows) has them.");
+    doc.sections.push_back(std::move(s));
+    return;
+  }
+
   // --- the columns -------------------------------------------------------------------------
   std::vector<OutputColumn> outputs;
-  for (const std::string& name : file.members("outputs")) {
+  std::vector<std::string> names = file.members("outputs");
+  const size_t stored_columns = names.size();
+  if (file.exists(su + "/outputs")) {  // run --outputs: the summary also covers the columns not kept
+    for (const std::string& name : file.members("summary/outputs")) {
+      if (std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(stored_columns), name) ==
+          names.begin() + static_cast<std::ptrdiff_t>(stored_columns)) {
+        names.push_back(name);
+      }
+    }
+  }
+  for (size_t k = 0; k < names.size(); ++k) {
+    const std::string& name = names[k];
     const std::string path = "outputs/" + name;
-    if (file.rows(path) != n) file.unreadable("/" + path + " (not " + std::to_string(n) + " rows)");
     OutputColumn c;
     c.name = name;
-    c.unit = file.string_attribute(path, "units");
-    uint64_t constant = 0;
-    if (file.uint64_attribute(path, "constant", &constant) && constant == 1) {
-      c.constant = true;
-      file.f64_rows(path, 0, 1, &c.constant_value);
+    c.stored = k < stored_columns;
+    if (c.stored) {
+      if (file.rows(path) != n) file.unreadable("/" + path + " (not " + std::to_string(n) + " rows)");
+      c.unit = file.string_attribute(path, "units");
+      uint64_t constant = 0;
+      if (file.uint64_attribute(path, "constant", &constant) && constant == 1) {
+        c.constant = true;
+        file.f64_rows(path, 0, 1, &c.constant_value);
+      }
     }
     const std::string g = su + "/outputs/" + name;
     if (file.exists(g)) {
       c.summarised = true;
+      if (!c.stored) c.unit = file.string_attribute(g + "/mean", "units");
       c.count = file.f64_scalar(g + "/count");
       c.mean = file.f64_scalar(g + "/mean");
       c.std = file.f64_scalar(g + "/std");
@@ -298,9 +346,15 @@ void run_report(const H5Reader& file, const H2vtolFileIdentity& id, const FileRe
     }
     return -1;
   };
-  const int limit_state = output_index("limit_state");
-  const int nested_p = nested ? output_index("p_success") : -1;
-  if (nested && nested_p < 0) file.unreadable("/outputs/p_success of a nested run");
+  // The columns the row passes read: only where stored (run --outputs may have left them out).
+  auto stored_index = [&](const std::string& name) {
+    const int k = output_index(name);
+    return k >= 0 && outputs[static_cast<size_t>(k)].stored ? k : -1;
+  };
+  const int limit_state = stored_index("limit_state");
+  const int nested_p = nested ? stored_index("p_success") : -1;
+  const bool nested_p_missing = nested && nested_p < 0;
+  if (nested_p_missing && output_index("p_success") < 0) file.unreadable("/summary/outputs/p_success of a nested run");
 
   std::vector<InputColumn> inputs;
   std::unique_ptr<StoredInputs> drawn;
@@ -338,6 +392,12 @@ void run_report(const H5Reader& file, const H2vtolFileIdentity& id, const FileRe
       inputs.clear();
     }
   }
+  if (nested_p_missing) {  // P(failure) per input bin needs each design's p_success
+    inputs_note = "The file does not store the designs' p_success column (run --outputs): P(failure) per input "
+                  "needs it.";
+    drawn.reset();
+    inputs.clear();
+  }
 
   // Rows of a block, read (or drawn) column by column.
   const uint64_t block = o.block_rows;
@@ -367,7 +427,7 @@ void run_report(const H5Reader& file, const H2vtolFileIdentity& id, const FileRe
   uint64_t failed_seen = 0;
 
   for (OutputColumn& c : outputs) {
-    if (c.constant) continue;
+    if (c.constant || !c.stored) continue;
     if (c.summarised) {
       c.fine.lo = c.lo;
       c.fine.hi = c.hi;
@@ -395,7 +455,7 @@ void run_report(const H5Reader& file, const H2vtolFileIdentity& id, const FileRe
       }
     }
     for (OutputColumn& c : outputs) {
-      if (c.constant) continue;
+      if (c.constant || !c.stored) continue;
       file.f64_rows("outputs/" + c.name, first, m, values.data());
       for (uint64_t j = 0; j < m; ++j) {
         if (!c.all_rows && !flown(status[j])) continue;
@@ -409,7 +469,7 @@ void run_report(const H5Reader& file, const H2vtolFileIdentity& id, const FileRe
     }
   }
   for (OutputColumn& c : outputs) {
-    if (c.constant || c.summarised) continue;
+    if (c.constant || c.summarised || !c.stored) continue;
     if (c.hi > c.lo) {
       c.fine.lo = c.lo;
       c.fine.hi = c.hi;
@@ -514,7 +574,7 @@ void run_report(const H5Reader& file, const H2vtolFileIdentity& id, const FileRe
     t1.numeric = {false, false, true, true, true, true, true};
     t2.header = {"output"};
     bool t2_header = false;
-    std::string constants;
+    std::string constants, not_stored;
     std::vector<ReportFigure> figs;
     for (size_t k0 : order) {
       const OutputColumn& c = outputs[k0];
@@ -535,6 +595,10 @@ void run_report(const H5Reader& file, const H2vtolFileIdentity& id, const FileRe
         constants += (constants.empty() ? "" : ", ") + c.name + " = " + num(c.constant_value);
         continue;
       }
+      if (!c.stored) {
+        not_stored += (not_stored.empty() ? "" : ", ") + c.name;
+        continue;
+      }
       std::vector<PlotMarker> markers;
       for (size_t k = 0; k < c.quantiles.size(); ++k) {
         markers.push_back({c.quantiles[k], true, c.quantiles_ci[2 * k], c.quantiles_ci[2 * k + 1],
@@ -546,6 +610,9 @@ void run_report(const H5Reader& file, const H2vtolFileIdentity& id, const FileRe
       }
     }
     if (!constants.empty()) s.text("Constant over their rows (no plot): " + constants + ".");
+    if (!not_stored.empty()) {
+      s.text("Summarised but not stored (run --outputs), so in the tables and not plotted: " + not_stored + ".");
+    }
     s.figures(figs);
     doc.sections.push_back(std::move(s));
     ReportSection stats;
