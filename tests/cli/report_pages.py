@@ -271,10 +271,12 @@ def main(exe, source, work):
         f.attrs["format_version"] = "9.9"
     refused(future, ['format_version "9.9"', "reads version"], "an unknown format_version")
     refused(os.path.join(tmp, "missing.h5"), ["no such file"], "a missing file")
-    # The merged shards' page is the single run's: the same Markdown but for the file's name.
+    # The merged shards' page is the single run's: the same Markdown but for the file's name and
+    # its created_utc (the merge's own).
     def body(name):
-        return open(os.path.join(tmp, name + "_report", "summary.md"), encoding="utf-8").read().replace(
+        text = open(os.path.join(tmp, name + "_report", "summary.md"), encoding="utf-8").read().replace(
             out(name), "FILE").replace(name + ".h5", "FILE")
+        return "\n".join(line for line in text.split("\n") if not line.startswith("| created |"))
     if body("merged") != body("reliability"):
         fail("the merged shards' summary.md differs from the single run's")
     print("ok", len(files), "reports rendered")

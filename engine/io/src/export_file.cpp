@@ -9,6 +9,7 @@
 #include "h2vtol/engine/io/h5file.hpp"
 #include "h2vtol/engine/io/inputs_file.hpp"
 #include "h2vtol/engine/io/output_path.hpp"
+#include "h2vtol/engine/io/h5_reader.hpp"
 #include "h2vtol/engine/io/results_file.hpp"
 #include "h2vtol/engine/study/outputs.hpp"
 #include "h2vtol/models/error.hpp"
@@ -45,7 +46,7 @@ ExportPlan plan_of(const std::string& path) {
   p.run = read_stored_run(path);  // InputError naming the file when not a results file
   p.file = std::make_unique<H5Reader>(path);
   uint64_t complete = 0;
-  if (!p.file->uint64_attribute("complete", &complete) || complete != 1 || !p.file->exists("/status")) {
+  if (!p.file->uint64_attribute("/", "complete", &complete) || complete != 1 || !p.file->exists("/status")) {
     throw InputError(path + ": an incomplete run (root attribute complete = 0, or no /status): "
                      "finish it with `h2vtol run --resume` first");
   }
@@ -53,7 +54,7 @@ ExportPlan plan_of(const std::string& path) {
   const std::unique_ptr<SampleKernel> kernel = make_kernel(study, p.run.max_samples, p.run.seed);
   for (const H5Column& c : input_columns(study, kernel->input_fields())) p.inputs.push_back(c.name);
   std::string kept;
-  if (p.file->string_attribute("output_columns", &kept) && !kept.empty()) {
+  if (p.file->string_attribute("/", "output_columns", &kept) && !kept.empty()) {
     p.outputs = split(kept);
   } else {
     for (const OutputColumn& o : kernel->outputs()) p.outputs.push_back(o.name);
@@ -122,19 +123,19 @@ uint64_t export_csv(const std::string& path, const std::vector<std::string>& col
       p.drawn->draw(at, n, values.data());
     } else if (p.run.inputs_stored) {
       for (size_t k = 0; k < p.inputs.size(); ++k) {
-        p.file->read("/inputs/" + p.inputs[k], at, n, values.data() + k * n);
+        p.file->f64_rows("/inputs/" + p.inputs[k], at, n, values.data() + k * n);
       }
     }
     for (size_t k = 0; k < p.outputs.size(); ++k) {
-      p.file->read("/outputs/" + p.outputs[k], at, n, values.data() + (p.inputs.size() + k) * n);
+      p.file->f64_rows("/outputs/" + p.outputs[k], at, n, values.data() + (p.inputs.size() + k) * n);
     }
     status.resize(n);
     failures.resize(n);
-    p.file->read("/status", at, n, status.data());
-    p.file->read("/failure_modes", at, n, failures.data());
+    p.file->u8_rows("/status", at, n, status.data());
+    p.file->u32_rows("/failure_modes", at, n, failures.data());
     index.resize(n);
     if (p.run.failures_only) {
-      p.file->read("/index", at, n, index.data());
+      p.file->u64_rows("/index", at, n, index.data());
     } else {
       for (uint64_t j = 0; j < n; ++j) index[j] = p.run.first_row + at + j;
     }

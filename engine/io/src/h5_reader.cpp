@@ -268,6 +268,27 @@ void H5Reader::u8_rows(const std::string& dataset, uint64_t first, uint64_t n, u
 void H5Reader::u32_rows(const std::string& dataset, uint64_t first, uint64_t n, uint32_t* out) const {
   read_rows(dataset, H5T_NATIVE_UINT32, first, n, out);
 }
+void H5Reader::u64_rows(const std::string& dataset, uint64_t first, uint64_t n, uint64_t* out) const {
+  read_rows(dataset, H5T_NATIVE_UINT64, first, n, out);
+}
+
+bool H5Reader::filtered(const std::string& dataset) const {
+  if (!is_dataset(dataset)) return false;
+  const Id d(H5Dopen2(id_, dataset.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!d.ok()) return false;
+  const Id dcpl(H5Dget_create_plist(d.id), H5Pclose);
+  return dcpl.ok() && H5Pget_nfilters(dcpl.id) > 0;
+}
+
+bool H5Reader::string_attribute(const std::string& object, const std::string& name, std::string* value) const {
+  if (!has_attribute(object, name)) return false;
+  const Id attr(H5Aopen_by_name(id_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!attr.ok()) return false;
+  const Id ftype(H5Aget_type(attr.id), H5Tclose);
+  if (H5Tget_class(ftype.id) != H5T_STRING) return false;
+  *value = string_attribute(object, name);
+  return true;
+}
 void H5Reader::f64_points(const std::string& dataset, const std::vector<uint64_t>& rows, double* out) const {
   read_points(dataset, H5T_NATIVE_DOUBLE, rows, out);
 }

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "h2vtol/engine/evaluation/kernels.hpp"
+#include "h2vtol/engine/io/h5_reader.hpp"
 #include "h2vtol/engine/io/results_file.hpp"
 #include "h2vtol/models/error.hpp"
 
@@ -38,7 +39,7 @@ StoredInputs::StoredInputs(const std::string& path) : path_(path), run_(read_sto
     const H5Reader file(path);
     rows_ = file.exists("/index") ? file.rows("/index") : 0;
     index_.resize(rows_);
-    file.read("/index", 0, rows_, index_.data());
+    file.u64_rows("/index", 0, rows_, index_.data());
     for (uint64_t i = 0; i < rows_; ++i) {
       if (index_[i] >= run_.max_samples || (i > 0 && index_[i] <= index_[i - 1])) {
         throw InputError(path + ": /index[" + std::to_string(i) + "] = " + std::to_string(index_[i]) +

@@ -6,6 +6,7 @@
 
 #include "h2vtol/engine/evaluation/study_sampler.hpp"
 #include "h2vtol/engine/io/h5file.hpp"
+#include "h2vtol/engine/io/h5_reader.hpp"
 #include "h2vtol/engine/io/results_file.hpp"
 #include "h2vtol/models/error.hpp"
 
@@ -27,28 +28,28 @@ Shard open_shard(const std::string& path) {
   s.file = std::make_unique<H5Reader>(path);
   const H5Reader& f = *s.file;
   uint64_t complete = 0;
-  if (!f.string_attribute("study_toml", &s.study_toml) || !f.uint64_attribute("samples", &s.samples) ||
-      !f.uint64_attribute("seed", &s.seed) || !f.exists("/status")) {
+  if (!f.string_attribute("/", "study_toml", &s.study_toml) || !f.uint64_attribute("/", "samples", &s.samples) ||
+      !f.uint64_attribute("/", "seed", &s.seed) || !f.exists("/status")) {
     throw InputError(path + ": not a results file of `h2vtol run` (no study_toml, samples, seed "
                      "or /status): merge joins the files of `h2vtol run --range`");
   }
-  if (!f.uint64_attribute("complete", &complete) || complete != 1) {
+  if (!f.uint64_attribute("/", "complete", &complete) || complete != 1) {
     throw InputError(path + ": an incomplete run (root attribute complete = 0): finish it with "
                      "`h2vtol run --resume` before merging");
   }
-  if (!f.uint64_attribute("first_row", &s.first_row) || !f.uint64_attribute("end_row", &s.end_row)) {
+  if (!f.uint64_attribute("/", "first_row", &s.first_row) || !f.uint64_attribute("/", "end_row", &s.end_row)) {
     throw InputError(path + ": not a shard (no first_row / end_row root attributes: the file of a "
                      "whole run); merge joins the files of `h2vtol run --range START:END`");
   }
-  f.string_attribute("h2vtol_version", &s.h2vtol_version);
-  f.string_attribute("format_version", &s.format_version);
-  f.string_attribute("sampler", &s.sampler);
-  f.uint64_attribute("chunk", &s.chunk);
-  f.string_attribute("output_columns", &s.output_columns);
+  f.string_attribute("/", "h2vtol_version", &s.h2vtol_version);
+  f.string_attribute("/", "format_version", &s.format_version);
+  f.string_attribute("/", "sampler", &s.sampler);
+  f.uint64_attribute("/", "chunk", &s.chunk);
+  f.string_attribute("/", "output_columns", &s.output_columns);
   uint64_t flag = 0;
-  s.failures_only = f.uint64_attribute("failures_only", &flag) && flag != 0;
-  if (f.uint64_attribute("stored", &flag, "/inputs")) s.inputs_stored = flag != 0;
-  if (f.uint64_attribute("float32", &flag, "/outputs")) s.float32 = flag != 0;
+  s.failures_only = f.uint64_attribute("/", "failures_only", &flag) && flag != 0;
+  if (f.uint64_attribute("/inputs", "stored", &flag)) s.inputs_stored = flag != 0;
+  if (f.uint64_attribute("/outputs", "float32", &flag)) s.float32 = flag != 0;
   // Rows that cannot give the run's summary back: refused (run the shard again without them).
   if (s.failures_only) {
     throw InputError(path + ": written with --failures-only (it holds only the failed samples' "
@@ -125,18 +126,18 @@ class MergeSink final : public RunSink {
       column.resize(m);
       for (size_t k = 0; k < d; ++k) {
         if (s.inputs_stored) {
-          s.file->read(input_names_[k], row, m, column.data());
+          s.file->f64_rows(input_names_[k], row, m, column.data());
         } else {
           std::fill(column.begin(), column.end(), 0.0);
         }
         std::copy(column.begin(), column.end(), inputs + k * n + done);
       }
       for (size_t k = 0; k < k_out; ++k) {
-        s.file->read(output_names_[k], row, m, column.data());
+        s.file->f64_rows(output_names_[k], row, m, column.data());
         std::copy(column.begin(), column.end(), outputs + k * n + done);
       }
-      s.file->read("/status", row, m, status + done);
-      s.file->read("/failure_modes", row, m, failures + done);
+      s.file->u8_rows("/status", row, m, status + done);
+      s.file->u32_rows("/failure_modes", row, m, failures + done);
       done += m;
     }
     // The rows in order (the check of the last row, read first, is not one of them).

@@ -1,5 +1,5 @@
 #pragma once
-// Reading an HDF5 file, read only (h2vtol analyze-run, h2vtol report): attributes, whole small
+// Reading an HDF5 file, read only (h2vtol analyze-run, report, merge, export, inputs): attributes, whole small
 // datasets, and rows of 1-D columns by ranges or by index lists (hyperslab and point selections),
 // so that a caller holds a bounded number of rows at a time whatever the file's size. Every
 // failure is an InputError naming the file and the object ("a truncated or damaged file?").
@@ -30,6 +30,8 @@ class H5Reader {
   // attribute, or one of another type, reads as "" / empty / false.
   bool has_attribute(const std::string& object, const std::string& name) const;
   std::string string_attribute(const std::string& object, const std::string& name) const;
+  // The same, false when it is missing or not a string (an attribute that must be there).
+  bool string_attribute(const std::string& object, const std::string& name, std::string* value) const;
   std::vector<std::string> string_array_attribute(const std::string& object, const std::string& name) const;
   bool uint64_attribute(const std::string& object, const std::string& name, uint64_t* value) const;
   bool double_attribute(const std::string& object, const std::string& name, double* value) const;
@@ -38,6 +40,7 @@ class H5Reader {
   // A dataset's dimensions (empty for a scalar). InputError when it is missing or unreadable.
   std::vector<uint64_t> shape(const std::string& dataset) const;
   uint64_t rows(const std::string& dataset) const;  // dimension 0 (1 for a scalar)
+  bool filtered(const std::string& dataset) const;  // stored with filters (run --compress); false when missing
   // A whole dataset, converted by HDF5 from any numeric type (row-major for 2-D).
   std::vector<double> f64(const std::string& dataset) const;
   std::vector<uint64_t> u64(const std::string& dataset) const;
@@ -48,6 +51,7 @@ class H5Reader {
   void f64_rows(const std::string& dataset, uint64_t first, uint64_t n, double* out) const;
   void u8_rows(const std::string& dataset, uint64_t first, uint64_t n, uint8_t* out) const;
   void u32_rows(const std::string& dataset, uint64_t first, uint64_t n, uint32_t* out) const;
+  void u64_rows(const std::string& dataset, uint64_t first, uint64_t n, uint64_t* out) const;
   // The rows `rows` (ascending) of a 1-D dataset into out[0 .. rows.size()).
   void f64_points(const std::string& dataset, const std::vector<uint64_t>& rows, double* out) const;
   void u8_points(const std::string& dataset, const std::vector<uint64_t>& rows, uint8_t* out) const;

@@ -148,38 +148,6 @@ StoredRun read_stored_run(const std::string& path);
 std::vector<double> read_f64_rows(const std::string& path, const std::string& dataset,
                                   uint64_t first, uint64_t n);
 
-// A results file open for reading (h2vtol merge, h2vtol export): root attributes and row
-// ranges of its datasets. Throws InputError naming the file when it cannot open or read it.
-class H5Reader {
- public:
-  explicit H5Reader(const std::string& path);
-  ~H5Reader();
-  H5Reader(const H5Reader&) = delete;
-  H5Reader& operator=(const H5Reader&) = delete;
-
-  const std::string& path() const { return path_; }
-  // A root attribute (or of the group / dataset `object`), or false when missing.
-  bool string_attribute(const std::string& name, std::string* value, const std::string& object = "/") const;
-  bool uint64_attribute(const std::string& name, uint64_t* value, const std::string& object = "/") const;
-  // A string-array attribute (the names of /status codes, /failure_modes bits), or empty.
-  std::vector<std::string> string_array_attribute(const std::string& object, const std::string& name) const;
-  bool exists(const std::string& path) const;
-  // The names of a group's members (in name order).
-  std::vector<std::string> members(const std::string& group) const;
-  uint64_t rows(const std::string& dataset) const;  // a 1-D dataset's length
-  bool filtered(const std::string& dataset) const;  // stored with filters (run --compress)
-  // Rows [first, first + n) of a 1-D dataset, converted to the memory type.
-  void read(const std::string& dataset, uint64_t first, uint64_t n, double* out) const;
-  void read(const std::string& dataset, uint64_t first, uint64_t n, uint8_t* out) const;
-  void read(const std::string& dataset, uint64_t first, uint64_t n, uint32_t* out) const;
-  void read(const std::string& dataset, uint64_t first, uint64_t n, uint64_t* out) const;
-
- private:
-  void read_raw(const std::string& dataset, uint64_t first, uint64_t n, int64_t mem_type, void* out) const;
-  std::string path_;
-  int64_t file_ = -1;  // hid_t
-};
-
 // A small HDF5 file written whole (h2vtol optimize, h2vtol simulate): created as
 // "<path>.partial", renamed onto <path> by commit(); destroyed before that, it removes the
 // temporary file. Paths are absolute ("/optimization/history/x"); groups are created as needed.
