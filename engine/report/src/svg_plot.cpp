@@ -270,14 +270,23 @@ AxisScale log_axis(double lo, double hi) {
   return a;
 }
 
-std::string svg_histogram(const HistogramPlot& p) {
-  const HistogramData& d = p.data;
+// The histogram's and the CDF's frame: the bins' range [*lo, *hi] (widened to a small interval
+// when empty) and an x axis that also shows the markers.
+static Frame binned_frame(const HistogramPlot& p, double* lo, double* hi) {
   Frame f;
-  double lo = d.lo, hi = d.hi;
-  if (!(hi > lo)) hi = lo + (lo != 0 ? std::fabs(lo) * 1e-3 : 1.0);
-  double x_lo = lo, x_hi = hi;
+  *lo = p.data.lo;
+  *hi = p.data.hi;
+  if (!(*hi > *lo)) *hi = *lo + (*lo != 0 ? std::fabs(*lo) * 1e-3 : 1.0);
+  double x_lo = *lo, x_hi = *hi;
   for (const PlotMarker& m : p.markers) widen(m.x, &x_lo, &x_hi);
   f.x = linear_axis(x_lo, x_hi);
+  return f;
+}
+
+std::string svg_histogram(const HistogramPlot& p) {
+  const HistogramData& d = p.data;
+  double lo = 0, hi = 0;
+  Frame f = binned_frame(p, &lo, &hi);
   uint64_t top = 0;
   for (uint64_t c : d.counts) top = std::max(top, c);
   f.y = linear_axis(0.0, static_cast<double>(std::max<uint64_t>(top, 1)));
@@ -301,12 +310,8 @@ std::string svg_histogram(const HistogramPlot& p) {
 
 std::string svg_cdf(const HistogramPlot& p) {
   const HistogramData& d = p.data;
-  Frame f;
-  double lo = d.lo, hi = d.hi;
-  if (!(hi > lo)) hi = lo + (lo != 0 ? std::fabs(lo) * 1e-3 : 1.0);
-  double x_lo = lo, x_hi = hi;
-  for (const PlotMarker& m : p.markers) widen(m.x, &x_lo, &x_hi);
-  f.x = linear_axis(x_lo, x_hi);
+  double lo = 0, hi = 0;
+  Frame f = binned_frame(p, &lo, &hi);
   f.y = linear_axis(0.0, 1.0);
   std::string s = svg_open(f, p.title) + axes(f, p.x_label, "share at or below");
   const uint64_t n = d.total();
