@@ -20,6 +20,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "tests", "tools"))
 from bit_identity import compare_h5  # noqa: E402
+from partial_file import progress_of  # noqa: E402
 
 EXE = os.path.abspath(sys.argv[1])
 SEED = int(sys.argv[2]) if len(sys.argv) > 2 else int(time.time()) % 100000
@@ -35,16 +36,6 @@ def check(cond, what):
     print(("ok   " if cond else "FAIL ") + what, flush=True)
     if not cond:
         failures.append(what)
-
-
-def progress_of(partial):
-    """/progress/completed_rows of a file being written (read without HDF5's file lock: the
-    writer only ever changes raw data, so its metadata on disk stays whole), or -1."""
-    try:
-        with h5py.File(partial, "r", locking=False) as f:
-            return int(f["progress/completed_rows"][()])
-    except Exception:
-        return -1
 
 
 def interrupt(args, partial, rows, sig):

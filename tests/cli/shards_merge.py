@@ -26,6 +26,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "tests", "tools"))
 from bit_identity import compare_h5  # noqa: E402
+from partial_file import progress_of  # noqa: E402
 
 EXE = os.path.abspath(sys.argv[1])
 TMP = os.path.abspath(sys.argv[2])
@@ -147,14 +148,6 @@ def refusals():
     refused(["run", st, "--samples", str(n), "--range", "0:1000", "--set", "study.stop.p_success_half_width=0.01",
              "--out", out, "--force"], ["--range", "study.stop"], "--range of an adaptive study")
     check(not os.path.exists(out), "no output written by any refusal")
-
-
-def progress_of(partial):
-    try:
-        with h5py.File(partial, "r", locking=False) as f:
-            return int(f["progress/completed_rows"][()])
-    except Exception:
-        return -1
 
 
 def range_resume():

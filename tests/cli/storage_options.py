@@ -21,6 +21,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "tests", "tools"))
 from bit_identity import compare_h5  # noqa: E402
+from partial_file import progress_of  # noqa: E402
 
 EXE = os.path.abspath(sys.argv[1])
 failures = []
@@ -158,14 +159,6 @@ def constant_columns(tmp):
     run(["run", "studies/baseline.toml", "--samples", str(n), "--compress", "--out", comp])
     a, b = rows_of(path), rows_of(comp)
     check(all(same_bits(a[k], b[k]) for k in a), "constant: --compress rows equal the uncompressed file's")
-
-
-def progress_of(partial):
-    try:
-        with h5py.File(partial, "r", locking=False) as f:
-            return int(f["progress/completed_rows"][()])
-    except Exception:
-        return -1
 
 
 def interrupt(args, partial, rows, sig):

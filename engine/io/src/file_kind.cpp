@@ -42,26 +42,36 @@ H2vtolFileIdentity identify_h2vtol_file(const H5Reader& file) {
   std::string expected;   // the format_version this build writes for the kind
   bool has_complete = false;  // kinds whose files carry `complete`
   if (!format.empty()) {
-    if (format == kTransitionHistoryFormat) {
-      id.kind = H2vtolFileKind::transition_history;
-      expected = kTransitionHistoryFormatVersion;
-      id.description = "transition time history of `h2vtol simulate`";
-    } else if (format == kRareEventFormat) {
-      id.kind = H2vtolFileKind::rare_event;
-      expected = kRareEventFormatVersion;
-      has_complete = true;
+    // The kinds named by a root attribute `format`: one row each (results/README.md).
+    struct FormatRow {
+      const char* format;
+      H2vtolFileKind kind;
+      const char* version;
+      bool has_complete;
+      const char* description;
+    };
+    static const FormatRow kFormats[] = {
+        {kTransitionHistoryFormat, H2vtolFileKind::transition_history, kTransitionHistoryFormatVersion, false,
+         "transition time history of `h2vtol simulate`"},
+        {kRareEventFormat, H2vtolFileKind::rare_event, kRareEventFormatVersion, true, ""},
+        {kRunAnalysisFormat, H2vtolFileKind::run_analysis, kRunAnalysisFormatVersion, false,
+         "analysis file of `h2vtol analyze-run`"},
+        {kInputsFormat, H2vtolFileKind::inputs, kInputsFormatVersion, false, "inputs file of `h2vtol inputs`"},
+    };
+    const FormatRow* row = nullptr;
+    for (const FormatRow& r : kFormats) {
+      if (format == r.format) row = &r;
+    }
+    if (row == nullptr) {
+      throw InputError(path + ": a file of format \"" + format + "\", which this h2vtol does not know");
+    }
+    id.kind = row->kind;
+    expected = row->version;
+    has_complete = row->has_complete;
+    id.description = row->description;
+    if (row->kind == H2vtolFileKind::rare_event) {
       id.study_kind = file.string_attribute("/", "kind");
       id.description = "rare-event results file of `h2vtol run` (" + file.string_attribute("/", "estimator") + ")";
-    } else if (format == kRunAnalysisFormat) {
-      id.kind = H2vtolFileKind::run_analysis;
-      expected = kRunAnalysisFormatVersion;
-      id.description = "analysis file of `h2vtol analyze-run`";
-    } else if (format == kInputsFormat) {
-      id.kind = H2vtolFileKind::inputs;
-      expected = kInputsFormatVersion;
-      id.description = "inputs file of `h2vtol inputs`";
-    } else {
-      throw InputError(path + ": a file of format \"" + format + "\", which this h2vtol does not know");
     }
   } else if (command == "optimize") {
     id.kind = H2vtolFileKind::optimize;

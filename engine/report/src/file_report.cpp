@@ -184,9 +184,7 @@ void design_section(const H5Reader& file, const std::string& g, const std::strin
     const double sh = trials ? static_cast<double>(fc[k]) / static_cast<double>(trials) : 0.0;
     t.rows.push_back({names[k], count(fc[k]), prob_ci(sh, ci.lo, ci.hi)});
     chart.categories.push_back(names[k]);
-    share.values.push_back(sh);
-    share.lo.push_back(ci.lo);
-    share.hi.push_back(ci.hi);
+    share.add(sh, ci.lo, ci.hi);
   }
   if (t.rows.empty()) {
     s.text("No flight failed.");
@@ -571,12 +569,8 @@ void sensitivity_file_report(const H5Reader& file, ReportDoc& doc) {
       t.rows.push_back({inputs[k], k < units.size() ? units[k] : "", with_ci(s1[k], s1c[2 * k], s1c[2 * k + 1]),
                         with_ci(st[k], stc[2 * k], stc[2 * k + 1])});
       chart.categories.push_back(inputs[k]);
-      b1.values.push_back(s1[k]);
-      b1.lo.push_back(s1c[2 * k]);
-      b1.hi.push_back(s1c[2 * k + 1]);
-      bt.values.push_back(st[k]);
-      bt.lo.push_back(stc[2 * k]);
-      bt.hi.push_back(stc[2 * k + 1]);
+      b1.add(s1[k], s1c[2 * k], s1c[2 * k + 1]);
+      bt.add(st[k], stc[2 * k], stc[2 * k + 1]);
     }
     chart.series = {b1, bt};
     double mean = 0, variance = 0;
@@ -820,9 +814,7 @@ void run_analysis_file_report(const H5Reader& file, ReportDoc& doc) {
                                    : with_ci(sd[k], sdc[2 * k], sdc[2 * k + 1])});
       if (!separating) {
         chart.categories.push_back(inputs[k]);
-        bars.values.push_back(sd[k]);
-        bars.lo.push_back(sdc[2 * k]);
-        bars.hi.push_back(sdc[2 * k + 1]);
+        bars.add(sd[k], sdc[2 * k], sdc[2 * k + 1]);
       }
     }
     if (!contrast) s.text("No contrast: no sample or every sample failed, so the differences are 0.");
@@ -883,12 +875,8 @@ void run_analysis_file_report(const H5Reader& file, ReportDoc& doc) {
       t.rows.push_back({inputs[k], with_ci(s1[k], s1c[2 * k], s1c[2 * k + 1]),
                         with_ci(rho[k], rhoc[2 * k], rhoc[2 * k + 1]), num(src[k])});
       chart.categories.push_back(inputs[k]);
-      b1.values.push_back(s1[k]);
-      b1.lo.push_back(s1c[2 * k]);
-      b1.hi.push_back(s1c[2 * k + 1]);
-      br.values.push_back(rho[k]);
-      br.lo.push_back(rhoc[2 * k]);
-      br.hi.push_back(rhoc[2 * k + 1]);
+      b1.add(s1[k], s1c[2 * k], s1c[2 * k + 1]);
+      br.add(rho[k], rhoc[2 * k], rhoc[2 * k + 1]);
     }
     chart.series = {b1, br};
     s.table(t);

@@ -206,9 +206,7 @@ void run_report(const H5Reader& file, const H2vtolFileIdentity& id, const FileRe
       if (fc[k] == 0) continue;
       modes.rows.push_back({bit_names[k], count(fc[k]), prob_ci(share[k], sci[2 * k], sci[2 * k + 1])});
       chart.categories.push_back(bit_names[k]);
-      bars.values.push_back(share[k]);
-      bars.lo.push_back(sci[2 * k]);
-      bars.hi.push_back(sci[2 * k + 1]);
+      bars.add(share[k], sci[2 * k], sci[2 * k + 1]);
     }
     std::vector<ReportFigure> figs;
     if (modes.rows.empty()) {
@@ -679,9 +677,7 @@ void run_report(const H5Reader& file, const H2vtolFileIdentity& id, const FileRe
           const Interval w = wilson_interval(c.failures[k], c.trials[k]);
           const double pf = static_cast<double>(c.failures[k]) / static_cast<double>(c.trials[k]);
           chart.categories.push_back(c.choices[k]);
-          bars.values.push_back(pf);
-          bars.lo.push_back(w.lo);
-          bars.hi.push_back(w.hi);
+          bars.add(pf, w.lo, w.hi);
           t.rows.push_back({c.choices[k], std::to_string(k), count(c.rows[k]), prob_ci(pf, w.lo, w.hi)});
         }
         chart.series = {bars};

@@ -99,6 +99,12 @@ struct BarSeries {
   std::string name;
   std::vector<double> values, lo, hi;  // lo/hi empty or one per category
   std::string colour;
+  // One bar with its interval [lo_end, hi_end].
+  void add(double value, double lo_end, double hi_end) {
+    values.push_back(value);
+    lo.push_back(lo_end);
+    hi.push_back(hi_end);
+  }
 };
 struct BarChart {
   std::string title, x_label;
