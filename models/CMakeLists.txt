@@ -20,6 +20,7 @@ add_library(h2vtol_models
   src/effectiveness.cpp
   src/trim.cpp
   src/authority.cpp
+  src/controls.cpp
   src/aircraft_dynamics.cpp
   src/transition.cpp
   src/wind.cpp

@@ -5,6 +5,8 @@ add_library(h2vtol_numerics
   src/allocation_4x5.cpp
   src/allocation_5x6.cpp
   src/allocation_4x6.cpp
+  src/allocation_4x9.cpp
+  src/allocation_5x9.cpp
   src/random.cpp
 )
 add_library(h2vtol::numerics ALIAS h2vtol_numerics)
@@ -14,6 +16,15 @@ add_library(h2vtol::numerics ALIAS h2vtol_numerics)
 # contraction under -std=c++20); only inlining across this boundary is given up.
 set_source_files_properties(src/allocation_4x5.cpp src/allocation_5x6.cpp src/allocation_4x6.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-lto")
+# The nine-actuator sizes' stacked problem (13-14 x 9) takes Eigen's general matrix-vector
+# kernel, where GCC 12 built for AVX-512 warns -Wuninitialized inside _mm512_extractf64x4_pd
+# (the same false positive as GCC bug 105593, see the top-level CMakeLists.txt).
+set(H2VTOL_ALLOCATION_9_OPTIONS -fno-lto)
+if(H2VTOL_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND H2VTOL_ALLOCATION_9_OPTIONS -Wno-uninitialized)
+endif()
+set_source_files_properties(src/allocation_4x9.cpp src/allocation_5x9.cpp
+                            PROPERTIES COMPILE_OPTIONS "${H2VTOL_ALLOCATION_9_OPTIONS}")
 set_target_properties(h2vtol_numerics PROPERTIES EXPORT_NAME numerics)
 target_include_directories(h2vtol_numerics PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

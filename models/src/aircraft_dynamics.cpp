@@ -1,4 +1,5 @@
 #include "h2vtol/models/aircraft_dynamics.hpp"
+#include "h2vtol/models/units.hpp"
 #include "h2vtol/models/wing.hpp"
 
 #include <algorithm>
@@ -20,6 +21,18 @@ void validate(const AircraftDynamicsParams& p) {
   require_range("aero.roll_damping", a.roll_damping, kRollDampingRange);
   require_range("aero.pitch_damping", a.pitch_damping, kPitchDampingRange);
   require_range("aero.yaw_damping", a.yaw_damping, kYawDampingRange);
+  require_range("aero.aileron_roll_moment_per_rad", a.aileron_roll_moment_per_rad,
+                kAileronRollMomentRange_per_rad);
+  require_range("aero.aileron_yaw_moment_per_rad", a.aileron_yaw_moment_per_rad,
+                kSurfaceCrossMomentRange_per_rad);
+  require_range("aero.aileron_max_deg", a.aileron_max_rad * kRadToDeg, kSurfaceMaxRange_deg);
+  require_range("aero.rudder_yaw_moment_per_rad", a.rudder_yaw_moment_per_rad,
+                kRudderYawMomentRange_per_rad);
+  require_range("aero.rudder_roll_moment_per_rad", a.rudder_roll_moment_per_rad,
+                kSurfaceCrossMomentRange_per_rad);
+  require_range("aero.rudder_max_deg", a.rudder_max_rad * kRadToDeg, kSurfaceMaxRange_deg);
+  require_range("rotor.max_differential_tilt_deg", p.max_differential_tilt_rad * kRadToDeg,
+                kDifferentialTiltRange_deg);
   require_range("rotor.torque_coefficient", p.geometry.torque_coefficient,
                 kTorqueCoefficientRange);
   require_range("rotor.max_thrust_N", p.max_thrust_N, kRotorMaxThrustRange_N);
@@ -79,7 +92,7 @@ double rotor_axial_velocity_m_s(const AircraftDynamicsParams& p, int i, const Ei
 }
 
 BodyWrench wing_wrench(const AeroParams& a, double rho, const Eigen::Vector3d& v_air_B,
-                       const Eigen::Vector3d& w_B, double elevator_rad) {
+                       const Eigen::Vector3d& w_B, const SurfaceDeflections& d) {
   BodyWrench w{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   const double V = v_air_B.norm();
   if (V <= 1e-9) return w;
@@ -102,16 +115,20 @@ BodyWrench wing_wrench(const AeroParams& a, double rho, const Eigen::Vector3d& v
   const double drag = qs * cd;  // eq. (16)
   const double ca = std::cos(alpha), sa = std::sin(alpha);
   w.F_B = Eigen::Vector3d(-drag * ca + lift * sa, 0.0, -drag * sa - lift * ca);  // eq. (21)
-  // eq. (32)-(34), with C_m0, the elevator and the rate damping.
+  // eq. (32)-(34), with C_m0, the surfaces and the rate damping.
   const double half_rho_v_s = 0.5 * rho * V * a.area_m2;
   w.M_B = Eigen::Vector3d(
-      qs * a.span_m * a.roll_moment_beta * beta +
+      qs * a.span_m *
+              (a.roll_moment_beta * beta + a.aileron_roll_moment_per_rad * d.aileron_rad +
+               a.rudder_roll_moment_per_rad * d.rudder_rad) +
           half_rho_v_s * a.span_m * a.span_m * 0.5 * a.roll_damping * w_B.x(),
       qs * a.mean_chord_m *
               (a.pitch_moment_zero + a.pitch_moment_alpha * alpha_eff +
-               a.elevator_pitch_moment_per_rad * elevator_rad) +
+               a.elevator_pitch_moment_per_rad * d.elevator_rad) +
           half_rho_v_s * a.mean_chord_m * a.mean_chord_m * 0.5 * a.pitch_damping * w_B.y(),
-      qs * a.span_m * a.yaw_moment_beta * beta +
+      qs * a.span_m *
+              (a.yaw_moment_beta * beta + a.rudder_yaw_moment_per_rad * d.rudder_rad +
+               a.aileron_yaw_moment_per_rad * d.aileron_rad) +
           half_rho_v_s * a.span_m * a.span_m * 0.5 * a.yaw_damping * w_B.z());
   return w;
 }
@@ -120,7 +137,8 @@ BodyWrench aircraft_wrench(const AircraftDynamicsParams& p, const State12& x,
                            const RotorControls& c, const Eigen::Vector3d& wind_B) {
   const Eigen::Vector3d v_air = x.segment<3>(state::u) - wind_B;
   const Eigen::Vector3d w_B = x.segment<3>(state::p);
-  BodyWrench w = wing_wrench(p.aero, p.density_kg_m3, v_air, w_B, c.elevator_rad);
+  BodyWrench w = wing_wrench(p.aero, p.density_kg_m3, v_air, w_B,
+                             SurfaceDeflections{c.elevator_rad, c.aileron_rad, c.rudder_rad});
   // Rotors: thrust along n_i (eq. 4), moment r_i x T_i (eq. 27) and reaction torque (eq. 30-31).
   double last_phi = 0.0;
   Eigen::Vector3d last_n = thrust_direction(0.0);

@@ -4,13 +4,15 @@
 
 #include "h2vtol/numerics/allocation.hpp"
 #include "h2vtol/models/constants.hpp"
+#include "h2vtol/models/controls.hpp"
 
 namespace h2vtol {
 
 ControlAuthority hover_control_authority(const VehicleGeometry& g, double mass_kg,
                                          const Eigen::Vector3d& inertia,
                                          const std::array<double, kRotorCount>& min_thrust_N,
-                                         const std::array<double, kRotorCount>& max_thrust_N) {
+                                         const std::array<double, kRotorCount>& max_thrust_N,
+                                         double max_tilt) {
   ControlAuthority a{};
   const double y_w = std::abs(g.rotors[4].position_m.y());
   const double x_1 = g.rotors[0].position_m.x();
@@ -35,6 +37,11 @@ ControlAuthority hover_control_authority(const VehicleGeometry& g, double mass_k
     auto attainable = [&](double moment) {
       Eigen::Matrix<double, 4, 1> u(-weight, 0.0, 0.0, 0.0);
       u[1 + axis] = moment;
+      if (max_tilt > 0.0) {
+        return allocate_hover_with_tilt(g, u, min_thrust_N, max_thrust_N, max_tilt,
+                                        weight / kRotorCount)
+            .achieved;
+      }
       return bounded_allocate(B, u, lo, hi, nominal).status == AllocationStatus::achieved;
     };
     if (!attainable(0.0)) {

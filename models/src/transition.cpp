@@ -5,6 +5,7 @@
 
 #include "h2vtol/numerics/allocation.hpp"
 #include "h2vtol/models/constants.hpp"
+#include "h2vtol/models/controls.hpp"
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/numerics/integrators.hpp"
 #include "h2vtol/models/trim.hpp"
@@ -70,11 +71,13 @@ const char* transition_status_name(TransitionStatus s) {
 
 namespace {
 
-constexpr int kActuators = kRotorCount + 1;  // five thrusts and the elevator
+constexpr int kActuators = kTransitionActuators;  // controls.hpp
 
 struct Allocated {
   RotorControls commands;
   std::array<double, kRotorCount> thrust_N;
+  std::array<double, 3> tilt_delta_rad;  // rotors 1-3 about the scheduled tilt
+  double tilt_thrust_N;                  // min T cos(delta) of rotors 2-3: the next d bound
   bool saturated;
 };
 
@@ -82,7 +85,7 @@ struct Allocated {
 // allocation on [F_x, F_z, M_x, M_y, M_z], commands at the current inflow.
 Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, double theta_cruise,
                   double h0, double t, const State12& x, const Eigen::Vector3d& wind_E,
-                  const Eigen::Vector3d& wind_B, const Eigen::Matrix3d& R) {
+                  const Eigen::Vector3d& wind_B, const Eigen::Matrix3d& R, double tilt_thrust_N) {
   const TransitionGains& k = tp.gains;
   const double m = p.body.mass_kg;
   const Eigen::Vector3d v_B = x.segment<3>(state::u);
@@ -99,44 +102,56 @@ Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, d
                                   -k.max_acceleration_m_s2, k.max_acceleration_m_s2);
   const double a_lat = -k.lateral_stiffness_per_s2 * x[state::y_E] - k.lateral_damping_per_s * v_E.y();
   const double phi_ref = std::clamp(a_lat / kGravity_m_s2, -k.max_roll_reference_rad, k.max_roll_reference_rad);
-  const double theta_ref = theta_cruise * progress;
+  // Pitch for altitude once wing-borne (header): the share w of the vertical force is the
+  // wing's, at the alpha whose lift gives m (g + a_up) (eq. 14-15), reached by pitching to
+  // theta = gamma + alpha_need (gamma = theta - alpha: the air-relative flight path).
+  const double V = v_air_B.norm();
+  const double qs = 0.5 * p.density_kg_m3 * V * V * p.aero.area_m2;
+  const AeroParams& aero = p.aero;
+  const double v_stall =
+      std::sqrt(2.0 * m * kGravity_m_s2 / (p.density_kg_m3 * aero.area_m2 * aero.max_lift_coefficient));
+  // Only with ailerons: without them the roll in cruise needs the wing rotors' differential
+  // thrust, which a body-z force of zero from the rotors would forbid.
+  const bool has_ailerons = aero.aileron_max_rad > 0.0 && aero.aileron_roll_moment_per_rad != 0.0;
+  const double wing_share =
+      has_ailerons ? std::clamp((V / v_stall - k.wing_borne_start) /
+                                    (k.wing_borne_full - k.wing_borne_start), 0.0, 1.0)
+                   : 0.0;
+  const double theta_scheduled = theta_cruise * progress;
+  double theta_ref = theta_scheduled;
+  if (wing_share > 0.0) {
+    const double alpha_now = std::atan2(v_air_B.z(), v_air_B.x());
+    const double cl_need = m * (kGravity_m_s2 + a_up) / (qs * std::max(0.5, std::cos(x[state::phi])));
+    const double alpha_stall_margin =
+        (0.9 * aero.max_lift_coefficient - aero.zero_lift_coefficient) / aero.lift_slope_per_rad;
+    const double alpha_need =
+        std::clamp((cl_need - aero.zero_lift_coefficient) / aero.lift_slope_per_rad,
+                   theta_scheduled - k.max_pitch_correction_rad,
+                   std::max(theta_scheduled, alpha_stall_margin));
+    const double theta_wing =
+        std::clamp(x[state::theta] - alpha_now + alpha_need, theta_scheduled - k.max_pitch_correction_rad,
+                   theta_scheduled + k.max_pitch_correction_rad);
+    theta_ref = (1.0 - wing_share) * theta_scheduled + wing_share * theta_wing;
+  }
 
   const BodyWrench wing = wing_wrench(p.aero, p.density_kg_m3, v_air_B, w_B, 0.0);
-  const Eigen::Vector3d F_need = R.transpose() * (m * Eigen::Vector3d(a_fwd, 0.0, -a_up)) -
-                                 gravity_body_N(m, x[state::phi], x[state::theta]) - wing.F_B;
+  Eigen::Vector3d F_need = R.transpose() * (m * Eigen::Vector3d(a_fwd, 0.0, -a_up)) -
+                           gravity_body_N(m, x[state::phi], x[state::theta]) - wing.F_B;
+  F_need.z() *= 1.0 - wing_share;  // the wing's share is asked of the pitch
   const Eigen::Vector3d angle_error(phi_ref - x[state::phi], theta_ref - x[state::theta], -x[state::psi]);
   const Eigen::Vector3d dw_ref = k.attitude_stiffness_per_s2 * angle_error - k.attitude_damping_per_s * w_B;
   const Eigen::Matrix3d& I = p.body.inertia_kg_m2;
   const Eigen::Vector3d M_need = I * dw_ref + w_B.cross(I * w_B) - wing.M_B;
 
-  // B on [F_x, F_z, M_x, M_y, M_z], weighted.
-  const auto W6 = wrench_effectiveness(p.geometry, {tilt, tilt, tilt});
-  Eigen::Matrix<double, 5, kActuators> B = Eigen::Matrix<double, 5, kActuators>::Zero();
-  B.block<1, kRotorCount>(0, 0) = W6.row(0);
-  B.block<4, kRotorCount>(1, 0) = W6.bottomRows<4>();
-  const double V = v_air_B.norm();
-  // The elevator's variable is scaled so that its full deflection counts like a rotor's full
-  // thrust in the allocator's least-change term: e = de T_max / de_max.
-  const double e_scale = p.aero.elevator_max_rad > 0.0 ? p.max_thrust_N / p.aero.elevator_max_rad : 1.0;
-  B(3, kRotorCount) = 0.5 * p.density_kg_m3 * V * V * p.aero.area_m2 * p.aero.mean_chord_m *
-                      p.aero.elevator_pitch_moment_per_rad / e_scale;
+  // B on [F_x, F_z, M_x, M_y, M_z] over the thrusts, the differential tilt and the surfaces.
+  const TransitionActuators act = transition_actuators(p, tilt, v_air_B, w_B, tilt_thrust_N);
   Eigen::Matrix<double, 5, 1> u(F_need.x(), F_need.z(), M_need.x(), M_need.y(), M_need.z());
   const Eigen::Matrix<double, 5, 1> wts(k.weight_force_x, k.weight_force_z, k.weight_moment,
                                         k.weight_moment, k.weight_moment);
-  B = wts.asDiagonal() * B;
+  const Eigen::Matrix<double, 5, kActuators> B = wts.asDiagonal() * act.B;
   u = wts.asDiagonal() * u;
-
-  Eigen::Matrix<double, kActuators, 1> lo = Eigen::Matrix<double, kActuators, 1>::Zero(), hi;
-  std::array<double, kRotorCount> v_c{};
-  for (int i = 0; i < kRotorCount; ++i) {
-    v_c[static_cast<size_t>(i)] = rotor_axial_velocity_m_s(p, i, v_air_B, w_B, tilt);
-    hi[i] = p.rotor_inflow
-                ? inflow_corrected_thrust_N(p.max_thrust_N, v_c[static_cast<size_t>(i)], p.density_kg_m3,
-                                            p.rotor_disk_area_m2)
-                : p.max_thrust_N;
-  }
-  lo[kRotorCount] = -p.aero.elevator_max_rad * e_scale;
-  hi[kRotorCount] = p.aero.elevator_max_rad * e_scale;
+  const Eigen::Matrix<double, kActuators, 1>& lo = act.lo;
+  const Eigen::Matrix<double, kActuators, 1>& hi = act.hi;
   // Two passes, so that the speed build-up only uses what altitude and attitude leave over.
   // Pass 1: the primary rows [F_z, M_x, M_y, M_z] alone, with the full limits; saturation here
   // means the aircraft needed an actuator at its limit to hold altitude and attitude.
@@ -144,8 +159,10 @@ Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, d
   const Eigen::Matrix<double, 4, kActuators> B1 = B.bottomRows<4>();
   const Eigen::Matrix<double, 4, 1> u1 = u.tail<4>();
   const auto r1 = bounded_allocate(B1, u1, lo, hi, zero);
-  bool saturated = r1.status != AllocationStatus::achieved ||
-                   (p.aero.elevator_max_rad > 0.0 && (r1.at_lower[kRotorCount] || r1.at_upper[kRotorCount]));
+  bool saturated = r1.status != AllocationStatus::achieved;
+  for (int j = kRotorCount; j < kActuators; ++j) {  // a tilt or surface at a (non-zero) limit
+    saturated = saturated || (hi[j] > 0.0 && (r1.at_lower[j] || r1.at_upper[j]));
+  }
   for (int i = 0; i < kRotorCount; ++i) saturated = saturated || (r1.at_upper[i] && hi[i] > 0.0);
   // Pass 2: all five rows within a reserve of the limits (but never tighter than pass 1 needed),
   // so the forward force does not spend the last of the control margin.
@@ -157,19 +174,13 @@ Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, d
   }
   const auto r = bounded_allocate(B, u, lo2, hi2, zero);
 
+  const TransitionCommands c = transition_commands(p, act, tilt, r.a, v_air_B, w_B);
   Allocated out;
-  out.commands.tilt_rad = {tilt, tilt, tilt};
-  out.commands.elevator_rad = r.a[kRotorCount] / e_scale;
+  out.commands = c.commands;
+  out.thrust_N = c.thrust_N;
+  out.tilt_delta_rad = c.tilt_delta_rad;
+  out.tilt_thrust_N = std::min(r.a[1], r.a[2]);
   out.saturated = saturated;
-  for (int i = 0; i < kRotorCount; ++i) {
-    const auto si = static_cast<size_t>(i);
-    out.thrust_N[si] = r.a[i];
-    out.commands.thrust_N[si] =
-        p.rotor_inflow ? command_for_thrust_N(r.a[i], v_c[si], p.density_kg_m3, p.rotor_disk_area_m2) : r.a[i];
-    // The allocated thrust is at most what T_max gives at this inflow, so the command is at most
-    // T_max but for round-off in command_for_thrust_N; the min only removes that.
-    out.commands.thrust_N[si] = std::min(out.commands.thrust_N[si], p.max_thrust_N);
-  }
   return out;
 }
 
@@ -204,6 +215,8 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
       std::clamp(std::round(1.0 / (tp.gains.control_rate_Hz * dt)), 1.0, 1e9));
   const long max_steps = static_cast<long>(std::ceil(tp.max_time_s / dt - 1e-9));
   Allocated a{};
+  // The differential tilt's first bound: the hover trim's share of rotors 2-3.
+  double tilt_thrust_N = weight / kRotorCount;
   double hold_start = -1.0, energy_at_hold = 0.0, energy = 0.0;
   bool reached = false, diverged = false;
   long k = 0;
@@ -215,9 +228,11 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
     const Eigen::Matrix3d R = rotation_ned_from_body(x[state::phi], x[state::theta], x[state::psi]);
     const Eigen::Vector3d wind_B = R.transpose() * wind_E + turb_B;
     if (k % control_every == 0) {
-      a = control(p, tp, theta_cruise, h0, t, x, wind_E, wind_B, R);
+      a = control(p, tp, theta_cruise, h0, t, x, wind_E, wind_B, R, tilt_thrust_N);
+      tilt_thrust_N = a.tilt_thrust_N;
     }
-    a.commands.tilt_rad.fill(scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, tp.duration_s, t));
+    const double tilt_now = scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, tp.duration_s, t);
+    for (size_t i = 0; i < 3; ++i) a.commands.tilt_rad[i] = tilt_now + a.tilt_delta_rad[i];
     const double power = aircraft_power_W(p, a.commands);
     const double airspeed = (x.segment<3>(state::u) - wind_B).norm();
 

@@ -4,16 +4,38 @@
 #include <cmath>
 
 #include "h2vtol/models/constants.hpp"
+#include "h2vtol/models/controls.hpp"
 #include "h2vtol/models/wing.hpp"
 
 namespace h2vtol {
 
 HoverTrim trim_hover(const VehicleGeometry& g, double mass_kg,
                      const std::array<double, kRotorCount>& min_thrust_N,
-                     const std::array<double, kRotorCount>& max_thrust_N) {
+                     const std::array<double, kRotorCount>& max_thrust_N,
+                     double max_differential_tilt_rad) {
   const Eigen::Matrix<double, 4, kRotorCount> B = control_effectiveness(g, {0.0, 0.0, 0.0});
   const double weight = mass_kg * kGravity_m_s2;
   const Eigen::Matrix<double, 4, 1> u(-weight, 0.0, 0.0, 0.0);  // F_z = -m g (up), no moments
+  if (max_differential_tilt_rad > 0.0) {
+    const HoverTiltAllocation r = allocate_hover_with_tilt(g, u, min_thrust_N, max_thrust_N,
+                                                           max_differential_tilt_rad,
+                                                           weight / kRotorCount);
+    HoverTrim t;
+    t.status = r.achieved ? TrimStatus::trimmed
+               : r.no_convergence ? TrimStatus::no_convergence
+                                  : TrimStatus::infeasible;
+    t.thrust_N = r.thrust_N;
+    for (int i = 0; i < kRotorCount; ++i) {
+      const auto si = static_cast<size_t>(i);
+      const double lo = min_thrust_N[si], hi = max_thrust_N[si];
+      t.saturated[si] = r.at_upper[si] || (r.at_lower[si] && lo < hi && lo > 0.0);
+    }
+    t.tilt_delta_rad = r.tilt_delta_rad;
+    t.tilt_saturated = r.tilt_at_limit;
+    t.residual = r.achieved_wrench - u;
+    t.residual_norm = t.residual.norm();
+    return t;
+  }
   Eigen::Matrix<double, kRotorCount, 1> lo, hi, nominal;
   for (int i = 0; i < kRotorCount; ++i) {
     lo[i] = min_thrust_N[static_cast<size_t>(i)];

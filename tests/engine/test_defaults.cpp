@@ -16,6 +16,7 @@
 #include "h2vtol/engine/evaluation/design.hpp"
 #include "h2vtol/engine/study/fields.hpp"
 #include "h2vtol/engine/study/study.hpp"
+#include "h2vtol/models/controls.hpp"
 #include "h2vtol/models/error.hpp"
 
 namespace h2vtol {
@@ -129,7 +130,12 @@ TEST(Defaults, StudyFlightModelIsTheModelsDefaultWhereTheMappingIsOneToOne) {
   EXPECT_EQ(m.figure_of_merit, d.figure_of_merit);  // 0.75 (the model had 0.7)
   EXPECT_EQ(m.motor_efficiency, d.motor_efficiency);
   EXPECT_EQ(m.avionics_power_W, d.avionics_power_W);  // 20 W (the model had 0)
-  EXPECT_EQ(m.geometry.torque_coefficient, VehicleGeometry{}.torque_coefficient);
+  // Issue 16: C_Q (0 in the study) is derived from the rotor (controls.hpp), not the model's 0.01.
+  const RotorParams rotor{};
+  EXPECT_EQ(s.flight.torque_coefficient, 0.0);
+  EXPECT_EQ(m.geometry.torque_coefficient,
+            derived_torque_coefficient(rotor.max_thrust_N, m.density_kg_m3, m.rotor_disk_area_m2,
+                                       rotor.figure_of_merit, rotor.tip_speed_m_s));
   // The wing's values come from WingParams, the moment derivatives from AeroParams' defaults.
   const WingParams w{};
   EXPECT_EQ(m.aero.area_m2, w.area_m2);
@@ -142,9 +148,21 @@ TEST(Defaults, StudyFlightModelIsTheModelsDefaultWhereTheMappingIsOneToOne) {
   EXPECT_EQ(m.aero.pitch_moment_alpha, d.aero.pitch_moment_alpha);
   EXPECT_EQ(m.aero.yaw_moment_beta, d.aero.yaw_moment_beta);
   EXPECT_EQ(m.aero.pitch_moment_zero, d.aero.pitch_moment_zero);
-  EXPECT_EQ(m.aero.roll_damping, d.aero.roll_damping);
-  EXPECT_EQ(m.aero.pitch_damping, d.aero.pitch_damping);
-  EXPECT_EQ(m.aero.yaw_damping, d.aero.yaw_damping);
+  // Issue 16: the rate damping (0 in the study) is estimated from the geometry (controls.hpp).
+  EXPECT_EQ(m.aero.roll_damping, estimated_roll_damping(m.aero.lift_slope_per_rad));
+  EXPECT_EQ(m.aero.pitch_damping, estimated_pitch_damping(m.aero.pitch_moment_alpha,
+                                                          s.flight.tail_arm_m, m.aero.mean_chord_m));
+  EXPECT_EQ(m.aero.yaw_damping,
+            estimated_yaw_damping(m.aero.yaw_moment_beta, s.flight.tail_arm_m, m.aero.span_m));
+  // The model's defaults are the seed's: no surfaces but the study's, no differential tilt.
+  EXPECT_EQ(d.aero.aileron_max_rad, 0.0);
+  EXPECT_EQ(d.aero.rudder_max_rad, 0.0);
+  EXPECT_EQ(d.max_differential_tilt_rad, 0.0);
+  EXPECT_EQ(m.aero.aileron_roll_moment_per_rad, 0.08);  // Beard & McLain (2012), Aerosonde
+  EXPECT_EQ(m.aero.rudder_yaw_moment_per_rad, -0.032);
+  EXPECT_EQ(m.aero.aileron_max_rad, 25.0 * kDegToRad);
+  EXPECT_EQ(m.aero.rudder_max_rad, 25.0 * kDegToRad);
+  EXPECT_EQ(m.max_differential_tilt_rad, 10.0 * kDegToRad);
   // Deliberately different: AeroParams defaults to the seed's aircraft, which has no elevator
   // (aircraft_dynamics.hpp); the study's default aircraft has the tail it needs to trim in
   // cruise, C_m,de = -1 per rad and +-25 deg (FlightStudyParams).
@@ -197,11 +215,14 @@ std::function<void(const ModelParams&)> model_check(std::string_view path) {
   static const std::vector<std::string_view> kDynamics = {
       "aero.roll_moment_beta", "aero.pitch_moment_alpha", "aero.yaw_moment_beta",
       "aero.pitch_moment_zero", "aero.elevator_pitch_moment_per_rad", "aero.roll_damping",
-      "aero.pitch_damping", "aero.yaw_damping", "rotor.torque_coefficient"};
+      "aero.pitch_damping", "aero.yaw_damping", "rotor.torque_coefficient",
+      "aero.aileron_roll_moment_per_rad", "aero.aileron_yaw_moment_per_rad",
+      "aero.aileron_max_deg", "aero.rudder_yaw_moment_per_rad", "aero.rudder_roll_moment_per_rad",
+      "aero.rudder_max_deg", "rotor.max_differential_tilt_deg"};
   // Only in the engine: the study's own settings, requirements, the layout, the angles and the
   // winds that are converted (degrees, a speed and a bearing), the 0-means-default fields.
   static const std::vector<std::string_view> kEngineOnly = {
-      "inertia.scale", "aero.mean_chord_m", "aero.elevator_max_deg",
+      "inertia.scale", "aero.mean_chord_m", "aero.elevator_max_deg", "aero.tail_arm_m",
       "transition.target_airspeed_m_s", "transition.wind_speed_m_s", "transition.wind_from_deg",
       "transition.turbulence_wind_at_20ft_m_s"};
   auto in = [&](const std::vector<std::string_view>& list) {

@@ -46,31 +46,42 @@ TEST(ReadmeNumbers, SeedExampleSizing) {
 
 TEST(ReadmeNumbers, SeedExampleTrimStabilityAndTransition) {
   const FlightDesign d = size_for_flight(load_study(kSeed));
-  // h2vtol trim: hover 1005 W; cruise alpha 6.20 deg, T 7.25 N; full tilt alpha 6.02 deg,
-  // elevator -3.01 deg, 258 W.
+  // h2vtol trim: hover 996 W (rotors 2-3 at +-0.74 deg of differential tilt, issue 16); cruise
+  // alpha 6.20 deg, T 7.25 N; full tilt alpha 6.02 deg, elevator -3.01 deg, 258 W.
   const TrimAnalysis t = analyze_trim(d);
-  expect_printed(t.hover_power_W, 1005, 0, "hover trim power");
+  expect_printed(t.hover_power_W, 996, 0, "hover trim power");
+  expect_printed(t.hover.tilt_delta_rad[1] * kRadToDeg, 0.74, 2, "hover differential tilt");
   expect_printed(t.cruise.angle_of_attack_rad * kRadToDeg, 6.20, 2, "cruise alpha");
   expect_printed(t.cruise.thrust_N, 7.25, 2, "cruise thrust");
   expect_printed(t.full_tilt.angle_of_attack_rad * kRadToDeg, 6.02, 2, "full-tilt alpha");
   expect_printed(t.full_tilt.elevator_rad * kRadToDeg, -3.01, 2, "elevator");
   expect_printed(t.full_tilt.power_W, 258, 0, "full-tilt power");
-  // h2vtol stability: Z_w -5.00 N s/m, M_q -0.984 N m s, L_p -2.47 N m s; yaw authority 0.12 N m.
+  // h2vtol stability: Z_w -5.02 N s/m, M_q -1.052 N m s, L_p -2.44 N m s; yaw authority 3.58 N m
+  // (differential tilt; 0.12 N m from the reaction torques alone before issue 16); the cruise
+  // Dutch roll -0.27 +- 2.94i 1/s (damped by the estimated rate damping).
   const StabilityAnalysis s = analyze_stability(d);
-  expect_printed(s.Z_w_N_s_m, -5.00, 2, "Z_w");
-  expect_printed(s.M_q_N_m_s, -0.984, 3, "M_q");
-  expect_printed(s.L_p_N_m_s, -2.47, 2, "L_p");
-  expect_printed(s.authority.max_moment_Nm[2], 0.12, 2, "yaw authority");
-  // h2vtol simulate: reached cruise in 9.24 s, 2.98 Wh (mean 1161 W), altitude loss 4 mm, max
-  // pitch 6.02 deg, 0.00 s saturated.
+  expect_printed(s.Z_w_N_s_m, -5.02, 2, "Z_w");
+  expect_printed(s.M_q_N_m_s, -1.052, 3, "M_q");
+  expect_printed(s.L_p_N_m_s, -2.44, 2, "L_p");
+  expect_printed(s.authority.max_moment_Nm[2], 3.58, 2, "yaw authority");
+  bool dutch_roll = false;  // the pair near 2.94 rad/s, now with a negative real part
+  for (const Mode& x : s.cruise_modes) {
+    if (std::abs(x.im - 2.94) < 0.01) {
+      dutch_roll = true;
+      expect_printed(x.re, -0.27, 2, "Dutch roll real part");
+    }
+  }
+  EXPECT_TRUE(dutch_roll);
+  // h2vtol simulate: reached cruise in 9.07 s, 2.84 Wh (mean 1127 W), altitude loss 167 mm, max
+  // pitch 8.43 deg, 0.09 s saturated.
   const TransitionResult r = simulate_design(d, nullptr, 10);
   EXPECT_TRUE(r.success());
-  expect_printed(r.time_to_cruise_s, 9.24, 2, "time to cruise");
-  expect_printed(r.energy_J / 3600.0, 2.98, 2, "transition energy");
-  expect_printed(r.energy_J / r.time_to_cruise_s, 1161, 0, "mean power");
-  expect_printed(r.altitude_loss_m * 1000.0, 4, 0, "altitude loss (mm)");
-  expect_printed(r.max_pitch_rad * kRadToDeg, 6.02, 2, "max pitch");
-  expect_printed(r.saturation_time_s, 0.00, 2, "time saturated");
+  expect_printed(r.time_to_cruise_s, 9.07, 2, "time to cruise");
+  expect_printed(r.energy_J / 3600.0, 2.84, 2, "transition energy");
+  expect_printed(r.energy_J / r.time_to_cruise_s, 1127, 0, "mean power");
+  expect_printed(r.altitude_loss_m * 1000.0, 167, 0, "altitude loss (mm)");
+  expect_printed(r.max_pitch_rad * kRadToDeg, 8.43, 2, "max pitch");
+  expect_printed(r.saturation_time_s, 0.09, 2, "time saturated");
 }
 
 TEST(ReadmeNumbers, ComponentModelsStudy) {

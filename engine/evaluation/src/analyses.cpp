@@ -34,7 +34,7 @@ std::vector<Mode> modes_of(const Eigen::Matrix<double, 12, 12>& A) {
 }
 
 Eigen::Matrix<double, 12, 12> hover_jacobian(const AircraftDynamicsParams& m, const HoverTrim& t) {
-  const RotorControls c{t.thrust_N, {0.0, 0.0, 0.0}, 0.0};
+  const RotorControls c{t.thrust_N, t.tilt_delta_rad, 0.0};
   Eigen::Matrix<double, 5, 1> u0;
   for (int i = 0; i < 5; ++i) u0[i] = t.thrust_N[static_cast<size_t>(i)];
   auto f = [&](const State12& x, const Eigen::Matrix<double, 5, 1>& u) -> State12 {
@@ -61,7 +61,8 @@ TrimAnalysis analyze_trim(const FlightDesign& d) {
   TrimAnalysis t;
   const double mass = m.body.mass_kg;
   t.mass_kg = mass;
-  t.hover = trim_hover(m.geometry, mass, filled(0.0), filled(m.max_thrust_N));
+  t.hover = trim_hover(m.geometry, mass, filled(0.0), filled(m.max_thrust_N),
+                       m.max_differential_tilt_rad);
   t.hover_power_W = m.avionics_power_W;
   for (double x : t.hover.thrust_N) t.hover_power_W += rotor_electrical_power_W(m, x);
   const Air air = study_air(d.sized.study);
@@ -91,19 +92,22 @@ StabilityAnalysis analyze_stability(const FlightDesign& d) {
   const double mass = m.body.mass_kg;
   s.mass_kg = mass;
   const Eigen::Matrix3d& I = m.body.inertia_kg_m2;
-  s.hover = trim_hover(m.geometry, mass, filled(0.0), filled(m.max_thrust_N));
+  s.hover = trim_hover(m.geometry, mass, filled(0.0), filled(m.max_thrust_N),
+                       m.max_differential_tilt_rad);
   const Eigen::Matrix<double, 12, 12> A = hover_jacobian(m, s.hover);
   s.hover_modes = modes_of(A);
   s.Z_w_N_s_m = mass * A(state::w, state::w);     // eq. (73)
   s.M_q_N_m_s = I(1, 1) * A(state::q, state::q);  // eq. (74)
   s.L_p_N_m_s = I(0, 0) * A(state::p, state::p);  // eq. (75)
   s.authority = hover_control_authority(m.geometry, mass, I.diagonal(), filled(0.0),
-                                        filled(m.max_thrust_N));
+                                        filled(m.max_thrust_N), m.max_differential_tilt_rad);
   for (int i = 0; i < kRotorCount; ++i) {
     std::array<double, kRotorCount> hi = filled(m.max_thrust_N);
     hi[static_cast<size_t>(i)] = 0.0;
-    MotorOutAnalysis mo{trim_hover(m.geometry, mass, filled(0.0), hi), {}, {}};
-    mo.authority = hover_control_authority(m.geometry, mass, I.diagonal(), filled(0.0), hi);
+    MotorOutAnalysis mo{trim_hover(m.geometry, mass, filled(0.0), hi, m.max_differential_tilt_rad),
+                        {}, {}};
+    mo.authority = hover_control_authority(m.geometry, mass, I.diagonal(), filled(0.0), hi,
+                                           m.max_differential_tilt_rad);
     if (mo.trim.status == TrimStatus::trimmed) mo.modes = modes_of(hover_jacobian(m, mo.trim));
     s.motor_out.push_back(mo);
   }

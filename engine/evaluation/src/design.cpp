@@ -10,6 +10,7 @@
 #include "h2vtol/engine/evaluation/sample.hpp"
 #include "h2vtol/engine/study/fields.hpp"
 #include "h2vtol/models/constants.hpp"
+#include "h2vtol/models/controls.hpp"
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/mass.hpp"
 #include "h2vtol/models/metrics.hpp"
@@ -55,8 +56,25 @@ AircraftDynamicsParams flight_model(const ModelParams& p, double mass_kg) {
   AircraftDynamicsParams m;
   m.body.mass_kg = mass_kg;
   m.body.inertia_kg_m2 = diagonal_inertia_tensor(mass_kg, p.aircraft.inertia) * f.inertia_scale;  // eq. (2)
+  const double density = study_air(p).density_kg_m3;
+  const double disk_area = kPi * p.aircraft.rotor.radius_m * p.aircraft.rotor.radius_m;
+  const double torque_coefficient =
+      f.torque_coefficient != 0.0
+          ? f.torque_coefficient
+          : derived_torque_coefficient(p.aircraft.rotor.max_thrust_N, density, disk_area,
+                                       p.aircraft.rotor.figure_of_merit,
+                                       p.aircraft.rotor.tip_speed_m_s);
+  if (f.torque_coefficient == 0.0 && !contains(kTorqueCoefficientRange, torque_coefficient)) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "rotor.torque_coefficient = 0 derives C_Q = sqrt(T_max / (2 rho A)) / (FM V_tip) "
+                  "= %.4g from the rotor (rotor.max_thrust_N, radius_m, figure_of_merit, "
+                  "tip_speed_m_s), outside [0, %g]: set rotor.torque_coefficient",
+                  torque_coefficient, kTorqueCoefficientRange.max);
+    throw InputError("rotor.torque_coefficient", buf);
+  }
   m.geometry = seed_layout(f.front_rotor_x_m, f.rear_rotor_x_m, f.wing_rotor_y_m,
-                           p.aircraft.rotor.radius_m, f.torque_coefficient);
+                           p.aircraft.rotor.radius_m, torque_coefficient);
   for (RotorGeometry& r : m.geometry.rotors) {
     r.position_m -= Eigen::Vector3d(f.cg_offset_x_m, f.cg_offset_y_m, 0.0);  // r_i from the CG
   }
@@ -76,11 +94,26 @@ AircraftDynamicsParams flight_model(const ModelParams& p, double mass_kg) {
   m.aero.elevator_pitch_moment_per_rad = f.elevator_pitch_moment_per_rad;
   m.aero.elevator_max_rad =
       f.elevator_pitch_moment_per_rad != 0.0 ? f.elevator_max_deg * kDegToRad : 0.0;
-  m.aero.roll_damping = f.roll_damping;
-  m.aero.pitch_damping = f.pitch_damping;
-  m.aero.yaw_damping = f.yaw_damping;
-  m.density_kg_m3 = study_air(p).density_kg_m3;
-  m.rotor_disk_area_m2 = kPi * p.aircraft.rotor.radius_m * p.aircraft.rotor.radius_m;
+  // Rate damping: given, or (0) estimated from the geometry (controls.hpp).
+  m.aero.roll_damping =
+      f.roll_damping != 0.0 ? f.roll_damping : estimated_roll_damping(m.aero.lift_slope_per_rad);
+  m.aero.pitch_damping = f.pitch_damping != 0.0
+                             ? f.pitch_damping
+                             : estimated_pitch_damping(m.aero.pitch_moment_alpha, f.tail_arm_m,
+                                                       m.aero.mean_chord_m);
+  m.aero.yaw_damping = f.yaw_damping != 0.0
+                           ? f.yaw_damping
+                           : estimated_yaw_damping(m.aero.yaw_moment_beta, f.tail_arm_m,
+                                                   m.aero.span_m);
+  m.aero.aileron_roll_moment_per_rad = f.aileron_roll_moment_per_rad;
+  m.aero.aileron_yaw_moment_per_rad = f.aileron_yaw_moment_per_rad;
+  m.aero.aileron_max_rad = f.aileron_roll_moment_per_rad != 0.0 ? f.aileron_max_deg * kDegToRad : 0.0;
+  m.aero.rudder_yaw_moment_per_rad = f.rudder_yaw_moment_per_rad;
+  m.aero.rudder_roll_moment_per_rad = f.rudder_roll_moment_per_rad;
+  m.aero.rudder_max_rad = f.rudder_yaw_moment_per_rad != 0.0 ? f.rudder_max_deg * kDegToRad : 0.0;
+  m.max_differential_tilt_rad = f.max_differential_tilt_deg * kDegToRad;
+  m.density_kg_m3 = density;
+  m.rotor_disk_area_m2 = disk_area;
   m.max_thrust_N = p.aircraft.rotor.max_thrust_N;
   m.figure_of_merit = p.aircraft.rotor.figure_of_merit;
   m.motor_efficiency = p.aircraft.rotor.motor_efficiency;

@@ -29,6 +29,9 @@ std::string trim_report(const FlightDesign& d, const TrimAnalysis& t0, bool json
     j.key("thrust_N").begin_array();
     for (double t : hover.thrust_N) j.value(t);
     j.end_array();
+    j.key("tilt_delta_deg").begin_array();  // rotors 1-3 (differential tilt, issue 16)
+    for (double t : hover.tilt_delta_rad) j.value(t * kRadToDeg);
+    j.end_array();
     j.field("residual_norm", hover.residual_norm);
     j.field("power_W", hover_power);
     j.end_object();
@@ -69,6 +72,10 @@ std::string trim_report(const FlightDesign& d, const TrimAnalysis& t0, bool json
   o += "hover (eq. 35-37, yaw balance): " + std::string(trim_status_name(hover.status)) + "\n  thrusts";
   for (double t : hover.thrust_N) o += format_printf(" %.2f", t);
   o += " N, residual " + format_printf("%.2e", hover.residual_norm) + ", power " + format_printf("%.0f", hover_power) + " W\n";
+  if (hover.tilt_delta_rad[1] != 0.0 || hover.tilt_delta_rad[2] != 0.0) {  // issue 16
+    o += "  rotors 2-3 tilted " + format_printf("%+.2f", hover.tilt_delta_rad[1] * kRadToDeg) + " / " +
+         format_printf("%+.2f", hover.tilt_delta_rad[2] * kRadToDeg) + " deg (differential tilt for yaw)\n";
+  }
   o += "cruise (eq. 40-42) at " + format_printf("%.1f", v) + " m/s: " + trim_status_name(cruise.status);
   if (cruise.status == TrimStatus::trimmed) {
     o += "\n  alpha " + format_printf("%.2f", cruise.angle_of_attack_rad / kDegToRad) + " deg, T " + format_printf("%.2f", cruise.thrust_N) +
@@ -157,6 +164,9 @@ std::string stability_report(const FlightDesign& d, const StabilityAnalysis& s, 
       j.key("thrust_N").begin_array();
       for (double t : mo.trim.thrust_N) j.value(t);
       j.end_array();
+      j.key("tilt_delta_deg").begin_array();  // rotors 1-3 (differential tilt, issue 16)
+      for (double t : mo.trim.tilt_delta_rad) j.value(t * kRadToDeg);
+      j.end_array();
       j.key("max_moment_Nm").begin_array();
       for (int k = 0; k < 3; ++k) j.value(mo.authority.max_moment_Nm[k]);
       j.end_array();
@@ -216,7 +226,12 @@ std::string stability_report(const FlightDesign& d, const StabilityAnalysis& s, 
               : "no hover trim (residual " + format_printf("%.2f", mo.trim.residual_norm) + ")");
     o += "; thrusts";
     for (double t : mo.trim.thrust_N) o += format_printf(" %.1f", t);
-    o += " N\n";
+    o += " N";
+    if (mo.trim.tilt_delta_rad[1] != 0.0 || mo.trim.tilt_delta_rad[2] != 0.0) {
+      o += "; rotors 2-3 tilted " + format_printf("%+.1f", mo.trim.tilt_delta_rad[1] * kRadToDeg) + " / " +
+           format_printf("%+.1f", mo.trim.tilt_delta_rad[2] * kRadToDeg) + " deg";
+    }
+    o += "\n";
   }
   o += "\ncruise trim at " + format_printf("%.1f", v) + " m/s, full tilt: " + trim_status_name(cruise.status);
   if (cruise.status == TrimStatus::trimmed) {

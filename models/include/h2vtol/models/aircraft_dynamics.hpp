@@ -10,7 +10,10 @@
 //   seed's aircraft has none (its horizontal rotors at z = 0 and wing rotors at x = 0 give no
 //   pitch moment at phi = 90 deg, eq. 29), so with C_m,alpha < 0 it cannot trim in cruise; the
 //   seed says eq. (32)-(34) "include wing and tail contributions", which is where these live.
-// - rate damping C_l,p, C_m,q, C_n,r (zero by default, as the seed has none).
+// - rate damping C_l,p, C_m,q, C_n,r (zero in this struct, as the seed has none; a study
+//   estimates them from the geometry by default, controls.hpp).
+// - ailerons and rudder (issue 16): C_l,da da + C_l,dr dr added to eq. (32) and
+//   C_n,dr dr + C_n,da da to eq. (34), each within its limit (zero here: the seed has none).
 // - past the stall angle the lift coefficient and the moment's alpha are held at the stall
 //   value and a flat-plate drag 1.2 (sin^2 alpha - sin^2 alpha_stall) is added, so that low
 //   speeds at large alpha (early transition, gusts) stay bounded.
@@ -43,6 +46,12 @@ struct AeroParams {
   double roll_damping = 0.0;               // C_l,p per p b / (2 V)
   double pitch_damping = 0.0;              // C_m,q per q c / (2 V)
   double yaw_damping = 0.0;                // C_n,r per r b / (2 V)
+  double aileron_roll_moment_per_rad = 0.0;  // C_l,da (added to eq. 32); 0: no ailerons
+  double aileron_yaw_moment_per_rad = 0.0;   // C_n,da (added to eq. 34): adverse/proverse yaw
+  double aileron_max_rad = 0.0;              // |da| limit
+  double rudder_yaw_moment_per_rad = 0.0;    // C_n,dr (added to eq. 34); 0: no rudder
+  double rudder_roll_moment_per_rad = 0.0;   // C_l,dr (added to eq. 32)
+  double rudder_max_rad = 0.0;               // |dr| limit
 };
 
 // Allowed ranges of the moment coefficients (validate checks them).
@@ -54,6 +63,13 @@ inline constexpr FieldRange kElevatorPitchMomentRange_per_rad{-10.0, false, 0.0,
 inline constexpr FieldRange kRollDampingRange{-10.0, false, 0.0, false};
 inline constexpr FieldRange kPitchDampingRange{-100.0, false, 0.0, false};
 inline constexpr FieldRange kYawDampingRange{-10.0, false, 0.0, false};
+// Control-surface derivatives (per rad) and limits (degrees, as a study gives them).
+inline constexpr FieldRange kAileronRollMomentRange_per_rad{0.0, false, 2.0, false};
+inline constexpr FieldRange kRudderYawMomentRange_per_rad{-2.0, false, 2.0, false};
+inline constexpr FieldRange kSurfaceCrossMomentRange_per_rad{-2.0, false, 2.0, false};
+inline constexpr FieldRange kSurfaceMaxRange_deg{0.0, false, 45.0, false};
+// Differential tilt of rotors 2-3 about the scheduled tilt (degrees, as a study gives it).
+inline constexpr FieldRange kDifferentialTiltRange_deg{0.0, false, 30.0, false};
 
 // The rotors' figure of merit, motor efficiency and maximum thrust, and the avionics power, are
 // the sizing model's (RotorParams, AircraftParams), defaults included.
@@ -69,6 +85,9 @@ struct AircraftDynamicsParams {
   double figure_of_merit = RotorParams{}.figure_of_merit;    // eq. (38)
   double motor_efficiency = RotorParams{}.motor_efficiency;  // eq. (38)
   double avionics_power_W = AircraftParams{}.avionics_power_W;  // eq. (38)
+  // Rotors 2-3 may tilt by +-delta about the scheduled tilt, in opposite senses, for yaw
+  // (issue 16; beyond the seed, whose tilt is common): |delta| <= this. 0: the seed's common tilt.
+  double max_differential_tilt_rad = 0.0;
 };
 
 // Throws InputError naming the field (with its study path, "aero.roll_moment_beta", ...) when a
@@ -76,11 +95,21 @@ struct AircraftDynamicsParams {
 void validate(const AircraftDynamicsParams& params);
 
 // The commands: each rotor's thrust setting, expressed as the thrust it gives in still air
-// (a power setting, P = T^{3/2} / sqrt(2 rho A)); tilts of rotors 1-3 (eq. 4); the elevator.
+// (a power setting, P = T^{3/2} / sqrt(2 rho A)); tilts of rotors 1-3 (eq. 4, each its own:
+// rotors 2-3 differ by the differential tilt); the surfaces.
 struct RotorControls {
   std::array<double, kRotorCount> thrust_N;  // commanded thrust in still air
   std::array<double, 3> tilt_rad;            // rotors 1-3 (eq. 4)
   double elevator_rad = 0.0;
+  double aileron_rad = 0.0;  // > 0: C_l,da da (right wing down for C_l,da > 0)
+  double rudder_rad = 0.0;
+};
+
+// The three surfaces' deflections.
+struct SurfaceDeflections {
+  double elevator_rad = 0.0;
+  double aileron_rad = 0.0;
+  double rudder_rad = 0.0;
 };
 
 struct BodyWrench {
@@ -114,9 +143,16 @@ double rotor_axial_velocity_m_s(const AircraftDynamicsParams& p, int rotor,
                                 double tilt_rad);
 
 // Aerodynamic force and moment of the wing alone at air-relative body velocity v_air_B and
-// rates w_B (eq. 21, 32-34 with the additions above).
+// rates w_B (eq. 21, 32-34 with the additions above). The surfaces add only moments (their
+// lift and side force are neglected): q S b (C_l,da da + C_l,dr dr), q S c C_m,de de,
+// q S b (C_n,dr dr + C_n,da da).
 BodyWrench wing_wrench(const AeroParams& a, double density_kg_m3, const Eigen::Vector3d& v_air_B,
-                       const Eigen::Vector3d& w_B, double elevator_rad);
+                       const Eigen::Vector3d& w_B, const SurfaceDeflections& surfaces);
+inline BodyWrench wing_wrench(const AeroParams& a, double density_kg_m3,
+                              const Eigen::Vector3d& v_air_B, const Eigen::Vector3d& w_B,
+                              double elevator_rad) {
+  return wing_wrench(a, density_kg_m3, v_air_B, w_B, SurfaceDeflections{elevator_rad, 0.0, 0.0});
+}
 
 // Everything on the body: rotors, wing, gravity. `wind_B` is the air's velocity in body axes
 // (the aerodynamics and the rotor inflow see v_B - wind_B).

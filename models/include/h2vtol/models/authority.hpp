@@ -15,7 +15,9 @@ struct ControlAuthority {
   double seed_pitch_moment_Nm;
   // With the allocator: the largest moment about each axis that the five rotors can give while
   // still holding the weight (F_z = -m g, other moments zero), and the angular accelerations
-  // M / I. Found by bisection on the commanded moment with bounded_allocate.
+  // M / I. Found by bisection on the commanded moment with bounded_allocate; with
+  // max_differential_tilt_rad > 0 rotors 2-3's differential tilt is an actuator too
+  // (controls.hpp, allocate_hover_with_tilt).
   Eigen::Vector3d max_moment_Nm;
   Eigen::Vector3d max_angular_acceleration_rad_s2;
 };
@@ -23,6 +25,7 @@ struct ControlAuthority {
 ControlAuthority hover_control_authority(const VehicleGeometry& geometry, double mass_kg,
                                          const Eigen::Vector3d& principal_inertia_kg_m2,
                                          const std::array<double, kRotorCount>& min_thrust_N,
-                                         const std::array<double, kRotorCount>& max_thrust_N);
+                                         const std::array<double, kRotorCount>& max_thrust_N,
+                                         double max_differential_tilt_rad = 0.0);
 
 }  // namespace h2vtol

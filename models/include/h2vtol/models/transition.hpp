@@ -13,6 +13,17 @@
 // - attitude hold: theta_ref = theta_cruise s(t) with s = phi(t) / phi_max the schedule's
 //   progress and theta_cruise the alpha of the full-tilt trim at V_target (trim_transition);
 //   psi_ref = 0; angular acceleration k_a (ref - angle) - c_a rate, per axis.
+// - pitch for altitude once wing-borne (issue 16): with w = clamp((V / V_stall - wing_borne_start)
+//   / (wing_borne_full - wing_borne_start), 0, 1), V_stall = sqrt(2 m g / (rho S C_L,max)), the
+//   share w of the body-z force is asked of the wing: theta_ref = (1 - w) theta_sched + w
+//   theta_wing, theta_wing = gamma + alpha_need (gamma = theta - alpha, alpha_need the alpha of
+//   C_L = m (g + a_up) / (q S cos phi), eq. 14-15, below 0.9 C_L,max), within
+//   +-max_pitch_correction_rad of theta_sched; the rotors are asked (1 - w) of the body-z force.
+//   Only for an aircraft with ailerons (w = 0 without): otherwise its roll in cruise needs the
+//   wing rotors' differential thrust, which that would forbid.
+// The actuators (controls.hpp, transition_actuators): the five thrusts, the differential tilt
+// of rotors 2-3 (AircraftDynamicsParams::max_differential_tilt_rad), elevator, ailerons and
+// rudder with their q-dependent moments.
 // The accelerations become a body force F = R^T m a_ref - F_gravity - F_wing and a moment
 // M = I dw_ref + w x I w - M_wing (dynamic inversion with the model's wing), allocated on the
 // rows [F_x, F_z, M_x, M_y, M_z] with weights (moments first, then F_z, then F_x: speed is
@@ -50,6 +61,13 @@ struct TransitionGains {
   double weight_force_x = 0.3;
   double weight_force_z = 1.0;
   double weight_moment = 3.0;
+  // Pitch for altitude (issue 16): the wing takes over the altitude from wing_borne_start to
+  // wing_borne_full times the stall speed (1.2: the usual minimum-speed margin, e.g. the
+  // 1.2-1.3 V_S of CS-23 / FAR 23 approach speeds), within +-max_pitch_correction_rad of the
+  // scheduled pitch.
+  double wing_borne_start = 1.2;
+  double wing_borne_full = 1.5;
+  double max_pitch_correction_rad = 0.1;
 };
 
 // A study gives the two angles in degrees (transition.max_tilt_deg, transition.max_pitch_deg):

@@ -21,15 +21,20 @@ struct HoverTrim {
   Eigen::Matrix<double, 4, 1> residual;  // [F_z + m g, M_x, M_y, M_z] left over
   double residual_norm;
   std::array<bool, kRotorCount> saturated;
+  std::array<double, 3> tilt_delta_rad{};  // rotors 1-3 about phi = 0 (differential tilt)
+  bool tilt_saturated = false;             // the differential tilt at its limit
 };
 
 // Hover at zero tilt: thrusts with sum T_i = m g (eq. 35), sum x_i T_i = 0 (eq. 36),
 // sum y_i T_i = 0 (eq. 37) and the reaction torques balanced, within [min, max] per rotor
 // (a failed rotor: min = max = 0), closest to equal shares. Infeasible when no such thrusts
-// exist; the residual says by how much.
+// exist; the residual says by how much. With max_differential_tilt_rad > 0 rotors 2-3 may also
+// tilt by +-delta (controls.hpp, allocate_hover_with_tilt): thrust_N are then the thrusts along
+// the tilted axes and tilt_delta_rad the deltas. 0 (the default): the seed's common tilt.
 HoverTrim trim_hover(const VehicleGeometry& geometry, double mass_kg,
                      const std::array<double, kRotorCount>& min_thrust_N,
-                     const std::array<double, kRotorCount>& max_thrust_N);
+                     const std::array<double, kRotorCount>& max_thrust_N,
+                     double max_differential_tilt_rad = 0.0);
 
 struct CruiseTrim {
   TrimStatus status;

@@ -18,13 +18,17 @@ namespace h2vtol {
 //   4 x 5: hover, [F_z, M_x, M_y, M_z] from the five rotors (trim_hover, authority, tests);
 //   5 x 6: [F_x, F_z, M_x, M_y, M_z] from five rotors and the elevator (transition trim, and
 //          the transition allocation's pass 2);
-//   4 x 6: [F_z, M_x, M_y, M_z] from five rotors and the elevator (transition allocation,
-//          pass 1).
+//   4 x 6: [F_z, M_x, M_y, M_z] from five rotors and the differential tilt of rotors 2-3
+//          (hover trim and authority with differential tilt, models/controls.hpp);
+//   5 x 9 and 4 x 9: [F_x, F_z, M_x, M_y, M_z] and [F_z, M_x, M_y, M_z] from five rotors, the
+//          differential tilt, elevator, ailerons and rudder (transition allocation, passes 2
+//          and 1).
 // pseudo_inverse_allocate: 4 x 5 only (the only size called). A call with another size fails
 // to compile (constraint not satisfied) rather than to link.
 template <int M, int N>
 inline constexpr bool kAllocationInstantiated =
-    (M == 4 && N == 5) || (M == 5 && N == 6) || (M == 4 && N == 6);
+    (M == 4 && N == 5) || (M == 5 && N == 6) || (M == 4 && N == 6) || (M == 4 && N == 9) ||
+    (M == 5 && N == 9);
 template <int M, int N>
 inline constexpr bool kPseudoInverseInstantiated = M == 4 && N == 5;
 
@@ -88,5 +92,13 @@ extern template AllocationResult<4, 6> bounded_allocate<4, 6>(
     const Eigen::Matrix<double, 4, 6>&, const Eigen::Matrix<double, 4, 1>&,
     const Eigen::Matrix<double, 6, 1>&, const Eigen::Matrix<double, 6, 1>&,
     const Eigen::Matrix<double, 6, 1>&, const BoundedAllocationOptions&);
+extern template AllocationResult<4, 9> bounded_allocate<4, 9>(
+    const Eigen::Matrix<double, 4, 9>&, const Eigen::Matrix<double, 4, 1>&,
+    const Eigen::Matrix<double, 9, 1>&, const Eigen::Matrix<double, 9, 1>&,
+    const Eigen::Matrix<double, 9, 1>&, const BoundedAllocationOptions&);
+extern template AllocationResult<5, 9> bounded_allocate<5, 9>(
+    const Eigen::Matrix<double, 5, 9>&, const Eigen::Matrix<double, 5, 1>&,
+    const Eigen::Matrix<double, 9, 1>&, const Eigen::Matrix<double, 9, 1>&,
+    const Eigen::Matrix<double, 9, 1>&, const BoundedAllocationOptions&);
 
 }  // namespace h2vtol

@@ -106,7 +106,12 @@ struct FlightStudyParams {
   double arm_length_m = 0.5;      // multirotor / coaxial: hub distance from the centre
   double cg_offset_x_m = 0.0;     // CG ahead of the reference point
   double cg_offset_y_m = 0.0;     // CG to the right
-  double torque_coefficient = VehicleGeometry{}.torque_coefficient;  // C_Q (eq. 31)
+  // C_Q of eq. (31); 0: derived from the rotor, sqrt(T_max / (2 rho A)) / (FM V_tip)
+  // (controls.hpp, issue 16: the model's 0.01 was about 5 times too low).
+  double torque_coefficient = 0.0;
+  // Rotors 2-3's differential tilt for yaw (issue 16), +-10 deg about the scheduled tilt: the
+  // range of a tri-tiltrotor's yaw tilt servo (assumed; 0: the seed's common tilt).
+  double max_differential_tilt_deg = 10.0;
   double mean_chord_m = 0.0;      // 0: S / b
   double roll_moment_beta = AeroParams{}.roll_moment_beta;
   double pitch_moment_alpha = AeroParams{}.pitch_moment_alpha;
@@ -116,9 +121,20 @@ struct FlightStudyParams {
   // it cannot trim in cruise (aircraft_dynamics.hpp): C_m,de = -1 per rad, +-25 deg.
   double elevator_pitch_moment_per_rad = -1.0;
   double elevator_max_deg = 25.0;
-  double roll_damping = AeroParams{}.roll_damping;
-  double pitch_damping = AeroParams{}.pitch_damping;
-  double yaw_damping = AeroParams{}.yaw_damping;
+  // Rate damping; 0: estimated from the geometry (controls.hpp, issue 16).
+  double roll_damping = 0.0;
+  double pitch_damping = 0.0;
+  double yaw_damping = 0.0;
+  double tail_arm_m = 1.0;  // l_t = l_v behind the CG, for the damping estimates (assumed)
+  // Ailerons and rudder (issue 16; the seed has none): the Aerosonde's derivatives of Beard &
+  // McLain, "Small Unmanned Aircraft" (2012), appendix E (C_l,da 0.08, C_n,da 0.06, C_n,dr
+  // -0.032, C_l,dr 0.105), +-25 deg as the elevator.
+  double aileron_roll_moment_per_rad = 0.08;
+  double aileron_yaw_moment_per_rad = 0.06;
+  double aileron_max_deg = 25.0;
+  double rudder_yaw_moment_per_rad = -0.032;
+  double rudder_roll_moment_per_rad = 0.105;
+  double rudder_max_deg = 25.0;
   double inertia_scale = 1.0;     // multiplies the eq. (2) tensor
   TiltScheduleChoice schedule = TiltScheduleChoice::smoothstep;
   double duration_s = TransitionParams{}.duration_s;

@@ -1,0 +1,11 @@
+// The control allocators (allocation_impl.hpp) instantiated for 5 x 9 (see allocation.hpp).
+#include "allocation_impl.hpp"
+
+namespace h2vtol {
+
+template AllocationResult<5, 9> bounded_allocate<5, 9>(
+    const Eigen::Matrix<double, 5, 9>&, const Eigen::Matrix<double, 5, 1>&,
+    const Eigen::Matrix<double, 9, 1>&, const Eigen::Matrix<double, 9, 1>&,
+    const Eigen::Matrix<double, 9, 1>&, const BoundedAllocationOptions&);
+
+}  // namespace h2vtol
