@@ -22,6 +22,8 @@ add_library(h2vtol_models
   src/authority.cpp
   src/aircraft_dynamics.cpp
   src/transition.cpp
+  src/transition_criteria.cpp
+  src/thrust_capacity.cpp
   src/wind.cpp
 )
 add_library(h2vtol::models ALIAS h2vtol_models)

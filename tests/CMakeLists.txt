@@ -33,11 +33,11 @@ endfunction()
 h2vtol_test_suite(models test_atmosphere_rotor test_wing_fuel_cell test_mission_sizing test_components
                   test_analysis
                   test_dynamics test_allocation test_trim test_linearize test_aircraft_dynamics
-                  test_wind test_transition)
+                  test_wind test_transition test_transition_criteria test_thrust_capacity)
 h2vtol_test_suite(engine test_study test_defaults test_audit test_statistics test_distributions test_inverse_cdf
                   test_run test_reliability_batch test_design_space_batch test_sampler test_counter_rng test_flight test_optimize
                   test_criteria test_readme_numbers test_sensitivity test_rare_event test_sensitivity_run
-                  test_rare_event_run test_progress test_svg_plot)
+                  test_rare_event_run test_progress test_svg_plot test_hover_split)
 h2vtol_test_suite(cli test_cli test_cli_flight test_cli_optimize test_cli_faults test_cli_analyze
                   test_cli_rare_event)
 

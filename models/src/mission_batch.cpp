@@ -44,6 +44,9 @@ const char* mission_batch_unsupported(const AircraftParams& ac, const MissionPar
   }
   if (ac.wing.type == WingType::none) return "no wing (edgewise cruise)";
   if (m.loiter_mode != LoiterMode::hover) return "mission.loiter_mode = \"cruise_min_power\"";
+  if (ac.rotor.hover_thrust_split != HoverThrustSplit::equal) {
+    return "rotor.hover_thrust_split = \"trimmed\" (the shares follow each sample's layout)";
+  }
   return nullptr;
 }
 
@@ -63,7 +66,11 @@ MissionBatchDesign mission_batch_design(const AircraftParams& ac, const MissionP
   d.download_fraction = hover_download_fraction(ac);
   d.rotor_count = ac.rotor.count;
   d.two_rho_area = 2.0 * air.density_kg_m3 * disk_area_m2(ac.rotor.radius_m);
+  // As vertical_flight_power: the coaxial factor, then the thrust split's (trimmed shares are
+  // refused for coaxial layouts, so at most one of the two differs from 1 and the product is
+  // exact).
   d.induced_factor = ac.rotor.layout == RotorLayout::coaxial ? ac.rotor.coaxial_interference : 1.0;
+  if (ac.rotor.hover_split_power_factor != 1.0) d.induced_factor *= ac.rotor.hover_split_power_factor;
   d.climb_rate_m_s = m.climb_rate_m_s;
   d.transition_power_W = m.transition_power_W;
   d.half_rho = 0.5 * air.density_kg_m3;

@@ -76,6 +76,8 @@ VerticalFlightPower vertical_flight_power(const RotorParams& rotor, double total
   // eq. (38): sum over the rotors of eq. (9) at phi = 0.
   out.ideal_W = rotor.count * out.thrust_per_rotor_N * out.induced_velocity_m_s;
   if (rotor.layout == RotorLayout::coaxial) out.ideal_W *= rotor.coaxial_interference;
+  // Unequal (trimmed) shares s_i: sum_i (s_i T)^(3/2) over n (T / n)^(3/2) (rotor.hpp).
+  if (rotor.hover_split_power_factor != 1.0) out.ideal_W *= rotor.hover_split_power_factor;
   out.climb_W = total_thrust_N * climb_rate_m_s;  // m g V_climb
   out.shaft_W = (out.ideal_W + out.climb_W) / rotor.figure_of_merit;  // eq. (10)
   out.electrical_W = out.shaft_W / rotor.motor_efficiency;            // eq. (11)

@@ -8,6 +8,7 @@
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/numerics/integrators.hpp"
 #include "h2vtol/models/trim.hpp"
+#include "h2vtol/models/wing.hpp"
 #include "check.hpp"
 
 namespace h2vtol {
@@ -49,6 +50,16 @@ void validate(const TransitionParams& p) {
   require_range("transition.max_pitch_deg", p.max_pitch_rad * kRadToDeg, kMaxPitchRange_deg);
   require_range("transition.max_saturation_time_s", p.max_saturation_time_s,
                 kMaxSaturationTimeRange_s);
+  require_range("transition.max_bank_deg", p.max_bank_rad * kRadToDeg, kMaxBankRange_deg);
+  // Up to 180 deg plus the round-off of 180 deg to radians and back (as phi_max).
+  const FieldRange& heading = kMaxHeadingDeviationRange_deg;
+  require_range("transition.max_heading_deviation_deg", p.max_heading_deviation_rad * kRadToDeg,
+                heading.min, heading.min_open, heading.max + 1e-9, heading.max_open);
+  require_range("transition.max_track_deviation_m", p.max_track_deviation_m, kMaxTrackDeviationRange_m);
+  require_range("transition.min_airspeed_stall_ratio", p.min_airspeed_stall_ratio,
+                kMinAirspeedStallRatioRange);
+  require_range("transition.max_airspeed_ratio", p.max_airspeed_ratio, kMaxAirspeedRatioRange);
+  require_range("transition.max_time_to_cruise_s", p.max_time_to_cruise_s, kMaxTimeToCruiseRange_s);
   for (int k = 0; k < 3; ++k) {
     require_range("transition.wind_speed_m_s", p.wind.velocity_ned_m_s[k], -INFINITY, true, INFINITY, true);
   }
@@ -64,6 +75,11 @@ const char* transition_status_name(TransitionStatus s) {
     case TransitionStatus::saturation_exceeded: return "saturation_exceeded";
     case TransitionStatus::not_reached: return "not_reached";
     case TransitionStatus::diverged: return "diverged";
+    case TransitionStatus::bank_exceeded: return "bank_exceeded";
+    case TransitionStatus::heading_exceeded: return "heading_exceeded";
+    case TransitionStatus::track_exceeded: return "track_exceeded";
+    case TransitionStatus::airspeed_low: return "airspeed_low";
+    case TransitionStatus::airspeed_high: return "airspeed_high";
   }
   return "unknown";
 }
@@ -208,6 +224,7 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
   bool reached = false, diverged = false;
   long k = 0;
   double t = 0.0;
+  TransitionMetrics metrics(h0);  // transition_criteria.hpp
   for (; k <= max_steps; ++k) {
     t = static_cast<double>(k) * dt;
     const Eigen::Vector3d wind_E = wind_ned(t);
@@ -223,9 +240,7 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
 
     // Metrics at t.
     const double h = -x[state::z_E];
-    res.altitude_loss_m = std::max(res.altitude_loss_m, h0 - h);
-    res.altitude_gain_m = std::max(res.altitude_gain_m, h - h0);
-    res.max_pitch_rad = std::max(res.max_pitch_rad, std::abs(x[state::theta]));
+    metrics.observe(x, airspeed, t >= tp.duration_s);
     if (!x.allFinite() || std::abs(x[state::theta]) > 1.4 || std::abs(x[state::phi]) > 1.4 ||
         x.segment<3>(state::u).norm() > 100.0) {
       diverged = true;
@@ -262,7 +277,7 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
     };
     x = rk4_step(f, t, x, dt);
     energy += power * dt;
-    if (a.saturated) res.saturation_time_s += dt;
+    if (a.saturated) metrics.saturation_time_s += dt;
     if (tp.turbulence) {
       turbulence.set_airspeed(airspeed);
       turbulence.step();
@@ -283,17 +298,34 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
   }
   res.time_to_cruise_s = reached ? hold_start : tp.max_time_s;
   res.energy_J = reached ? energy_at_hold : energy;
-  if (diverged) res.failures |= kTransitionDiverged;
-  if (!reached) res.failures |= kTransitionNotReached;
-  if (res.altitude_loss_m > tp.max_altitude_loss_m || res.hit_ground) res.failures |= kTransitionAltitude;
-  if (res.max_pitch_rad > tp.max_pitch_rad) res.failures |= kTransitionPitch;
-  if (res.saturation_time_s > tp.max_saturation_time_s) res.failures |= kTransitionSaturation;
+  res.altitude_loss_m = metrics.altitude_loss_m;
+  res.altitude_gain_m = metrics.altitude_gain_m;
+  res.max_pitch_rad = metrics.max_pitch_rad;
+  res.saturation_time_s = metrics.saturation_time_s;
+  res.max_bank_rad = metrics.max_bank_rad;
+  res.max_heading_deviation_rad = metrics.max_heading_deviation_rad;
+  res.max_track_deviation_m = metrics.max_track_deviation_m;
+  res.min_wingborne_airspeed_m_s =
+      std::isfinite(metrics.min_wingborne_airspeed_m_s) ? metrics.min_wingborne_airspeed_m_s : 0.0;
+  res.max_airspeed_m_s = metrics.max_airspeed_m_s;
+  // V_s of the wing (0 without one: no stall margin to keep).
+  res.stall_speed_m_s = p.aero.area_m2 > 0.0 && p.aero.max_lift_coefficient > 0.0
+                            ? stall_speed_m_s(m, p.density_kg_m3, p.aero.area_m2, p.aero.max_lift_coefficient)
+                            : 0.0;
+  res.failures = transition_failures(tp, res.stall_speed_m_s, metrics,
+                                     {reached, diverged, res.hit_ground, res.time_to_cruise_s});
+  const std::uint32_t f = res.failures;
   res.status = diverged ? TransitionStatus::diverged
-               : (res.failures & kTransitionAltitude) ? TransitionStatus::altitude_loss_exceeded
-               : (res.failures & kTransitionPitch) ? TransitionStatus::pitch_exceeded
-               : (res.failures & kTransitionSaturation) ? TransitionStatus::saturation_exceeded
-               : !reached ? TransitionStatus::not_reached
-                          : TransitionStatus::reached_cruise;
+               : (f & kTransitionAltitude) ? TransitionStatus::altitude_loss_exceeded
+               : (f & kTransitionPitch) ? TransitionStatus::pitch_exceeded
+               : (f & kTransitionBank) ? TransitionStatus::bank_exceeded
+               : (f & kTransitionHeading) ? TransitionStatus::heading_exceeded
+               : (f & kTransitionTrack) ? TransitionStatus::track_exceeded
+               : (f & kTransitionAirspeedLow) ? TransitionStatus::airspeed_low
+               : (f & kTransitionAirspeedHigh) ? TransitionStatus::airspeed_high
+               : (f & kTransitionSaturation) ? TransitionStatus::saturation_exceeded
+               : (f & kTransitionNotReached) ? TransitionStatus::not_reached
+                                             : TransitionStatus::reached_cruise;
   if (!std::isfinite(res.altitude_loss_m)) res.altitude_loss_m = 0.0;
   return res;
 }

@@ -173,6 +173,13 @@ TEST(Defaults, StudyTransitionIsTheModelsDefaultTransition) {
   EXPECT_EQ(t.max_altitude_loss_m, d.max_altitude_loss_m);
   EXPECT_EQ(t.max_pitch_rad, d.max_pitch_rad);  // 20 deg (the model had 0.35 rad = 20.05 deg)
   EXPECT_EQ(t.max_saturation_time_s, d.max_saturation_time_s);
+  EXPECT_EQ(t.saturation_criterion, d.saturation_criterion);  // a diagnostic (issue 16)
+  EXPECT_EQ(t.max_bank_rad, d.max_bank_rad);
+  EXPECT_EQ(t.max_heading_deviation_rad, d.max_heading_deviation_rad);
+  EXPECT_EQ(t.max_track_deviation_m, d.max_track_deviation_m);
+  EXPECT_EQ(t.min_airspeed_stall_ratio, d.min_airspeed_stall_ratio);
+  EXPECT_EQ(t.max_airspeed_ratio, d.max_airspeed_ratio);
+  EXPECT_EQ(t.max_time_to_cruise_s, d.max_time_to_cruise_s);
   EXPECT_EQ(t.wind.velocity_ned_m_s, d.wind.velocity_ned_m_s);
   EXPECT_EQ(t.gust.amplitude_m_s, d.gust.amplitude_m_s);
   EXPECT_EQ(t.gust.start_s, d.gust.start_s);  // 4 s (the model had 0)
@@ -193,6 +200,9 @@ std::function<void(const ModelParams&)> model_check(std::string_view path) {
       "transition.control_rate_Hz", "transition.max_time_s", "transition.altitude_m",
       "transition.speed_tolerance", "transition.hold_s", "transition.max_altitude_loss_m",
       "transition.max_pitch_deg", "transition.max_saturation_time_s",
+      "transition.max_bank_deg", "transition.max_heading_deviation_deg",
+      "transition.max_track_deviation_m", "transition.min_airspeed_stall_ratio",
+      "transition.max_airspeed_ratio", "transition.max_time_to_cruise_s",
       "transition.gust_amplitude_m_s", "transition.gust_start_s", "transition.gust_duration_s"};
   static const std::vector<std::string_view> kDynamics = {
       "aero.roll_moment_beta", "aero.pitch_moment_alpha", "aero.yaw_moment_beta",

@@ -77,6 +77,7 @@ TEST(TransitionStudy, CalmAirSucceedsAndAShortTransitionFails) {
                                 {"geometry.cg_offset_x_m", "0"}, {"geometry.cg_offset_y_m", "0"}};
   EXPECT_EQ(run_study(load_study(kTransition, calm), {}).successes, 4u);
   calm.push_back({"transition.duration_s", "1"});
+  calm.push_back({"transition.saturation_criterion", "limit"});  // a diagnostic by default
   const RunResult r = run_study(load_study(kTransition, calm), {});
   EXPECT_EQ(r.successes, 0u);
   EXPECT_EQ(r.failure_counts[11], 4u);  // transition_saturation

@@ -203,7 +203,8 @@ TEST(RareEventRun, TransitionFormRunsAndIsFinite) {
 // finite values, the importance factors alpha^2 = (u*_i / |u*|)^2 summing to 1.
 TEST(RareEventRun, TransitionFormByCobylaConverges) {
   Study s = load_study(kTransition, {{"transition.step_s", "0.01"}, {"study.estimator", "form"},
-                                     {"rare_event.form_method", "cobyla"}});
+                                     {"rare_event.form_method", "cobyla"},
+                                     {"transition.saturation_criterion", "limit"}});
   s.sampled.resize(2);
   s.correlations.clear();
   const RareEventRunResult r = run_rare_event(s, two_threads(), 8);

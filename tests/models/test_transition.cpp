@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -112,15 +113,28 @@ TEST(Transition, TooFastATiltOrTooHeavyAnAircraftFailsAndSaysSo) {
   TransitionParams fast;
   fast.step_s = 5e-3;
   fast.duration_s = 1.0;  // rotors horizontal before the wing can lift: the allocator saturates
+  fast.saturation_criterion = SaturationCriterion::limit;  // a diagnostic by default (issue 16)
   const TransitionResult r = simulate_transition(transition_aircraft(), fast);
   EXPECT_FALSE(r.success());
   EXPECT_TRUE(r.failures & kTransitionSaturation);
   EXPECT_GT(r.saturation_time_s, fast.max_saturation_time_s);
   TransitionParams tp;
   tp.step_s = 5e-3;
+  // 14 kg: 137 N of weight against the 4 x 36 = 144 N the rotors give with the moments balanced
+  // (thrust_capacity.hpp): the allocator saturates for seconds, yet the flight's consequences
+  // stay within the limits, so it succeeds under the default (consequence) criteria and fails
+  // only when the saturation is made a limit (issue 16).
   const TransitionResult heavy = simulate_transition(transition_aircraft(14.0), tp);
-  EXPECT_FALSE(heavy.success());
-  EXPECT_NE(heavy.status, TransitionStatus::reached_cruise);
+  EXPECT_TRUE(heavy.success()) << transition_status_name(heavy.status);
+  EXPECT_GT(heavy.saturation_time_s, tp.max_saturation_time_s);
+  TransitionParams limit = tp;
+  limit.saturation_criterion = SaturationCriterion::limit;
+  const TransitionResult heavy_limit = simulate_transition(transition_aircraft(14.0), limit);
+  EXPECT_EQ(heavy_limit.failures, std::uint32_t{kTransitionSaturation});
+  // 17.5 kg: 172 N of weight, far above the 144 N: it cannot hold its height while balanced.
+  const TransitionResult heavier = simulate_transition(transition_aircraft(17.5), tp);
+  EXPECT_FALSE(heavier.success());
+  EXPECT_TRUE(heavier.failures & kTransitionAltitude) << transition_status_name(heavier.status);
 }
 
 TEST(Transition, GustsAndWindActOnTheAircraft) {

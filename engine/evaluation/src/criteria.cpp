@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "h2vtol/models/components.hpp"
 #include "h2vtol/models/constants.hpp"
@@ -143,7 +144,8 @@ DesignChecks check_design(const Study& study, const SizingResult& r) {
 std::string_view transition_criterion_name(int c) {
   static constexpr std::string_view kNames[kTransitionCriterionCount] = {
       "transition_altitude_loss", "transition_pitch", "transition_saturation_time",
-      "transition_reached", "transition_divergence"};
+      "transition_reached", "transition_divergence", "transition_bank", "transition_heading",
+      "transition_track", "transition_airspeed_low", "transition_airspeed_high"};
   return kNames[c];
 }
 
@@ -158,17 +160,43 @@ CriteriaResult evaluate_transition_criteria(const TransitionParams& tp, const Tr
   set(TransitionCriterion::altitude_loss,
       t.hit_ground ? -1.0 : relative(tp.max_altitude_loss_m, t.altitude_loss_m));
   set(TransitionCriterion::pitch, relative(tp.max_pitch_rad, t.max_pitch_rad));
-  set(TransitionCriterion::saturation_time,
-      relative(tp.max_saturation_time_s, t.saturation_time_s));
+  if (tp.saturation_criterion == SaturationCriterion::limit) {
+    set(TransitionCriterion::saturation_time,
+        relative(tp.max_saturation_time_s, t.saturation_time_s));
+  }
   const bool reached = (t.failures & kTransitionNotReached) == 0;
+  // Reached within max_time_to_cruise_s (> 0): the margin is < 0 exactly when it came later.
   set(TransitionCriterion::reached,
-      reached ? std::max(relative(tp.max_time_s, t.time_to_cruise_s), 0.0) : -kMarginlessFailure);
+      reached ? relative(tp.max_time_to_cruise_s, t.time_to_cruise_s) : -kMarginlessFailure);
   if (t.failures & kTransitionDiverged) set(TransitionCriterion::divergence, -kMarginlessFailure);
-  if (t.failures & kTransitionAltitude) c.failures |= kFailTransitionAltitude;
-  if (t.failures & kTransitionPitch) c.failures |= kFailTransitionPitch;
-  if (t.failures & kTransitionSaturation) c.failures |= kFailTransitionSaturation;
-  if (t.failures & kTransitionNotReached) c.failures |= kFailTransitionNotReached;
-  if (t.failures & kTransitionDiverged) c.failures |= kFailTransitionDiverged;
+  set(TransitionCriterion::bank, relative(tp.max_bank_rad, t.max_bank_rad));
+  set(TransitionCriterion::heading, relative(tp.max_heading_deviation_rad, t.max_heading_deviation_rad));
+  set(TransitionCriterion::track, relative(tp.max_track_deviation_m, t.max_track_deviation_m));
+  // A lower limit L on x: (x - L) / L, < 0 exactly when x < L. The wing-borne minimum is 0 in
+  // the result when the tilt never completed (no limit then: the bit is not set either).
+  const double v_min = tp.min_airspeed_stall_ratio * t.stall_speed_m_s;
+  const bool wingborne = t.simulated_s >= tp.duration_s;  // a step with t >= t_trans was flown
+  if (v_min > 0.0 && wingborne) {
+    set(TransitionCriterion::airspeed_low, (t.min_wingborne_airspeed_m_s - v_min) / v_min);
+  }
+  if (tp.max_airspeed_ratio > 0.0) {
+    set(TransitionCriterion::airspeed_high,
+        relative(tp.max_airspeed_ratio * tp.target_airspeed_m_s, t.max_airspeed_m_s));
+  }
+  constexpr std::pair<std::uint32_t, std::uint32_t> kBits[] = {
+      {kTransitionAltitude, kFailTransitionAltitude},
+      {kTransitionPitch, kFailTransitionPitch},
+      {kTransitionSaturation, kFailTransitionSaturation},
+      {kTransitionNotReached, kFailTransitionNotReached},
+      {kTransitionDiverged, kFailTransitionDiverged},
+      {kTransitionBank, kFailTransitionBank},
+      {kTransitionHeading, kFailTransitionHeading},
+      {kTransitionTrack, kFailTransitionTrack},
+      {kTransitionAirspeedLow, kFailTransitionAirspeedLow},
+      {kTransitionAirspeedHigh, kFailTransitionAirspeedHigh}};
+  for (const auto& [model_bit, file_bit] : kBits) {
+    if (t.failures & model_bit) c.failures |= file_bit;
+  }
   return c;
 }
 

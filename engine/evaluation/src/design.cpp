@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "h2vtol/engine/evaluation/criteria.hpp"
+#include "h2vtol/engine/evaluation/hover_split.hpp"
 #include "h2vtol/engine/evaluation/sample.hpp"
 #include "h2vtol/engine/study/fields.hpp"
 #include "h2vtol/models/constants.hpp"
@@ -104,6 +105,13 @@ TransitionParams transition_params(const ModelParams& p, uint64_t turbulence_see
   t.max_altitude_loss_m = f.max_altitude_loss_m;
   t.max_pitch_rad = f.max_pitch_deg * kDegToRad;
   t.max_saturation_time_s = f.max_saturation_time_s;
+  t.saturation_criterion = f.saturation_criterion;
+  t.max_bank_rad = f.max_bank_deg * kDegToRad;
+  t.max_heading_deviation_rad = f.max_heading_deviation_deg * kDegToRad;
+  t.max_track_deviation_m = f.max_track_deviation_m;
+  t.min_airspeed_stall_ratio = f.min_airspeed_stall_ratio;
+  t.max_airspeed_ratio = f.max_airspeed_ratio;
+  t.max_time_to_cruise_s = f.max_time_to_cruise_s;
   // The aircraft heads north: a wind from the relative bearing b comes from heading b.
   t.wind = steady_wind_from(f.wind_speed_m_s, f.wind_from_deg * kDegToRad);
   t.gust.amplitude_m_s = f.gust_amplitude_m_s;
@@ -173,7 +181,10 @@ SizedDesign size_study(const Study& study) {
   if (study.flight.transition_model == TransitionModel::simulated) {
     return size_with_simulated_transition(study);
   }
-  SizedDesign d{study, size_aircraft(study.aircraft, study.mission, study.sizing, study_air(study)),
+  AircraftParams split;
+  SizedDesign d{study,
+                size_aircraft(hover_split_aircraft(study, split), study.mission, study.sizing,
+                              study_air(study)),
                 {}};
   d.checks = check_design(study, d.result);
   return d;
@@ -207,7 +218,9 @@ AsBuiltDesign analyze_as_built(const Study& study) {
     d.transition_result = simulate_segment_2(d.study, b.aircraft, b.takeoff_mass_kg);
     d.transition_simulated = true;
   }
-  d.analysis = analyze_aircraft(d.study.aircraft, d.study.as_built, d.study.mission, air);
+  AircraftParams split;
+  d.analysis = analyze_aircraft(hover_split_aircraft(d.study, split), d.study.as_built,
+                                d.study.mission, air);
   const FixedAircraftAnalysis& a = d.analysis;
   d.criteria = evaluate_criteria(d.study, a.built.aircraft, a.built.hydrogen_kg,
                                  a.built.tank_volume_L, a.thrust_to_weight, a.mission);
@@ -264,7 +277,9 @@ namespace {
 NominalDesign as_built_nominal(const ModelParams& params) {
   NominalDesign d{params, {}, 0.0};
   const Air air = study_air(params);
-  AsBuiltAircraft b = resolve_as_built(params.aircraft, params.as_built, params.mission, air);
+  AircraftParams split;
+  AsBuiltAircraft b =
+      resolve_as_built(hover_split_aircraft(params, split), params.as_built, params.mission, air);
   if (params.flight.transition_model == TransitionModel::simulated) {
     simulate_segment_2(d.params, b.aircraft, b.takeoff_mass_kg);
   }
@@ -305,8 +320,9 @@ NominalDesign size_nominal(const ModelParams& params) {
     d.params.flight.transition_model = TransitionModel::hover_power;  // power now fixed in mission
     return d;
   }
-  NominalDesign d{params, size_aircraft(params.aircraft, params.mission, params.sizing,
-                                        study_air(params)),
+  AircraftParams split;
+  NominalDesign d{params, size_aircraft(hover_split_aircraft(params, split), params.mission,
+                                        params.sizing, study_air(params)),
                   0.0};
   d.hydrogen_loaded_kg = d.sizing.masses.hydrogen_kg;
   return d;

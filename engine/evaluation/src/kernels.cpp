@@ -239,7 +239,7 @@ class NestedKernel final : public SampleKernel {
   // criteria), then per failure mode the count of inner flights that failed with it
   // (inner_failures_<mode>), then the design's margins (margin_<criterion>).
   static constexpr int kSummarised = kOutputCount + 4;
-  static constexpr int kMargins = kSummarised + kFailureBitCount;
+  static constexpr int kMargins = kSummarised + kMissionFailureBitCount;
 
   NestedKernel(const Study& study, uint64_t samples, uint64_t seed)
       : study_(study), seed_(seed), outputs_(mission_outputs()),
@@ -254,7 +254,7 @@ class NestedKernel final : public SampleKernel {
     }
     std::vector<OutputColumn> criteria = criteria_columns(false);
     outputs_.push_back(criteria.front());
-    for (int bit = 0; bit < kFailureBitCount; ++bit) {
+    for (int bit = 0; bit < kMissionFailureBitCount; ++bit) {
       outputs_.push_back({"inner_failures_" + std::string(failure_bit_name(bit)), "-"});
     }
     for (size_t k = 1; k < criteria.size(); ++k) outputs_.push_back(criteria[k]);
@@ -277,7 +277,7 @@ class NestedKernel final : public SampleKernel {
     if (!flown(status)) {
       add_failure_bits(failures, inner, failure_counts);
     } else {
-      for (int bit = 0; bit < kFailureBitCount; ++bit) {
+      for (int bit = 0; bit < kMissionFailureBitCount; ++bit) {
         failure_counts[bit] += static_cast<uint64_t>(
             std::llround(outputs[static_cast<size_t>(kSummarised + bit) * stride]));
       }
@@ -300,7 +300,7 @@ class NestedKernel final : public SampleKernel {
     const SampleOutcome o = outcome_of(r);
     const uint64_t inner = static_cast<uint64_t>(study_.run.inner_samples);
     uint64_t ok = 0;
-    uint64_t failed[kFailureBitCount] = {};
+    uint64_t failed[kMissionFailureBitCount] = {};
     if (flown(r.status)) {
       // The design as sized (its components: stack rating, battery, motors, tank volume).
       const NominalDesign design{p, std::move(sizing),
@@ -343,7 +343,7 @@ class NestedKernel final : public SampleKernel {
     outputs[kOutputCount] = static_cast<double>(ok) / static_cast<double>(inner);
     outputs[kOutputCount + 1] = ci.lo;
     outputs[kOutputCount + 2] = ci.hi;
-    for (int bit = 0; bit < kFailureBitCount; ++bit) {
+    for (int bit = 0; bit < kMissionFailureBitCount; ++bit) {
       outputs[kSummarised + bit] = static_cast<double>(failed[bit]);
     }
     return o;

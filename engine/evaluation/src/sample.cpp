@@ -5,6 +5,7 @@
 
 #include "h2vtol/engine/evaluation/criteria.hpp"
 #include "h2vtol/engine/evaluation/design.hpp"
+#include "h2vtol/engine/evaluation/hover_split.hpp"
 #include "h2vtol/models/constants.hpp"
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/mission.hpp"
@@ -97,7 +98,8 @@ void guard_finite(SampleResult& r, int outputs) {
 SampleResult fly_design(const ModelParams& p, const NominalDesign& design, const Air& air) {
   SampleResult r;
   // The nominal design's sized components with the sample's as-built values.
-  const AircraftParams ac = with_sized_components(p.aircraft, design.sizing.aircraft);
+  AircraftParams split;
+  const AircraftParams ac = with_sized_components(hover_split_aircraft(p, split), design.sizing.aircraft);
   const TankSizing tank = as_built_tank(ac.storage, design);
   const double mass = flight_mass_kg(ac, design);  // eq. (66) with the as-built values
   const MissionResult mission = fly_mission(ac, p.mission, mass, air);
@@ -115,7 +117,8 @@ SampleResult size_design(const ModelParams& p, const Air& air, double gas_kg_per
   SampleResult r;
   SizingResult own;
   SizingResult& s = sizing ? *sizing : own;
-  s = size_aircraft(p.aircraft, p.mission, p.sizing, air, false, gas_kg_per_L);
+  AircraftParams split;
+  s = size_aircraft(hover_split_aircraft(p, split), p.mission, p.sizing, air, false, gas_kg_per_L);
   const TankSizing tank{s.masses.tank_volume_L, s.masses.tank_vessel_kg, s.masses.tank_system_kg};
   judge(p, s.aircraft, s.masses.total_kg, s.masses.hydrogen_kg, tank, s.mission, r);
   switch (s.status) {
@@ -163,6 +166,11 @@ SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, u
   set_t(TransitionOutput::max_pitch_deg, rad_to_deg(t.max_pitch_rad));
   set_t(TransitionOutput::saturation_time_s, t.saturation_time_s);
   set_t(TransitionOutput::final_airspeed_m_s, t.final_airspeed_m_s);
+  set_t(TransitionOutput::max_bank_deg, rad_to_deg(t.max_bank_rad));
+  set_t(TransitionOutput::max_heading_deviation_deg, rad_to_deg(t.max_heading_deviation_rad));
+  set_t(TransitionOutput::max_track_deviation_m, t.max_track_deviation_m);
+  set_t(TransitionOutput::min_wingborne_airspeed_m_s, t.min_wingborne_airspeed_m_s);
+  set_t(TransitionOutput::max_airspeed_m_s, t.max_airspeed_m_s);
   const CriteriaResult criteria = evaluate_transition_criteria(tp, t);
   r.failures = criteria.failures;
   if (r.failures != 0) r.status = SampleStatus::criteria_failed;

@@ -14,7 +14,8 @@ std::vector<std::string> status_names() {
 }
 std::vector<std::string> bit_names() {
   std::vector<std::string> v;
-  for (int b = 0; b < kFailureBitCount; ++b) v.emplace_back(failure_bit_name(b));
+  // The optimizer flies the mission kinds: their bits (outputs.hpp listed_failure_bits).
+  for (int b = 0; b < listed_failure_bits(false); ++b) v.emplace_back(failure_bit_name(b));
   return v;
 }
 
@@ -52,7 +53,7 @@ void write_design(H5FileWriter& h5, const std::string& g, const OptimizeSpec& sp
   h5.f64(g + "/nominal_takeoff_mass_kg", e.nominal_takeoff_mass_kg, {"units", "kg"});
   h5.f64(g + "/hydrogen_loaded_kg", e.hydrogen_loaded_kg, {"units", "kg"});
   std::vector<uint64_t> sc(d.status_counts.begin(), d.status_counts.end());
-  std::vector<uint64_t> fc(d.failure_counts.begin(), d.failure_counts.end());
+  std::vector<uint64_t> fc(d.failure_counts.begin(), d.failure_counts.begin() + listed_failure_bits(false));
   h5.u64(g + "/status_counts", sc);
   h5.attr(g + "/status_counts", "names", status_names());
   h5.u64(g + "/failure_mode_counts", fc);

@@ -7,6 +7,16 @@
 
 namespace h2vtol {
 namespace {
+// The /failure_modes bits a file lists: the transition's consequence bits only where the study
+// flies the transition (outputs.hpp listed_failure_bits), so the other kinds' files keep their
+// layout.
+std::vector<std::string> listed_bit_names(const Study& study) {
+  std::vector<std::string> names;
+  const int bits = listed_failure_bits(model_kind(study.run) == StudyKind::transition);
+  for (int b = 0; b < bits; ++b) names.emplace_back(failure_bit_name(b));
+  return names;
+}
+
 }  // namespace
 
 ResultsFile::ResultsFile(std::string path, bool compress, double checkpoint_s)
@@ -16,7 +26,6 @@ ResultsFile::ResultsFile(std::string path, const H5RowLayout& layout, double che
     : path_(std::move(path)), layout_(layout), checkpoint_s_(checkpoint_s) {
   // The names of /status codes and /failure_modes bits (index = code, bit).
   for (int s = 0; s < kStatusCount; ++s) status_names_.emplace_back(status_name(s));
-  for (int b = 0; b < kFailureBitCount; ++b) bit_names_.emplace_back(failure_bit_name(b));
 }
 
 ResultsFile::ResultsFile(std::string path, std::unique_ptr<H5ResultWriter> resumed,
@@ -73,6 +82,7 @@ std::vector<H5Column> input_columns(const Study& study, const std::vector<int>& 
 }
 
 uint64_t ResultsFile::begin(const Study& study, const RunLayout& layout, const RunResult& result) {
+  bit_names_ = listed_bit_names(study);
   std::vector<H5Column> inputs, all_outputs;
   columns_of(study, layout, &inputs, &all_outputs);
   input_columns_ = inputs.size();
@@ -247,7 +257,7 @@ void ResultsFile::finish(const Study& study, const RunResult& result) {
 
 void ResultsFile::write_summary(const Study& study, const RunResult& result) {
   const std::vector<std::string>& status_names = status_names_;
-  const std::vector<std::string>& bit_names = bit_names_;
+  const std::vector<std::string> bit_names = listed_bit_names(study);
   writer_->dataset("/summary/p_success", {result.p_success()},
                   {"units", "-", "meaning",
                    study.run.kind == StudyKind::nested
@@ -263,11 +273,13 @@ void ResultsFile::write_summary(const Study& study, const RunResult& result) {
   writer_->dataset_u64("/summary/trials", {result.trials});
   writer_->dataset_u64("/summary/successes", {result.successes});
   std::vector<uint64_t> status_counts(result.status_counts.begin(), result.status_counts.end());
-  std::vector<uint64_t> failure_counts(result.failure_counts.begin(), result.failure_counts.end());
+  const auto listed = static_cast<std::ptrdiff_t>(bit_names.size());
+  std::vector<uint64_t> failure_counts(result.failure_counts.begin(),
+                                       result.failure_counts.begin() + listed);
   writer_->dataset_u64("/summary/status_counts", status_counts, status_names);
   writer_->dataset_u64("/summary/failure_mode_counts", failure_counts, bit_names);
   std::vector<double> shares, share_ci;
-  for (int f = 0; f < kFailureBitCount; ++f) {
+  for (int f = 0; f < static_cast<int>(listed); ++f) {
     shares.push_back(failure_share(result, f));
     const Interval ci = failure_share_interval(result, f);
     share_ci.push_back(ci.lo);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "h2vtol/engine/evaluation/hover_split.hpp"
 #include "h2vtol/engine/io/json.hpp"
 #include "h2vtol/engine/report/format.hpp"
 #include "h2vtol/engine/report/sizing_report.hpp"
@@ -75,6 +76,10 @@ std::string analysis_report_text(const AsBuiltDesign& d) {
                        b.aircraft.battery.mass_kg, battery_capacity_Wh(b.aircraft.battery),
                        b.aircraft.battery.initial_state_of_charge);
   out += format_printf("  thrust-to-weight (eq. 82)    %10.3f\n", a.thrust_to_weight);
+  const double usable_tw = usable_thrust_to_weight(d.study, b.aircraft, b.takeoff_mass_kg);
+  if (usable_tw >= 0.0) {
+    out += format_printf("  usable thrust-to-weight      %10.3f  (moments balanced: pitch, roll, yaw)\n", usable_tw);
+  }
   if (d.transition_simulated) {
     out += format_printf("  segment 2: the simulated transition, %.2f s at %.1f W\n",
                          d.study.mission.climb_transition_s, d.study.mission.transition_power_W);
@@ -183,6 +188,9 @@ std::string analysis_report_json(const AsBuiltDesign& d) {
   j.field("battery_mass_kg", b.aircraft.battery.mass_kg);
   j.field("rotor_max_thrust_N", b.aircraft.rotor.max_thrust_N);
   j.field("thrust_to_weight", a.thrust_to_weight);
+  if (const double usable_tw = usable_thrust_to_weight(d.study, b.aircraft, b.takeoff_mass_kg); usable_tw >= 0.0) {
+    j.field("usable_thrust_to_weight", usable_tw);  // only where the 6-DOF layout applies
+  }
   j.field("transition_simulated", d.transition_simulated);
   j.field("hydrogen_needed_kg", a.hydrogen_needed_kg);
   j.field("hydrogen_left_kg", a.hydrogen_left_kg);

@@ -245,6 +245,12 @@ std::string transition_report(const FlightDesign& d, const TransitionResult& r, 
     j.field("max_pitch_deg", r.max_pitch_rad / kDegToRad);
     j.field("saturation_time_s", r.saturation_time_s);
     j.field("final_airspeed_m_s", r.final_airspeed_m_s);
+    j.field("max_bank_deg", r.max_bank_rad / kDegToRad);
+    j.field("max_heading_deviation_deg", r.max_heading_deviation_rad / kDegToRad);
+    j.field("max_track_deviation_m", r.max_track_deviation_m);
+    j.field("min_wingborne_airspeed_m_s", r.min_wingborne_airspeed_m_s);
+    j.field("max_airspeed_m_s", r.max_airspeed_m_s);
+    j.field("stall_speed_m_s", r.stall_speed_m_s);
     j.field("hit_ground", r.hit_ground);
     j.field("cruise_pitch_reference_deg", r.cruise_pitch_reference_rad / kDegToRad);
     j.field("steps", static_cast<double>(r.steps));
@@ -252,7 +258,14 @@ std::string transition_report(const FlightDesign& d, const TransitionResult& r, 
     j.field("max_altitude_loss_m", t.max_altitude_loss_m);
     j.field("max_pitch_deg", t.max_pitch_rad / kDegToRad);
     j.field("max_saturation_time_s", t.max_saturation_time_s);
+    j.field("saturation_criterion", t.saturation_criterion == SaturationCriterion::limit ? "limit" : "diagnostic");
     j.field("max_time_s", t.max_time_s);
+    j.field("max_bank_deg", t.max_bank_rad / kDegToRad);
+    j.field("max_heading_deviation_deg", t.max_heading_deviation_rad / kDegToRad);
+    j.field("max_track_deviation_m", t.max_track_deviation_m);
+    j.field("min_airspeed_stall_ratio", t.min_airspeed_stall_ratio);
+    j.field("max_airspeed_ratio", t.max_airspeed_ratio);
+    j.field("max_time_to_cruise_s", t.max_time_to_cruise_s);
     j.end_object();
     j.end_object();
     return j.str() + "\n";
@@ -262,14 +275,24 @@ std::string transition_report(const FlightDesign& d, const TransitionResult& r, 
                   format_printf("%.1f", t.duration_s) + " s to " + format_printf("%.1f", t.target_airspeed_m_s) + " m/s, step " +
                   format_printf("%g", t.step_s * 1000) + " ms\n";
   o += "  status            " + std::string(transition_status_name(r.status)) + (r.success() ? " (success)" : " (FAILED)") + "\n";
-  o += "  time to cruise    " + format_printf("%.2f", r.time_to_cruise_s) + " s\n";
+  o += "  time to cruise    " + format_printf("%.2f", r.time_to_cruise_s) + " s (limit " + format_printf("%g", t.max_time_to_cruise_s) + ")\n";
   o += "  energy            " + format_printf("%.2f", r.energy_J / kJoulePerWh) + " Wh (mean " +
        format_printf("%.0f", r.time_to_cruise_s > 0 ? r.energy_J / r.time_to_cruise_s : 0.0) + " W)\n";
   o += "  altitude loss     " + format_printf("%.3f", r.altitude_loss_m) + " m (limit " + format_printf("%g", t.max_altitude_loss_m) +
        "), gain " + format_printf("%.3f", r.altitude_gain_m) + " m\n";
   o += "  max |pitch|       " + format_printf("%.2f", r.max_pitch_rad / kDegToRad) + " deg (limit " + format_printf("%g", t.max_pitch_rad / kDegToRad) +
        "; cruise reference " + format_printf("%.2f", r.cruise_pitch_reference_rad / kDegToRad) + ")\n";
-  o += "  time saturated    " + format_printf("%.2f", r.saturation_time_s) + " s (limit " + format_printf("%g", t.max_saturation_time_s) + ")\n";
+  o += "  time saturated    " + format_printf("%.2f", r.saturation_time_s) + " s (" +
+       (t.saturation_criterion == SaturationCriterion::limit ? "limit " + format_printf("%g", t.max_saturation_time_s)
+                                                             : std::string("a diagnostic, no limit")) + ")\n";
+  o += "  max |bank|        " + format_printf("%.2f", r.max_bank_rad / kDegToRad) + " deg (limit " + format_printf("%g", t.max_bank_rad / kDegToRad) + ")\n";
+  o += "  max |heading dev| " + format_printf("%.2f", r.max_heading_deviation_rad / kDegToRad) + " deg (limit " + format_printf("%g", t.max_heading_deviation_rad / kDegToRad) + ")\n";
+  o += "  max |track dev|   " + format_printf("%.3f", r.max_track_deviation_m) + " m (limit " + format_printf("%g", t.max_track_deviation_m) + ")\n";
+  o += "  airspeed          max " + format_printf("%.2f", r.max_airspeed_m_s) + " m/s (limit " +
+       format_printf("%g", t.max_airspeed_ratio * t.target_airspeed_m_s) + "), wing-borne min " +
+       format_printf("%.2f", r.min_wingborne_airspeed_m_s) + " m/s (limit " +
+       format_printf("%.2f", t.min_airspeed_stall_ratio * r.stall_speed_m_s) + " = " +
+       format_printf("%g", t.min_airspeed_stall_ratio) + " V_s, V_s " + format_printf("%.2f", r.stall_speed_m_s) + ")\n";
   o += "  final airspeed    " + format_printf("%.2f", r.final_airspeed_m_s) + " m/s\n";
   if (r.hit_ground) o += "  the aircraft reached the ground (" + format_printf("%g", t.altitude_m) + " m below the start)\n";
   return o;

@@ -188,7 +188,7 @@ std::string optimize_summary_text(const Study& study, const OptimizeResult& r) {
     const DetailedEvaluation& c = r.check;
     out += "  failure modes (out-of-sample):";
     bool any = false;
-    for (int f = 0; f < kFailureBitCount; ++f) {
+    for (int f = 0; f < listed_failure_bits(false); ++f) {  // mission kinds
       if (c.failure_counts[f]) {
         out += format_printf(" %s %.3f %%;", std::string(failure_bit_name(f)).c_str(),
                    100.0 * static_cast<double>(c.failure_counts[f]) / static_cast<double>(c.evaluation.trials));
@@ -222,7 +222,7 @@ void json_probability(JsonWriter& j, const DetailedEvaluation& d, uint64_t seed)
   json_interval(j, "wilson", d.wilson);
   json_interval(j, "clopper_pearson", d.clopper_pearson);
   j.key("failure_modes").begin_object();
-  for (int f = 0; f < kFailureBitCount; ++f) {
+  for (int f = 0; f < listed_failure_bits(false); ++f) {  // mission kinds
     if (d.failure_counts[static_cast<size_t>(f)]) {
       j.field(failure_bit_name(f), d.failure_counts[static_cast<size_t>(f)]);
     }

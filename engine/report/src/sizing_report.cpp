@@ -9,6 +9,7 @@
 #include "h2vtol/models/mass.hpp"
 #include "h2vtol/models/storage.hpp"
 #include "h2vtol/engine/evaluation/design.hpp"
+#include "h2vtol/engine/evaluation/hover_split.hpp"
 
 namespace h2vtol {
 namespace {
@@ -135,6 +136,10 @@ std::string sizing_report_text(const SizedDesign& d) {
   out += format_printf("  wing loading (eq. 81)     %10.2f N/m2\n", x.wing_loading_N_m2);
   out += format_printf("  thrust-to-weight (eq. 82) %10.3f (required >= %.2f)\n", x.thrust_to_weight,
              d.study.requirements.min_thrust_to_weight);
+  const double usable_tw = usable_thrust_to_weight(d.study, r.aircraft, r.masses.total_kg);
+  if (usable_tw >= 0.0) {
+    out += format_printf("  usable thrust-to-weight   %10.3f (moments balanced: pitch, roll, yaw)\n", usable_tw);
+  }
   out += format_printf("  energy density (eq. 83)   %10.2f Wh/kg\n", x.energy_density_Wh_kg);
   out += format_printf("  (L/D)max (eq. 61)         %10.3f\n", x.max_lift_to_drag);
   out += format_printf("  max range (eq. 62)        %10.2f km\n", x.max_range_m / 1000.0);
@@ -254,6 +259,12 @@ std::string sizing_report_json(const SizedDesign& d) {
   j.field("disk_loading_N_m2", x.disk_loading_N_m2);
   j.field("power_loading_g_W", x.power_loading_g_W);
   j.field("thrust_to_weight", x.thrust_to_weight);
+  {
+    // The collective thrust with the moments balanced over the weight (hover_split.hpp); only
+    // where the 6-DOF layout applies.
+    const double usable_tw = usable_thrust_to_weight(d.study, d.result.aircraft, d.result.masses.total_kg);
+    if (usable_tw >= 0.0) j.field("usable_thrust_to_weight", usable_tw);
+  }
   j.field("energy_density_Wh_kg", x.energy_density_Wh_kg);
   j.field("max_lift_to_drag", x.max_lift_to_drag);
   j.field("max_range_km", x.max_range_m / 1000.0);

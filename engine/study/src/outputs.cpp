@@ -29,20 +29,25 @@ std::string_view failure_bit_name(int bit) {
       "wind",     "sizing", "input_out_of_range", "fuel_cell_curve",
       "transition_altitude_loss", "transition_pitch", "transition_saturation",
       "transition_not_reached", "transition_diverged", "tank_volume", "rotor_clearance",
-      "non_finite"};
+      "non_finite", "transition_bank", "transition_heading", "transition_track",
+      "transition_airspeed_low", "transition_airspeed_high"};
   return kNames[bit];
 }
 
 std::string_view transition_output_name(int o) {
   static constexpr std::string_view kNames[kTransitionOutputCount] = {
       "takeoff_mass_kg", "time_to_cruise_s", "transition_energy_Wh", "altitude_loss_m",
-      "altitude_gain_m", "max_pitch_deg",    "saturation_time_s",    "final_airspeed_m_s"};
+      "altitude_gain_m", "max_pitch_deg",    "saturation_time_s",    "final_airspeed_m_s",
+      "max_bank_deg",    "max_heading_deviation_deg", "max_track_deviation_m",
+      "min_wingborne_airspeed_m_s", "max_airspeed_m_s"};
   return kNames[o];
 }
 
 std::string_view transition_output_unit(int o) {
   static constexpr std::string_view kUnits[kTransitionOutputCount] = {"kg", "s", "Wh", "m",
-                                                                      "m",  "deg", "s", "m/s"};
+                                                                      "m",  "deg", "s", "m/s",
+                                                                      "deg", "deg", "m", "m/s",
+                                                                      "m/s"};
   return kUnits[o];
 }
 

@@ -19,6 +19,7 @@ enum class PropulsionMassModel { in_airframe, scaled };
 // Helicopter Aerodynamics, ch. 5): the induced power, a profile
 // power that stays at its hover value (kappa T v_h (1/FM - 1)) and grows as (1 + 4.65 mu^2) with
 // the advance ratio mu = V / tip_speed_m_s, and the parasite power.
+enum class HoverThrustSplit { equal, trimmed };
 enum class ForwardFlightModel { figure_of_merit, profile_power };
 
 // Defaults: the seed's section 13 example.
@@ -42,6 +43,15 @@ struct RotorParams {
   double design_thrust_to_weight = 2.0;
   double tip_speed_m_s = 140.0;  // blade tip speed at the maximum thrust (motor torque = P R / V_tip)
   ForwardFlightModel forward_flight_model = ForwardFlightModel::figure_of_merit;
+  // How the hover thrust is shared for the hover power (eq. 38): equal shares (the seed's
+  // T_i = W / n), or the trimmed thrusts of the 6-DOF hover trim (trim.hpp trim_hover: the
+  // seed layout's 3-vs-2 spin needs unequal thrusts), beyond the seed (issue 16 item 5).
+  HoverThrustSplit hover_thrust_split = HoverThrustSplit::equal;
+  // The induced hover power of the shares over that of equal shares,
+  // sqrt(n) sum_i s_i^(3/2) with s_i = T_i / sum T (>= 1; 1 for equal shares): set from the
+  // trim by the engine (engine/evaluation/hover_split.hpp) when hover_thrust_split = trimmed,
+  // not a study field. vertical_flight_power multiplies the ideal power by it.
+  double hover_split_power_factor = 1.0;
 };
 
 // Allowed ranges (validate checks them; figure of merit and efficiencies: kEfficiencyRange).

@@ -3,8 +3,9 @@
 // with fixed-step RK4 while rotors 1-3 tilt from 0 to phi_max on the schedule of eq. (39) (or a
 // linear one), under a simple controller whose force and moment commands go through the bounded
 // allocator (eq. 50) to the five thrusts and the elevator; optional steady wind, a 1-cosine gust
-// and Dryden turbulence (wind.hpp). Limits (seed 6.2.2): altitude loss, |theta| < theta_max,
-// and the time the actuators spend saturated.
+// and Dryden turbulence (wind.hpp). Limits (seed 6.2.2): altitude loss, |theta| < theta_max;
+// beyond the seed the consequence limits of transition_criteria.hpp (bank, heading, track,
+// airspeed, time to cruise); the time saturated is a diagnostic unless a study makes it a limit.
 //
 // The controller (everything it uses is measured or known: state, air data, the model):
 // - altitude hold: upward acceleration k_h (h_0 - h) - c_h dh/dt;
@@ -25,6 +26,7 @@
 
 #include "h2vtol/models/aircraft_dynamics.hpp"
 #include "h2vtol/models/field_range.hpp"
+#include "h2vtol/models/transition_criteria.hpp"
 #include "h2vtol/models/units.hpp"
 #include "h2vtol/models/wind.hpp"
 
@@ -73,7 +75,15 @@ struct TransitionParams {
   // Limits (seed 6.2.2).
   double max_altitude_loss_m = 5.0;
   double max_pitch_rad = kDefaultMaxPitch_deg * kDegToRad;
-  double max_saturation_time_s = 2.0;
+  double max_saturation_time_s = 2.0;  // applies with saturation_criterion = limit
+  // Consequence limits (transition_criteria.hpp: the defaults and their sources).
+  double max_bank_rad = kDefaultMaxBank_deg * kDegToRad;
+  double max_heading_deviation_rad = kDefaultMaxHeadingDeviation_deg * kDegToRad;
+  double max_track_deviation_m = kDefaultMaxTrackDeviation_m;
+  double min_airspeed_stall_ratio = kDefaultMinAirspeedStallRatio;
+  double max_airspeed_ratio = kDefaultMaxAirspeedRatio;
+  double max_time_to_cruise_s = kDefaultMaxTimeToCruise_s;
+  SaturationCriterion saturation_criterion = SaturationCriterion::diagnostic;
   // Disturbances.
   SteadyWind wind;
   OneCosineGust gust;           // amplitude 0: none
@@ -110,8 +120,14 @@ enum class TransitionStatus {
   altitude_loss_exceeded,  // reached or not, the altitude loss passed the limit (or the ground)
   pitch_exceeded,
   saturation_exceeded,
-  not_reached,             // cruise not reached within max_time_s
+  not_reached,             // cruise not reached within max_time_to_cruise_s (or max_time_s)
   diverged,                // the state left the envelope (|theta| > 80 deg, |V| > 100 m/s, NaN)
+  // The consequence limits of transition_criteria.hpp:
+  bank_exceeded,
+  heading_exceeded,
+  track_exceeded,
+  airspeed_low,            // wing-borne below min_airspeed_stall_ratio x V_s
+  airspeed_high,           // above max_airspeed_ratio x V_target
 };
 const char* transition_status_name(TransitionStatus status);
 
@@ -122,6 +138,11 @@ enum TransitionFailure : std::uint32_t {
   kTransitionSaturation = 1u << 2,
   kTransitionNotReached = 1u << 3,
   kTransitionDiverged = 1u << 4,
+  kTransitionBank = 1u << 5,
+  kTransitionHeading = 1u << 6,
+  kTransitionTrack = 1u << 7,
+  kTransitionAirspeedLow = 1u << 8,
+  kTransitionAirspeedHigh = 1u << 9,
 };
 
 struct TransitionResult {
@@ -134,6 +155,12 @@ struct TransitionResult {
   double altitude_gain_m = 0.0;    // max(h - h_0), >= 0
   double max_pitch_rad = 0.0;      // max |theta|
   double saturation_time_s = 0.0;  // time with an actuator at a limit or a command not met
+  double max_bank_rad = 0.0;               // max |phi|
+  double max_heading_deviation_rad = 0.0;  // max |psi| (wrapped)
+  double max_track_deviation_m = 0.0;      // max |y_E|
+  double min_wingborne_airspeed_m_s = 0.0; // min airspeed once t >= t_trans (0: never there)
+  double max_airspeed_m_s = 0.0;
+  double stall_speed_m_s = 0.0;            // V_s of the wing at the flight's mass and air
   double final_airspeed_m_s = 0.0;
   bool hit_ground = false;         // the altitude reached 0 (the start is altitude_m above it)
   double cruise_pitch_reference_rad = 0.0;  // theta_cruise

@@ -83,16 +83,25 @@ struct DesignChecks {
 DesignChecks check_design(const Study& study, const SizingResult& result);
 
 // The success criteria of a simulated transition (study.kind = "transition", the limits of
-// models/transition.hpp, seed 6.2.2), as signed relative margins: each < 0 exactly when
-// simulate_transition sets its failure bit.
+// models/transition.hpp, seed 6.2.2, and the consequence limits of
+// models/transition_criteria.hpp), as signed relative margins: each < 0 exactly when
+// simulate_transition sets its failure bit (transition_failures).
 enum class TransitionCriterion : int {
   altitude_loss,    // (max loss - loss) / max loss; -1 when the aircraft hit the ground
   pitch,            // (max pitch - max |theta|) / max pitch
-  saturation_time,  // (max time - time saturated) / max time (max 0: -time saturated)
-  reached,          // (max time - time to cruise) / max time; -kMarginlessFailure when never
+  saturation_time,  // (max time - time saturated) / max time (max 0: -time saturated); +inf
+                    // unless transition.saturation_criterion = "limit"
+  reached,          // (max time to cruise - time to cruise) / max time to cruise;
+                    // -kMarginlessFailure when never reached
   divergence,       // +inf, -kMarginlessFailure when the state left the envelope
+  bank,             // (max bank - max |phi|) / max bank
+  heading,          // (max deviation - max |psi|) / max deviation
+  track,            // (max deviation - max |y_E|) / max deviation
+  airspeed_low,     // (min wing-borne V - k V_s) / (k V_s), k = min_airspeed_stall_ratio;
+                    // +inf when k = 0 or the tilt never completed
+  airspeed_high,    // (k V_target - max V) / (k V_target), k = max_airspeed_ratio; +inf at k = 0
 };
-inline constexpr int kTransitionCriterionCount = 5;
+inline constexpr int kTransitionCriterionCount = 10;
 std::string_view transition_criterion_name(int criterion);
 
 // The margins (margin[0..kTransitionCriterionCount), the rest +inf) and failure bits (the

@@ -27,8 +27,12 @@ inline double stored_margin(double margin) {
   return std::isfinite(margin) ? margin : (margin > 0.0 ? 0.0 : -1.0);
 }
 
+// Output slots a sample holds: the outputs of the kind with the most (outputs.hpp).
+inline constexpr int kSampleOutputSlots =
+    kOutputCount > kTransitionOutputCount ? kOutputCount : kTransitionOutputCount;
+
 struct SampleResult {
-  std::array<double, kOutputCount> outputs{};
+  std::array<double, kSampleOutputSlots> outputs{};  // by Output, or by TransitionOutput
   SampleStatus status = SampleStatus::success;
   uint32_t failures = 0;
   // The smallest margin of the success criteria (criteria.hpp), < 0 exactly when the sample

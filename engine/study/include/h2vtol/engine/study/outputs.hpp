@@ -56,13 +56,27 @@ enum FailureBit : uint32_t {
   kFailTransitionAltitude = 1u << 9,    // altitude loss > transition.max_altitude_loss_m
   kFailTransitionPitch = 1u << 10,      // |theta| > transition.max_pitch_deg
   kFailTransitionSaturation = 1u << 11, // saturated longer than transition.max_saturation_time_s
-  kFailTransitionNotReached = 1u << 12, // cruise not reached within transition.max_time_s
+  kFailTransitionNotReached = 1u << 12, // cruise not reached within transition.max_time_to_cruise_s
   kFailTransitionDiverged = 1u << 13,   // the state left the envelope
   kFailTankVolume = 1u << 14,     // the tank needs more than storage.max_volume_L
   kFailRotorClearance = 1u << 15,  // neighbouring rotor disks overlap in the layout
   kFailNonFinite = 1u << 16,       // a model result was not a finite number
+  // study.kind = "transition", the consequence limits (issue 16, models/transition_criteria.hpp):
+  kFailTransitionBank = 1u << 17,          // |phi| > transition.max_bank_deg
+  kFailTransitionHeading = 1u << 18,       // |psi| > transition.max_heading_deviation_deg
+  kFailTransitionTrack = 1u << 19,         // |y_E| > transition.max_track_deviation_m
+  kFailTransitionAirspeedLow = 1u << 20,   // wing-borne airspeed < min_airspeed_stall_ratio V_s
+  kFailTransitionAirspeedHigh = 1u << 21,  // airspeed > max_airspeed_ratio V_target
 };
-inline constexpr int kFailureBitCount = 17;
+inline constexpr int kFailureBitCount = 22;
+// The bits a file or summary of the other kinds lists (reliability, design_space, nested and
+// the optimizer: bits 0-16, as before the transition's consequence bits, which only a
+// transition sets; their files stay as they were). transition_kind: the study flies the
+// transition (kind transition, or a sensitivity or rare-event study of one).
+inline constexpr int kMissionFailureBitCount = 17;
+constexpr int listed_failure_bits(bool transition_kind) {
+  return transition_kind ? kFailureBitCount : kMissionFailureBitCount;
+}
 std::string_view failure_bit_name(int bit);
 
 // study.kind = "transition": outputs (HDF5 /outputs/<name>) of one simulated transition.
@@ -75,8 +89,14 @@ enum class TransitionOutput : int {
   max_pitch_deg,
   saturation_time_s,
   final_airspeed_m_s,
+  // The consequence metrics (issue 16, models/transition_criteria.hpp):
+  max_bank_deg,
+  max_heading_deviation_deg,
+  max_track_deviation_m,
+  min_wingborne_airspeed_m_s,  // 0 when the tilt never completed
+  max_airspeed_m_s,
 };
-inline constexpr int kTransitionOutputCount = 8;
+inline constexpr int kTransitionOutputCount = 13;
 std::string_view transition_output_name(int output);
 std::string_view transition_output_unit(int output);
 

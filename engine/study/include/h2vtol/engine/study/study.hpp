@@ -133,6 +133,14 @@ struct FlightStudyParams {
   double max_altitude_loss_m = TransitionParams{}.max_altitude_loss_m;
   double max_pitch_deg = kDefaultMaxPitch_deg;
   double max_saturation_time_s = TransitionParams{}.max_saturation_time_s;
+  // The consequence limits (models/transition_criteria.hpp: defaults and their sources).
+  SaturationCriterion saturation_criterion = TransitionParams{}.saturation_criterion;
+  double max_bank_deg = kDefaultMaxBank_deg;
+  double max_heading_deviation_deg = kDefaultMaxHeadingDeviation_deg;
+  double max_track_deviation_m = kDefaultMaxTrackDeviation_m;
+  double min_airspeed_stall_ratio = kDefaultMinAirspeedStallRatio;
+  double max_airspeed_ratio = kDefaultMaxAirspeedRatio;
+  double max_time_to_cruise_s = kDefaultMaxTimeToCruise_s;
   double wind_speed_m_s = 0.0;
   double wind_from_deg = 0.0;        // relative to the heading: 0 head-on, 90 from the right
   double gust_amplitude_m_s = OneCosineGust{}.amplitude_m_s;
