@@ -21,6 +21,7 @@ void validate(const AircraftDynamicsParams& p) {
   require_range("aero.roll_damping", a.roll_damping, kRollDampingRange);
   require_range("aero.pitch_damping", a.pitch_damping, kPitchDampingRange);
   require_range("aero.yaw_damping", a.yaw_damping, kYawDampingRange);
+  require_range("aero.side_force_beta", a.side_force_beta, kSideForceBetaRange_per_rad);
   require_range("aero.aileron_roll_moment_per_rad", a.aileron_roll_moment_per_rad,
                 kAileronRollMomentRange_per_rad);
   require_range("aero.aileron_yaw_moment_per_rad", a.aileron_yaw_moment_per_rad,
@@ -114,7 +115,9 @@ BodyWrench wing_wrench(const AeroParams& a, double rho, const Eigen::Vector3d& v
   const double lift = qs * cl;  // eq. (14)
   const double drag = qs * cd;  // eq. (16)
   const double ca = std::cos(alpha), sa = std::sin(alpha);
-  w.F_B = Eigen::Vector3d(-drag * ca + lift * sa, 0.0, -drag * sa - lift * ca);  // eq. (21)
+  // eq. (21), with the side force q S C_Y,beta beta it lacks.
+  w.F_B = Eigen::Vector3d(-drag * ca + lift * sa, qs * a.side_force_beta * beta,
+                          -drag * sa - lift * ca);
   // eq. (32)-(34), with C_m0, the surfaces and the rate damping.
   const double half_rho_v_s = 0.5 * rho * V * a.area_m2;
   w.M_B = Eigen::Vector3d(

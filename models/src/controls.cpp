@@ -17,6 +17,11 @@ double estimated_yaw_damping(double cn_beta, double tail_arm_m, double span_m) {
   return -2.0 * std::abs(cn_beta) * tail_arm_m / span_m;  // -2 eta_v V_v a_v l_v / b (header)
 }
 
+double estimated_side_force_beta(double cn_beta, double tail_arm_m, double span_m) {
+  // -a_v S_v / S = -C_n,beta b / l_v (header); no fin arm: no fin to estimate from.
+  return tail_arm_m > 0.0 ? -std::abs(cn_beta) * span_m / tail_arm_m : 0.0;
+}
+
 double derived_torque_coefficient(double t_max, double rho, double area, double fm, double v_tip) {
   // Q / (T R) = v_h / (FM Omega R) at T_max (eq. 9-10; header).
   return std::sqrt(t_max / (2.0 * rho * area)) / (fm * v_tip);

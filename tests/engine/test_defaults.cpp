@@ -154,6 +154,8 @@ TEST(Defaults, StudyFlightModelIsTheModelsDefaultWhereTheMappingIsOneToOne) {
                                                           s.flight.tail_arm_m, m.aero.mean_chord_m));
   EXPECT_EQ(m.aero.yaw_damping,
             estimated_yaw_damping(m.aero.yaw_moment_beta, s.flight.tail_arm_m, m.aero.span_m));
+  EXPECT_EQ(m.aero.side_force_beta,
+            estimated_side_force_beta(m.aero.yaw_moment_beta, s.flight.tail_arm_m, m.aero.span_m));
   // The model's defaults are the seed's: no surfaces but the study's, no differential tilt.
   EXPECT_EQ(d.aero.aileron_max_rad, 0.0);
   EXPECT_EQ(d.aero.rudder_max_rad, 0.0);
@@ -225,7 +227,7 @@ std::function<void(const ModelParams&)> model_check(std::string_view path) {
   static const std::vector<std::string_view> kDynamics = {
       "aero.roll_moment_beta", "aero.pitch_moment_alpha", "aero.yaw_moment_beta",
       "aero.pitch_moment_zero", "aero.elevator_pitch_moment_per_rad", "aero.roll_damping",
-      "aero.pitch_damping", "aero.yaw_damping", "rotor.torque_coefficient",
+      "aero.pitch_damping", "aero.yaw_damping", "aero.side_force_beta", "rotor.torque_coefficient",
       "aero.aileron_roll_moment_per_rad", "aero.aileron_yaw_moment_per_rad",
       "aero.aileron_max_deg", "aero.rudder_yaw_moment_per_rad", "aero.rudder_roll_moment_per_rad",
       "aero.rudder_max_deg", "rotor.max_differential_tilt_deg"};

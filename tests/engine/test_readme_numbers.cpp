@@ -58,7 +58,7 @@ TEST(ReadmeNumbers, SeedExampleTrimStabilityAndTransition) {
   expect_printed(t.full_tilt.power_W, 258, 0, "full-tilt power");
   // h2vtol stability: Z_w -5.02 N s/m, M_q -1.052 N m s, L_p -2.44 N m s; yaw authority 3.58 N m
   // (differential tilt; 0.12 N m from the reaction torques alone before issue 16); the cruise
-  // Dutch roll -0.27 +- 2.94i 1/s (damped by the estimated rate damping).
+  // Dutch roll -0.32 +- 2.94i 1/s (damped by the estimated rate damping and the fin's side force).
   const StabilityAnalysis s = analyze_stability(d);
   expect_printed(s.Z_w_N_s_m, -5.02, 2, "Z_w");
   expect_printed(s.M_q_N_m_s, -1.052, 3, "M_q");
@@ -68,7 +68,7 @@ TEST(ReadmeNumbers, SeedExampleTrimStabilityAndTransition) {
   for (const Mode& x : s.cruise_modes) {
     if (std::abs(x.im - 2.94) < 0.01) {
       dutch_roll = true;
-      expect_printed(x.re, -0.27, 2, "Dutch roll real part");
+      expect_printed(x.re, -0.32, 2, "Dutch roll real part");
     }
   }
   EXPECT_TRUE(dutch_roll);

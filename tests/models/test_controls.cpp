@@ -126,6 +126,9 @@ TEST(Controls, RateDampingEstimatesMatchAHandCalculation) {
   EXPECT_NEAR(estimated_roll_damping(cla), -0.74800, 1e-5);
   EXPECT_NEAR(estimated_pitch_damping(-0.5, 1.0, 0.4), -2.5, 1e-15);
   EXPECT_NEAR(estimated_yaw_damping(0.05, 1.0, 2.0), -0.05, 1e-15);
+  // C_Y,beta of the fin: -|C_n,beta| b / l_v = -0.05 (2 / 1) = -0.1; no tail arm: none.
+  EXPECT_NEAR(estimated_side_force_beta(0.05, 1.0, 2.0), -0.1, 1e-15);
+  EXPECT_EQ(estimated_side_force_beta(0.05, 0.0, 2.0), 0.0);
   // Strip theory by the midpoint rule, q = 1, V = 1, p = 0.1, c = 0.4, b = 2.
   const double b = 2.0, c = 0.4, V = 1.0, p_rate = 0.1;
   double L = 0.0;
@@ -305,6 +308,21 @@ TEST(Controls, TransitionInACrosswindUsesTheNewControlsWithinTheirLimits) {
   EXPECT_LE(rec.max_aileron, 25 * kDeg + 1e-12);
   EXPECT_GT(rec.max_rudder, 0.0);
   EXPECT_LE(rec.max_rudder, 25 * kDeg + 1e-12);
+}
+
+// The side force from sideslip (added to eq. 21): Y = q S C_Y,beta beta with beta = asin(v / V).
+// At V = 20 m/s, v = 2 m/s: beta = asin(0.1) = 0.100167 rad; q = 0.5 (1.225)(400) = 245 Pa,
+// S = 0.8 m2, C_Y,beta = -0.1: Y = -245 (0.8)(0.1)(0.100167) = -1.96328 N; without it, Y = 0.
+TEST(Controls, SideForceFromSideslipMatchesItsDerivative) {
+  AeroParams a{0.8, 2.0, 0.4, 0.2, 2 * kPiT / 1.4, 0.025, 0.05};
+  const double u = std::sqrt(20.0 * 20.0 - 2.0 * 2.0);
+  const Eigen::Vector3d v_air(u, 2.0, 0.0);
+  EXPECT_EQ(wing_wrench(a, 1.225, v_air, Eigen::Vector3d::Zero(), 0.0).F_B.y(), 0.0);
+  a.side_force_beta = -0.1;
+  const double beta = std::asin(0.1);
+  EXPECT_NEAR(wing_wrench(a, 1.225, v_air, Eigen::Vector3d::Zero(), 0.0).F_B.y(),
+              0.5 * 1.225 * 400.0 * 0.8 * -0.1 * beta, 1e-12);
+  EXPECT_NEAR(0.5 * 1.225 * 400.0 * 0.8 * -0.1 * beta, -1.96328, 1e-5);
 }
 
 }  // namespace

@@ -106,6 +106,10 @@ AircraftDynamicsParams flight_model(const ModelParams& p, double mass_kg) {
                            ? f.yaw_damping
                            : estimated_yaw_damping(m.aero.yaw_moment_beta, f.tail_arm_m,
                                                    m.aero.span_m);
+  m.aero.side_force_beta = f.side_force_beta != 0.0
+                               ? f.side_force_beta
+                               : estimated_side_force_beta(m.aero.yaw_moment_beta, f.tail_arm_m,
+                                                           m.aero.span_m);
   m.aero.aileron_roll_moment_per_rad = f.aileron_roll_moment_per_rad;
   m.aero.aileron_yaw_moment_per_rad = f.aileron_yaw_moment_per_rad;
   m.aero.aileron_max_rad = f.aileron_roll_moment_per_rad != 0.0 ? f.aileron_max_deg * kDegToRad : 0.0;

@@ -410,6 +410,8 @@ const std::vector<FieldSpec>& table() {
               "C_m,q per q c / (2 V) (beyond the seed); 0: the tail's, -2 |C_m,alpha| l_t / c"),
       H2_REAL("aero.yaw_damping", flight.yaw_damping, "-", kYawDampingRange,
               "C_n,r per r b / (2 V) (beyond the seed); 0: the fin's, -2 |C_n,beta| l_v / b"),
+      H2_REAL("aero.side_force_beta", flight.side_force_beta, "1/rad", kSideForceBetaRange_per_rad,
+              "C_Y,beta added to eq. (21) (beyond the seed); 0: the fin's, -|C_n,beta| b / l_v"),
       H2_REAL("aero.tail_arm_m", flight.tail_arm_m, "m", range(0, true, 10, false),
               "tail arm l_t = l_v behind the CG, for the rate-damping estimates"),
       H2_REAL("aero.aileron_roll_moment_per_rad", flight.aileron_roll_moment_per_rad, "1/rad",

@@ -52,6 +52,9 @@ struct AeroParams {
   double rudder_yaw_moment_per_rad = 0.0;    // C_n,dr (added to eq. 34); 0: no rudder
   double rudder_roll_moment_per_rad = 0.0;   // C_l,dr (added to eq. 32)
   double rudder_max_rad = 0.0;               // |dr| limit
+  // C_Y,beta: side force Y = q S C_Y,beta beta (added to eq. 21, which has none; beyond the
+  // seed). < 0 opposes the sideslip. The study's default is the fin's (controls.hpp).
+  double side_force_beta = 0.0;
 };
 
 // Allowed ranges of the moment coefficients (validate checks them).
@@ -63,6 +66,7 @@ inline constexpr FieldRange kElevatorPitchMomentRange_per_rad{-10.0, false, 0.0,
 inline constexpr FieldRange kRollDampingRange{-10.0, false, 0.0, false};
 inline constexpr FieldRange kPitchDampingRange{-100.0, false, 0.0, false};
 inline constexpr FieldRange kYawDampingRange{-10.0, false, 0.0, false};
+inline constexpr FieldRange kSideForceBetaRange_per_rad{-5.0, false, 0.0, false};
 // Control-surface derivatives (per rad) and limits (degrees, as a study gives them).
 inline constexpr FieldRange kAileronRollMomentRange_per_rad{0.0, false, 2.0, false};
 inline constexpr FieldRange kRudderYawMomentRange_per_rad{-2.0, false, 2.0, false};

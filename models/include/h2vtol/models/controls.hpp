@@ -25,7 +25,12 @@
 //       the tail's alone and no downwash);
 //     C_n,r = -2 |C_n,beta| l_v / b (the fin's yaw damping -2 eta_v V_v a_v l_v / b, Nelson
 //       ch. 5, with C_n,beta = eta_v V_v a_v taken as the fin's alone),
-//   l_t = l_v the tail arm (aero.tail_arm_m). The wing-body's own (smaller) pitch and yaw
+//   l_t = l_v the tail arm (aero.tail_arm_m).
+// - the side force from sideslip, C_Y,beta = -a_v S_v / S = -|C_n,beta| b / l_v: the fin's lift
+//   a_v beta on its area S_v, with C_n,beta = a_v S_v l_v / (S b) taken as the fin's alone as
+//   above (Nelson ch. 5; the fuselage's own side force is neglected: -0.1 for the seed's
+//   aircraft with C_n,beta 0.05, b 2 m, l_v 1 m, where the Aerosonde's whole airframe has -0.98,
+//   Beard & McLain 2012, table E.2); 0 without a tail arm. The wing-body's own (smaller) pitch and yaw
 //   damping is neglected: the estimates are conservative.
 // - the rotors' reaction-torque coefficient Q / (T R) of eq. (31) from momentum theory:
 //   Q Omega = P = T v_h / FM (eq. 9-10), so Q / (T R) = v_h / (FM Omega R); with T ~ Omega^2
@@ -46,6 +51,8 @@ double estimated_roll_damping(double lift_slope_per_rad);
 double estimated_pitch_damping(double pitch_moment_alpha_per_rad, double tail_arm_m,
                                double mean_chord_m);
 double estimated_yaw_damping(double yaw_moment_beta_per_rad, double tail_arm_m, double span_m);
+// C_Y,beta of the fin (see the header comment).
+double estimated_side_force_beta(double yaw_moment_beta_per_rad, double tail_arm_m, double span_m);
 
 // C_Q of eq. (31) from the rotor (see the header comment).
 double derived_torque_coefficient(double max_thrust_N, double density_kg_m3, double disk_area_m2,

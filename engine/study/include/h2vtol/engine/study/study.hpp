@@ -125,6 +125,7 @@ struct FlightStudyParams {
   double roll_damping = 0.0;
   double pitch_damping = 0.0;
   double yaw_damping = 0.0;
+  double side_force_beta = 0.0;  // C_Y,beta; 0: the fin's estimate (controls.hpp)
   double tail_arm_m = 1.0;  // l_t = l_v behind the CG, for the damping estimates (assumed)
   // Ailerons and rudder (issue 16; the seed has none): the Aerosonde's derivatives of Beard &
   // McLain, "Small Unmanned Aircraft" (2012), appendix E (C_l,da 0.08, C_n,da 0.06, C_n,dr
