@@ -32,7 +32,7 @@ target_compile_definitions(h2vtol_study PUBLIC H2VTOL_VERSION="${PROJECT_VERSION
 h2vtol_engine_layer(evaluation evaluation/src/criteria.cpp evaluation/src/design.cpp
                     evaluation/src/sample.cpp evaluation/src/study_sampler.cpp
                     evaluation/src/kernels.cpp evaluation/src/reliability_batch.cpp evaluation/src/design_space_batch.cpp evaluation/src/analyses.cpp evaluation/src/audit.cpp
-                    evaluation/src/hover_split.cpp)
+                    evaluation/src/hover_split.cpp evaluation/src/motor_failure_cases.cpp)
 target_link_libraries(h2vtol_evaluation PUBLIC h2vtol::study)
 set_source_files_properties(evaluation/src/reliability_batch.cpp evaluation/src/design_space_batch.cpp PROPERTIES COMPILE_OPTIONS "${H2VTOL_BATCH_FLAGS}")
 

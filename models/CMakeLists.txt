@@ -24,6 +24,7 @@ add_library(h2vtol_models
   src/aircraft_dynamics.cpp
   src/transition.cpp
   src/transition_criteria.cpp
+  src/motor_failure.cpp
   src/thrust_capacity.cpp
   src/wind.cpp
 )

@@ -33,7 +33,8 @@ endfunction()
 h2vtol_test_suite(models test_atmosphere_rotor test_wing_fuel_cell test_mission_sizing test_components
                   test_analysis
                   test_dynamics test_allocation test_trim test_linearize test_aircraft_dynamics
-                  test_wind test_transition test_controls test_transition_criteria test_thrust_capacity)
+                  test_wind test_transition test_controls test_transition_criteria test_thrust_capacity
+                  test_motor_failure)
 h2vtol_test_suite(engine test_study test_defaults test_audit test_statistics test_distributions test_inverse_cdf
                   test_run test_reliability_batch test_design_space_batch test_sampler test_counter_rng test_flight test_optimize
                   test_criteria test_readme_numbers test_sensitivity test_rare_event test_sensitivity_run
@@ -241,3 +242,16 @@ if(TARGET h2vtol_python)
   set_tests_properties(python_module_api_and_errors python_openturns_example PROPERTIES
                        ENVIRONMENT "${H2VTOL_PYTHONPATH}")
 endif()
+
+# Issue 16 item 4: the motor-failure Monte Carlo through `h2vtol run` (columns, summary, JSON,
+# thread count and index reproducibility, bad [failure] values).
+add_test(NAME motor_failure_run
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/motor_failure_run.py $<TARGET_FILE:h2vtol>
+          ${PROJECT_SOURCE_DIR}/studies/motor_failure.toml ${PROJECT_SOURCE_DIR}/studies/transition.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/motor_failure_run)
+
+# Issue 16 item 6: README's calm-air motor-out table (each motor in hover, transition, cruise)
+# is what this build flies.
+add_test(NAME motor_out_table_readme
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/motor_out_table.py $<TARGET_FILE:h2vtol>
+          ${PROJECT_SOURCE_DIR}/studies/motor_failure.toml --check ${PROJECT_SOURCE_DIR}/README.md)

@@ -36,7 +36,9 @@ void validate(const TransitionParams& p) {
   require_range("transition.max_time_s", p.max_time_s, max_time);
   require_range("transition.max_time_s", p.max_time_s, p.duration_s, false, max_time.max,
                 max_time.max_open);
-  require_range("transition.step_s", p.step_s, p.max_time_s / 1e8, false,
+  require_range("transition.hover_hold_s", p.hover_hold_s, kPhaseHoldRange_s);
+  require_range("transition.cruise_hold_s", p.cruise_hold_s, kPhaseHoldRange_s);
+  require_range("transition.step_s", p.step_s, (p.max_time_s + p.hover_hold_s + p.cruise_hold_s) / 1e8, false,
                 kTransitionStepRange_s.max, kTransitionStepRange_s.max_open);
   require_range("transition.hold_s", p.hold_s, kHoldTimeRange_s);
   require_range("transition.hold_s", p.hold_s, kHoldTimeRange_s.min, kHoldTimeRange_s.min_open,
@@ -66,6 +68,7 @@ void validate(const TransitionParams& p) {
   }
   if (p.gust.amplitude_m_s != 0.0) validate(p.gust);
   if (p.turbulence) validate(p.dryden);
+  validate(p.failure);
 }
 
 const char* transition_status_name(TransitionStatus s) {
@@ -101,7 +104,8 @@ struct Allocated {
 // allocation on [F_x, F_z, M_x, M_y, M_z], commands at the current inflow.
 Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, double theta_cruise,
                   double h0, double t, const State12& x, const Eigen::Vector3d& wind_E,
-                  const Eigen::Vector3d& wind_B, const Eigen::Matrix3d& R, double tilt_thrust_N) {
+                  const Eigen::Vector3d& wind_B, const Eigen::Matrix3d& R, double tilt_thrust_N,
+                  int failed_known) {
   const TransitionGains& k = tp.gains;
   const double m = p.body.mass_kg;
   const Eigen::Vector3d v_B = x.segment<3>(state::u);
@@ -114,7 +118,9 @@ Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, d
   const double h = -x[state::z_E];
   const double a_up = k.altitude_stiffness_per_s2 * (h0 - h) - k.altitude_damping_per_s * (-v_E.z());
   const double v_air_north = v_E.x() - wind_E.x();
-  const double a_fwd = std::clamp(k.speed_gain_per_s * (tp.target_airspeed_m_s - v_air_north),
+  // t < 0: the hover hold before the tilt (motor_failure.hpp), holding zero airspeed.
+  const double v_target = t < 0.0 ? 0.0 : tp.target_airspeed_m_s;
+  const double a_fwd = std::clamp(k.speed_gain_per_s * (v_target - v_air_north),
                                   -k.max_acceleration_m_s2, k.max_acceleration_m_s2);
   const double a_lat = -k.lateral_stiffness_per_s2 * x[state::y_E] - k.lateral_damping_per_s * v_E.y();
   const double phi_ref = std::clamp(a_lat / kGravity_m_s2, -k.max_roll_reference_rad, k.max_roll_reference_rad);
@@ -160,7 +166,11 @@ Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, d
   const Eigen::Vector3d M_need = I * dw_ref + w_B.cross(I * w_B) - wing.M_B;
 
   // B on [F_x, F_z, M_x, M_y, M_z] over the thrusts, the differential tilt and the surfaces.
-  const TransitionActuators act = transition_actuators(p, tilt, v_air_B, w_B, tilt_thrust_N);
+  TransitionActuators act = transition_actuators(p, tilt, v_air_B, w_B, tilt_thrust_N);
+  if (failed_known >= 0) {  // a failed rotor the controller knows of: bounds [0, 0]
+    act.lo[failed_known] = 0.0;
+    act.hi[failed_known] = 0.0;
+  }
   Eigen::Matrix<double, 5, 1> u(F_need.x(), F_need.z(), M_need.x(), M_need.y(), M_need.z());
   const Eigen::Matrix<double, 5, 1> wts(k.weight_force_x, k.weight_force_z, k.weight_moment,
                                         k.weight_moment, k.weight_moment);
@@ -229,7 +239,20 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
   // Steps per controller update (validate bounds the rate to [1, 1 / dt] Hz: at most 1e8 steps).
   const int control_every = static_cast<int>(
       std::clamp(std::round(1.0 / (tp.gains.control_rate_Hz * dt)), 1.0, 1e9));
-  const long max_steps = static_cast<long>(std::ceil(tp.max_time_s / dt - 1e-9));
+  // The holds add to the time (motor_failure.hpp; 0 + 0: max_time_s as without them).
+  const long max_steps =
+      static_cast<long>(std::ceil((tp.max_time_s + tp.hover_hold_s + tp.cruise_hold_s) / dt - 1e-9));
+  // The failure: rotor index (-1: none), its time (cruise_reached: set when cruise is reached).
+  const int failed = tp.failure.rotor - 1;
+  double fail_at = failed >= 0 && tp.failure.reference == FailureReference::flight_start
+                       ? tp.failure.time_s
+                       : INFINITY;
+  double reached_at = 0.0;
+  // A failure the controller knows of before the tilt starts aborts it (motor_failure.hpp,
+  // README): the aircraft holds the hover for the rest of the flight, to land, the tilt's time
+  // held below 0; such a flight never reaches cruise, so its outcome is at best landed.
+  const bool hover_abort =
+      failed >= 0 && fail_at + tp.failure.detection_delay_s < tp.hover_hold_s;
   Allocated a{};
   // The differential tilt's first bound: the hover trim's share of rotors 2-3.
   double tilt_thrust_N = weight / kRotorCount;
@@ -240,22 +263,38 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
   TransitionMetrics metrics(h0);  // transition_criteria.hpp
   for (; k <= max_steps; ++k) {
     t = static_cast<double>(k) * dt;
+    double t_tilt = t - tp.hover_hold_s;  // the tilt's time (< 0 in the hover hold)
+    if (hover_abort && t_tilt >= 0.0) t_tilt = -dt;
+    const bool failed_now = t >= fail_at;
     const Eigen::Vector3d wind_E = wind_ned(t);
     const Eigen::Vector3d turb_B = tp.turbulence ? turbulence.current() : Eigen::Vector3d::Zero();
     const Eigen::Matrix3d R = rotation_ned_from_body(x[state::phi], x[state::theta], x[state::psi]);
     const Eigen::Vector3d wind_B = R.transpose() * wind_E + turb_B;
     if (k % control_every == 0) {
-      a = control(p, tp, theta_cruise, h0, t, x, wind_E, wind_B, R, tilt_thrust_N);
+      const bool known = failed_now && t >= fail_at + tp.failure.detection_delay_s;
+      a = control(p, tp, theta_cruise, h0, t_tilt, x, wind_E, wind_B, R, tilt_thrust_N,
+                  known ? failed : -1);
       tilt_thrust_N = a.tilt_thrust_N;
     }
-    const double tilt_now = scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, tp.duration_s, t);
+    if (failed_now) {  // the failed rotor gives nothing, whatever was asked of it
+      if (res.failed_rotor == 0) {
+        res.failed_rotor = failed + 1;
+        res.failure_time_s = t;
+        res.failure_phase = t_tilt < 0.0 ? FailurePhase::hover
+                            : reached ? FailurePhase::cruise
+                                      : FailurePhase::transition;
+      }
+      a.commands.thrust_N[static_cast<size_t>(failed)] = 0.0;
+      a.thrust_N[static_cast<size_t>(failed)] = 0.0;
+    }
+    const double tilt_now = scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, tp.duration_s, t_tilt);
     for (size_t i = 0; i < 3; ++i) a.commands.tilt_rad[i] = tilt_now + a.tilt_delta_rad[i];
     const double power = aircraft_power_W(p, a.commands);
     const double airspeed = (x.segment<3>(state::u) - wind_B).norm();
 
     // Metrics at t.
     const double h = -x[state::z_E];
-    metrics.observe(x, airspeed, t >= tp.duration_s);
+    metrics.observe(x, airspeed, t_tilt >= tp.duration_s);
     if (!x.allFinite() || std::abs(x[state::theta]) > 1.4 || std::abs(x[state::phi]) > 1.4 ||
         x.segment<3>(state::u).norm() > 100.0) {
       diverged = true;
@@ -265,21 +304,27 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
       res.hit_ground = true;
       break;
     }
-    const bool cruising = t >= tp.duration_s &&
+    const bool cruising = !reached && t_tilt >= tp.duration_s &&
                           std::abs(airspeed - tp.target_airspeed_m_s) <= tp.speed_tolerance * tp.target_airspeed_m_s &&
                           a.thrust_N[3] + a.thrust_N[4] < tp.wing_rotor_fraction * weight;
     if (cruising && hold_start < 0.0) {
       hold_start = t;
       energy_at_hold = energy;
-    } else if (!cruising) {
+    } else if (!cruising && !reached) {
       hold_start = -1.0;
     }
     if (observer && (k % record_every == 0)) {
       observer->record({t, x, a.commands, a.thrust_N, power, airspeed, a.saturated});
     }
-    if (hold_start >= 0.0 && t - hold_start >= tp.hold_s - 1e-12) {
+    if (reached) {
+      if (t - reached_at >= tp.cruise_hold_s - 1e-12) break;  // the cruise hold flown
+    } else if (hold_start >= 0.0 && t - hold_start >= tp.hold_s - 1e-12) {
       reached = true;
-      break;
+      if (!(tp.cruise_hold_s > 0.0)) break;
+      reached_at = t;
+      if (failed >= 0 && tp.failure.reference == FailureReference::cruise_reached) {
+        fail_at = t + tp.failure.time_s;
+      }
     }
     if (k == max_steps) break;
 
@@ -311,7 +356,7 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
     const Eigen::Vector3d v = x.segment<3>(state::u) - R.transpose() * wind_ned(t);
     res.final_airspeed_m_s = v.allFinite() ? v.norm() : 0.0;
   }
-  res.time_to_cruise_s = reached ? hold_start : tp.max_time_s;
+  res.time_to_cruise_s = reached ? hold_start - tp.hover_hold_s : tp.max_time_s;
   res.energy_J = reached ? energy_at_hold : energy;
   res.altitude_loss_m = metrics.altitude_loss_m;
   res.altitude_gain_m = metrics.altitude_gain_m;

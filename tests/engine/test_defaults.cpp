@@ -221,7 +221,8 @@ std::function<void(const ModelParams&)> model_check(std::string_view path) {
       "transition.max_bank_deg", "transition.max_heading_deviation_deg",
       "transition.max_track_deviation_m", "transition.min_airspeed_stall_ratio",
       "transition.max_airspeed_ratio", "transition.max_time_to_cruise_s",
-      "transition.gust_amplitude_m_s", "transition.gust_start_s", "transition.gust_duration_s"};
+      "transition.gust_amplitude_m_s", "transition.gust_start_s", "transition.gust_duration_s",
+      "transition.hover_hold_s", "transition.cruise_hold_s"};
   static const std::vector<std::string_view> kDynamics = {
       "aero.roll_moment_beta", "aero.pitch_moment_alpha", "aero.yaw_moment_beta",
       "aero.pitch_moment_zero", "aero.elevator_pitch_moment_per_rad", "aero.roll_damping",
@@ -240,6 +241,12 @@ std::function<void(const ModelParams&)> model_check(std::string_view path) {
   };
   if (in(kTransition)) {
     return [](const ModelParams& p) { transition_params(p, 1); };
+  }
+  if (path.starts_with("failure.")) {  // [failure] (models/motor_failure.hpp)
+    return [](const ModelParams& p) {
+      const FlightStudyParams& f = p.flight;
+      validate(f.failure, FlightPhases{f.hover_hold_s, f.duration_s, f.cruise_hold_s});
+    };
   }
   if (in(kDynamics)) {
     return [](const ModelParams& p) { flight_model(p, 10.0); };

@@ -157,6 +157,8 @@ TransitionParams transition_params(const ModelParams& p, uint64_t turbulence_see
   if (t.turbulence) t.dryden = dryden_low_altitude(f.altitude_m, f.turbulence_wind_at_20ft_m_s);
   t.turbulence_seed = turbulence_seed;
   t.gains.control_rate_Hz = f.control_rate_Hz;
+  t.hover_hold_s = f.hover_hold_s;
+  t.cruise_hold_s = f.cruise_hold_s;
   validate(t);
   return t;
 }

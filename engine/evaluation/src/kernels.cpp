@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "h2vtol/engine/evaluation/design_space_batch.hpp"
+#include "h2vtol/engine/evaluation/motor_failure_cases.hpp"
 #include "h2vtol/engine/uq/statistics.hpp"
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/storage.hpp"
@@ -15,6 +16,9 @@ namespace h2vtol {
 namespace {
 
 constexpr uint64_t kStreamTurbulence = 5;  // transition: the Dryden seed of sample i
+// transition with failure.model: the uniforms of sample i's motor failure (its own stream, so
+// every other stream is as without failures).
+constexpr uint64_t kStreamMotorFailure = 0x6d6f746f72ull;  // "motor"
 
 std::vector<OutputColumn> mission_outputs() {
   std::vector<OutputColumn> o;
@@ -189,12 +193,28 @@ class DesignSpaceKernel final : public SampleKernel {
 class TransitionKernel final : public SampleKernel {
  public:
   TransitionKernel(const Study& study, uint64_t samples, uint64_t seed)
-      : seed_(seed), design_(nominal_of(study)), sampler_(study, all_sampled_fields(study), samples, seed) {
+      : seed_(seed), design_(nominal_of(study)), sampler_(study, all_sampled_fields(study), samples, seed),
+        failures_(study.flight.failure.model != FailureModel::none) {
     for (int k = 0; k < kTransitionOutputCount; ++k) {
       outputs_.push_back({std::string(transition_output_name(k)),
                           std::string(transition_output_unit(k))});
     }
     for (OutputColumn& c : criteria_columns(true)) outputs_.push_back(std::move(c));
+    // Motor failures (motor_failure_cases.hpp): four stored columns after the margins.
+    if (failures_) {
+      for (const OutputColumn& c : {OutputColumn{"failed_rotor", "-"}, OutputColumn{"failure_time_s", "s"},
+                                    OutputColumn{"failure_phase", "-"}, OutputColumn{"failure_outcome", "-"}}) {
+        outputs_.push_back(c);
+      }
+    }
+  }
+  int failure_case_cells() const override { return failures_ ? kFailureCaseCells : 0; }
+  void count_failure_cases(SampleStatus status, const double* outputs, size_t stride,
+                           uint64_t* counts) const override {
+    if (!failures_ || !flown(status)) return;
+    const size_t c0 = static_cast<size_t>(kFailureColumn);
+    ++counts[failure_case_cell(outputs[c0 * stride], outputs[(c0 + 2) * stride],
+                               outputs[(c0 + 3) * stride])];
   }
   const std::vector<int>& input_fields() const override { return sampler_.fields(); }
   const std::vector<OutputColumn>& outputs() const override { return outputs_; }
@@ -215,19 +235,30 @@ class TransitionKernel final : public SampleKernel {
   }
   SampleOutcome evaluate_point(uint64_t index, const double* values, double* outputs) const override {
     ModelParams p = design_.params;
+    FailureSample failure{{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0}};
+    if (failures_) {
+      Xoshiro256StarStar rng(stream_key(seed_, kStreamMotorFailure, index));
+      for (double& u : failure.uniforms) u = rng.uniform01();
+    }
     const SampleResult r =
         sampler_.apply(values, p)
-            ? fly_transition(p, design_, stream_key(seed_, kStreamTurbulence, index))
+            ? fly_transition(p, design_, stream_key(seed_, kStreamTurbulence, index),
+                             failures_ ? &failure : nullptr)
             : out_of_range_sample();
     copy_outputs(r, kTransitionOutputCount, outputs);
     copy_criteria(r, kTransitionCriterionCount, outputs + kTransitionOutputCount);
+    if (failures_) {
+      for (int k = 0; k < 4; ++k) outputs[kFailureColumn + k] = failure.outputs[k];
+    }
     return outcome_of(r);
   }
 
  private:
+  static constexpr int kFailureColumn = kTransitionOutputCount + kCriteriaColumnsTransition;
   uint64_t seed_;
   NominalDesign design_;
   StudySampler sampler_;
+  bool failures_;
   std::vector<OutputColumn> outputs_;
 };
 

@@ -142,7 +142,8 @@ SampleResult size_design(const ModelParams& p, const Air& air, double gas_kg_per
   return r;
 }
 
-SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, uint64_t seed) {
+SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, uint64_t seed,
+                            FailureSample* failure) {
   SampleResult r;
   ModelParams built = p;
   built.aircraft = with_sized_components(p.aircraft, design.sizing.aircraft);
@@ -151,7 +152,25 @@ SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, u
   TransitionParams tp;
   try {
     tp = transition_params(built, seed);
-    t = simulate_transition(flight_model(built, mass), tp);
+    const AircraftDynamicsParams model = flight_model(built, mass);
+    if (failure) {
+      const FailureStudyParams& fp = p.flight.failure;
+      const FlightPhases phases{tp.hover_hold_s, tp.duration_s, tp.cruise_hold_s};
+      validate(fp, phases);
+      tp.failure = draw_motor_failure(fp, phases, failure->uniforms);
+    }
+    t = simulate_transition(model, tp);
+    if (failure) {
+      // The outcome (motor_failure.hpp): landed needs a hover trim with the failed rotor out.
+      const FailureStudyParams& fp = p.flight.failure;
+      const bool trim = hover_trim_with_rotor_out(model, mass, t.failed_rotor);
+      const FailureOutcome outcome = failure_outcome(
+          t, trim, {fp.recovery_bank_deg * kDegToRad, fp.recovery_pitch_deg * kDegToRad});
+      failure->outputs[0] = t.failed_rotor;
+      failure->outputs[1] = t.failure_time_s;
+      failure->outputs[2] = static_cast<double>(static_cast<int>(t.failure_phase));
+      failure->outputs[3] = static_cast<double>(static_cast<int>(outcome));
+    }
   } catch (const InputError&) {
     // Sampled values each within their field's range can still break a relation between fields
     // (transition.max_time_s < a sampled duration_s): recorded like a value out of range.

@@ -31,6 +31,7 @@ struct Block {
   std::vector<uint64_t> replicate_successes, replicate_trials;  // [replicate] (R = 1: all)
   std::array<uint64_t, kStatusCount> status_counts{};
   std::array<uint64_t, kFailureBitCount> failure_counts{};
+  std::vector<uint64_t> failure_case_counts;  // SampleKernel::failure_case_cells()
   std::vector<uint32_t> flown_rows;  // reduce_block's scratch: the rows flown
   std::vector<double> gathered;      // and an output's values on them
 
@@ -62,6 +63,14 @@ void reduce_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block&
   b.replicate_successes.assign(reps, 0);
   b.replicate_trials.assign(reps, 0);
   b.failure_counts.fill(0);
+  // Motor-failure cases (a transition study with [failure]), row by row.
+  b.failure_case_counts.assign(static_cast<size_t>(kernel.failure_case_cells()), 0);
+  if (!b.failure_case_counts.empty()) {
+    for (uint64_t j = 0; j < n; ++j) {
+      kernel.count_failure_cases(static_cast<SampleStatus>(b.status[j]), b.outputs.data() + j, n,
+                                 b.failure_case_counts.data());
+    }
+  }
 
   // Flights, successes and failure modes. Statuses are counted a value at a time (a loop of byte
   // compares that vectorises: incrementing one counter per row would chain every row's
@@ -352,6 +361,7 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
   result.replicates = kernel->replicates();
   result.replicate_successes.assign(result.replicates, 0);
   result.replicate_trials.assign(result.replicates, 0);
+  result.failure_case_counts.assign(static_cast<size_t>(kernel->failure_case_cells()), 0);
   for (int k = 0; k < k_sum; ++k) {
     OutputStatistics o;
     o.name = layout.outputs[static_cast<size_t>(k)].name;
@@ -435,6 +445,9 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
     }
     for (int s = 0; s < kStatusCount; ++s) result.status_counts[s] += b.status_counts[s];
     for (int f = 0; f < kFailureBitCount; ++f) result.failure_counts[f] += b.failure_counts[f];
+    for (size_t c = 0; c < b.failure_case_counts.size(); ++c) {
+      result.failure_case_counts[c] += b.failure_case_counts[c];
+    }
   };
 
   // After the block ending at `end`: at a checkpoint, the convergence record and the stop rule.

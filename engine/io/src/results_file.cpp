@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "h2vtol/engine/evaluation/motor_failure_cases.hpp"
 #include "h2vtol/engine/study/fields.hpp"
 #include "h2vtol/models/error.hpp"
 
@@ -321,6 +322,7 @@ void ResultsFile::write_summary(const Study& study, const RunResult& result) {
                       {"units", unit, "columns", "lo, hi"}, "", {}, 2);
     }
   }
+  if (!result.failure_case_counts.empty()) write_failure_summary(result);
   const std::vector<double> probs(kSummaryQuantiles.begin(), kSummaryQuantiles.end());
   for (size_t k = 0; k < result.outputs.size(); ++k) {
     const OutputStatistics& o = result.outputs[k];
@@ -375,6 +377,61 @@ RunResult run_study_to_file(const Study& study, const RunOptions& options, const
   ResultsFile file(path, layout, checkpoint_s);
   file.set_stored_rows(rows);
   return run_study(study, options, &file);
+}
+
+}  // namespace h2vtol
+
+namespace h2vtol {
+
+// /summary/motor_failure (results/README.md): the cell counts and the cases' shares.
+void ResultsFile::write_failure_summary(const RunResult& result) {
+  const std::string g = "/summary/motor_failure/";
+  const std::string phases = "0 none, 1 hover, 2 transition, 3 cruise";
+  const std::string outcomes = "0 continued, 1 landed, 2 lost";
+  std::vector<std::string> names;
+  for (int rotor = 0; rotor <= kRotorCount; ++rotor) {
+    for (int ph = 0; ph < kFailurePhaseCount; ++ph) {
+      for (int o = 0; o < kFailureOutcomeCount; ++o) {
+        names.push_back("rotor" + std::to_string(rotor) + "_" +
+                        failure_phase_name(static_cast<FailurePhase>(ph)) + "_" +
+                        failure_outcome_name(static_cast<FailureOutcome>(o)));
+      }
+    }
+  }
+  writer_->dataset_u64(g + "cell_counts", result.failure_case_counts, names);
+  std::vector<double> rotor, phase, p_loss, p_cont, p_land, ci_loss, ci_cont, ci_land;
+  std::vector<uint64_t> flights, cont, land, lost;
+  for (const FailureCase& c : failure_cases(result.failure_case_counts)) {
+    rotor.push_back(c.rotor);
+    phase.push_back(static_cast<int>(c.phase));
+    flights.push_back(c.flights);
+    cont.push_back(c.continued);
+    land.push_back(c.landed);
+    lost.push_back(c.lost);
+    p_loss.push_back(c.p_loss);
+    p_cont.push_back(c.p_continued);
+    p_land.push_back(c.p_landed);
+    for (auto [v, ci] : {std::pair{&ci_loss, c.p_loss_ci95}, std::pair{&ci_cont, c.p_continued_ci95},
+                         std::pair{&ci_land, c.p_landed_ci95}}) {
+      v->push_back(ci.lo);
+      v->push_back(ci.hi);
+    }
+  }
+  writer_->dataset(g + "rotor", rotor,
+                   {"units", "-", "meaning", "failed rotor 1-5; 0 none failed; -1 every failure; -2 every flight"});
+  writer_->dataset(g + "phase", phase, {"units", "-", "codes", phases});
+  writer_->dataset_u64(g + "flights", flights);
+  writer_->dataset_u64(g + "continued", cont);
+  writer_->dataset_u64(g + "landed", land);
+  writer_->dataset_u64(g + "lost", lost);
+  const std::vector<std::string> share{"units", "-", "codes", outcomes};
+  writer_->dataset(g + "p_loss", p_loss, share);
+  writer_->dataset(g + "p_continued", p_cont, share);
+  writer_->dataset(g + "p_landed", p_land, share);
+  const std::vector<std::string> wilson{"units", "-", "method", "Wilson score, 95 %", "columns", "lo, hi"};
+  writer_->dataset(g + "p_loss_ci95", ci_loss, wilson, "", {}, 2);
+  writer_->dataset(g + "p_continued_ci95", ci_cont, wilson, "", {}, 2);
+  writer_->dataset(g + "p_landed_ci95", ci_land, wilson, "", {}, 2);
 }
 
 }  // namespace h2vtol

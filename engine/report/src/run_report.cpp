@@ -2,9 +2,41 @@
 
 #include <cstdio>
 
+#include "h2vtol/engine/evaluation/motor_failure_cases.hpp"
 #include "h2vtol/engine/io/json.hpp"
 
 namespace h2vtol {
+
+namespace {
+
+// A motor-failure case's name: "rotor 3, hover", "any failure", "all flights", "no failure".
+std::string failure_case_name(const FailureCase& c) {
+  if (c.rotor == kAnyFailureCase) return "any failure";
+  if (c.rotor == kAllFlightsCase) return "all flights";
+  if (c.rotor == 0) return "no failure";
+  return "rotor " + std::to_string(c.rotor) + ", " + failure_phase_name(c.phase);
+}
+
+// The motor-failure table of a transition study with [failure] (motor_failure_cases.hpp).
+std::string failure_cases_text(const RunResult& r) {
+  std::string out = "motor failure cases (P: Wilson 95% intervals):\n";
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "  %-22s %8s %9s %7s %7s  %-28s %-28s\n", "case", "flights",
+                "continued", "landed", "lost", "P(loss) [95% CI]", "P(continued) [95% CI]");
+  out += buf;
+  for (const FailureCase& c : failure_cases(r.failure_case_counts)) {
+    std::snprintf(buf, sizeof buf, "  %-22s %8llu %9llu %7llu %7llu  %.4g [%.4g, %.4g]%*s %.4g [%.4g, %.4g]\n",
+                  failure_case_name(c).c_str(), static_cast<unsigned long long>(c.flights),
+                  static_cast<unsigned long long>(c.continued),
+                  static_cast<unsigned long long>(c.landed), static_cast<unsigned long long>(c.lost),
+                  c.p_loss, c.p_loss_ci95.lo, c.p_loss_ci95.hi, 2, "", c.p_continued,
+                  c.p_continued_ci95.lo, c.p_continued_ci95.hi);
+    out += buf;
+  }
+  return out;
+}
+
+}  // namespace
 
 std::string run_summary_text(const Study& study, const RunResult& r) {
   std::string out;
@@ -105,6 +137,7 @@ std::string run_summary_text(const Study& study, const RunResult& r) {
     }
   }
   out += any ? "\n" : " none\n";
+  if (!r.failure_case_counts.empty()) out += failure_cases_text(r);
   std::snprintf(buf, sizeof buf, "%-24s %8s %12s %12s %12s %12s %12s %12s\n", "output", "unit", "mean", "std", "q05", "q50", "q95", "q99");
   out += buf;
   for (const OutputStatistics& o : r.outputs) {
@@ -184,6 +217,25 @@ std::string run_summary_json(const Study& study, const RunResult& r, const std::
     j.end_object();
   }
   j.end_array();
+  if (!r.failure_case_counts.empty()) {
+    // A transition study with [failure]: the motor-failure cases (motor_failure_cases.hpp).
+    j.key("motor_failure").begin_array();
+    for (const FailureCase& c : failure_cases(r.failure_case_counts)) {
+      j.begin_object();
+      j.field("case", failure_case_name(c)).field("rotor", c.rotor);
+      j.field("phase", failure_phase_name(c.phase));
+      j.field("flights", c.flights).field("continued", c.continued).field("landed", c.landed);
+      j.field("lost", c.lost);
+      j.field("p_loss", c.p_loss);
+      interval(j, "p_loss_ci95", c.p_loss_ci95);
+      j.field("p_continued", c.p_continued);
+      interval(j, "p_continued_ci95", c.p_continued_ci95);
+      j.field("p_landed", c.p_landed);
+      interval(j, "p_landed_ci95", c.p_landed_ci95);
+      j.end_object();
+    }
+    j.end_array();
+  }
   j.key("outputs").begin_array();
   for (size_t k = 0; k < r.outputs.size(); ++k) {
     const OutputStatistics& o = r.outputs[k];

@@ -914,6 +914,9 @@ struct Loader {
       // through the 6-DOF model: its rotor count is checked here, once, not per sample.
       if (model_kind(s.run) == StudyKind::transition) {
         validate_six_dof_rotor_count(s.aircraft.rotor.count);
+        // [failure] (issue 16, models/motor_failure.hpp): its fields and the phase's time.
+        validate(s.flight.failure,
+                 FlightPhases{s.flight.hover_hold_s, s.flight.duration_s, s.flight.cruise_hold_s});
         for (const SampledField& sf : s.sampled) {
           if (sf.path != "rotor.count") continue;
           for (const double v : sf.distribution.values) {

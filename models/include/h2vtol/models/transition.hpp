@@ -37,6 +37,7 @@
 
 #include "h2vtol/models/aircraft_dynamics.hpp"
 #include "h2vtol/models/field_range.hpp"
+#include "h2vtol/models/motor_failure.hpp"
 #include "h2vtol/models/transition_criteria.hpp"
 #include "h2vtol/models/units.hpp"
 #include "h2vtol/models/wind.hpp"
@@ -109,7 +110,15 @@ struct TransitionParams {
   DrydenParams dryden{0, 0, 0, 1, 1, 1, 1.0};
   std::uint64_t turbulence_seed = 1;
   TransitionGains gains;
+  // Motor failures (issue 16, motor_failure.hpp): a hover hold at the start (the tilt begins at
+  // hover_hold_s: every time of the tilt, the criteria's duration_s and time to cruise count
+  // from there), a cruise hold after cruise is reached (the flight goes on that long; the
+  // criteria keep watching), and the failure. 0, 0, none: the transition as without them.
+  double hover_hold_s = 0.0;
+  double cruise_hold_s = 0.0;
+  MotorFailure failure;
 };
+inline constexpr FieldRange kPhaseHoldRange_s{0.0, false, 600.0, false};
 
 // Allowed ranges of the single fields (validate checks them, and the relations between fields:
 // max_time_s >= duration_s, at most 1e8 steps, hold_s < max_time_s, control_rate_Hz <= 1 /
@@ -185,6 +194,11 @@ struct TransitionResult {
   double simulated_s = 0.0;
   long steps = 0;
   State12 final_state = State12::Zero();
+  // The motor failure that happened (rotor 0: none, also when the flight ended before it):
+  // its time after the flight's start and the phase it happened in.
+  int failed_rotor = 0;
+  double failure_time_s = 0.0;
+  FailurePhase failure_phase = FailurePhase::none;
 };
 
 // One row of a recorded time history (every `record_every` steps, and the first and last).

@@ -94,6 +94,17 @@ class SampleKernel {
   // Whether count_flights is the default (one flight per row, from its status and bits): the
   // run then counts a block's rows without calling it.
   virtual bool one_flight_per_row() const { return true; }
+  // Counts a kernel keeps per row beside the flights (a transition study with motor failures:
+  // its flown rows per cell of motor_failure_cases.hpp); 0 cells: none. count_failure_cases adds
+  // the row's (outputs[k * stride]: its column k) to counts[failure_case_cells()].
+  virtual int failure_case_cells() const { return 0; }
+  virtual void count_failure_cases(SampleStatus status, const double* outputs, size_t stride,
+                                   uint64_t* counts) const {
+    (void)status;
+    (void)outputs;
+    (void)stride;
+    (void)counts;
+  }
   // Outputs [0, summarised_outputs()) get summary statistics; the rest (a nested design's inner
   // failure counts) are stored columns only.
   virtual int summarised_outputs() const { return static_cast<int>(outputs().size()); }

@@ -75,8 +75,15 @@ inline SampleResult size_design(const ModelParams& params) {
 // transition: the nominal design with the as-built / as-flown values of `flown` (mass as in
 // fly_design, CG, inertia, wind, gust, turbulence) flies the 6-DOF transition; turbulence is
 // seeded with `turbulence_seed` (from the study seed and the sample index).
+// With `failure` (issue 16, motor_failure.hpp): the flight's motor failure is drawn from
+// failure->uniforms by the study's [failure] model, and failure->outputs receives
+// failed_rotor, failure_time_s, failure_phase, failure_outcome (codes of motor_failure.hpp).
+struct FailureSample {
+  std::array<double, 3> uniforms;
+  double outputs[4];
+};
 SampleResult fly_transition(const ModelParams& flown, const NominalDesign& design,
-                            uint64_t turbulence_seed);
+                            uint64_t turbulence_seed, FailureSample* failure = nullptr);
 
 // A sample whose inputs fell outside their range.
 SampleResult out_of_range_sample();

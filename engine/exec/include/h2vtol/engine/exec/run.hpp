@@ -73,6 +73,9 @@ struct RunResult {
   std::vector<uint64_t> replicate_successes, replicate_trials;  // [replicate]
   std::array<uint64_t, kStatusCount> status_counts{};
   std::array<uint64_t, kFailureBitCount> failure_counts{};
+  // A transition study with [failure]: its flown samples per motor-failure cell
+  // (engine/evaluation/motor_failure_cases.hpp; failure_cases() gives the cases); else empty.
+  std::vector<uint64_t> failure_case_counts;
   std::vector<OutputStatistics> outputs;
   double seconds = 0.0;
   // Rows [0, completed) are done: `samples` unless the run was stopped (`interrupted`). A resumed

@@ -59,6 +59,7 @@ class ResultsFile final : public RunSink {
  private:
   ResultsFile(std::string path, std::unique_ptr<H5ResultWriter> resumed, double checkpoint_s);
   void write_summary(const Study& study, const RunResult& result);
+  void write_failure_summary(const RunResult& result);  // /summary/motor_failure
   std::string path_;
   H5RowLayout layout_;
   double checkpoint_s_;

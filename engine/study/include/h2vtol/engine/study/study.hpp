@@ -164,6 +164,11 @@ struct FlightStudyParams {
   double gust_duration_s = OneCosineGust{}.duration_s;
   GustAxis gust_axis = GustAxis::vertical;
   double turbulence_wind_at_20ft_m_s = 0.0;  // 0: no turbulence
+  // Motor failures (issue 16, models/motor_failure.hpp): the holds before the tilt and after
+  // cruise is reached (0: none), and the [failure] section.
+  double hover_hold_s = TransitionParams{}.hover_hold_s;
+  double cruise_hold_s = TransitionParams{}.cruise_hold_s;
+  FailureStudyParams failure{};
   TransitionModel transition_model = TransitionModel::hover_power;
 };
 
