@@ -23,6 +23,7 @@ add_library(h2vtol_models
   src/controls.cpp
   src/aircraft_dynamics.cpp
   src/transition.cpp
+  src/back_transition.cpp
   src/transition_criteria.cpp
   src/thrust_capacity.cpp
   src/wind.cpp

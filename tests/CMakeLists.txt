@@ -33,7 +33,8 @@ endfunction()
 h2vtol_test_suite(models test_atmosphere_rotor test_wing_fuel_cell test_mission_sizing test_components
                   test_analysis
                   test_dynamics test_allocation test_trim test_linearize test_aircraft_dynamics
-                  test_wind test_transition test_controls test_transition_criteria test_thrust_capacity)
+                  test_wind test_transition test_controls test_transition_criteria test_thrust_capacity
+                  test_back_transition)
 h2vtol_test_suite(engine test_study test_defaults test_audit test_statistics test_distributions test_inverse_cdf
                   test_run test_reliability_batch test_design_space_batch test_sampler test_counter_rng test_flight test_optimize
                   test_criteria test_readme_numbers test_sensitivity test_rare_event test_sensitivity_run

@@ -11,6 +11,7 @@
 #include "h2vtol/models/trim.hpp"
 #include "h2vtol/models/wing.hpp"
 #include "check.hpp"
+#include "transition_control.hpp"
 
 namespace h2vtol {
 
@@ -85,22 +86,14 @@ const char* transition_status_name(TransitionStatus s) {
   return "unknown";
 }
 
-namespace {
+namespace detail {
 
 constexpr int kActuators = kTransitionActuators;  // controls.hpp
-
-struct Allocated {
-  RotorControls commands;
-  std::array<double, kRotorCount> thrust_N;
-  std::array<double, 3> tilt_delta_rad;  // rotors 1-3 about the scheduled tilt
-  double tilt_thrust_N;                  // min T cos(delta) of rotors 2-3: the next d bound
-  bool saturated;
-};
 
 // One controller update (see the header): reference accelerations, dynamic inversion, bounded
 // allocation on [F_x, F_z, M_x, M_y, M_z], commands at the current inflow.
 Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, double theta_cruise,
-                  double h0, double t, const State12& x, const Eigen::Vector3d& wind_E,
+                  const ControlReference& ref, const State12& x, const Eigen::Vector3d& wind_E,
                   const Eigen::Vector3d& wind_B, const Eigen::Matrix3d& R, double tilt_thrust_N) {
   const TransitionGains& k = tp.gains;
   const double m = p.body.mass_kg;
@@ -108,13 +101,14 @@ Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, d
   const Eigen::Vector3d w_B = x.segment<3>(state::p);
   const Eigen::Vector3d v_E = R * v_B;
   const Eigen::Vector3d v_air_B = v_B - wind_B;
-  const double tilt = scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, tp.duration_s, t);
-  const double progress = tilt / tp.max_tilt_rad;
+  const double tilt = ref.tilt_rad;
+  const double progress = ref.progress;
 
   const double h = -x[state::z_E];
-  const double a_up = k.altitude_stiffness_per_s2 * (h0 - h) - k.altitude_damping_per_s * (-v_E.z());
+  const double a_up = k.altitude_stiffness_per_s2 * (ref.altitude_m - h) -
+                      k.altitude_damping_per_s * (-v_E.z() - ref.climb_rate_m_s);
   const double v_air_north = v_E.x() - wind_E.x();
-  const double a_fwd = std::clamp(k.speed_gain_per_s * (tp.target_airspeed_m_s - v_air_north),
+  const double a_fwd = std::clamp(k.speed_gain_per_s * (ref.airspeed_m_s - v_air_north),
                                   -k.max_acceleration_m_s2, k.max_acceleration_m_s2);
   const double a_lat = -k.lateral_stiffness_per_s2 * x[state::y_E] - k.lateral_damping_per_s * v_E.y();
   const double phi_ref = std::clamp(a_lat / kGravity_m_s2, -k.max_roll_reference_rad, k.max_roll_reference_rad);
@@ -133,7 +127,17 @@ Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, d
       has_ailerons ? std::clamp((V / v_stall - k.wing_borne_start) /
                                     (k.wing_borne_full - k.wing_borne_start), 0.0, 1.0)
                    : 0.0;
-  const double theta_scheduled = theta_cruise * progress;
+  double theta_scheduled = theta_cruise * progress;
+  if (ref.pitch_for_speed) {
+    // The pitch of the greatest backward rotor force (W - L(theta)) theta, L = q S (C_L0 +
+    // C_La theta): theta* = (W - q S C_L0) / (2 q S C_La) (eq. 14-15).
+    const double pitch_limit =
+        qs > 0.0 ? std::clamp((m * kGravity_m_s2 - qs * aero.zero_lift_coefficient) /
+                                  (2.0 * qs * aero.lift_slope_per_rad),
+                              0.0, k.max_roll_reference_rad)
+                 : k.max_roll_reference_rad;
+    theta_scheduled += (1.0 - progress) * std::clamp(-a_fwd / kGravity_m_s2, -pitch_limit, pitch_limit);
+  }
   double theta_ref = theta_scheduled;
   if (wing_share > 0.0) {
     const double alpha_now = std::atan2(v_air_B.z(), v_air_B.x());
@@ -200,7 +204,7 @@ Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, d
   return out;
 }
 
-}  // namespace
+}  // namespace detail
 
 TransitionResult simulate_transition(const AircraftDynamicsParams& p, const TransitionParams& tp,
                                      TransitionObserver* observer, int record_every) {
@@ -230,7 +234,7 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
   const int control_every = static_cast<int>(
       std::clamp(std::round(1.0 / (tp.gains.control_rate_Hz * dt)), 1.0, 1e9));
   const long max_steps = static_cast<long>(std::ceil(tp.max_time_s / dt - 1e-9));
-  Allocated a{};
+  detail::Allocated a{};
   // The differential tilt's first bound: the hover trim's share of rotors 2-3.
   double tilt_thrust_N = weight / kRotorCount;
   double hold_start = -1.0, energy_at_hold = 0.0, energy = 0.0;
@@ -245,7 +249,10 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
     const Eigen::Matrix3d R = rotation_ned_from_body(x[state::phi], x[state::theta], x[state::psi]);
     const Eigen::Vector3d wind_B = R.transpose() * wind_E + turb_B;
     if (k % control_every == 0) {
-      a = control(p, tp, theta_cruise, h0, t, x, wind_E, wind_B, R, tilt_thrust_N);
+      const double tilt = scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, tp.duration_s, t);
+      const detail::ControlReference ref{tilt, tilt / tp.max_tilt_rad, h0, 0.0, tp.target_airspeed_m_s,
+                                         false};
+      a = detail::control(p, tp, theta_cruise, ref, x, wind_E, wind_B, R, tilt_thrust_N);
       tilt_thrust_N = a.tilt_thrust_N;
     }
     const double tilt_now = scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, tp.duration_s, t);

@@ -37,6 +37,7 @@
 
 #include "h2vtol/models/aircraft_dynamics.hpp"
 #include "h2vtol/models/field_range.hpp"
+#include "h2vtol/models/landing.hpp"
 #include "h2vtol/models/transition_criteria.hpp"
 #include "h2vtol/models/units.hpp"
 #include "h2vtol/models/wind.hpp"
@@ -109,6 +110,9 @@ struct TransitionParams {
   DrydenParams dryden{0, 0, 0, 1, 1, 1, 1.0};
   std::uint64_t turbulence_seed = 1;
   TransitionGains gains;
+  // The back-transition and landing (issue 16 item 3, back_transition.hpp).
+  TransitionPhase phase = TransitionPhase::forward;
+  LandingParams landing;
 };
 
 // Allowed ranges of the single fields (validate checks them, and the relations between fields:
@@ -161,6 +165,11 @@ enum TransitionFailure : std::uint32_t {
   kTransitionTrack = 1u << 7,
   kTransitionAirspeedLow = 1u << 8,
   kTransitionAirspeedHigh = 1u << 9,
+  // The back-transition and landing (back_transition.hpp):
+  kTransitionHoverNotReached = 1u << 10,  // hover not reached within max_time_to_hover_s
+  kTransitionNoTouchdown = 1u << 11,      // no touchdown within the landing's max_time_s
+  kTransitionTouchdownSink = 1u << 12,    // sink rate at contact > max_touchdown_sink_rate_m_s
+  kTransitionTouchdownSpeed = 1u << 13,   // ground speed at contact > max_touchdown_ground_speed_m_s
 };
 
 struct TransitionResult {
