@@ -49,7 +49,7 @@ h2vtol_engine_layer(io io/src/output_path.cpp io/src/h5file.cpp io/src/json.cpp 
 target_link_libraries(h2vtol_io PUBLIC h2vtol::exec PRIVATE HDF5::HDF5)
 
 h2vtol_engine_layer(report report/src/format.cpp report/src/sizing_report.cpp
-                    report/src/flight_report.cpp report/src/run_report.cpp
+                    report/src/flight_report.cpp report/src/landing_report.cpp report/src/run_report.cpp
                     report/src/optimize_report.cpp report/src/audit_report.cpp
                     report/src/analysis_report.cpp report/src/sensitivity_report.cpp report/src/run_analysis.cpp
                     report/src/rare_event_report.cpp report/src/svg_plot.cpp report/src/html_report.cpp

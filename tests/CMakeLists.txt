@@ -242,3 +242,9 @@ if(TARGET h2vtol_python)
   set_tests_properties(python_module_api_and_errors python_openturns_example PROPERTIES
                        ENVIRONMENT "${H2VTOL_PYTHONPATH}")
 endif()
+
+# Issue 16 item 3: the back-transition and landing through the CLI (transition.phase, simulate,
+# run's landing outputs).
+add_test(NAME cli_back_transition
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/back_transition.py $<TARGET_FILE:h2vtol>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_back_transition_scratch)

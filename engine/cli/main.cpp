@@ -30,6 +30,7 @@
 #include "h2vtol/engine/report/analysis_report.hpp"
 #include "h2vtol/engine/report/audit_report.hpp"
 #include "h2vtol/engine/report/flight_report.hpp"
+#include "h2vtol/engine/report/landing_report.hpp"
 #include "h2vtol/engine/report/run_report.hpp"
 #include "h2vtol/engine/report/sensitivity_report.hpp"
 #include "h2vtol/engine/report/sizing_report.hpp"
@@ -422,6 +423,14 @@ int run_simulate(const std::string& path, const std::vector<std::string>& sets, 
   if (!out.empty()) h2vtol::check_output_path(out, force);
   const h2vtol::FlightDesign d = h2vtol::size_for_flight(study);
   h2vtol::TransitionHistory history;
+  if (d.transition.phase != h2vtol::TransitionPhase::forward) {  // issue 16 item 3
+    const h2vtol::TransitionFlight f = h2vtol::simulate_transition_flight(
+        d.model, d.transition, out.empty() ? nullptr : &history, std::max(1, record_every));
+    if (!out.empty()) h2vtol::write_transition_history(out, d, f.forward, history, &f);
+    std::cout << h2vtol::landing_report(d, f, json);
+    if (!out.empty() && !json) std::cout << "wrote " << out << "\n";
+    return f.success() ? 0 : kExitCheckFailed;
+  }
   const h2vtol::TransitionResult r =
       h2vtol::simulate_design(d, out.empty() ? nullptr : &history, record_every);
   if (!out.empty()) h2vtol::write_transition_history(out, d, r, history);

@@ -214,6 +214,10 @@ TEST(Defaults, StudyTransitionIsTheModelsDefaultTransition) {
 // The models' check of one study field: the validator it lands in.
 std::function<void(const ModelParams&)> model_check(std::string_view path) {
   static const std::vector<std::string_view> kTransition = {
+      "transition.back_duration_s", "transition.cruise_hold_s", "transition.descent_rate_m_s",
+      "transition.final_descent_rate_m_s", "transition.final_altitude_m",
+      "transition.max_touchdown_sink_rate_m_s", "transition.max_touchdown_ground_speed_m_s",
+      "transition.max_time_to_hover_s", "transition.landing_max_time_s",
       "transition.duration_s", "transition.max_tilt_deg", "transition.step_s",
       "transition.control_rate_Hz", "transition.max_time_s", "transition.altitude_m",
       "transition.speed_tolerance", "transition.hold_s", "transition.max_altitude_loss_m",

@@ -200,4 +200,50 @@ CriteriaResult evaluate_transition_criteria(const TransitionParams& tp, const Tr
   return c;
 }
 
+std::string_view landing_criterion_name(int c) {
+  static constexpr std::string_view kNames[kLandingCriterionCount] = {
+      "landing_hover_time", "landing_touchdown_sink_rate", "landing_touchdown_ground_speed"};
+  return kNames[c];
+}
+
+CriteriaResult evaluate_landing_criteria(const TransitionParams& tp, const BackTransitionResult& b) {
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  const LandingParams& lp = tp.landing;
+  CriteriaResult c;
+  c.margin.fill(kNone);
+  auto set = [&c](LandingCriterion k, double m) { c.margin[static_cast<int>(k)] = m; };
+  auto relative = [](double limit, double x) { return limit > 0.0 ? (limit - x) / limit : -x; };
+  set(LandingCriterion::hover_time,
+      b.reached_hover ? relative(lp.max_time_to_hover_s, b.time_to_hover_s) : -kMarginlessFailure);
+  set(LandingCriterion::touchdown_sink_rate,
+      b.touched_down ? relative(lp.max_touchdown_sink_rate_m_s, b.touchdown_sink_rate_m_s)
+                     : -kMarginlessFailure);
+  set(LandingCriterion::touchdown_ground_speed,
+      b.touched_down ? relative(lp.max_touchdown_ground_speed_m_s, b.touchdown_ground_speed_m_s)
+                     : -kMarginlessFailure);
+  constexpr std::pair<std::uint32_t, std::uint32_t> kBits[] = {
+      {kTransitionAltitude, kFailTransitionAltitude},
+      {kTransitionPitch, kFailTransitionPitch},
+      {kTransitionSaturation, kFailTransitionSaturation},
+      {kTransitionDiverged, kFailTransitionDiverged},
+      {kTransitionBank, kFailTransitionBank},
+      {kTransitionHeading, kFailTransitionHeading},
+      {kTransitionTrack, kFailTransitionTrack},
+      {kTransitionAirspeedLow, kFailTransitionAirspeedLow},
+      {kTransitionAirspeedHigh, kFailTransitionAirspeedHigh},
+      {kTransitionHoverNotReached, kFailTransitionHover},
+      {kTransitionNoTouchdown, kFailTransitionNoTouchdown},
+      {kTransitionTouchdownSink, kFailTransitionTouchdownSink},
+      {kTransitionTouchdownSpeed, kFailTransitionTouchdownSpeed}};
+  for (const auto& [model_bit, file_bit] : kBits) {
+    if (b.failures & model_bit) c.failures |= file_bit;
+  }
+  // A consequence failure of the landing without a margin here: the limit state says so.
+  if ((b.failures & ~static_cast<std::uint32_t>(kTransitionHoverNotReached | kTransitionNoTouchdown |
+                                                  kTransitionTouchdownSink | kTransitionTouchdownSpeed)) != 0) {
+    c.margin[kLandingCriterionCount] = -kMarginlessFailure;
+  }
+  return c;
+}
+
 }  // namespace h2vtol

@@ -189,17 +189,26 @@ class DesignSpaceKernel final : public SampleKernel {
 class TransitionKernel final : public SampleKernel {
  public:
   TransitionKernel(const Study& study, uint64_t samples, uint64_t seed)
-      : seed_(seed), design_(nominal_of(study)), sampler_(study, all_sampled_fields(study), samples, seed) {
-    for (int k = 0; k < kTransitionOutputCount; ++k) {
+      : seed_(seed), design_(nominal_of(study)), sampler_(study, all_sampled_fields(study), samples, seed),
+        landing_(study.flight.phase != TransitionPhase::forward),
+        flown_(landing_ ? kTransitionAllOutputCount : kTransitionOutputCount) {
+    // The back-transition's outputs and margins (transition.phase "back", "both") after the
+    // forward ones: a forward study's columns are as before.
+    for (int k = 0; k < flown_; ++k) {
       outputs_.push_back({std::string(transition_output_name(k)),
                           std::string(transition_output_unit(k))});
     }
     for (OutputColumn& c : criteria_columns(true)) outputs_.push_back(std::move(c));
+    if (landing_) {
+      for (int k = 0; k < kLandingCriterionCount; ++k) {
+        outputs_.push_back({"margin_" + std::string(landing_criterion_name(k)), "-"});
+      }
+    }
   }
   const std::vector<int>& input_fields() const override { return sampler_.fields(); }
   const std::vector<OutputColumn>& outputs() const override { return outputs_; }
-  int flown_outputs() const override { return kTransitionOutputCount; }
-  int summarised_outputs() const override { return kTransitionOutputCount + 1; }
+  int flown_outputs() const override { return flown_; }
+  int summarised_outputs() const override { return flown_ + 1; }
   const NominalDesign* nominal() const override { return &design_; }
   uint64_t reduction_leaf() const override { return 1; }
   uint64_t replicates() const override { return sampler_.replicates(); }
@@ -219,8 +228,12 @@ class TransitionKernel final : public SampleKernel {
         sampler_.apply(values, p)
             ? fly_transition(p, design_, stream_key(seed_, kStreamTurbulence, index))
             : out_of_range_sample();
-    copy_outputs(r, kTransitionOutputCount, outputs);
-    copy_criteria(r, kTransitionCriterionCount, outputs + kTransitionOutputCount);
+    copy_outputs(r, flown_, outputs);
+    copy_criteria(r, kTransitionCriterionCount, outputs + flown_);
+    if (landing_) {
+      double* out = outputs + flown_ + 1 + kTransitionCriterionCount;
+      for (int k = 0; k < kLandingCriterionCount; ++k) out[k] = r.landing_margins[static_cast<size_t>(k)];
+    }
     return outcome_of(r);
   }
 
@@ -228,6 +241,8 @@ class TransitionKernel final : public SampleKernel {
   uint64_t seed_;
   NominalDesign design_;
   StudySampler sampler_;
+  bool landing_;
+  int flown_;
   std::vector<OutputColumn> outputs_;
 };
 

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "h2vtol/engine/evaluation/criteria.hpp"
 #include "h2vtol/engine/evaluation/design.hpp"
 #include "h2vtol/engine/evaluation/hover_split.hpp"
+#include "h2vtol/models/back_transition.hpp"
 #include "h2vtol/models/constants.hpp"
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/mission.hpp"
@@ -147,11 +149,11 @@ SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, u
   ModelParams built = p;
   built.aircraft = with_sized_components(p.aircraft, design.sizing.aircraft);
   const double mass = flight_mass_kg(built.aircraft, design);  // eq. (66)
-  TransitionResult t;
+  TransitionFlight flight;
   TransitionParams tp;
   try {
     tp = transition_params(built, seed);
-    t = simulate_transition(flight_model(built, mass), tp);
+    flight = simulate_transition_flight(flight_model(built, mass), tp);
   } catch (const InputError&) {
     // Sampled values each within their field's range can still break a relation between fields
     // (transition.max_time_s < a sampled duration_s): recorded like a value out of range.
@@ -159,24 +161,46 @@ SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, u
   }
   auto set_t = [&](TransitionOutput o, double v) { r.outputs[static_cast<int>(o)] = v; };
   set_t(TransitionOutput::takeoff_mass_kg, mass);
-  set_t(TransitionOutput::time_to_cruise_s, t.time_to_cruise_s);
-  set_t(TransitionOutput::transition_energy_Wh, t.energy_J / kJoulePerWh);
-  set_t(TransitionOutput::altitude_loss_m, t.altitude_loss_m);
-  set_t(TransitionOutput::altitude_gain_m, t.altitude_gain_m);
-  set_t(TransitionOutput::max_pitch_deg, rad_to_deg(t.max_pitch_rad));
-  set_t(TransitionOutput::saturation_time_s, t.saturation_time_s);
-  set_t(TransitionOutput::final_airspeed_m_s, t.final_airspeed_m_s);
-  set_t(TransitionOutput::max_bank_deg, rad_to_deg(t.max_bank_rad));
-  set_t(TransitionOutput::max_heading_deviation_deg, rad_to_deg(t.max_heading_deviation_rad));
-  set_t(TransitionOutput::max_track_deviation_m, t.max_track_deviation_m);
-  set_t(TransitionOutput::min_wingborne_airspeed_m_s, t.min_wingborne_airspeed_m_s);
-  set_t(TransitionOutput::max_airspeed_m_s, t.max_airspeed_m_s);
-  const CriteriaResult criteria = evaluate_transition_criteria(tp, t);
+  CriteriaResult criteria;
+  if (tp.phase != TransitionPhase::back) {  // the forward transition's outputs (else 0)
+    const TransitionResult& t = flight.forward;
+    set_t(TransitionOutput::time_to_cruise_s, t.time_to_cruise_s);
+    set_t(TransitionOutput::transition_energy_Wh, t.energy_J / kJoulePerWh);
+    set_t(TransitionOutput::altitude_loss_m, t.altitude_loss_m);
+    set_t(TransitionOutput::altitude_gain_m, t.altitude_gain_m);
+    set_t(TransitionOutput::max_pitch_deg, rad_to_deg(t.max_pitch_rad));
+    set_t(TransitionOutput::saturation_time_s, t.saturation_time_s);
+    set_t(TransitionOutput::final_airspeed_m_s, t.final_airspeed_m_s);
+    set_t(TransitionOutput::max_bank_deg, rad_to_deg(t.max_bank_rad));
+    set_t(TransitionOutput::max_heading_deviation_deg, rad_to_deg(t.max_heading_deviation_rad));
+    set_t(TransitionOutput::max_track_deviation_m, t.max_track_deviation_m);
+    set_t(TransitionOutput::min_wingborne_airspeed_m_s, t.min_wingborne_airspeed_m_s);
+    set_t(TransitionOutput::max_airspeed_m_s, t.max_airspeed_m_s);
+    criteria = evaluate_transition_criteria(tp, t);
+  } else {
+    criteria.margin.fill(std::numeric_limits<double>::infinity());
+  }
   r.failures = criteria.failures;
-  if (r.failures != 0) r.status = SampleStatus::criteria_failed;
   r.limit_state = criteria.limit_state();
   set_margins(r, criteria);
-  guard_finite(r, kTransitionOutputCount);
+  int n_outputs = kTransitionOutputCount;
+  if (tp.phase != TransitionPhase::forward) {
+    const BackTransitionResult& b = flight.back;
+    set_t(TransitionOutput::time_to_hover_s, b.time_to_hover_s);
+    set_t(TransitionOutput::touchdown_sink_rate_m_s, b.touchdown_sink_rate_m_s);
+    set_t(TransitionOutput::touchdown_ground_speed_m_s, b.touchdown_ground_speed_m_s);
+    set_t(TransitionOutput::landing_altitude_loss_m, b.altitude_loss_m);
+    set_t(TransitionOutput::landing_energy_Wh, b.energy_J / kJoulePerWh);
+    const CriteriaResult landing = evaluate_landing_criteria(tp, b);
+    r.failures |= landing.failures;
+    r.limit_state = std::min(r.limit_state, landing.limit_state());
+    for (int k = 0; k < kLandingCriterionCount; ++k) {
+      r.landing_margins[static_cast<size_t>(k)] = stored_margin(landing.margin[static_cast<size_t>(k)]);
+    }
+    n_outputs = kTransitionAllOutputCount;
+  }
+  if (r.failures != 0) r.status = SampleStatus::criteria_failed;
+  guard_finite(r, n_outputs);
   return r;
 }
 

@@ -19,7 +19,8 @@ void TransitionHistory::record(const TransitionSample& s) {
 }
 
 void write_transition_history(const std::string& path, const FlightDesign& d,
-                              const TransitionResult& r, const TransitionHistory& h) {
+                              const TransitionResult& r, const TransitionHistory& h,
+                              const TransitionFlight* flight) {
   H5FileWriter f(path);  // FILE.partial, renamed by commit(), removed on an error
   f.attr("/", "format", std::string(kTransitionHistoryFormat));
   f.attr("/", "format_version", std::string(kTransitionHistoryFormatVersion));
@@ -33,6 +34,18 @@ void write_transition_history(const std::string& path, const FlightDesign& d,
   f.attr("/", "max_pitch_rad", r.max_pitch_rad);
   f.attr("/", "saturation_time_s", r.saturation_time_s);
   f.attr("/", "success", r.success() ? 1.0 : 0.0);
+  if (flight != nullptr) {  // the back-transition and landing (results/README.md)
+    const BackTransitionResult& b = flight->back;
+    f.attr("/", "phase", std::string(flight->phase == TransitionPhase::back ? "back" : "both"));
+    f.attr("/", "flight_success", flight->success() ? 1.0 : 0.0);
+    f.attr("/", "landing_failures", static_cast<double>(b.failures));
+    f.attr("/", "landing_time_to_hover_s", b.time_to_hover_s);
+    f.attr("/", "landing_touchdown_time_s", b.touchdown_time_s);
+    f.attr("/", "landing_touchdown_sink_rate_m_s", b.touchdown_sink_rate_m_s);
+    f.attr("/", "landing_touchdown_ground_speed_m_s", b.touchdown_ground_speed_m_s);
+    f.attr("/", "landing_altitude_loss_m", b.altitude_loss_m);
+    f.attr("/", "landing_energy_J", b.energy_J);
+  }
   f.f64("/time_s", h.t, {"units", "s", "description", "simulation time"});
   static const char* kNames[12] = {"u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "x_N", "y_N", "z_N"};
   static const char* kUnits[12] = {"m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s", "rad", "rad", "rad", "m", "m", "m"};

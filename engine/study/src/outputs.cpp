@@ -30,24 +30,26 @@ std::string_view failure_bit_name(int bit) {
       "transition_altitude_loss", "transition_pitch", "transition_saturation",
       "transition_not_reached", "transition_diverged", "tank_volume", "rotor_clearance",
       "non_finite", "transition_bank", "transition_heading", "transition_track",
-      "transition_airspeed_low", "transition_airspeed_high"};
+      "transition_airspeed_low", "transition_airspeed_high", "transition_hover_not_reached",
+      "transition_no_touchdown", "transition_touchdown_sink_rate", "transition_touchdown_ground_speed"};
   return kNames[bit];
 }
 
 std::string_view transition_output_name(int o) {
-  static constexpr std::string_view kNames[kTransitionOutputCount] = {
+  static constexpr std::string_view kNames[kTransitionAllOutputCount] = {
       "takeoff_mass_kg", "time_to_cruise_s", "transition_energy_Wh", "altitude_loss_m",
       "altitude_gain_m", "max_pitch_deg",    "saturation_time_s",    "final_airspeed_m_s",
       "max_bank_deg",    "max_heading_deviation_deg", "max_track_deviation_m",
-      "min_wingborne_airspeed_m_s", "max_airspeed_m_s"};
+      "min_wingborne_airspeed_m_s", "max_airspeed_m_s", "time_to_hover_s",
+      "touchdown_sink_rate_m_s", "touchdown_ground_speed_m_s", "landing_altitude_loss_m",
+      "landing_energy_Wh"};
   return kNames[o];
 }
 
 std::string_view transition_output_unit(int o) {
-  static constexpr std::string_view kUnits[kTransitionOutputCount] = {"kg", "s", "Wh", "m",
-                                                                      "m",  "deg", "s", "m/s",
-                                                                      "deg", "deg", "m", "m/s",
-                                                                      "m/s"};
+  static constexpr std::string_view kUnits[kTransitionAllOutputCount] = {
+      "kg", "s", "Wh", "m", "m", "deg", "s", "m/s", "deg", "deg", "m", "m/s", "m/s",
+      "s",  "m/s", "m/s", "m", "Wh"};
   return kUnits[o];
 }
 

@@ -12,6 +12,7 @@
 #include "h2vtol/engine/study/study.hpp"
 #include "h2vtol/models/mission.hpp"
 #include "h2vtol/models/sizing.hpp"
+#include "h2vtol/models/back_transition.hpp"
 #include "h2vtol/models/transition.hpp"
 
 namespace h2vtol {
@@ -108,5 +109,19 @@ std::string_view transition_criterion_name(int criterion);
 // /failure_modes transition bits) of transition `t` flown against the limits of `params`.
 CriteriaResult evaluate_transition_criteria(const TransitionParams& params,
                                             const TransitionResult& t);
+
+// The back-transition and landing's criteria (transition.phase = "back" or "both", models/
+// back_transition.hpp), their margins after the transition's (margin_landing_<name>):
+enum class LandingCriterion : int {
+  hover_time,            // (max time - time to hover) / max time; -kMarginlessFailure when never
+  touchdown_sink_rate,   // (max - sink rate at contact) / max; -kMarginlessFailure without contact
+  touchdown_ground_speed,  // (max - ground speed at contact) / max; likewise
+};
+inline constexpr int kLandingCriterionCount = 3;
+std::string_view landing_criterion_name(int criterion);
+// margin[0..kLandingCriterionCount) and the /failure_modes bits of the landing `b` (its
+// consequence bits, as the transition's, included) against `params`; the consequence
+// criteria's margins of the landing are folded into the limit state only (their bits show).
+CriteriaResult evaluate_landing_criteria(const TransitionParams& params, const BackTransitionResult& b);
 
 }  // namespace h2vtol

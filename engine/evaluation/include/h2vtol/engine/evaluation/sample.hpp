@@ -29,7 +29,7 @@ inline double stored_margin(double margin) {
 
 // Output slots a sample holds: the outputs of the kind with the most (outputs.hpp).
 inline constexpr int kSampleOutputSlots =
-    kOutputCount > kTransitionOutputCount ? kOutputCount : kTransitionOutputCount;
+    kOutputCount > kTransitionAllOutputCount ? kOutputCount : kTransitionAllOutputCount;
 
 struct SampleResult {
   std::array<double, kSampleOutputSlots> outputs{};  // by Output, or by TransitionOutput
@@ -43,6 +43,9 @@ struct SampleResult {
   // TransitionCriterion for the transition kind (the rest 0). 0 where a criterion does not apply
   // or the sample was not evaluated (inputs out of range).
   std::array<double, kMarginColumns> margins{};
+  // The transition kind's back-transition and landing (transition.phase "back", "both"): by
+  // LandingCriterion, as stored.
+  std::array<double, kLandingCriterionCount> landing_margins{};
 };
 
 // reliability: `flown` is the design's parameters with the as-built/as-flown values applied.

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "h2vtol/engine/evaluation/design.hpp"
+#include "h2vtol/models/back_transition.hpp"
 #include "h2vtol/models/transition.hpp"
 
 namespace h2vtol {
@@ -23,7 +24,10 @@ struct TransitionHistory : TransitionObserver {
 };
 
 // Writes the history to `path` through "<path>.partial", renamed only when complete.
+// With `flight` (transition.phase "back" or "both"), the root attributes phase and landing_*
+// as well; the history then runs through the whole flight.
 void write_transition_history(const std::string& path, const FlightDesign& design,
-                              const TransitionResult& result, const TransitionHistory& history);
+                              const TransitionResult& result, const TransitionHistory& history,
+                              const TransitionFlight* flight = nullptr);
 
 }  // namespace h2vtol

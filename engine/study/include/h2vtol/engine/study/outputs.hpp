@@ -67,8 +67,14 @@ enum FailureBit : uint32_t {
   kFailTransitionTrack = 1u << 19,         // |y_E| > transition.max_track_deviation_m
   kFailTransitionAirspeedLow = 1u << 20,   // wing-borne airspeed < min_airspeed_stall_ratio V_s
   kFailTransitionAirspeedHigh = 1u << 21,  // airspeed > max_airspeed_ratio V_target
+  // study.kind = "transition", the back-transition and landing (issue 16 item 3,
+  // models/back_transition.hpp; transition.phase = "back" or "both"):
+  kFailTransitionHover = 1u << 22,          // hover not reached within max_time_to_hover_s
+  kFailTransitionNoTouchdown = 1u << 23,    // no touchdown within landing_max_time_s
+  kFailTransitionTouchdownSink = 1u << 24,  // sink rate at contact > max_touchdown_sink_rate_m_s
+  kFailTransitionTouchdownSpeed = 1u << 25, // ground speed at contact > max_touchdown_ground_speed_m_s
 };
-inline constexpr int kFailureBitCount = 22;
+inline constexpr int kFailureBitCount = 26;
 // The bits a file or summary of the other kinds lists (reliability, design_space, nested and
 // the optimizer: bits 0-16, as before the transition's consequence bits, which only a
 // transition sets; their files stay as they were). transition_kind: the study flies the
@@ -95,8 +101,19 @@ enum class TransitionOutput : int {
   max_track_deviation_m,
   min_wingborne_airspeed_m_s,  // 0 when the tilt never completed
   max_airspeed_m_s,
+  // The back-transition and landing (transition.phase = "back" or "both" only: a forward
+  // study's file has the 13 above alone): time to hover from the start of the back-transition,
+  // sink rate and ground speed at contact (0 without one), the altitude lost below the
+  // commanded profile, the energy of the back-transition and landing.
+  time_to_hover_s,
+  touchdown_sink_rate_m_s,
+  touchdown_ground_speed_m_s,
+  landing_altitude_loss_m,
+  landing_energy_Wh,
 };
-inline constexpr int kTransitionOutputCount = 13;
+inline constexpr int kTransitionOutputCount = 13;      // the forward transition's
+inline constexpr int kLandingOutputCount = 5;          // the back-transition's, after them
+inline constexpr int kTransitionAllOutputCount = kTransitionOutputCount + kLandingOutputCount;
 std::string_view transition_output_name(int output);
 std::string_view transition_output_unit(int output);
 

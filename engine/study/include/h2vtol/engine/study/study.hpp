@@ -164,6 +164,17 @@ struct FlightStudyParams {
   double gust_duration_s = OneCosineGust{}.duration_s;
   GustAxis gust_axis = GustAxis::vertical;
   double turbulence_wind_at_20ft_m_s = 0.0;  // 0: no turbulence
+  // The back-transition and landing (issue 16 item 3, models/landing.hpp: defaults, sources).
+  TransitionPhase phase = TransitionPhase::forward;
+  double back_duration_s = LandingParams{}.back_duration_s;
+  double cruise_hold_s = LandingParams{}.cruise_hold_s;
+  double descent_rate_m_s = kDefaultDescentRate_m_s;
+  double final_descent_rate_m_s = kDefaultFinalDescentRate_m_s;
+  double final_altitude_m = kDefaultFinalAltitude_m;
+  double max_touchdown_sink_rate_m_s = kDefaultMaxTouchdownSinkRate_m_s;
+  double max_touchdown_ground_speed_m_s = kDefaultMaxTouchdownGroundSpeed_m_s;
+  double max_time_to_hover_s = kDefaultMaxTimeToHover_s;
+  double landing_max_time_s = LandingParams{}.landing_max_time_s;
   TransitionModel transition_model = TransitionModel::hover_power;
 };
 

@@ -1,0 +1,78 @@
+#include "h2vtol/engine/report/landing_report.hpp"
+
+#include "h2vtol/engine/io/json.hpp"
+#include "h2vtol/engine/report/flight_report.hpp"
+#include "h2vtol/engine/report/format.hpp"
+#include "h2vtol/models/units.hpp"
+
+namespace h2vtol {
+
+namespace {
+
+const char* phase_name(TransitionPhase p) {
+  return p == TransitionPhase::back ? "back" : p == TransitionPhase::both ? "both" : "forward";
+}
+
+}  // namespace
+
+std::string landing_report(const FlightDesign& d, const TransitionFlight& f, bool json) {
+  const LandingParams& l = d.transition.landing;
+  const BackTransitionResult& b = f.back;
+  if (json) {
+    JsonWriter j;
+    j.begin_object();
+    j.field("study", d.sized.study.name);
+    j.field("phase", phase_name(f.phase));
+    j.field("success", f.success());
+    if (f.phase == TransitionPhase::both) {  // the forward flight's verdict (text: its report)
+      j.key("forward").begin_object();
+      j.field("status", transition_status_name(f.forward.status));
+      j.field("success", f.forward.success());
+      j.field("time_to_cruise_s", f.forward.time_to_cruise_s);
+      j.field("energy_Wh", f.forward.energy_J / kJoulePerWh);
+      j.end_object();
+    }
+    j.key("landing").begin_object();
+    j.field("success", b.success());
+    j.field("failures", static_cast<double>(b.failures));
+    j.field("reached_hover", b.reached_hover);
+    j.field("time_to_hover_s", b.time_to_hover_s);
+    j.field("touched_down", b.touched_down);
+    j.field("touchdown_time_s", b.touchdown_time_s);
+    j.field("touchdown_sink_rate_m_s", b.touchdown_sink_rate_m_s);
+    j.field("touchdown_ground_speed_m_s", b.touchdown_ground_speed_m_s);
+    j.field("touchdown_attitude_deg", b.touchdown_attitude_rad / kDegToRad);
+    j.field("energy_Wh", b.energy_J / kJoulePerWh);
+    j.field("altitude_loss_m", b.altitude_loss_m);
+    j.field("altitude_gain_m", b.altitude_gain_m);
+    j.field("max_pitch_deg", b.max_pitch_rad / kDegToRad);
+    j.field("max_bank_deg", b.max_bank_rad / kDegToRad);
+    j.field("max_heading_deviation_deg", b.max_heading_deviation_rad / kDegToRad);
+    j.field("max_track_deviation_m", b.max_track_deviation_m);
+    j.field("saturation_time_s", b.saturation_time_s);
+    j.field("steps", static_cast<double>(b.steps));
+    j.end_object();
+    j.end_object();
+    return j.str() + "\n";
+  }
+  std::string o = f.phase == TransitionPhase::both ? transition_report(d, f.forward, false) : "";
+  o += "h2vtol simulate: back-transition and landing of " + d.sized.study.name + " from " +
+       format_printf("%.1f", d.transition.target_airspeed_m_s) + " m/s at " +
+       format_printf("%.1f", d.transition.altitude_m) + " m\n";
+  o += "  status            " + std::string(b.success() ? "success" : "FAILED") + " (failure bits " +
+       format_printf("0x%x", b.failures) + ")\n";
+  o += "  time to hover     " + format_printf("%.2f", b.time_to_hover_s) + " s (limit " +
+       format_printf("%g", l.max_time_to_hover_s) + ")\n";
+  o += "  touchdown         " + std::string(b.touched_down ? "at " + format_printf("%.2f", b.touchdown_time_s) + " s" : "none") +
+       ", sink " + format_printf("%.3f", b.touchdown_sink_rate_m_s) + " m/s (limit " +
+       format_printf("%.3f", l.max_touchdown_sink_rate_m_s) + "), ground speed " +
+       format_printf("%.3f", b.touchdown_ground_speed_m_s) + " m/s (limit " +
+       format_printf("%g", l.max_touchdown_ground_speed_m_s) + ")\n";
+  o += "  altitude loss     " + format_printf("%.3f", b.altitude_loss_m) + " m below the commanded profile\n";
+  o += "  max |pitch|, |bank| " + format_printf("%.2f", b.max_pitch_rad / kDegToRad) + ", " +
+       format_printf("%.2f", b.max_bank_rad / kDegToRad) + " deg\n";
+  o += "  energy            " + format_printf("%.2f", b.energy_J / kJoulePerWh) + " Wh\n";
+  return o;
+}
+
+}  // namespace h2vtol
