@@ -34,7 +34,8 @@ h2vtol_test_suite(models test_atmosphere_rotor test_wing_fuel_cell test_mission_
                   test_analysis
                   test_dynamics test_allocation test_trim test_linearize test_aircraft_dynamics
                   test_wind test_transition test_controls test_transition_criteria test_thrust_capacity
-                  test_motor_failure)
+                  test_motor_failure
+                  test_back_transition)
 h2vtol_test_suite(engine test_study test_defaults test_audit test_statistics test_distributions test_inverse_cdf
                   test_run test_reliability_batch test_design_space_batch test_sampler test_counter_rng test_flight test_optimize
                   test_criteria test_readme_numbers test_sensitivity test_rare_event test_sensitivity_run
@@ -255,3 +256,9 @@ add_test(NAME motor_failure_run
 add_test(NAME motor_out_table_readme
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/motor_out_table.py $<TARGET_FILE:h2vtol>
           ${PROJECT_SOURCE_DIR}/studies/motor_failure.toml --check ${PROJECT_SOURCE_DIR}/README.md)
+
+# Issue 16 item 3: the back-transition and landing through the CLI (transition.phase, simulate,
+# run's landing outputs).
+add_test(NAME cli_back_transition
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/back_transition.py $<TARGET_FILE:h2vtol>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_back_transition_scratch)

@@ -11,6 +11,7 @@
 #include "h2vtol/models/trim.hpp"
 #include "h2vtol/models/wing.hpp"
 #include "check.hpp"
+#include "transition_control.hpp"
 
 namespace h2vtol {
 
@@ -88,22 +89,14 @@ const char* transition_status_name(TransitionStatus s) {
   return "unknown";
 }
 
-namespace {
+namespace detail {
 
 constexpr int kActuators = kTransitionActuators;  // controls.hpp
-
-struct Allocated {
-  RotorControls commands;
-  std::array<double, kRotorCount> thrust_N;
-  std::array<double, 3> tilt_delta_rad;  // rotors 1-3 about the scheduled tilt
-  double tilt_thrust_N;                  // min T cos(delta) of rotors 2-3: the next d bound
-  bool saturated;
-};
 
 // One controller update (see the header): reference accelerations, dynamic inversion, bounded
 // allocation on [F_x, F_z, M_x, M_y, M_z], commands at the current inflow.
 Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, double theta_cruise,
-                  double h0, double t, const State12& x, const Eigen::Vector3d& wind_E,
+                  const ControlReference& ref, const State12& x, const Eigen::Vector3d& wind_E,
                   const Eigen::Vector3d& wind_B, const Eigen::Matrix3d& R, double tilt_thrust_N,
                   int failed_known) {
   const TransitionGains& k = tp.gains;
@@ -112,15 +105,14 @@ Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, d
   const Eigen::Vector3d w_B = x.segment<3>(state::p);
   const Eigen::Vector3d v_E = R * v_B;
   const Eigen::Vector3d v_air_B = v_B - wind_B;
-  const double tilt = scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, tp.duration_s, t);
-  const double progress = tilt / tp.max_tilt_rad;
+  const double tilt = ref.tilt_rad;
+  const double progress = ref.progress;
 
   const double h = -x[state::z_E];
-  const double a_up = k.altitude_stiffness_per_s2 * (h0 - h) - k.altitude_damping_per_s * (-v_E.z());
+  const double a_up = k.altitude_stiffness_per_s2 * (ref.altitude_m - h) -
+                      k.altitude_damping_per_s * (-v_E.z() - ref.climb_rate_m_s);
   const double v_air_north = v_E.x() - wind_E.x();
-  // t < 0: the hover hold before the tilt (motor_failure.hpp), holding zero airspeed.
-  const double v_target = t < 0.0 ? 0.0 : tp.target_airspeed_m_s;
-  const double a_fwd = std::clamp(k.speed_gain_per_s * (v_target - v_air_north),
+  const double a_fwd = std::clamp(k.speed_gain_per_s * (ref.airspeed_m_s - v_air_north),
                                   -k.max_acceleration_m_s2, k.max_acceleration_m_s2);
   const double a_lat = -k.lateral_stiffness_per_s2 * x[state::y_E] - k.lateral_damping_per_s * v_E.y();
   const double phi_ref = std::clamp(a_lat / kGravity_m_s2, -k.max_roll_reference_rad, k.max_roll_reference_rad);
@@ -139,7 +131,17 @@ Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, d
       has_ailerons ? std::clamp((V / v_stall - k.wing_borne_start) /
                                     (k.wing_borne_full - k.wing_borne_start), 0.0, 1.0)
                    : 0.0;
-  const double theta_scheduled = theta_cruise * progress;
+  double theta_scheduled = theta_cruise * progress;
+  if (ref.pitch_for_speed) {
+    // The pitch of the greatest backward rotor force (W - L(theta)) theta, L = q S (C_L0 +
+    // C_La theta): theta* = (W - q S C_L0) / (2 q S C_La) (eq. 14-15).
+    const double pitch_limit =
+        qs > 0.0 ? std::clamp((m * kGravity_m_s2 - qs * aero.zero_lift_coefficient) /
+                                  (2.0 * qs * aero.lift_slope_per_rad),
+                              0.0, k.max_roll_reference_rad)
+                 : k.max_roll_reference_rad;
+    theta_scheduled += (1.0 - progress) * std::clamp(-a_fwd / kGravity_m_s2, -pitch_limit, pitch_limit);
+  }
   double theta_ref = theta_scheduled;
   if (wing_share > 0.0) {
     const double alpha_now = std::atan2(v_air_B.z(), v_air_B.x());
@@ -210,7 +212,7 @@ Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, d
   return out;
 }
 
-}  // namespace
+}  // namespace detail
 
 TransitionResult simulate_transition(const AircraftDynamicsParams& p, const TransitionParams& tp,
                                      TransitionObserver* observer, int record_every) {
@@ -253,7 +255,7 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
   // held below 0; such a flight never reaches cruise, so its outcome is at best landed.
   const bool hover_abort =
       failed >= 0 && fail_at + tp.failure.detection_delay_s < tp.hover_hold_s;
-  Allocated a{};
+  detail::Allocated a{};
   // The differential tilt's first bound: the hover trim's share of rotors 2-3.
   double tilt_thrust_N = weight / kRotorCount;
   double hold_start = -1.0, energy_at_hold = 0.0, energy = 0.0;
@@ -272,8 +274,12 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
     const Eigen::Vector3d wind_B = R.transpose() * wind_E + turb_B;
     if (k % control_every == 0) {
       const bool known = failed_now && t >= fail_at + tp.failure.detection_delay_s;
-      a = control(p, tp, theta_cruise, h0, t_tilt, x, wind_E, wind_B, R, tilt_thrust_N,
-                  known ? failed : -1);
+      // t_tilt < 0: the hover hold before the tilt (motor_failure.hpp), at zero airspeed.
+      const double tilt = scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, tp.duration_s, t_tilt);
+      const detail::ControlReference ref{tilt, tilt / tp.max_tilt_rad, h0, 0.0,
+                                         t_tilt < 0.0 ? 0.0 : tp.target_airspeed_m_s, false};
+      a = detail::control(p, tp, theta_cruise, ref, x, wind_E, wind_B, R, tilt_thrust_N,
+                          known ? failed : -1);
       tilt_thrust_N = a.tilt_thrust_N;
     }
     if (failed_now) {  // the failed rotor gives nothing, whatever was asked of it

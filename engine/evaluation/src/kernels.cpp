@@ -194,12 +194,22 @@ class TransitionKernel final : public SampleKernel {
  public:
   TransitionKernel(const Study& study, uint64_t samples, uint64_t seed)
       : seed_(seed), design_(nominal_of(study)), sampler_(study, all_sampled_fields(study), samples, seed),
-        failures_(study.flight.failure.model != FailureModel::none) {
-    for (int k = 0; k < kTransitionOutputCount; ++k) {
+        failures_(study.flight.failure.model != FailureModel::none),
+        landing_(study.flight.phase != TransitionPhase::forward),
+        flown_(landing_ ? kTransitionAllOutputCount : kTransitionOutputCount),
+        failure_column_(flown_ + kCriteriaColumnsTransition + (landing_ ? kLandingCriterionCount : 0)) {
+    // The back-transition's outputs and margins (transition.phase "back", "both") after the
+    // forward ones: a forward study's columns are as before.
+    for (int k = 0; k < flown_; ++k) {
       outputs_.push_back({std::string(transition_output_name(k)),
                           std::string(transition_output_unit(k))});
     }
     for (OutputColumn& c : criteria_columns(true)) outputs_.push_back(std::move(c));
+    if (landing_) {
+      for (int k = 0; k < kLandingCriterionCount; ++k) {
+        outputs_.push_back({"margin_" + std::string(landing_criterion_name(k)), "-"});
+      }
+    }
     // Motor failures (motor_failure_cases.hpp): four stored columns after the margins.
     if (failures_) {
       for (const OutputColumn& c : {OutputColumn{"failed_rotor", "-"}, OutputColumn{"failure_time_s", "s"},
@@ -212,14 +222,14 @@ class TransitionKernel final : public SampleKernel {
   void count_failure_cases(SampleStatus status, const double* outputs, size_t stride,
                            uint64_t* counts) const override {
     if (!failures_ || !flown(status)) return;
-    const size_t c0 = static_cast<size_t>(kFailureColumn);
+    const size_t c0 = static_cast<size_t>(failure_column_);
     ++counts[failure_case_cell(outputs[c0 * stride], outputs[(c0 + 2) * stride],
                                outputs[(c0 + 3) * stride])];
   }
   const std::vector<int>& input_fields() const override { return sampler_.fields(); }
   const std::vector<OutputColumn>& outputs() const override { return outputs_; }
-  int flown_outputs() const override { return kTransitionOutputCount; }
-  int summarised_outputs() const override { return kTransitionOutputCount + 1; }
+  int flown_outputs() const override { return flown_; }
+  int summarised_outputs() const override { return flown_ + 1; }
   const NominalDesign* nominal() const override { return &design_; }
   uint64_t reduction_leaf() const override { return 1; }
   uint64_t replicates() const override { return sampler_.replicates(); }
@@ -245,20 +255,28 @@ class TransitionKernel final : public SampleKernel {
             ? fly_transition(p, design_, stream_key(seed_, kStreamTurbulence, index),
                              failures_ ? &failure : nullptr)
             : out_of_range_sample();
+    copy_outputs(r, flown_, outputs);
+    copy_criteria(r, kTransitionCriterionCount, outputs + flown_);
+    if (landing_) {
+      double* out = outputs + flown_ + 1 + kTransitionCriterionCount;
+      for (int k = 0; k < kLandingCriterionCount; ++k) out[k] = r.landing_margins[static_cast<size_t>(k)];
+    }
     copy_outputs(r, kTransitionOutputCount, outputs);
     copy_criteria(r, kTransitionCriterionCount, outputs + kTransitionOutputCount);
     if (failures_) {
-      for (int k = 0; k < 4; ++k) outputs[kFailureColumn + k] = failure.outputs[k];
+      for (int k = 0; k < 4; ++k) outputs[failure_column_ + k] = failure.outputs[k];
     }
     return outcome_of(r);
   }
 
  private:
-  static constexpr int kFailureColumn = kTransitionOutputCount + kCriteriaColumnsTransition;
   uint64_t seed_;
   NominalDesign design_;
   StudySampler sampler_;
   bool failures_;
+  bool landing_;
+  int flown_;
+  int failure_column_;  // the first of the four motor-failure columns
   std::vector<OutputColumn> outputs_;
 };
 
