@@ -91,7 +91,8 @@ BackTransitionResult simulate_back_transition(const AircraftDynamicsParams& p,
     const bool cruise_hold = tau < t_c;
     if (k % control_every == 0) {
       const detail::ControlReference ref{tilt, tilt / tp.max_tilt_rad, h_ref, climb_ref,
-                                         cruise_hold ? tp.target_airspeed_m_s : 0.0, !cruise_hold};
+                                         cruise_hold ? tp.target_airspeed_m_s : 0.0, !cruise_hold,
+                                         !cruise_hold};
       a = detail::control(p, tp, theta_cruise, ref, x, wind_E, wind_B, R, tilt_thrust_N);
       tilt_thrust_N = a.tilt_thrust_N;
     }
@@ -125,10 +126,10 @@ BackTransitionResult simulate_back_transition(const AircraftDynamicsParams& p,
       }
       break;
     }
-    // Hover: the tilt back and the horizontal airspeed within the tolerance, held for hold_s.
+    // Hover: the tilt back and the horizontal ground speed within the tolerance, held for hold_s
+    // (over the ground, as the controller stops: transition_control.hpp).
     if (!descending) {
-      const Eigen::Vector3d v_air_E = R * v_air_B;
-      const bool hovering = tau >= t_c + t_b && std::hypot(v_air_E.x(), v_air_E.y()) <=
+      const bool hovering = tau >= t_c + t_b && std::hypot(v_E.x(), v_E.y()) <=
                                                     tp.speed_tolerance * tp.target_airspeed_m_s;
       if (hovering && hover_start < 0.0) {
         hover_start = tau;

@@ -112,7 +112,8 @@ Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, d
   const double a_up = k.altitude_stiffness_per_s2 * (ref.altitude_m - h) -
                       k.altitude_damping_per_s * (-v_E.z() - ref.climb_rate_m_s);
   const double v_air_north = v_E.x() - wind_E.x();
-  const double a_fwd = std::clamp(k.speed_gain_per_s * (ref.airspeed_m_s - v_air_north),
+  const double v_north = ref.ground_speed ? v_E.x() : v_air_north;
+  const double a_fwd = std::clamp(k.speed_gain_per_s * (ref.airspeed_m_s - v_north),
                                   -k.max_acceleration_m_s2, k.max_acceleration_m_s2);
   const double a_lat = -k.lateral_stiffness_per_s2 * x[state::y_E] - k.lateral_damping_per_s * v_E.y();
   const double phi_ref = std::clamp(a_lat / kGravity_m_s2, -k.max_roll_reference_rad, k.max_roll_reference_rad);

@@ -34,6 +34,10 @@ struct ControlReference {
   // (2 q S C_La); theta_lim = clamp(theta*, 0, max_roll_reference_rad) (the lateral hold's lean
   // limit; beyond the seed: our choice). false: off (the forward transition).
   bool pitch_for_speed;
+  // The speed error from the ground speed instead of the airspeed along the heading: the
+  // back-transition stops over the ground (in a steady wind, holding zero airspeed would drift
+  // downwind at the wind's speed and never hover over a point). false: the forward transition.
+  bool ground_speed = false;
 };
 
 Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, double theta_cruise,

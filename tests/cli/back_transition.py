@@ -46,12 +46,20 @@ p = run("run", study, "--samples", "6", "--threads", "2", "--out", out)
 assert p.returncode in (0, 1), (p.returncode, p.stderr)
 with h5py.File(out, "r") as f:
     for name in ("time_to_hover_s", "touchdown_sink_rate_m_s", "touchdown_ground_speed_m_s",
-                 "landing_altitude_loss_m", "landing_energy_Wh", "margin_landing_hover_time",
+                 "landing_altitude_loss_m", "landing_energy_Wh", "landing_max_pitch_deg",
+                 "landing_max_bank_deg", "landing_max_track_deviation_m", "margin_landing_hover_time",
                  "margin_landing_touchdown_sink_rate", "margin_landing_touchdown_ground_speed"):
         assert name in f["outputs"], name
     names = [n.decode() if isinstance(n, bytes) else n for n in f["failure_modes"].attrs["bit_names"]]
     assert names[22:26] == ["transition_hover_not_reached", "transition_no_touchdown",
                             "transition_touchdown_sink_rate", "transition_touchdown_ground_speed"], names
+    # Each column holds its own quantity (a merge once wrote the margins over the outputs):
+    # the time to hover is at least the tilt-back's duration (8 s) in every flown sample, and it
+    # is not the hover-time margin (a relative margin, below 1).
+    hover = f["outputs/time_to_hover_s"][:]
+    margin = f["outputs/margin_landing_hover_time"][:]
+    flown = [k for k, st in enumerate(f["status"][:]) if st in (0, 1)]
+    assert flown and all(hover[k] >= 8.0 and hover[k] != margin[k] for k in flown), (hover, margin)
     sink = f["outputs/touchdown_sink_rate_m_s"][:]
     status = f["status"][:]
     # Every sample that flew and touched down did so at a positive sink rate.

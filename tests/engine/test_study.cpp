@@ -44,6 +44,21 @@ TEST(FieldTable, PathsUniqueDefaultsInRangeChoicesKnown) {
   EXPECT_GT(seen.size(), 50u);
 }
 
+// The effective-study echo writes the fields in table order, a [section] header where the
+// section changes: each section's fields must be contiguous, or the echo repeats a header (TOML
+// forbids redefining a table; a merge once split [transition] around [failure]).
+TEST(FieldTable, EachSectionContiguous) {
+  std::set<std::string_view> closed;
+  std::string_view current;
+  for (const FieldSpec& f : study_fields()) {
+    const std::string_view section = f.path.substr(0, f.path.find('.'));
+    if (section == current) continue;
+    EXPECT_TRUE(closed.insert(current).second || current.empty()) << current;
+    EXPECT_EQ(closed.count(section), 0u) << "section " << section << " split at " << f.path;
+    current = section;
+  }
+}
+
 TEST(FieldTable, DefaultStudyHoldsEveryDefault) {
   const Study s = default_study();
   for (const FieldSpec& f : study_fields()) {

@@ -118,9 +118,14 @@ TEST(BackTransition, TheTiltFollowsEq39Reversed) {
   Recorder rec;
   simulate_transition_flight(landing_aircraft(), tp, &rec, 1);
   const double t_mid = tp.landing.cruise_hold_s + 3.0;
+  int found = 0;
   for (size_t k = 0; k < rec.t.size(); ++k) {
-    if (std::abs(rec.t[k] - t_mid) < 1e-9) EXPECT_NEAR(rec.tilt[k], kPiB / 4, 1e-12);
+    if (std::abs(rec.t[k] - t_mid) < 1e-9) {
+      EXPECT_NEAR(rec.tilt[k], kPiB / 4, 1e-12);
+      ++found;
+    }
   }
+  EXPECT_EQ(found, 1);
 }
 
 // Step-size convergence, 4, 2 and 1 ms (controller at 100 Hz in each): the hover and the contact

@@ -261,8 +261,6 @@ class TransitionKernel final : public SampleKernel {
       double* out = outputs + flown_ + 1 + kTransitionCriterionCount;
       for (int k = 0; k < kLandingCriterionCount; ++k) out[k] = r.landing_margins[static_cast<size_t>(k)];
     }
-    copy_outputs(r, kTransitionOutputCount, outputs);
-    copy_criteria(r, kTransitionCriterionCount, outputs + kTransitionOutputCount);
     if (failures_) {
       for (int k = 0; k < 4; ++k) outputs[failure_column_ + k] = failure.outputs[k];
     }

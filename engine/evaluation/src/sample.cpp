@@ -211,6 +211,9 @@ SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, u
     set_t(TransitionOutput::touchdown_ground_speed_m_s, b.touchdown_ground_speed_m_s);
     set_t(TransitionOutput::landing_altitude_loss_m, b.altitude_loss_m);
     set_t(TransitionOutput::landing_energy_Wh, b.energy_J / kJoulePerWh);
+    set_t(TransitionOutput::landing_max_pitch_deg, rad_to_deg(b.max_pitch_rad));
+    set_t(TransitionOutput::landing_max_bank_deg, rad_to_deg(b.max_bank_rad));
+    set_t(TransitionOutput::landing_max_track_deviation_m, b.max_track_deviation_m);
     const CriteriaResult landing = evaluate_landing_criteria(tp, b);
     r.failures |= landing.failures;
     r.limit_state = std::min(r.limit_state, landing.limit_state());

@@ -42,14 +42,15 @@ std::string_view transition_output_name(int o) {
       "max_bank_deg",    "max_heading_deviation_deg", "max_track_deviation_m",
       "min_wingborne_airspeed_m_s", "max_airspeed_m_s", "time_to_hover_s",
       "touchdown_sink_rate_m_s", "touchdown_ground_speed_m_s", "landing_altitude_loss_m",
-      "landing_energy_Wh"};
+      "landing_energy_Wh", "landing_max_pitch_deg", "landing_max_bank_deg",
+      "landing_max_track_deviation_m"};
   return kNames[o];
 }
 
 std::string_view transition_output_unit(int o) {
   static constexpr std::string_view kUnits[kTransitionAllOutputCount] = {
       "kg", "s", "Wh", "m", "m", "deg", "s", "m/s", "deg", "deg", "m", "m/s", "m/s",
-      "s",  "m/s", "m/s", "m", "Wh"};
+      "s",  "m/s", "m/s", "m", "Wh", "deg", "deg", "m"};
   return kUnits[o];
 }
 

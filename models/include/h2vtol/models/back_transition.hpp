@@ -8,11 +8,11 @@
 // 1. cruise hold, tau < t_c (LandingParams::cruise_hold_s): full tilt, V_ref = V_target;
 // 2. back-transition, t_c <= tau < t_c + t_b: rotors 1-3 at phi(tau) = phi_max - phi_39(tau - t_c)
 //    (eq. 39 reversed; t_b = back_duration_s, or duration_s when 0), pitch reference
-//    theta_cruise phi / phi_max, V_ref = 0 (the controller's clamp a_max bounds the
-//    deceleration), pitch for speed as the tilt comes back (transition_control.hpp); the wing's
+//    theta_cruise phi / phi_max, ground speed reference 0 (the aircraft stops over the ground,
+//    not in the moving air; the controller's clamp a_max bounds the deceleration), pitch for speed as the tilt comes back (transition_control.hpp); the wing's
 //    share of the altitude (pitch for altitude) goes away by itself as the airspeed drops below
 //    wing_borne_full V_s;
-// 3. hover: once the tilt is back (tau >= t_c + t_b) and the horizontal airspeed is within
+// 3. hover: once the tilt is back (tau >= t_c + t_b) and the horizontal ground speed is within
 //    speed_tolerance x V_target, held for hold_s: hover reached (time_to_hover_s from t_c);
 // 4. descent: h_ref falls at descent_rate_m_s, below final_altitude_m at final_descent_rate_m_s
 //    (and on below 0), the controller given dh_ref/dt as well, to touchdown at h = 0.

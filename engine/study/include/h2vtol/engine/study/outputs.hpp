@@ -104,15 +104,19 @@ enum class TransitionOutput : int {
   // The back-transition and landing (transition.phase = "back" or "both" only: a forward
   // study's file has the 13 above alone): time to hover from the start of the back-transition,
   // sink rate and ground speed at contact (0 without one), the altitude lost below the
-  // commanded profile, the energy of the back-transition and landing.
+  // commanded profile, the energy of the back-transition and landing, and its largest |theta|,
+  // |phi| and |y_E| (the consequence limits of transition_criteria.hpp apply to it too).
   time_to_hover_s,
   touchdown_sink_rate_m_s,
   touchdown_ground_speed_m_s,
   landing_altitude_loss_m,
   landing_energy_Wh,
+  landing_max_pitch_deg,
+  landing_max_bank_deg,
+  landing_max_track_deviation_m,
 };
 inline constexpr int kTransitionOutputCount = 13;      // the forward transition's
-inline constexpr int kLandingOutputCount = 5;          // the back-transition's, after them
+inline constexpr int kLandingOutputCount = 8;          // the back-transition's, after them
 inline constexpr int kTransitionAllOutputCount = kTransitionOutputCount + kLandingOutputCount;
 std::string_view transition_output_name(int output);
 std::string_view transition_output_unit(int output);
