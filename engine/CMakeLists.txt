@@ -31,7 +31,8 @@ target_compile_definitions(h2vtol_study PUBLIC H2VTOL_VERSION="${PROJECT_VERSION
 
 h2vtol_engine_layer(evaluation evaluation/src/criteria.cpp evaluation/src/design.cpp
                     evaluation/src/sample.cpp evaluation/src/study_sampler.cpp
-                    evaluation/src/kernels.cpp evaluation/src/reliability_batch.cpp evaluation/src/design_space_batch.cpp evaluation/src/analyses.cpp evaluation/src/audit.cpp)
+                    evaluation/src/kernels.cpp evaluation/src/reliability_batch.cpp evaluation/src/design_space_batch.cpp evaluation/src/analyses.cpp evaluation/src/audit.cpp
+                    evaluation/src/hover_split.cpp evaluation/src/motor_failure_cases.cpp)
 target_link_libraries(h2vtol_evaluation PUBLIC h2vtol::study)
 set_source_files_properties(evaluation/src/reliability_batch.cpp evaluation/src/design_space_batch.cpp PROPERTIES COMPILE_OPTIONS "${H2VTOL_BATCH_FLAGS}")
 
@@ -48,7 +49,7 @@ h2vtol_engine_layer(io io/src/output_path.cpp io/src/h5file.cpp io/src/json.cpp 
 target_link_libraries(h2vtol_io PUBLIC h2vtol::exec PRIVATE HDF5::HDF5)
 
 h2vtol_engine_layer(report report/src/format.cpp report/src/sizing_report.cpp
-                    report/src/flight_report.cpp report/src/run_report.cpp
+                    report/src/flight_report.cpp report/src/landing_report.cpp report/src/run_report.cpp
                     report/src/optimize_report.cpp report/src/audit_report.cpp
                     report/src/analysis_report.cpp report/src/sensitivity_report.cpp report/src/run_analysis.cpp
                     report/src/rare_event_report.cpp report/src/svg_plot.cpp report/src/html_report.cpp

@@ -20,8 +20,13 @@ add_library(h2vtol_models
   src/effectiveness.cpp
   src/trim.cpp
   src/authority.cpp
+  src/controls.cpp
   src/aircraft_dynamics.cpp
   src/transition.cpp
+  src/back_transition.cpp
+  src/transition_criteria.cpp
+  src/motor_failure.cpp
+  src/thrust_capacity.cpp
   src/wind.cpp
 )
 add_library(h2vtol::models ALIAS h2vtol_models)

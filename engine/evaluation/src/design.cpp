@@ -7,9 +7,11 @@
 #include <vector>
 
 #include "h2vtol/engine/evaluation/criteria.hpp"
+#include "h2vtol/engine/evaluation/hover_split.hpp"
 #include "h2vtol/engine/evaluation/sample.hpp"
 #include "h2vtol/engine/study/fields.hpp"
 #include "h2vtol/models/constants.hpp"
+#include "h2vtol/models/controls.hpp"
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/mass.hpp"
 #include "h2vtol/models/metrics.hpp"
@@ -55,8 +57,25 @@ AircraftDynamicsParams flight_model(const ModelParams& p, double mass_kg) {
   AircraftDynamicsParams m;
   m.body.mass_kg = mass_kg;
   m.body.inertia_kg_m2 = diagonal_inertia_tensor(mass_kg, p.aircraft.inertia) * f.inertia_scale;  // eq. (2)
+  const double density = study_air(p).density_kg_m3;
+  const double disk_area = kPi * p.aircraft.rotor.radius_m * p.aircraft.rotor.radius_m;
+  const double torque_coefficient =
+      f.torque_coefficient != 0.0
+          ? f.torque_coefficient
+          : derived_torque_coefficient(p.aircraft.rotor.max_thrust_N, density, disk_area,
+                                       p.aircraft.rotor.figure_of_merit,
+                                       p.aircraft.rotor.tip_speed_m_s);
+  if (f.torque_coefficient == 0.0 && !contains(kTorqueCoefficientRange, torque_coefficient)) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "rotor.torque_coefficient = 0 derives C_Q = sqrt(T_max / (2 rho A)) / (FM V_tip) "
+                  "= %.4g from the rotor (rotor.max_thrust_N, radius_m, figure_of_merit, "
+                  "tip_speed_m_s), outside [0, %g]: set rotor.torque_coefficient",
+                  torque_coefficient, kTorqueCoefficientRange.max);
+    throw InputError("rotor.torque_coefficient", buf);
+  }
   m.geometry = seed_layout(f.front_rotor_x_m, f.rear_rotor_x_m, f.wing_rotor_y_m,
-                           p.aircraft.rotor.radius_m, f.torque_coefficient);
+                           p.aircraft.rotor.radius_m, torque_coefficient);
   for (RotorGeometry& r : m.geometry.rotors) {
     r.position_m -= Eigen::Vector3d(f.cg_offset_x_m, f.cg_offset_y_m, 0.0);  // r_i from the CG
   }
@@ -76,11 +95,30 @@ AircraftDynamicsParams flight_model(const ModelParams& p, double mass_kg) {
   m.aero.elevator_pitch_moment_per_rad = f.elevator_pitch_moment_per_rad;
   m.aero.elevator_max_rad =
       f.elevator_pitch_moment_per_rad != 0.0 ? f.elevator_max_deg * kDegToRad : 0.0;
-  m.aero.roll_damping = f.roll_damping;
-  m.aero.pitch_damping = f.pitch_damping;
-  m.aero.yaw_damping = f.yaw_damping;
-  m.density_kg_m3 = study_air(p).density_kg_m3;
-  m.rotor_disk_area_m2 = kPi * p.aircraft.rotor.radius_m * p.aircraft.rotor.radius_m;
+  // Rate damping: given, or (0) estimated from the geometry (controls.hpp).
+  m.aero.roll_damping =
+      f.roll_damping != 0.0 ? f.roll_damping : estimated_roll_damping(m.aero.lift_slope_per_rad);
+  m.aero.pitch_damping = f.pitch_damping != 0.0
+                             ? f.pitch_damping
+                             : estimated_pitch_damping(m.aero.pitch_moment_alpha, f.tail_arm_m,
+                                                       m.aero.mean_chord_m);
+  m.aero.yaw_damping = f.yaw_damping != 0.0
+                           ? f.yaw_damping
+                           : estimated_yaw_damping(m.aero.yaw_moment_beta, f.tail_arm_m,
+                                                   m.aero.span_m);
+  m.aero.side_force_beta = f.side_force_beta != 0.0
+                               ? f.side_force_beta
+                               : estimated_side_force_beta(m.aero.yaw_moment_beta, f.tail_arm_m,
+                                                           m.aero.span_m);
+  m.aero.aileron_roll_moment_per_rad = f.aileron_roll_moment_per_rad;
+  m.aero.aileron_yaw_moment_per_rad = f.aileron_yaw_moment_per_rad;
+  m.aero.aileron_max_rad = f.aileron_roll_moment_per_rad != 0.0 ? f.aileron_max_deg * kDegToRad : 0.0;
+  m.aero.rudder_yaw_moment_per_rad = f.rudder_yaw_moment_per_rad;
+  m.aero.rudder_roll_moment_per_rad = f.rudder_roll_moment_per_rad;
+  m.aero.rudder_max_rad = f.rudder_yaw_moment_per_rad != 0.0 ? f.rudder_max_deg * kDegToRad : 0.0;
+  m.max_differential_tilt_rad = f.max_differential_tilt_deg * kDegToRad;
+  m.density_kg_m3 = density;
+  m.rotor_disk_area_m2 = disk_area;
   m.max_thrust_N = p.aircraft.rotor.max_thrust_N;
   m.figure_of_merit = p.aircraft.rotor.figure_of_merit;
   m.motor_efficiency = p.aircraft.rotor.motor_efficiency;
@@ -104,6 +142,13 @@ TransitionParams transition_params(const ModelParams& p, uint64_t turbulence_see
   t.max_altitude_loss_m = f.max_altitude_loss_m;
   t.max_pitch_rad = f.max_pitch_deg * kDegToRad;
   t.max_saturation_time_s = f.max_saturation_time_s;
+  t.saturation_criterion = f.saturation_criterion;
+  t.max_bank_rad = f.max_bank_deg * kDegToRad;
+  t.max_heading_deviation_rad = f.max_heading_deviation_deg * kDegToRad;
+  t.max_track_deviation_m = f.max_track_deviation_m;
+  t.min_airspeed_stall_ratio = f.min_airspeed_stall_ratio;
+  t.max_airspeed_ratio = f.max_airspeed_ratio;
+  t.max_time_to_cruise_s = f.max_time_to_cruise_s;
   // The aircraft heads north: a wind from the relative bearing b comes from heading b.
   t.wind = steady_wind_from(f.wind_speed_m_s, f.wind_from_deg * kDegToRad);
   t.gust.amplitude_m_s = f.gust_amplitude_m_s;
@@ -116,7 +161,20 @@ TransitionParams transition_params(const ModelParams& p, uint64_t turbulence_see
   if (t.turbulence) t.dryden = dryden_low_altitude(f.altitude_m, f.turbulence_wind_at_20ft_m_s);
   t.turbulence_seed = turbulence_seed;
   t.gains.control_rate_Hz = f.control_rate_Hz;
+  t.hover_hold_s = f.hover_hold_s;
+  t.cruise_hold_s = f.cruise_hold_s;
+  t.phase = f.phase;
+  t.landing.back_duration_s = f.back_duration_s;
+  t.landing.cruise_hold_s = f.back_cruise_hold_s;
+  t.landing.descent_rate_m_s = f.descent_rate_m_s;
+  t.landing.final_descent_rate_m_s = f.final_descent_rate_m_s;
+  t.landing.final_altitude_m = f.final_altitude_m;
+  t.landing.max_touchdown_sink_rate_m_s = f.max_touchdown_sink_rate_m_s;
+  t.landing.max_touchdown_ground_speed_m_s = f.max_touchdown_ground_speed_m_s;
+  t.landing.max_time_to_hover_s = f.max_time_to_hover_s;
+  t.landing.landing_max_time_s = f.landing_max_time_s;
   validate(t);
+  validate(t.landing);
   return t;
 }
 
@@ -173,7 +231,10 @@ SizedDesign size_study(const Study& study) {
   if (study.flight.transition_model == TransitionModel::simulated) {
     return size_with_simulated_transition(study);
   }
-  SizedDesign d{study, size_aircraft(study.aircraft, study.mission, study.sizing, study_air(study)),
+  AircraftParams split;
+  SizedDesign d{study,
+                size_aircraft(hover_split_aircraft(study, split), study.mission, study.sizing,
+                              study_air(study)),
                 {}};
   d.checks = check_design(study, d.result);
   return d;
@@ -207,7 +268,9 @@ AsBuiltDesign analyze_as_built(const Study& study) {
     d.transition_result = simulate_segment_2(d.study, b.aircraft, b.takeoff_mass_kg);
     d.transition_simulated = true;
   }
-  d.analysis = analyze_aircraft(d.study.aircraft, d.study.as_built, d.study.mission, air);
+  AircraftParams split;
+  d.analysis = analyze_aircraft(hover_split_aircraft(d.study, split), d.study.as_built,
+                                d.study.mission, air);
   const FixedAircraftAnalysis& a = d.analysis;
   d.criteria = evaluate_criteria(d.study, a.built.aircraft, a.built.hydrogen_kg,
                                  a.built.tank_volume_L, a.thrust_to_weight, a.mission);
@@ -264,7 +327,9 @@ namespace {
 NominalDesign as_built_nominal(const ModelParams& params) {
   NominalDesign d{params, {}, 0.0};
   const Air air = study_air(params);
-  AsBuiltAircraft b = resolve_as_built(params.aircraft, params.as_built, params.mission, air);
+  AircraftParams split;
+  AsBuiltAircraft b =
+      resolve_as_built(hover_split_aircraft(params, split), params.as_built, params.mission, air);
   if (params.flight.transition_model == TransitionModel::simulated) {
     simulate_segment_2(d.params, b.aircraft, b.takeoff_mass_kg);
   }
@@ -305,8 +370,9 @@ NominalDesign size_nominal(const ModelParams& params) {
     d.params.flight.transition_model = TransitionModel::hover_power;  // power now fixed in mission
     return d;
   }
-  NominalDesign d{params, size_aircraft(params.aircraft, params.mission, params.sizing,
-                                        study_air(params)),
+  AircraftParams split;
+  NominalDesign d{params, size_aircraft(hover_split_aircraft(params, split), params.mission,
+                                        params.sizing, study_air(params)),
                   0.0};
   d.hydrogen_loaded_kg = d.sizing.masses.hydrogen_kg;
   return d;

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "h2vtol/engine/evaluation/design_space_batch.hpp"
+#include "h2vtol/engine/evaluation/motor_failure_cases.hpp"
 #include "h2vtol/engine/uq/statistics.hpp"
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/storage.hpp"
@@ -15,6 +16,9 @@ namespace h2vtol {
 namespace {
 
 constexpr uint64_t kStreamTurbulence = 5;  // transition: the Dryden seed of sample i
+// transition with failure.model: the uniforms of sample i's motor failure (its own stream, so
+// every other stream is as without failures).
+constexpr uint64_t kStreamMotorFailure = 0x6d6f746f72ull;  // "motor"
 
 std::vector<OutputColumn> mission_outputs() {
   std::vector<OutputColumn> o;
@@ -189,17 +193,43 @@ class DesignSpaceKernel final : public SampleKernel {
 class TransitionKernel final : public SampleKernel {
  public:
   TransitionKernel(const Study& study, uint64_t samples, uint64_t seed)
-      : seed_(seed), design_(nominal_of(study)), sampler_(study, all_sampled_fields(study), samples, seed) {
-    for (int k = 0; k < kTransitionOutputCount; ++k) {
+      : seed_(seed), design_(nominal_of(study)), sampler_(study, all_sampled_fields(study), samples, seed),
+        failures_(study.flight.failure.model != FailureModel::none),
+        landing_(study.flight.phase != TransitionPhase::forward),
+        flown_(landing_ ? kTransitionAllOutputCount : kTransitionOutputCount),
+        failure_column_(flown_ + kCriteriaColumnsTransition + (landing_ ? kLandingCriterionCount : 0)) {
+    // The back-transition's outputs and margins (transition.phase "back", "both") after the
+    // forward ones: a forward study's columns are as before.
+    for (int k = 0; k < flown_; ++k) {
       outputs_.push_back({std::string(transition_output_name(k)),
                           std::string(transition_output_unit(k))});
     }
     for (OutputColumn& c : criteria_columns(true)) outputs_.push_back(std::move(c));
+    if (landing_) {
+      for (int k = 0; k < kLandingCriterionCount; ++k) {
+        outputs_.push_back({"margin_" + std::string(landing_criterion_name(k)), "-"});
+      }
+    }
+    // Motor failures (motor_failure_cases.hpp): four stored columns after the margins.
+    if (failures_) {
+      for (const OutputColumn& c : {OutputColumn{"failed_rotor", "-"}, OutputColumn{"failure_time_s", "s"},
+                                    OutputColumn{"failure_phase", "-"}, OutputColumn{"failure_outcome", "-"}}) {
+        outputs_.push_back(c);
+      }
+    }
+  }
+  int failure_case_cells() const override { return failures_ ? kFailureCaseCells : 0; }
+  void count_failure_cases(SampleStatus status, const double* outputs, size_t stride,
+                           uint64_t* counts) const override {
+    if (!failures_ || !flown(status)) return;
+    const size_t c0 = static_cast<size_t>(failure_column_);
+    ++counts[failure_case_cell(outputs[c0 * stride], outputs[(c0 + 2) * stride],
+                               outputs[(c0 + 3) * stride])];
   }
   const std::vector<int>& input_fields() const override { return sampler_.fields(); }
   const std::vector<OutputColumn>& outputs() const override { return outputs_; }
-  int flown_outputs() const override { return kTransitionOutputCount; }
-  int summarised_outputs() const override { return kTransitionOutputCount + 1; }
+  int flown_outputs() const override { return flown_; }
+  int summarised_outputs() const override { return flown_ + 1; }
   const NominalDesign* nominal() const override { return &design_; }
   uint64_t reduction_leaf() const override { return 1; }
   uint64_t replicates() const override { return sampler_.replicates(); }
@@ -215,12 +245,25 @@ class TransitionKernel final : public SampleKernel {
   }
   SampleOutcome evaluate_point(uint64_t index, const double* values, double* outputs) const override {
     ModelParams p = design_.params;
+    FailureSample failure{{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0}};
+    if (failures_) {
+      Xoshiro256StarStar rng(stream_key(seed_, kStreamMotorFailure, index));
+      for (double& u : failure.uniforms) u = rng.uniform01();
+    }
     const SampleResult r =
         sampler_.apply(values, p)
-            ? fly_transition(p, design_, stream_key(seed_, kStreamTurbulence, index))
+            ? fly_transition(p, design_, stream_key(seed_, kStreamTurbulence, index),
+                             failures_ ? &failure : nullptr)
             : out_of_range_sample();
-    copy_outputs(r, kTransitionOutputCount, outputs);
-    copy_criteria(r, kTransitionCriterionCount, outputs + kTransitionOutputCount);
+    copy_outputs(r, flown_, outputs);
+    copy_criteria(r, kTransitionCriterionCount, outputs + flown_);
+    if (landing_) {
+      double* out = outputs + flown_ + 1 + kTransitionCriterionCount;
+      for (int k = 0; k < kLandingCriterionCount; ++k) out[k] = r.landing_margins[static_cast<size_t>(k)];
+    }
+    if (failures_) {
+      for (int k = 0; k < 4; ++k) outputs[failure_column_ + k] = failure.outputs[k];
+    }
     return outcome_of(r);
   }
 
@@ -228,6 +271,10 @@ class TransitionKernel final : public SampleKernel {
   uint64_t seed_;
   NominalDesign design_;
   StudySampler sampler_;
+  bool failures_;
+  bool landing_;
+  int flown_;
+  int failure_column_;  // the first of the four motor-failure columns
   std::vector<OutputColumn> outputs_;
 };
 
@@ -239,7 +286,7 @@ class NestedKernel final : public SampleKernel {
   // criteria), then per failure mode the count of inner flights that failed with it
   // (inner_failures_<mode>), then the design's margins (margin_<criterion>).
   static constexpr int kSummarised = kOutputCount + 4;
-  static constexpr int kMargins = kSummarised + kFailureBitCount;
+  static constexpr int kMargins = kSummarised + kMissionFailureBitCount;
 
   NestedKernel(const Study& study, uint64_t samples, uint64_t seed)
       : study_(study), seed_(seed), outputs_(mission_outputs()),
@@ -254,7 +301,7 @@ class NestedKernel final : public SampleKernel {
     }
     std::vector<OutputColumn> criteria = criteria_columns(false);
     outputs_.push_back(criteria.front());
-    for (int bit = 0; bit < kFailureBitCount; ++bit) {
+    for (int bit = 0; bit < kMissionFailureBitCount; ++bit) {
       outputs_.push_back({"inner_failures_" + std::string(failure_bit_name(bit)), "-"});
     }
     for (size_t k = 1; k < criteria.size(); ++k) outputs_.push_back(criteria[k]);
@@ -277,7 +324,7 @@ class NestedKernel final : public SampleKernel {
     if (!flown(status)) {
       add_failure_bits(failures, inner, failure_counts);
     } else {
-      for (int bit = 0; bit < kFailureBitCount; ++bit) {
+      for (int bit = 0; bit < kMissionFailureBitCount; ++bit) {
         failure_counts[bit] += static_cast<uint64_t>(
             std::llround(outputs[static_cast<size_t>(kSummarised + bit) * stride]));
       }
@@ -300,7 +347,7 @@ class NestedKernel final : public SampleKernel {
     const SampleOutcome o = outcome_of(r);
     const uint64_t inner = static_cast<uint64_t>(study_.run.inner_samples);
     uint64_t ok = 0;
-    uint64_t failed[kFailureBitCount] = {};
+    uint64_t failed[kMissionFailureBitCount] = {};
     if (flown(r.status)) {
       // The design as sized (its components: stack rating, battery, motors, tank volume).
       const NominalDesign design{p, std::move(sizing),
@@ -343,7 +390,7 @@ class NestedKernel final : public SampleKernel {
     outputs[kOutputCount] = static_cast<double>(ok) / static_cast<double>(inner);
     outputs[kOutputCount + 1] = ci.lo;
     outputs[kOutputCount + 2] = ci.hi;
-    for (int bit = 0; bit < kFailureBitCount; ++bit) {
+    for (int bit = 0; bit < kMissionFailureBitCount; ++bit) {
       outputs[kSummarised + bit] = static_cast<double>(failed[bit]);
     }
     return o;

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "h2vtol/engine/evaluation/criteria.hpp"
 #include "h2vtol/engine/evaluation/design.hpp"
+#include "h2vtol/engine/evaluation/hover_split.hpp"
+#include "h2vtol/models/back_transition.hpp"
 #include "h2vtol/models/constants.hpp"
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/mission.hpp"
@@ -97,7 +100,8 @@ void guard_finite(SampleResult& r, int outputs) {
 SampleResult fly_design(const ModelParams& p, const NominalDesign& design, const Air& air) {
   SampleResult r;
   // The nominal design's sized components with the sample's as-built values.
-  const AircraftParams ac = with_sized_components(p.aircraft, design.sizing.aircraft);
+  AircraftParams split;
+  const AircraftParams ac = with_sized_components(hover_split_aircraft(p, split), design.sizing.aircraft);
   const TankSizing tank = as_built_tank(ac.storage, design);
   const double mass = flight_mass_kg(ac, design);  // eq. (66) with the as-built values
   const MissionResult mission = fly_mission(ac, p.mission, mass, air);
@@ -115,7 +119,8 @@ SampleResult size_design(const ModelParams& p, const Air& air, double gas_kg_per
   SampleResult r;
   SizingResult own;
   SizingResult& s = sizing ? *sizing : own;
-  s = size_aircraft(p.aircraft, p.mission, p.sizing, air, false, gas_kg_per_L);
+  AircraftParams split;
+  s = size_aircraft(hover_split_aircraft(p, split), p.mission, p.sizing, air, false, gas_kg_per_L);
   const TankSizing tank{s.masses.tank_volume_L, s.masses.tank_vessel_kg, s.masses.tank_system_kg};
   judge(p, s.aircraft, s.masses.total_kg, s.masses.hydrogen_kg, tank, s.mission, r);
   switch (s.status) {
@@ -139,16 +144,36 @@ SampleResult size_design(const ModelParams& p, const Air& air, double gas_kg_per
   return r;
 }
 
-SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, uint64_t seed) {
+SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, uint64_t seed,
+                            FailureSample* failure) {
   SampleResult r;
   ModelParams built = p;
   built.aircraft = with_sized_components(p.aircraft, design.sizing.aircraft);
   const double mass = flight_mass_kg(built.aircraft, design);  // eq. (66)
-  TransitionResult t;
+  TransitionFlight flight;
   TransitionParams tp;
   try {
     tp = transition_params(built, seed);
-    t = simulate_transition(flight_model(built, mass), tp);
+    const AircraftDynamicsParams model = flight_model(built, mass);
+    if (failure) {
+      const FailureStudyParams& fp = p.flight.failure;
+      const FlightPhases phases{tp.hover_hold_s, tp.duration_s, tp.cruise_hold_s};
+      validate(fp, phases);
+      tp.failure = draw_motor_failure(fp, phases, failure->uniforms);
+    }
+    flight = simulate_transition_flight(model, tp);
+    if (failure) {
+      // The outcome (motor_failure.hpp): landed needs a hover trim with the failed rotor out.
+      const TransitionResult& t = flight.forward;
+      const FailureStudyParams& fp = p.flight.failure;
+      const bool trim = hover_trim_with_rotor_out(model, mass, t.failed_rotor);
+      const FailureOutcome outcome = failure_outcome(
+          t, trim, {fp.recovery_bank_deg * kDegToRad, fp.recovery_pitch_deg * kDegToRad});
+      failure->outputs[0] = t.failed_rotor;
+      failure->outputs[1] = t.failure_time_s;
+      failure->outputs[2] = static_cast<double>(static_cast<int>(t.failure_phase));
+      failure->outputs[3] = static_cast<double>(static_cast<int>(outcome));
+    }
   } catch (const InputError&) {
     // Sampled values each within their field's range can still break a relation between fields
     // (transition.max_time_s < a sampled duration_s): recorded like a value out of range.
@@ -156,19 +181,49 @@ SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, u
   }
   auto set_t = [&](TransitionOutput o, double v) { r.outputs[static_cast<int>(o)] = v; };
   set_t(TransitionOutput::takeoff_mass_kg, mass);
-  set_t(TransitionOutput::time_to_cruise_s, t.time_to_cruise_s);
-  set_t(TransitionOutput::transition_energy_Wh, t.energy_J / kJoulePerWh);
-  set_t(TransitionOutput::altitude_loss_m, t.altitude_loss_m);
-  set_t(TransitionOutput::altitude_gain_m, t.altitude_gain_m);
-  set_t(TransitionOutput::max_pitch_deg, rad_to_deg(t.max_pitch_rad));
-  set_t(TransitionOutput::saturation_time_s, t.saturation_time_s);
-  set_t(TransitionOutput::final_airspeed_m_s, t.final_airspeed_m_s);
-  const CriteriaResult criteria = evaluate_transition_criteria(tp, t);
+  CriteriaResult criteria;
+  if (tp.phase != TransitionPhase::back) {  // the forward transition's outputs (else 0)
+    const TransitionResult& t = flight.forward;
+    set_t(TransitionOutput::time_to_cruise_s, t.time_to_cruise_s);
+    set_t(TransitionOutput::transition_energy_Wh, t.energy_J / kJoulePerWh);
+    set_t(TransitionOutput::altitude_loss_m, t.altitude_loss_m);
+    set_t(TransitionOutput::altitude_gain_m, t.altitude_gain_m);
+    set_t(TransitionOutput::max_pitch_deg, rad_to_deg(t.max_pitch_rad));
+    set_t(TransitionOutput::saturation_time_s, t.saturation_time_s);
+    set_t(TransitionOutput::final_airspeed_m_s, t.final_airspeed_m_s);
+    set_t(TransitionOutput::max_bank_deg, rad_to_deg(t.max_bank_rad));
+    set_t(TransitionOutput::max_heading_deviation_deg, rad_to_deg(t.max_heading_deviation_rad));
+    set_t(TransitionOutput::max_track_deviation_m, t.max_track_deviation_m);
+    set_t(TransitionOutput::min_wingborne_airspeed_m_s, t.min_wingborne_airspeed_m_s);
+    set_t(TransitionOutput::max_airspeed_m_s, t.max_airspeed_m_s);
+    criteria = evaluate_transition_criteria(tp, t);
+  } else {
+    criteria.margin.fill(std::numeric_limits<double>::infinity());
+  }
   r.failures = criteria.failures;
-  if (r.failures != 0) r.status = SampleStatus::criteria_failed;
   r.limit_state = criteria.limit_state();
   set_margins(r, criteria);
-  guard_finite(r, kTransitionOutputCount);
+  int n_outputs = kTransitionOutputCount;
+  if (tp.phase != TransitionPhase::forward) {
+    const BackTransitionResult& b = flight.back;
+    set_t(TransitionOutput::time_to_hover_s, b.time_to_hover_s);
+    set_t(TransitionOutput::touchdown_sink_rate_m_s, b.touchdown_sink_rate_m_s);
+    set_t(TransitionOutput::touchdown_ground_speed_m_s, b.touchdown_ground_speed_m_s);
+    set_t(TransitionOutput::landing_altitude_loss_m, b.altitude_loss_m);
+    set_t(TransitionOutput::landing_energy_Wh, b.energy_J / kJoulePerWh);
+    set_t(TransitionOutput::landing_max_pitch_deg, rad_to_deg(b.max_pitch_rad));
+    set_t(TransitionOutput::landing_max_bank_deg, rad_to_deg(b.max_bank_rad));
+    set_t(TransitionOutput::landing_max_track_deviation_m, b.max_track_deviation_m);
+    const CriteriaResult landing = evaluate_landing_criteria(tp, b);
+    r.failures |= landing.failures;
+    r.limit_state = std::min(r.limit_state, landing.limit_state());
+    for (int k = 0; k < kLandingCriterionCount; ++k) {
+      r.landing_margins[static_cast<size_t>(k)] = stored_margin(landing.margin[static_cast<size_t>(k)]);
+    }
+    n_outputs = kTransitionAllOutputCount;
+  }
+  if (r.failures != 0) r.status = SampleStatus::criteria_failed;
+  guard_finite(r, n_outputs);
   return r;
 }
 

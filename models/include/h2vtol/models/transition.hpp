@@ -3,8 +3,9 @@
 // with fixed-step RK4 while rotors 1-3 tilt from 0 to phi_max on the schedule of eq. (39) (or a
 // linear one), under a simple controller whose force and moment commands go through the bounded
 // allocator (eq. 50) to the five thrusts and the elevator; optional steady wind, a 1-cosine gust
-// and Dryden turbulence (wind.hpp). Limits (seed 6.2.2): altitude loss, |theta| < theta_max,
-// and the time the actuators spend saturated.
+// and Dryden turbulence (wind.hpp). Limits (seed 6.2.2): altitude loss, |theta| < theta_max;
+// beyond the seed the consequence limits of transition_criteria.hpp (bank, heading, track,
+// airspeed, time to cruise); the time saturated is a diagnostic unless a study makes it a limit.
 //
 // The controller (everything it uses is measured or known: state, air data, the model):
 // - altitude hold: upward acceleration k_h (h_0 - h) - c_h dh/dt;
@@ -13,6 +14,17 @@
 // - attitude hold: theta_ref = theta_cruise s(t) with s = phi(t) / phi_max the schedule's
 //   progress and theta_cruise the alpha of the full-tilt trim at V_target (trim_transition);
 //   psi_ref = 0; angular acceleration k_a (ref - angle) - c_a rate, per axis.
+// - pitch for altitude once wing-borne (issue 16): with w = clamp((V / V_stall - wing_borne_start)
+//   / (wing_borne_full - wing_borne_start), 0, 1), V_stall = sqrt(2 m g / (rho S C_L,max)), the
+//   share w of the body-z force is asked of the wing: theta_ref = (1 - w) theta_sched + w
+//   theta_wing, theta_wing = gamma + alpha_need (gamma = theta - alpha, alpha_need the alpha of
+//   C_L = m (g + a_up) / (q S cos phi), eq. 14-15, below 0.9 C_L,max), within
+//   +-max_pitch_correction_rad of theta_sched; the rotors are asked (1 - w) of the body-z force.
+//   Only for an aircraft with ailerons (w = 0 without): otherwise its roll in cruise needs the
+//   wing rotors' differential thrust, which that would forbid.
+// The actuators (controls.hpp, transition_actuators): the five thrusts, the differential tilt
+// of rotors 2-3 (AircraftDynamicsParams::max_differential_tilt_rad), elevator, ailerons and
+// rudder with their q-dependent moments.
 // The accelerations become a body force F = R^T m a_ref - F_gravity - F_wing and a moment
 // M = I dw_ref + w x I w - M_wing (dynamic inversion with the model's wing), allocated on the
 // rows [F_x, F_z, M_x, M_y, M_z] with weights (moments first, then F_z, then F_x: speed is
@@ -25,6 +37,9 @@
 
 #include "h2vtol/models/aircraft_dynamics.hpp"
 #include "h2vtol/models/field_range.hpp"
+#include "h2vtol/models/motor_failure.hpp"
+#include "h2vtol/models/landing.hpp"
+#include "h2vtol/models/transition_criteria.hpp"
 #include "h2vtol/models/units.hpp"
 #include "h2vtol/models/wind.hpp"
 
@@ -50,6 +65,13 @@ struct TransitionGains {
   double weight_force_x = 0.3;
   double weight_force_z = 1.0;
   double weight_moment = 3.0;
+  // Pitch for altitude (issue 16): the wing takes over the altitude from wing_borne_start to
+  // wing_borne_full times the stall speed (1.2: the usual minimum-speed margin, e.g. the
+  // 1.2-1.3 V_S of CS-23 / FAR 23 approach speeds), within +-max_pitch_correction_rad of the
+  // scheduled pitch.
+  double wing_borne_start = 1.2;
+  double wing_borne_full = 1.5;
+  double max_pitch_correction_rad = 0.1;
 };
 
 // A study gives the two angles in degrees (transition.max_tilt_deg, transition.max_pitch_deg):
@@ -73,7 +95,15 @@ struct TransitionParams {
   // Limits (seed 6.2.2).
   double max_altitude_loss_m = 5.0;
   double max_pitch_rad = kDefaultMaxPitch_deg * kDegToRad;
-  double max_saturation_time_s = 2.0;
+  double max_saturation_time_s = 2.0;  // applies with saturation_criterion = limit
+  // Consequence limits (transition_criteria.hpp: the defaults and their sources).
+  double max_bank_rad = kDefaultMaxBank_deg * kDegToRad;
+  double max_heading_deviation_rad = kDefaultMaxHeadingDeviation_deg * kDegToRad;
+  double max_track_deviation_m = kDefaultMaxTrackDeviation_m;
+  double min_airspeed_stall_ratio = kDefaultMinAirspeedStallRatio;
+  double max_airspeed_ratio = kDefaultMaxAirspeedRatio;
+  double max_time_to_cruise_s = kDefaultMaxTimeToCruise_s;
+  SaturationCriterion saturation_criterion = SaturationCriterion::diagnostic;
   // Disturbances.
   SteadyWind wind;
   OneCosineGust gust;           // amplitude 0: none
@@ -81,7 +111,18 @@ struct TransitionParams {
   DrydenParams dryden{0, 0, 0, 1, 1, 1, 1.0};
   std::uint64_t turbulence_seed = 1;
   TransitionGains gains;
+  // Motor failures (issue 16, motor_failure.hpp): a hover hold at the start (the tilt begins at
+  // hover_hold_s: every time of the tilt, the criteria's duration_s and time to cruise count
+  // from there), a cruise hold after cruise is reached (the flight goes on that long; the
+  // criteria keep watching), and the failure. 0, 0, none: the transition as without them.
+  double hover_hold_s = 0.0;
+  double cruise_hold_s = 0.0;
+  MotorFailure failure;
+  // The back-transition and landing (issue 16 item 3, back_transition.hpp).
+  TransitionPhase phase = TransitionPhase::forward;
+  LandingParams landing;
 };
+inline constexpr FieldRange kPhaseHoldRange_s{0.0, false, 600.0, false};
 
 // Allowed ranges of the single fields (validate checks them, and the relations between fields:
 // max_time_s >= duration_s, at most 1e8 steps, hold_s < max_time_s, control_rate_Hz <= 1 /
@@ -110,8 +151,14 @@ enum class TransitionStatus {
   altitude_loss_exceeded,  // reached or not, the altitude loss passed the limit (or the ground)
   pitch_exceeded,
   saturation_exceeded,
-  not_reached,             // cruise not reached within max_time_s
+  not_reached,             // cruise not reached within max_time_to_cruise_s (or max_time_s)
   diverged,                // the state left the envelope (|theta| > 80 deg, |V| > 100 m/s, NaN)
+  // The consequence limits of transition_criteria.hpp:
+  bank_exceeded,
+  heading_exceeded,
+  track_exceeded,
+  airspeed_low,            // wing-borne below min_airspeed_stall_ratio x V_s
+  airspeed_high,           // above max_airspeed_ratio x V_target
 };
 const char* transition_status_name(TransitionStatus status);
 
@@ -122,6 +169,16 @@ enum TransitionFailure : std::uint32_t {
   kTransitionSaturation = 1u << 2,
   kTransitionNotReached = 1u << 3,
   kTransitionDiverged = 1u << 4,
+  kTransitionBank = 1u << 5,
+  kTransitionHeading = 1u << 6,
+  kTransitionTrack = 1u << 7,
+  kTransitionAirspeedLow = 1u << 8,
+  kTransitionAirspeedHigh = 1u << 9,
+  // The back-transition and landing (back_transition.hpp):
+  kTransitionHoverNotReached = 1u << 10,  // hover not reached within max_time_to_hover_s
+  kTransitionNoTouchdown = 1u << 11,      // no touchdown within the landing's max_time_s
+  kTransitionTouchdownSink = 1u << 12,    // sink rate at contact > max_touchdown_sink_rate_m_s
+  kTransitionTouchdownSpeed = 1u << 13,   // ground speed at contact > max_touchdown_ground_speed_m_s
 };
 
 struct TransitionResult {
@@ -134,12 +191,23 @@ struct TransitionResult {
   double altitude_gain_m = 0.0;    // max(h - h_0), >= 0
   double max_pitch_rad = 0.0;      // max |theta|
   double saturation_time_s = 0.0;  // time with an actuator at a limit or a command not met
+  double max_bank_rad = 0.0;               // max |phi|
+  double max_heading_deviation_rad = 0.0;  // max |psi| (wrapped)
+  double max_track_deviation_m = 0.0;      // max |y_E|
+  double min_wingborne_airspeed_m_s = 0.0; // min airspeed once t >= t_trans (0: never there)
+  double max_airspeed_m_s = 0.0;
+  double stall_speed_m_s = 0.0;            // V_s of the wing at the flight's mass and air
   double final_airspeed_m_s = 0.0;
   bool hit_ground = false;         // the altitude reached 0 (the start is altitude_m above it)
   double cruise_pitch_reference_rad = 0.0;  // theta_cruise
   double simulated_s = 0.0;
   long steps = 0;
   State12 final_state = State12::Zero();
+  // The motor failure that happened (rotor 0: none, also when the flight ended before it):
+  // its time after the flight's start and the phase it happened in.
+  int failed_rotor = 0;
+  double failure_time_s = 0.0;
+  FailurePhase failure_phase = FailurePhase::none;
 };
 
 // One row of a recorded time history (every `record_every` steps, and the first and last).

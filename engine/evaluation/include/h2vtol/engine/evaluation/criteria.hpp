@@ -12,6 +12,7 @@
 #include "h2vtol/engine/study/study.hpp"
 #include "h2vtol/models/mission.hpp"
 #include "h2vtol/models/sizing.hpp"
+#include "h2vtol/models/back_transition.hpp"
 #include "h2vtol/models/transition.hpp"
 
 namespace h2vtol {
@@ -83,21 +84,44 @@ struct DesignChecks {
 DesignChecks check_design(const Study& study, const SizingResult& result);
 
 // The success criteria of a simulated transition (study.kind = "transition", the limits of
-// models/transition.hpp, seed 6.2.2), as signed relative margins: each < 0 exactly when
-// simulate_transition sets its failure bit.
+// models/transition.hpp, seed 6.2.2, and the consequence limits of
+// models/transition_criteria.hpp), as signed relative margins: each < 0 exactly when
+// simulate_transition sets its failure bit (transition_failures).
 enum class TransitionCriterion : int {
   altitude_loss,    // (max loss - loss) / max loss; -1 when the aircraft hit the ground
   pitch,            // (max pitch - max |theta|) / max pitch
-  saturation_time,  // (max time - time saturated) / max time (max 0: -time saturated)
-  reached,          // (max time - time to cruise) / max time; -kMarginlessFailure when never
+  saturation_time,  // (max time - time saturated) / max time (max 0: -time saturated); +inf
+                    // unless transition.saturation_criterion = "limit"
+  reached,          // (max time to cruise - time to cruise) / max time to cruise;
+                    // -kMarginlessFailure when never reached
   divergence,       // +inf, -kMarginlessFailure when the state left the envelope
+  bank,             // (max bank - max |phi|) / max bank
+  heading,          // (max deviation - max |psi|) / max deviation
+  track,            // (max deviation - max |y_E|) / max deviation
+  airspeed_low,     // (min wing-borne V - k V_s) / (k V_s), k = min_airspeed_stall_ratio;
+                    // +inf when k = 0 or the tilt never completed
+  airspeed_high,    // (k V_target - max V) / (k V_target), k = max_airspeed_ratio; +inf at k = 0
 };
-inline constexpr int kTransitionCriterionCount = 5;
+inline constexpr int kTransitionCriterionCount = 10;
 std::string_view transition_criterion_name(int criterion);
 
 // The margins (margin[0..kTransitionCriterionCount), the rest +inf) and failure bits (the
 // /failure_modes transition bits) of transition `t` flown against the limits of `params`.
 CriteriaResult evaluate_transition_criteria(const TransitionParams& params,
                                             const TransitionResult& t);
+
+// The back-transition and landing's criteria (transition.phase = "back" or "both", models/
+// back_transition.hpp), their margins after the transition's (margin_landing_<name>):
+enum class LandingCriterion : int {
+  hover_time,            // (max time - time to hover) / max time; -kMarginlessFailure when never
+  touchdown_sink_rate,   // (max - sink rate at contact) / max; -kMarginlessFailure without contact
+  touchdown_ground_speed,  // (max - ground speed at contact) / max; likewise
+};
+inline constexpr int kLandingCriterionCount = 3;
+std::string_view landing_criterion_name(int criterion);
+// margin[0..kLandingCriterionCount) and the /failure_modes bits of the landing `b` (its
+// consequence bits, as the transition's, included) against `params`; the consequence
+// criteria's margins of the landing are folded into the limit state only (their bits show).
+CriteriaResult evaluate_landing_criteria(const TransitionParams& params, const BackTransitionResult& b);
 
 }  // namespace h2vtol

@@ -27,8 +27,12 @@ inline double stored_margin(double margin) {
   return std::isfinite(margin) ? margin : (margin > 0.0 ? 0.0 : -1.0);
 }
 
+// Output slots a sample holds: the outputs of the kind with the most (outputs.hpp).
+inline constexpr int kSampleOutputSlots =
+    kOutputCount > kTransitionAllOutputCount ? kOutputCount : kTransitionAllOutputCount;
+
 struct SampleResult {
-  std::array<double, kOutputCount> outputs{};
+  std::array<double, kSampleOutputSlots> outputs{};  // by Output, or by TransitionOutput
   SampleStatus status = SampleStatus::success;
   uint32_t failures = 0;
   // The smallest margin of the success criteria (criteria.hpp), < 0 exactly when the sample
@@ -39,6 +43,9 @@ struct SampleResult {
   // TransitionCriterion for the transition kind (the rest 0). 0 where a criterion does not apply
   // or the sample was not evaluated (inputs out of range).
   std::array<double, kMarginColumns> margins{};
+  // The transition kind's back-transition and landing (transition.phase "back", "both"): by
+  // LandingCriterion, as stored.
+  std::array<double, kLandingCriterionCount> landing_margins{};
 };
 
 // reliability: `flown` is the design's parameters with the as-built/as-flown values applied.
@@ -71,8 +78,15 @@ inline SampleResult size_design(const ModelParams& params) {
 // transition: the nominal design with the as-built / as-flown values of `flown` (mass as in
 // fly_design, CG, inertia, wind, gust, turbulence) flies the 6-DOF transition; turbulence is
 // seeded with `turbulence_seed` (from the study seed and the sample index).
+// With `failure` (issue 16, motor_failure.hpp): the flight's motor failure is drawn from
+// failure->uniforms by the study's [failure] model, and failure->outputs receives
+// failed_rotor, failure_time_s, failure_phase, failure_outcome (codes of motor_failure.hpp).
+struct FailureSample {
+  std::array<double, 3> uniforms;
+  double outputs[4];
+};
 SampleResult fly_transition(const ModelParams& flown, const NominalDesign& design,
-                            uint64_t turbulence_seed);
+                            uint64_t turbulence_seed, FailureSample* failure = nullptr);
 
 // A sample whose inputs fell outside their range.
 SampleResult out_of_range_sample();

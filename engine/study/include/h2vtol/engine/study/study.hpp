@@ -106,7 +106,12 @@ struct FlightStudyParams {
   double arm_length_m = 0.5;      // multirotor / coaxial: hub distance from the centre
   double cg_offset_x_m = 0.0;     // CG ahead of the reference point
   double cg_offset_y_m = 0.0;     // CG to the right
-  double torque_coefficient = VehicleGeometry{}.torque_coefficient;  // C_Q (eq. 31)
+  // C_Q of eq. (31); 0: derived from the rotor, sqrt(T_max / (2 rho A)) / (FM V_tip)
+  // (controls.hpp, issue 16: the model's 0.01 was about 5 times too low).
+  double torque_coefficient = 0.0;
+  // Rotors 2-3's differential tilt for yaw (issue 16), +-10 deg about the scheduled tilt: the
+  // range of a tri-tiltrotor's yaw tilt servo (assumed; 0: the seed's common tilt).
+  double max_differential_tilt_deg = 10.0;
   double mean_chord_m = 0.0;      // 0: S / b
   double roll_moment_beta = AeroParams{}.roll_moment_beta;
   double pitch_moment_alpha = AeroParams{}.pitch_moment_alpha;
@@ -116,9 +121,21 @@ struct FlightStudyParams {
   // it cannot trim in cruise (aircraft_dynamics.hpp): C_m,de = -1 per rad, +-25 deg.
   double elevator_pitch_moment_per_rad = -1.0;
   double elevator_max_deg = 25.0;
-  double roll_damping = AeroParams{}.roll_damping;
-  double pitch_damping = AeroParams{}.pitch_damping;
-  double yaw_damping = AeroParams{}.yaw_damping;
+  // Rate damping; 0: estimated from the geometry (controls.hpp, issue 16).
+  double roll_damping = 0.0;
+  double pitch_damping = 0.0;
+  double yaw_damping = 0.0;
+  double side_force_beta = 0.0;  // C_Y,beta; 0: the fin's estimate (controls.hpp)
+  double tail_arm_m = 1.0;  // l_t = l_v behind the CG, for the damping estimates (assumed)
+  // Ailerons and rudder (issue 16; the seed has none): the Aerosonde's derivatives of Beard &
+  // McLain, "Small Unmanned Aircraft" (2012), appendix E (C_l,da 0.08, C_n,da 0.06, C_n,dr
+  // -0.032, C_l,dr 0.105), +-25 deg as the elevator.
+  double aileron_roll_moment_per_rad = 0.08;
+  double aileron_yaw_moment_per_rad = 0.06;
+  double aileron_max_deg = 25.0;
+  double rudder_yaw_moment_per_rad = -0.032;
+  double rudder_roll_moment_per_rad = 0.105;
+  double rudder_max_deg = 25.0;
   double inertia_scale = 1.0;     // multiplies the eq. (2) tensor
   TiltScheduleChoice schedule = TiltScheduleChoice::smoothstep;
   double duration_s = TransitionParams{}.duration_s;
@@ -133,6 +150,14 @@ struct FlightStudyParams {
   double max_altitude_loss_m = TransitionParams{}.max_altitude_loss_m;
   double max_pitch_deg = kDefaultMaxPitch_deg;
   double max_saturation_time_s = TransitionParams{}.max_saturation_time_s;
+  // The consequence limits (models/transition_criteria.hpp: defaults and their sources).
+  SaturationCriterion saturation_criterion = TransitionParams{}.saturation_criterion;
+  double max_bank_deg = kDefaultMaxBank_deg;
+  double max_heading_deviation_deg = kDefaultMaxHeadingDeviation_deg;
+  double max_track_deviation_m = kDefaultMaxTrackDeviation_m;
+  double min_airspeed_stall_ratio = kDefaultMinAirspeedStallRatio;
+  double max_airspeed_ratio = kDefaultMaxAirspeedRatio;
+  double max_time_to_cruise_s = kDefaultMaxTimeToCruise_s;
   double wind_speed_m_s = 0.0;
   double wind_from_deg = 0.0;        // relative to the heading: 0 head-on, 90 from the right
   double gust_amplitude_m_s = OneCosineGust{}.amplitude_m_s;
@@ -140,6 +165,22 @@ struct FlightStudyParams {
   double gust_duration_s = OneCosineGust{}.duration_s;
   GustAxis gust_axis = GustAxis::vertical;
   double turbulence_wind_at_20ft_m_s = 0.0;  // 0: no turbulence
+  // Motor failures (issue 16, models/motor_failure.hpp): the holds before the tilt and after
+  // cruise is reached (0: none), and the [failure] section.
+  double hover_hold_s = TransitionParams{}.hover_hold_s;
+  double cruise_hold_s = TransitionParams{}.cruise_hold_s;
+  FailureStudyParams failure{};
+  // The back-transition and landing (issue 16 item 3, models/landing.hpp: defaults, sources).
+  TransitionPhase phase = TransitionPhase::forward;
+  double back_duration_s = LandingParams{}.back_duration_s;
+  double back_cruise_hold_s = LandingParams{}.cruise_hold_s;
+  double descent_rate_m_s = kDefaultDescentRate_m_s;
+  double final_descent_rate_m_s = kDefaultFinalDescentRate_m_s;
+  double final_altitude_m = kDefaultFinalAltitude_m;
+  double max_touchdown_sink_rate_m_s = kDefaultMaxTouchdownSinkRate_m_s;
+  double max_touchdown_ground_speed_m_s = kDefaultMaxTouchdownGroundSpeed_m_s;
+  double max_time_to_hover_s = kDefaultMaxTimeToHover_s;
+  double landing_max_time_s = LandingParams{}.landing_max_time_s;
   TransitionModel transition_model = TransitionModel::hover_power;
 };
 
