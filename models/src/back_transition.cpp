@@ -7,7 +7,6 @@
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/trim.hpp"
 #include "h2vtol/models/wing.hpp"
-#include "h2vtol/numerics/integrators.hpp"
 #include "check.hpp"
 #include "transition_control.hpp"
 
@@ -144,13 +143,7 @@ BackTransitionResult simulate_back_transition(const AircraftDynamicsParams& p,
     }
     if (k == max_steps) break;
 
-    const bool still_air_E = wind_E.isZero(0.0);
-    auto f = [&](double, const State12& xs) -> State12 {
-      if (still_air_E) return aircraft_derivative(p, xs, a.commands, turb_B);
-      const Eigen::Matrix3d Rs = rotation_ned_from_body(xs[state::phi], xs[state::theta], xs[state::psi]);
-      return aircraft_derivative(p, xs, a.commands, (Rs.transpose() * wind_E + turb_B).eval());
-    };
-    x = rk4_step(f, t, x, dt);
+    x = detail::flight_step(p, x, a.commands, wind_E, turb_B, t, dt);
     energy += power * dt;
     if (a.saturated) metrics.saturation_time_s += dt;
     if (tp.turbulence) {

@@ -213,6 +213,19 @@ Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, d
   return out;
 }
 
+// One RK4 step with the commands held, the wind at the step's start (turbulence per step).
+State12 flight_step(const AircraftDynamicsParams& p, const State12& x, const RotorControls& c,
+                    const Eigen::Vector3d& wind_E, const Eigen::Vector3d& turb_B, double t,
+                    double dt) {
+  const bool still_air_E = wind_E.isZero(0.0);
+  auto f = [&](double, const State12& xs) -> State12 {
+    if (still_air_E) return aircraft_derivative(p, xs, c, turb_B);
+    const Eigen::Matrix3d Rs = rotation_ned_from_body(xs[state::phi], xs[state::theta], xs[state::psi]);
+    return aircraft_derivative(p, xs, c, (Rs.transpose() * wind_E + turb_B).eval());
+  };
+  return rk4_step(f, t, x, dt);
+}
+
 }  // namespace detail
 
 TransitionResult simulate_transition(const AircraftDynamicsParams& p, const TransitionParams& tp,
@@ -335,14 +348,7 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
     }
     if (k == max_steps) break;
 
-    // Step: RK4 with the commands held, the wind at the step's start (turbulence per step).
-    const bool still_air_E = wind_E.isZero(0.0);
-    auto f = [&](double, const State12& xs) -> State12 {
-      if (still_air_E) return aircraft_derivative(p, xs, a.commands, turb_B);
-      const Eigen::Matrix3d Rs = rotation_ned_from_body(xs[state::phi], xs[state::theta], xs[state::psi]);
-      return aircraft_derivative(p, xs, a.commands, (Rs.transpose() * wind_E + turb_B).eval());
-    };
-    x = rk4_step(f, t, x, dt);
+    x = detail::flight_step(p, x, a.commands, wind_E, turb_B, t, dt);
     energy += power * dt;
     if (a.saturated) metrics.saturation_time_s += dt;
     if (tp.turbulence) {

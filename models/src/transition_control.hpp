@@ -45,4 +45,10 @@ Allocated control(const AircraftDynamicsParams& p, const TransitionParams& tp, d
                   const Eigen::Vector3d& wind_B, const Eigen::Matrix3d& R, double tilt_thrust_N,
                   int failed_known = -1);  // a failed rotor the controller knows of (-1: none)
 
+// One RK4 step of eq. (18)-(34) from (t, x) over dt with the commands c held: the steady wind
+// wind_E (NED, at the step's start) and the turbulence turb_B (body axes, per step).
+State12 flight_step(const AircraftDynamicsParams& p, const State12& x, const RotorControls& c,
+                    const Eigen::Vector3d& wind_E, const Eigen::Vector3d& turb_B, double t,
+                    double dt);
+
 }  // namespace h2vtol::detail
