@@ -10,30 +10,14 @@
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/motor_failure.hpp"
 #include "h2vtol/models/transition.hpp"
+#include "seed_transition_aircraft.hpp"
 
 namespace h2vtol {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The aircraft of test_transition.cpp (the seed's layout and wing with an elevator).
-AircraftDynamicsParams failure_aircraft() {
-  AircraftDynamicsParams p;
-  p.body.mass_kg = 9.78;
-  p.body.inertia_kg_m2 = Eigen::Vector3d(1.56, 1.20, 2.44).asDiagonal();
-  p.geometry = seed_layout(0.6, -0.4, 0.8, 0.25, 0.01);
-  p.aero = {0.8, 2.0, 0.4, 0.0, 2 * kPi / 1.4, 0.025, 0.05, -0.05, -0.5, 0.05};
-  p.aero.max_lift_coefficient = 1.4;
-  p.aero.elevator_pitch_moment_per_rad = -1.0;
-  p.aero.elevator_max_rad = 25.0 * kPi / 180.0;
-  p.density_kg_m3 = 1.225;
-  p.rotor_disk_area_m2 = kPi * 0.25 * 0.25;
-  p.max_thrust_N = 36.0;
-  p.figure_of_merit = 0.75;
-  p.motor_efficiency = 0.85;
-  p.avionics_power_W = 20.0;
-  return p;
-}
+using testing_aircraft::seed_transition_aircraft;
 
 constexpr FlightPhases kPhases{5.0, 8.0, 10.0};  // hover hold, tilt, cruise hold: 23 s exposed
 
@@ -113,16 +97,16 @@ TEST(MotorFailure, ValidationNamesTheField) {
   EXPECT_EQ(field_of(fp, kPhases), "failure.detection_delay_s");
   TransitionParams tp;
   tp.failure.rotor = 6;
-  EXPECT_THROW(simulate_transition(failure_aircraft(), tp), InputError);
+  EXPECT_THROW(simulate_transition(seed_transition_aircraft(), tp), InputError);
   tp.failure.rotor = 0;
   tp.hover_hold_s = -1.0;
-  EXPECT_THROW(simulate_transition(failure_aircraft(), tp), InputError);
+  EXPECT_THROW(simulate_transition(seed_transition_aircraft(), tp), InputError);
 }
 
 // The hover hold, the cruise hold and their times: the tilt starts at hover_hold_s, the time to
 // cruise counts from there, and the flight goes on cruise_hold_s after cruise is reached.
 TEST(MotorFailure, HoldsShiftTheTiltAndExtendTheFlight) {
-  const AircraftDynamicsParams p = failure_aircraft();
+  const AircraftDynamicsParams p = seed_transition_aircraft();
   TransitionParams tp;
   tp.step_s = 2e-3;
   const TransitionResult base = simulate_transition(p, tp);
@@ -143,7 +127,7 @@ TEST(MotorFailure, HoldsShiftTheTiltAndExtendTheFlight) {
 // its bound 0: the allocator's feasibility) the aircraft holds the hover and lands (outcome
 // landed); without one it cannot and the outcome is lost: exactly as the feasibility says.
 TEST(MotorFailure, HoverFailureFollowsTheAllocatorsFeasibility) {
-  const AircraftDynamicsParams p = failure_aircraft();
+  const AircraftDynamicsParams p = seed_transition_aircraft();
   const RecoveryEnvelope env{kDefaultRecoveryBank_deg * kPi / 180.0, kDefaultRecoveryPitch_deg * kPi / 180.0};
   int trimmed = 0, not_trimmed = 0;
   for (int rotor = 1; rotor <= kRotorCount; ++rotor) {

@@ -9,30 +9,14 @@
 
 #include "h2vtol/models/error.hpp"
 #include "h2vtol/models/transition.hpp"
+#include "seed_transition_aircraft.hpp"
 
 namespace h2vtol {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-AircraftDynamicsParams transition_aircraft(double mass_kg = 9.78) {
-  // The seed's layout and wing (13.2.1) with the elevator the seed lacks (aircraft_dynamics.hpp).
-  AircraftDynamicsParams p;
-  p.body.mass_kg = mass_kg;
-  p.body.inertia_kg_m2 = Eigen::Vector3d(1.56, 1.20, 2.44).asDiagonal();
-  p.geometry = seed_layout(0.6, -0.4, 0.8, 0.25, 0.01);
-  p.aero = {0.8, 2.0, 0.4, 0.0, 2 * kPi / 1.4, 0.025, 0.05, -0.05, -0.5, 0.05};
-  p.aero.max_lift_coefficient = 1.4;
-  p.aero.elevator_pitch_moment_per_rad = -1.0;
-  p.aero.elevator_max_rad = 25.0 * kPi / 180.0;
-  p.density_kg_m3 = 1.225;
-  p.rotor_disk_area_m2 = kPi * 0.25 * 0.25;
-  p.max_thrust_N = 36.0;
-  p.figure_of_merit = 0.75;
-  p.motor_efficiency = 0.85;
-  p.avionics_power_W = 20.0;
-  return p;
-}
+using testing_aircraft::seed_transition_aircraft;
 
 struct Recorder : TransitionObserver {
   std::vector<double> t, tilt, power;
@@ -46,7 +30,7 @@ struct Recorder : TransitionObserver {
 TEST(Transition, DefaultReachesCruiseWithinTheLimits) {
   TransitionParams tp;
   Recorder rec;
-  const TransitionResult r = simulate_transition(transition_aircraft(), tp, &rec, 250);
+  const TransitionResult r = simulate_transition(seed_transition_aircraft(), tp, &rec, 250);
   EXPECT_EQ(r.status, TransitionStatus::reached_cruise);
   EXPECT_TRUE(r.success());
   EXPECT_LT(r.altitude_loss_m, tp.max_altitude_loss_m);
@@ -83,7 +67,7 @@ TEST(Transition, EnergyIsTheIntegralOfTheRecordedPower) {
   TransitionParams tp;
   tp.step_s = 5e-3;
   Recorder rec;
-  const TransitionResult r = simulate_transition(transition_aircraft(), tp, &rec, 1);
+  const TransitionResult r = simulate_transition(seed_transition_aircraft(), tp, &rec, 1);
   double e = 0.0;
   for (size_t k = 0; k < rec.t.size(); ++k) {
     if (rec.t[k] < r.time_to_cruise_s - 1e-9) e += rec.power[k] * tp.step_s;
@@ -98,11 +82,11 @@ TEST(Transition, StepSizeConvergence) {
   // energy and time to cruise (README), and the same maximum pitch to 1 %.
   TransitionParams a;
   a.step_s = 1e-3;
-  const TransitionResult ra = simulate_transition(transition_aircraft(), a);
+  const TransitionResult ra = simulate_transition(seed_transition_aircraft(), a);
   for (double step : {2e-3, 5e-3}) {
     TransitionParams b;
     b.step_s = step;
-    const TransitionResult rb = simulate_transition(transition_aircraft(), b);
+    const TransitionResult rb = simulate_transition(seed_transition_aircraft(), b);
     EXPECT_NEAR(rb.energy_J, ra.energy_J, 1e-3 * ra.energy_J) << step;
     EXPECT_NEAR(rb.time_to_cruise_s, ra.time_to_cruise_s, 1e-3 * ra.time_to_cruise_s) << step;
     EXPECT_NEAR(rb.max_pitch_rad, ra.max_pitch_rad, 0.01 * ra.max_pitch_rad) << step;
@@ -114,7 +98,7 @@ TEST(Transition, TooFastATiltOrTooHeavyAnAircraftFailsAndSaysSo) {
   fast.step_s = 5e-3;
   fast.duration_s = 1.0;  // rotors horizontal before the wing can lift: the allocator saturates
   fast.saturation_criterion = SaturationCriterion::limit;  // a diagnostic by default (issue 16)
-  const TransitionResult r = simulate_transition(transition_aircraft(), fast);
+  const TransitionResult r = simulate_transition(seed_transition_aircraft(), fast);
   EXPECT_FALSE(r.success());
   EXPECT_TRUE(r.failures & kTransitionSaturation);
   EXPECT_GT(r.saturation_time_s, fast.max_saturation_time_s);
@@ -124,15 +108,15 @@ TEST(Transition, TooFastATiltOrTooHeavyAnAircraftFailsAndSaysSo) {
   // (thrust_capacity.hpp): the allocator saturates for seconds, yet the flight's consequences
   // stay within the limits, so it succeeds under the default (consequence) criteria and fails
   // only when the saturation is made a limit (issue 16).
-  const TransitionResult heavy = simulate_transition(transition_aircraft(14.0), tp);
+  const TransitionResult heavy = simulate_transition(seed_transition_aircraft(14.0), tp);
   EXPECT_TRUE(heavy.success()) << transition_status_name(heavy.status);
   EXPECT_GT(heavy.saturation_time_s, tp.max_saturation_time_s);
   TransitionParams limit = tp;
   limit.saturation_criterion = SaturationCriterion::limit;
-  const TransitionResult heavy_limit = simulate_transition(transition_aircraft(14.0), limit);
+  const TransitionResult heavy_limit = simulate_transition(seed_transition_aircraft(14.0), limit);
   EXPECT_EQ(heavy_limit.failures, std::uint32_t{kTransitionSaturation});
   // 17.5 kg: 172 N of weight, far above the 144 N: it cannot hold its height while balanced.
-  const TransitionResult heavier = simulate_transition(transition_aircraft(17.5), tp);
+  const TransitionResult heavier = simulate_transition(seed_transition_aircraft(17.5), tp);
   EXPECT_FALSE(heavier.success());
   EXPECT_TRUE(heavier.failures & kTransitionAltitude) << transition_status_name(heavier.status);
 }
@@ -140,23 +124,23 @@ TEST(Transition, TooFastATiltOrTooHeavyAnAircraftFailsAndSaysSo) {
 TEST(Transition, GustsAndWindActOnTheAircraft) {
   TransitionParams calm;
   calm.step_s = 5e-3;
-  const TransitionResult c = simulate_transition(transition_aircraft(), calm);
+  const TransitionResult c = simulate_transition(seed_transition_aircraft(), calm);
   // A 3 m/s downdraft at t = 4 s pushes the aircraft down: more altitude lost than in calm air.
   TransitionParams down = calm;
   down.gust.amplitude_m_s = -3.0;
   down.gust.start_s = 4.0;
-  const TransitionResult d = simulate_transition(transition_aircraft(), down);
+  const TransitionResult d = simulate_transition(seed_transition_aircraft(), down);
   EXPECT_GT(d.altitude_loss_m, c.altitude_loss_m + 0.05);
   // An updraft carries part of the weight while it lasts (the altitude hold throttles back):
   // less energy than in calm air, and more in the downdraft.
   TransitionParams up = down;
   up.gust.amplitude_m_s = 3.0;
-  EXPECT_LT(simulate_transition(transition_aircraft(), up).energy_J, c.energy_J);
+  EXPECT_LT(simulate_transition(seed_transition_aircraft(), up).energy_J, c.energy_J);
   EXPECT_GT(d.energy_J, c.energy_J);
   // A 5 m/s headwind gives airspeed before ground speed: cruise airspeed is reached sooner.
   TransitionParams head = calm;
   head.wind = steady_wind_from(5.0, 0.0);  // heading north, wind from the north
-  EXPECT_LT(simulate_transition(transition_aircraft(), head).time_to_cruise_s, c.time_to_cruise_s);
+  EXPECT_LT(simulate_transition(seed_transition_aircraft(), head).time_to_cruise_s, c.time_to_cruise_s);
 }
 
 TEST(Transition, TurbulenceIsSeededAndChangesTheFlight) {
@@ -165,12 +149,12 @@ TEST(Transition, TurbulenceIsSeededAndChangesTheFlight) {
   tp.turbulence = true;
   tp.dryden = dryden_low_altitude(30.0, 7.7);
   tp.turbulence_seed = 7;
-  const TransitionResult a = simulate_transition(transition_aircraft(), tp);
-  const TransitionResult b = simulate_transition(transition_aircraft(), tp);
+  const TransitionResult a = simulate_transition(seed_transition_aircraft(), tp);
+  const TransitionResult b = simulate_transition(seed_transition_aircraft(), tp);
   EXPECT_EQ(a.energy_J, b.energy_J);  // bit for bit
   EXPECT_EQ(a.altitude_gain_m, b.altitude_gain_m);
   tp.turbulence_seed = 8;
-  const TransitionResult c = simulate_transition(transition_aircraft(), tp);
+  const TransitionResult c = simulate_transition(seed_transition_aircraft(), tp);
   EXPECT_NE(a.energy_J, c.energy_J);
 }
 
@@ -178,14 +162,14 @@ TEST(Transition, BadParametersNameTheField) {
   TransitionParams tp;
   tp.duration_s = 0.0;
   try {
-    simulate_transition(transition_aircraft(), tp);
+    simulate_transition(seed_transition_aircraft(), tp);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("transition.duration_s"), std::string::npos) << e.what();
   }
   TransitionParams slow;
   slow.gains.control_rate_Hz = 2000.0;  // faster than the 1 ms step
-  EXPECT_THROW(simulate_transition(transition_aircraft(), slow), InputError);
+  EXPECT_THROW(simulate_transition(seed_transition_aircraft(), slow), InputError);
 }
 
 }  // namespace
@@ -200,7 +184,7 @@ TEST(Transition, AnAircraftThatCannotHoldItsHeightStopsAtTheGround) {
   TransitionParams tp;
   tp.step_s = 5e-3;
   tp.altitude_m = 10.0;
-  const TransitionResult r = simulate_transition(transition_aircraft(21.0), tp);
+  const TransitionResult r = simulate_transition(seed_transition_aircraft(21.0), tp);
   EXPECT_TRUE(r.hit_ground) << transition_status_name(r.status);
   EXPECT_TRUE(r.failures & kTransitionAltitude);
   EXPECT_EQ(r.status, TransitionStatus::altitude_loss_exceeded);
