@@ -26,6 +26,7 @@ add_library(h2vtol_models
   src/back_transition.cpp
   src/transition_criteria.cpp
   src/motor_failure.cpp
+  src/failure_flight.cpp
   src/thrust_capacity.cpp
   src/wind.cpp
 )

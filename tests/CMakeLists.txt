@@ -256,9 +256,17 @@ add_test(NAME motor_failure_run
 add_test(NAME motor_out_table_readme
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/motor_out_table.py $<TARGET_FILE:h2vtol>
           ${PROJECT_SOURCE_DIR}/studies/motor_failure.toml --check ${PROJECT_SOURCE_DIR}/README.md)
+# ... and the back flight's (each motor in the back cruise hold, the back-transition, the landing).
+add_test(NAME motor_out_back_table_readme
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/motor_out_table.py $<TARGET_FILE:h2vtol>
+          ${PROJECT_SOURCE_DIR}/studies/motor_failure.toml --back --check ${PROJECT_SOURCE_DIR}/README.md)
 
 # Issue 16 item 3: the back-transition and landing through the CLI (transition.phase, simulate,
 # run's landing outputs).
 add_test(NAME cli_back_transition
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/back_transition.py $<TARGET_FILE:h2vtol>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_back_transition_scratch)
+# Issue 16 item 4: simulate --fail-rotor (the emergency landing, the outcome, the history, bad flags).
+add_test(NAME cli_simulate_failure
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_failure.py $<TARGET_FILE:h2vtol>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_simulate_failure_scratch)

@@ -30,6 +30,7 @@
 #include "h2vtol/engine/report/analysis_report.hpp"
 #include "h2vtol/engine/report/audit_report.hpp"
 #include "h2vtol/engine/report/flight_report.hpp"
+#include "h2vtol/engine/report/format.hpp"
 #include "h2vtol/engine/report/landing_report.hpp"
 #include "h2vtol/engine/report/run_report.hpp"
 #include "h2vtol/engine/report/sensitivity_report.hpp"
@@ -417,12 +418,66 @@ int run_stability(const std::string& path, const std::vector<std::string>& sets,
   return 0;
 }
 
+// simulate --fail-rotor: one motor failure in the flight (issue 16 item 4).
+struct SimulateFailure {
+  int rotor = 0;  // 0: none
+  double time_s = 0.0;
+  std::string from = "start";  // start | cruise | back
+  double detection_delay_s = 0.0;
+};
+
+// The failure of `f` in the flight `t` flies, or InputError naming the flag and what it needs.
+h2vtol::MotorFailure simulate_failure(const SimulateFailure& f, const h2vtol::TransitionParams& t) {
+  using h2vtol::FailureReference;
+  using h2vtol::TransitionPhase;
+  h2vtol::MotorFailure m;
+  m.rotor = f.rotor;
+  m.time_s = f.time_s;
+  m.detection_delay_s = f.detection_delay_s;
+  if (f.from == "cruise") {
+    if (t.phase == TransitionPhase::back) {
+      throw h2vtol::InputError("simulate --fail-from cruise: the flight has no forward transition "
+                               "(transition.phase = \"back\"); use start (the back flight's start)");
+    }
+    m.reference = FailureReference::cruise_reached;
+  } else if (f.from == "back") {
+    if (t.phase == TransitionPhase::forward) {
+      throw h2vtol::InputError("simulate --fail-from back: the flight has no back-transition "
+                               "(transition.phase = \"forward\"; set it to \"back\" or \"both\")");
+    }
+    m.reference = FailureReference::back_start;
+  }
+  // The ranges of motor_failure.hpp's MotorFailure, named by their flags.
+  auto check = [](const char* flag, double v, const h2vtol::FieldRange& r) {
+    if (!h2vtol::contains(r, v)) {
+      throw h2vtol::InputError(std::string("simulate ") + flag + " " + h2vtol::format_printf("%g", v) +
+                               ": allowed " + (r.min_open ? "(" : "[") + h2vtol::format_printf("%g", r.min) +
+                               ", " + h2vtol::format_printf("%g", r.max) + (r.max_open ? ")" : "]") + " s");
+    }
+  };
+  check("--fail-time", m.time_s, h2vtol::kFailureTimeRange_s);
+  check("--detection-delay", m.detection_delay_s, h2vtol::kFailureDetectionDelayRange_s);
+  return m;
+}
+
 int run_simulate(const std::string& path, const std::vector<std::string>& sets, bool json,
-                 const std::string& out, bool force, int record_every) {
+                 const std::string& out, bool force, int record_every, const SimulateFailure& failure) {
   const h2vtol::Study study = h2vtol::load_study(path, overrides_of(sets));
   if (!out.empty()) h2vtol::check_output_path(out, force);
-  const h2vtol::FlightDesign d = h2vtol::size_for_flight(study);
+  h2vtol::FlightDesign d = h2vtol::size_for_flight(study);
   h2vtol::TransitionHistory history;
+  if (failure.rotor != 0) {  // the flight with the failure, its emergency landing and outcome
+    d.transition.failure = simulate_failure(failure, d.transition);
+    const h2vtol::FailureStudyParams& fp = study.flight.failure;
+    const h2vtol::FailureFlight ff = h2vtol::simulate_failure_flight(
+        d.model, d.transition,
+        {fp.recovery_bank_deg * h2vtol::kDegToRad, fp.recovery_pitch_deg * h2vtol::kDegToRad},
+        out.empty() ? nullptr : &history, std::max(1, record_every));
+    if (!out.empty()) h2vtol::write_transition_history(out, d, ff.flight.forward, history, &ff.flight, &ff);
+    std::cout << h2vtol::failure_report(d, ff, json);
+    if (!out.empty() && !json) std::cout << "wrote " << out << "\n";
+    return ff.outcome == h2vtol::FailureOutcome::lost ? kExitCheckFailed : 0;
+  }
   if (d.transition.phase != h2vtol::TransitionPhase::forward) {  // issue 16 item 3
     const h2vtol::TransitionFlight f = h2vtol::simulate_transition_flight(
         d.model, d.transition, out.empty() ? nullptr : &history, std::max(1, record_every));
@@ -650,6 +705,18 @@ int main(int argc, char** argv) {
   simulate->add_option("--every", sim_every, "record every N-th step (default 10)")->check(CLI::Range(1, 1000000));
   simulate->add_option("--set", sets, "override a field: --set path=value (repeatable)");
   simulate->add_flag("--json", json, "print one JSON object");
+  SimulateFailure sim_failure;
+  simulate->add_option("--fail-rotor", sim_failure.rotor,
+                       "fail this motor (1-5) in the flight; prints the outcome (continued, landed, "
+                       "lost: exit 4) and flies the emergency landing where one is needed")
+      ->check(CLI::Range(1, 5));
+  simulate->add_option("--fail-time", sim_failure.time_s, "s after --fail-from (default 0; 0 to 600)");
+  simulate->add_option("--fail-from", sim_failure.from,
+                       "start (the flight's; default), cruise (cruise reached) or back (the back "
+                       "flight's start: phase back or both)")
+      ->check(CLI::IsMember({"start", "cruise", "back"}));
+  simulate->add_option("--detection-delay", sim_failure.detection_delay_s,
+                       "s before the controller knows of the failure (default 0; 0 to 10)");
 
   std::string fields_filter;
   CLI::App* fields = app.add_subcommand(
@@ -714,7 +781,7 @@ int main(int argc, char** argv) {
     if (*optimize.app) return h2vtol::cli::run_optimize_command(optimize);
     if (*trim) return run_trim(study_path, sets, json);
     if (*stability) return run_stability(study_path, sets, json);
-    if (*simulate) return run_simulate(study_path, sets, json, sim_out, sim_force, sim_every);
+    if (*simulate) return run_simulate(study_path, sets, json, sim_out, sim_force, sim_every, sim_failure);
     if (*fields) return run_fields(json, fields_filter);
     if (*audit) return run_audit(json);
   } catch (const h2vtol::DesignNotSized& e) {

@@ -25,6 +25,8 @@ void validate(const LandingParams& p) {
                 kMaxTouchdownGroundSpeedRange_m_s);
   require_range("transition.max_time_to_hover_s", p.max_time_to_hover_s, kMaxTimeToHoverRange_s);
   require_range("transition.landing_max_time_s", p.landing_max_time_s, kLandingMaxTimeRange_s);
+  require_range("transition.motor_out_final_descent_rate_m_s", p.motor_out_final_descent_rate_m_s,
+                kMotorOutFinalDescentRateRange_m_s);
 }
 
 State12 cruise_trim_state(const AircraftDynamicsParams& p, const TransitionParams& tp) {
@@ -40,10 +42,74 @@ State12 cruise_trim_state(const AircraftDynamicsParams& p, const TransitionParam
   return x;
 }
 
+namespace {
+
+double back_duration(const TransitionParams& tp) {
+  return tp.landing.back_duration_s > 0.0 ? tp.landing.back_duration_s : tp.duration_s;
+}
+
+// The time s in [0, t_b] of the forward schedule at which phi_max - phi_39(s) = tilt: where the
+// reversed schedule is entered (0 at full tilt, t_b at 0; bisection on the monotone schedule).
+double schedule_entry_s(const TransitionParams& tp, double t_b, double tilt) {
+  if (tilt >= tp.max_tilt_rad) return 0.0;
+  if (tilt <= 0.0) return t_b;
+  const double target = tp.max_tilt_rad - tilt;
+  double lo = 0.0, hi = t_b;
+  for (int i = 0; i < 80; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, t_b, mid) < target ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+}  // namespace
+
+BackFlightStart back_flight_from_cruise(const AircraftDynamicsParams& p, const TransitionParams& tp) {
+  BackFlightStart s;
+  s.state = cruise_trim_state(p, tp);
+  s.tilt_rad = tp.max_tilt_rad;
+  s.cruise_hold_s = tp.landing.cruise_hold_s;
+  s.failed_rotor = tp.failure.rotor;
+  s.failure_s = tp.failure.time_s;
+  s.known_s = tp.failure.time_s + tp.failure.detection_delay_s;
+  return s;
+}
+
+BackFlightStart back_flight_after(const TransitionParams& tp, const TransitionResult& forward) {
+  BackFlightStart s;
+  s.state = forward.final_state;
+  s.t0_s = forward.simulated_s;
+  s.tilt_rad = forward.final_tilt_rad;
+  s.tilt_thrust_N = forward.final_tilt_thrust_N;
+  s.cruise_hold_s = forward.reached_cruise ? tp.landing.cruise_hold_s : 0.0;
+  if (forward.failed_rotor != 0) {  // failed in the forward flight: out from the start
+    s.failed_rotor = forward.failed_rotor;
+    s.failure_s = -INFINITY;
+    s.known_s = forward.failure_time_s + tp.failure.detection_delay_s - s.t0_s;
+  } else if (tp.failure.reference == FailureReference::back_start) {
+    s.failed_rotor = tp.failure.rotor;
+    s.failure_s = tp.failure.time_s;
+    s.known_s = tp.failure.time_s + tp.failure.detection_delay_s;
+  }
+  return s;
+}
+
 BackTransitionResult simulate_back_transition(const AircraftDynamicsParams& p,
                                               const TransitionParams& tp, const State12& x0,
                                               double t0, TransitionObserver* observer,
                                               int record_every) {
+  BackFlightStart start;
+  start.state = x0;
+  start.t0_s = t0;
+  start.tilt_rad = tp.max_tilt_rad;
+  start.cruise_hold_s = tp.landing.cruise_hold_s;
+  return simulate_back_transition(p, tp, start, observer, record_every);
+}
+
+BackTransitionResult simulate_back_transition(const AircraftDynamicsParams& p,
+                                              const TransitionParams& tp,
+                                              const BackFlightStart& start,
+                                              TransitionObserver* observer, int record_every) {
   validate(tp);
   const LandingParams& lp = tp.landing;
   validate(lp);
@@ -51,8 +117,14 @@ BackTransitionResult simulate_back_transition(const AircraftDynamicsParams& p,
   const double m = p.body.mass_kg;
   const double dt = tp.step_s;
   const double h0 = tp.altitude_m;
-  const double t_c = lp.cruise_hold_s;
-  const double t_b = lp.back_duration_s > 0.0 ? lp.back_duration_s : tp.duration_s;
+  const double t0 = start.t0_s;
+  const double t_c = start.cruise_hold_s;
+  const double t_b = back_duration(tp);
+  // The reversed schedule entered at s_0 (0 from full tilt): the tilt is back at t_c + t_b - s_0.
+  const double s_0 = schedule_entry_s(tp, t_b, start.tilt_rad);
+  const double t_back = t_c + t_b - s_0;
+  // The failure (motor_failure.hpp): rotor index (-1: none).
+  const int failed = start.failed_rotor - 1;
   const double theta_cruise = trim_transition(p, tp.target_airspeed_m_s, tp.max_tilt_rad).angle_of_attack_rad;
 
   const bool gust = tp.gust.amplitude_m_s != 0.0;
@@ -66,16 +138,17 @@ BackTransitionResult simulate_back_transition(const AircraftDynamicsParams& p,
       std::clamp(std::round(1.0 / (tp.gains.control_rate_Hz * dt)), 1.0, 1e9));
   const long max_steps = static_cast<long>(std::ceil(lp.landing_max_time_s / dt - 1e-9));
 
-  State12 x = x0;
+  State12 x = start.state;
   detail::Allocated a{};
   const TransitionTrim trim = trim_transition(p, tp.target_airspeed_m_s, tp.max_tilt_rad);
-  double tilt_thrust_N = std::min(trim.thrust_N[1], trim.thrust_N[2]);
+  double tilt_thrust_N =
+      start.tilt_thrust_N >= 0.0 ? start.tilt_thrust_N : std::min(trim.thrust_N[1], trim.thrust_N[2]);
   // The metrics of transition_criteria.hpp, fed the altitude relative to the commanded profile
   // (h - h_ref + h_0), so that their altitude loss is max(h_ref - h).
   TransitionMetrics metrics(h0);
   double h_ref = h0, climb_ref = 0.0;
   double hover_start = -1.0, energy = 0.0;
-  bool descending = false, diverged = false;
+  bool descending = false, diverged = false, known_failure = false;
   long k = 0;
   double tau = 0.0;
   for (; k <= max_steps; ++k) {
@@ -86,14 +159,28 @@ BackTransitionResult simulate_back_transition(const AircraftDynamicsParams& p,
     const Eigen::Matrix3d R = rotation_ned_from_body(x[state::phi], x[state::theta], x[state::psi]);
     const Eigen::Vector3d wind_B = R.transpose() * wind_E + turb_B;
     // The reversed schedule of eq. (39) after the cruise hold.
-    const double tilt = tp.max_tilt_rad - scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, t_b, tau - t_c);
+    const double tilt = tp.max_tilt_rad - scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, t_b, tau - t_c + s_0);
     const bool cruise_hold = tau < t_c;
+    const bool failed_now = failed >= 0 && tau >= start.failure_s;
+    known_failure = failed_now && tau >= start.known_s;
     if (k % control_every == 0) {
       const detail::ControlReference ref{tilt, tilt / tp.max_tilt_rad, h_ref, climb_ref,
                                          cruise_hold ? tp.target_airspeed_m_s : 0.0, !cruise_hold,
                                          !cruise_hold};
-      a = detail::control(p, tp, theta_cruise, ref, x, wind_E, wind_B, R, tilt_thrust_N);
+      a = detail::control(p, tp, theta_cruise, ref, x, wind_E, wind_B, R, tilt_thrust_N,
+                          known_failure ? failed : -1);
       tilt_thrust_N = a.tilt_thrust_N;
+    }
+    if (failed_now) {  // the failed rotor gives nothing, whatever was asked of it
+      if (res.failed_rotor == 0 && start.failure_s >= 0.0) {
+        res.failed_rotor = failed + 1;
+        res.failure_time_s = t0 + tau;
+        res.failure_phase = cruise_hold ? FailurePhase::cruise
+                            : tau < t_back ? FailurePhase::back_transition
+                                           : FailurePhase::landing;
+      }
+      a.commands.thrust_N[static_cast<size_t>(failed)] = 0.0;
+      a.thrust_N[static_cast<size_t>(failed)] = 0.0;
     }
     for (size_t i = 0; i < 3; ++i) a.commands.tilt_rad[i] = tilt + a.tilt_delta_rad[i];
     const double power = aircraft_power_W(p, a.commands);
@@ -128,7 +215,7 @@ BackTransitionResult simulate_back_transition(const AircraftDynamicsParams& p,
     // Hover: the tilt back and the horizontal ground speed within the tolerance, held for hold_s
     // (over the ground, as the controller stops: transition_control.hpp).
     if (!descending) {
-      const bool hovering = tau >= t_c + t_b && std::hypot(v_E.x(), v_E.y()) <=
+      const bool hovering = tau >= t_back && std::hypot(v_E.x(), v_E.y()) <=
                                                     tp.speed_tolerance * tp.target_airspeed_m_s;
       if (hovering && hover_start < 0.0) {
         hover_start = tau;
@@ -150,8 +237,11 @@ BackTransitionResult simulate_back_transition(const AircraftDynamicsParams& p,
       turbulence.set_airspeed(airspeed);
       turbulence.step();
     }
-    if (descending) {  // the commanded descent, on below the ground
-      climb_ref = -(h_ref > lp.final_altitude_m ? lp.descent_rate_m_s : lp.final_descent_rate_m_s);
+    if (descending) {  // the commanded descent, on below the ground (landing.hpp)
+      const double final_rate = !known_failure ? lp.final_descent_rate_m_s
+                                : lp.motor_out_final_descent_rate_m_s > 0.0 ? lp.motor_out_final_descent_rate_m_s
+                                                                             : lp.descent_rate_m_s;
+      climb_ref = -(h_ref > lp.final_altitude_m ? lp.descent_rate_m_s : final_rate);
       h_ref += climb_ref * dt;
     }
   }
@@ -198,7 +288,7 @@ TransitionFlight simulate_transition_flight(const AircraftDynamicsParams& p, con
     out.failures |= out.forward.failures;
   }
   if (tp.phase == TransitionPhase::back) {
-    out.back = simulate_back_transition(p, tp, cruise_trim_state(p, tp), 0.0, observer, record_every);
+    out.back = simulate_back_transition(p, tp, back_flight_from_cruise(p, tp), observer, record_every);
     out.failures |= out.back.failures;
   } else if (tp.phase == TransitionPhase::both) {
     // On from the forward flight's last state (cruise reached and held for hold_s, or where it
@@ -208,8 +298,8 @@ TransitionFlight simulate_transition_flight(const AircraftDynamicsParams& p, con
       out.back.touchdown_time_s = tp.landing.landing_max_time_s;
       return out;
     }
-    out.back = simulate_back_transition(p, tp, out.forward.final_state, out.forward.simulated_s,
-                                        observer, record_every);
+    out.back = simulate_back_transition(p, tp, back_flight_after(tp, out.forward), observer,
+                                        record_every);
     out.failures |= out.back.failures;
   }
   return out;

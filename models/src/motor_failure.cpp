@@ -24,6 +24,8 @@ const char* failure_phase_name(FailurePhase phase) {
     case FailurePhase::hover: return "hover";
     case FailurePhase::transition: return "transition";
     case FailurePhase::cruise: return "cruise";
+    case FailurePhase::back_transition: return "back_transition";
+    case FailurePhase::landing: return "landing";
   }
   return "unknown";
 }
@@ -45,12 +47,9 @@ bool hover_trim_with_rotor_out(const AircraftDynamicsParams& p, double mass_kg, 
          TrimStatus::trimmed;
 }
 
-FailureOutcome failure_outcome(const TransitionResult& r, bool hover_trim_exists,
-                               const RecoveryEnvelope& env) {
-  if (r.success()) return FailureOutcome::continued;
-  const bool controllable = r.status != TransitionStatus::diverged && !r.hit_ground &&
-                            r.max_bank_rad <= env.max_bank_rad && r.max_pitch_rad <= env.max_pitch_rad;
-  return controllable && hover_trim_exists ? FailureOutcome::landed : FailureOutcome::lost;
+bool controllable(const TransitionResult& r, const RecoveryEnvelope& env) {
+  return r.status != TransitionStatus::diverged && !r.hit_ground && r.max_bank_rad <= env.max_bank_rad &&
+         r.max_pitch_rad <= env.max_pitch_rad;
 }
 
 namespace {
@@ -59,21 +58,29 @@ double phase_time(const FlightPhases& ph, FailurePhaseChoice c) {
   switch (c) {
     case FailurePhaseChoice::hover: return ph.hover_s;
     case FailurePhaseChoice::transition: return ph.transition_s;
-    case FailurePhaseChoice::cruise: return ph.cruise_s;
+    case FailurePhaseChoice::cruise: return ph.cruise_s + ph.back_cruise_s;
+    case FailurePhaseChoice::back_transition: return ph.back_transition_s;
+    case FailurePhaseChoice::landing: return ph.landing_s;
     case FailurePhaseChoice::any: break;
   }
-  return ph.hover_s + ph.transition_s + ph.cruise_s;
+  return ph.hover_s + ph.transition_s + ph.cruise_s + ph.back_cruise_s + ph.back_transition_s +
+         ph.landing_s;
 }
 
-// The failure at time tau of the exposed time (hover, transition, then cruise after cruise is
-// reached).
+// The failure at time tau of the exposed time (the phases in the order flown): in the hover
+// hold or the tilt from the flight's start, in the forward cruise hold from cruise reached,
+// after it from the back flight's start.
 MotorFailure at_exposed_time(const FlightPhases& ph, double tau) {
   MotorFailure f;
-  if (tau < ph.hover_s + ph.transition_s) {
+  const double forward_tilt = ph.hover_s + ph.transition_s;
+  if (tau < forward_tilt) {
     f.time_s = tau;
-  } else {
+  } else if (tau < forward_tilt + ph.cruise_s) {
     f.reference = FailureReference::cruise_reached;
-    f.time_s = tau - ph.hover_s - ph.transition_s;
+    f.time_s = tau - forward_tilt;
+  } else {
+    f.reference = FailureReference::back_start;
+    f.time_s = tau - forward_tilt - ph.cruise_s;
   }
   return f;
 }
@@ -91,12 +98,18 @@ void validate(const FailureStudyParams& p, const FlightPhases& ph) {
   if (p.model != FailureModel::probability) return;
   const double span = phase_time(ph, p.phase);
   if (!(span > 0.0)) {
-    throw InputError("failure.phase",
-                     std::string("failure.phase = \"") +
-                         (p.phase == FailurePhaseChoice::hover ? "hover\" needs transition.hover_hold_s > 0"
-                          : p.phase == FailurePhaseChoice::cruise
-                              ? "cruise\" needs transition.cruise_hold_s > 0"
-                              : "...\" needs a phase with time"));
+    const char* need = "...\" needs a phase with time";
+    switch (p.phase) {
+      case FailurePhaseChoice::hover: need = "hover\" needs transition.hover_hold_s > 0 and phase forward or both"; break;
+      case FailurePhaseChoice::transition: need = "transition\" needs transition.phase forward or both"; break;
+      case FailurePhaseChoice::cruise:
+        need = "cruise\" needs a cruise hold: transition.cruise_hold_s > 0 (forward, both) or transition.back_cruise_hold_s > 0 (back, both)";
+        break;
+      case FailurePhaseChoice::back_transition: need = "back_transition\" needs transition.phase back or both"; break;
+      case FailurePhaseChoice::landing: need = "landing\" needs transition.phase back or both"; break;
+      case FailurePhaseChoice::any: break;
+    }
+    throw InputError("failure.phase", std::string("failure.phase = \"") + need);
   }
   if (p.timing == FailureTiming::fixed) {
     require_range("failure.fixed_time_s", p.fixed_time_s, 0.0, false, span, true);
@@ -128,9 +141,17 @@ MotorFailure draw_motor_failure(const FailureStudyParams& p, const FlightPhases&
       switch (p.phase) {
         case FailurePhaseChoice::hover: f.time_s = tau; break;
         case FailurePhaseChoice::transition: f.time_s = ph.hover_s + tau; break;
-        case FailurePhaseChoice::cruise:
-          f.reference = FailureReference::cruise_reached;
-          f.time_s = tau;
+        case FailurePhaseChoice::cruise:  // the forward hold, then the back flight's
+          f.reference = tau < ph.cruise_s ? FailureReference::cruise_reached : FailureReference::back_start;
+          f.time_s = tau < ph.cruise_s ? tau : tau - ph.cruise_s;
+          break;
+        case FailurePhaseChoice::back_transition:
+          f.reference = FailureReference::back_start;
+          f.time_s = ph.back_cruise_s + tau;
+          break;
+        case FailurePhaseChoice::landing:
+          f.reference = FailureReference::back_start;
+          f.time_s = ph.back_cruise_s + ph.back_transition_s + tau;
           break;
         case FailurePhaseChoice::any: f = at_exposed_time(ph, tau); break;
       }

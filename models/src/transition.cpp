@@ -308,6 +308,7 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
       a.thrust_N[static_cast<size_t>(failed)] = 0.0;
     }
     const double tilt_now = scheduled_tilt_rad(tp.schedule, tp.max_tilt_rad, tp.duration_s, t_tilt);
+    res.final_tilt_rad = tilt_now;
     for (size_t i = 0; i < 3; ++i) a.commands.tilt_rad[i] = tilt_now + a.tilt_delta_rad[i];
     const double power = aircraft_power_W(p, a.commands);
     const double airspeed = (x.segment<3>(state::u) - wind_B).norm();
@@ -369,6 +370,8 @@ TransitionResult simulate_transition(const AircraftDynamicsParams& p, const Tran
     const Eigen::Vector3d v = x.segment<3>(state::u) - R.transpose() * wind_ned(t);
     res.final_airspeed_m_s = v.allFinite() ? v.norm() : 0.0;
   }
+  res.reached_cruise = reached;
+  res.final_tilt_thrust_N = tilt_thrust_N;
   res.time_to_cruise_s = reached ? hold_start - tp.hover_hold_s : tp.max_time_s;
   res.energy_J = reached ? energy_at_hold : energy;
   res.altitude_loss_m = metrics.altitude_loss_m;

@@ -59,11 +59,11 @@ with h5py.File(a_path) as a, h5py.File(b_path) as b, h5py.File(c_path) as c:
     assert np.array_equal(cols["failure_outcome"][flown] == 0, status[flown] == 0)
     g = a["summary"]["motor_failure"]
     counts = g["cell_counts"][...]
-    assert counts.shape == (6 * 4 * 3,)
-    expect = np.zeros(6 * 4 * 3, dtype=np.uint64)
+    assert counts.shape == (6 * 6 * 3,)
+    expect = np.zeros(6 * 6 * 3, dtype=np.uint64)
     for r, ph, o in zip(cols["failed_rotor"][flown], cols["failure_phase"][flown],
                         cols["failure_outcome"][flown]):
-        expect[(int(r) * 4 + int(ph)) * 3 + int(o)] += 1
+        expect[(int(r) * 6 + int(ph)) * 3 + int(o)] += 1
     assert np.array_equal(counts, expect), (counts, expect)
     assert counts.sum() == flown.sum()
     assert np.array_equal(counts, b["summary"]["motor_failure"]["cell_counts"][...])

@@ -251,7 +251,7 @@ std::function<void(const ModelParams&)> model_check(std::string_view path) {
   if (path.starts_with("failure.")) {  // [failure] (models/motor_failure.hpp)
     return [](const ModelParams& p) {
       const FlightStudyParams& f = p.flight;
-      validate(f.failure, FlightPhases{f.hover_hold_s, f.duration_s, f.cruise_hold_s});
+      validate(f.failure, failure_phases(f));
     };
   }
   if (in(kDynamics)) {

@@ -6,11 +6,15 @@ study's nominal values: every distribution replaced by its nominal, one sample) 
 --turbulence W20, under Dryden turbulence of that W20 (the other values nominal, --samples
 flights with their own turbulence seeds). Prints a Markdown table: the outcome (continued /
 landed / lost counts), the failure modes, the largest bank, pitch and altitude loss.
+--back: the back flight instead (transition.phase = "back": cruise, back-transition, landing),
+each motor failing 1 s into the 2 s cruise hold, 4 s into the back-transition or 5 s into the
+landing (the hover after the tilt is back, then the descent); the largest bank, pitch and
+altitude loss are the landing's.
 
-  motor_out_table.py H2VTOL STUDY.toml [--turbulence W20 --samples N] [--check README.md]
+  motor_out_table.py H2VTOL STUDY.toml [--back] [--turbulence W20 --samples N] [--check README.md]
 
---check: exit 1 unless README.md holds the calm-air table's rows as printed (the test
-motor_out_table_readme runs that).
+--check: exit 1 unless README.md holds the table's rows as printed (the test
+motor_out_table_readme runs that for the calm-air tables).
 """
 import json
 import os
@@ -20,6 +24,7 @@ import sys
 import tempfile
 
 TIMES = {"hover": 2.5, "transition": 4.0, "cruise": 5.0}  # s after the phase's start
+BACK_TIMES = {"cruise": 1.0, "back_transition": 4.0, "landing": 5.0}
 
 
 def nominal_study(text):
@@ -35,6 +40,7 @@ def main(argv):
     w20 = None
     samples = 1
     check = None
+    back = False
     i = 3
     while i < len(argv):
         if argv[i] == "--turbulence":
@@ -43,6 +49,8 @@ def main(argv):
             samples = int(argv[i + 1]); i += 2
         elif argv[i] == "--check":
             check = argv[i + 1]; i += 2
+        elif argv[i] == "--back":
+            back = True; i += 1
         else:
             sys.exit(f"unknown argument {argv[i]}")
     text = nominal_study(open(study).read())
@@ -55,9 +63,11 @@ def main(argv):
     rows.append(head)
     rows.append("|---|---|---|---|---|---|---|")
     for rotor in range(1, 6):
-        for phase, t in TIMES.items():
+        for phase, t in (BACK_TIMES if back else TIMES).items():
             sets = [f"failure.rotor=\"{rotor}\"", f"failure.phase=\"{phase}\"",
                     "failure.timing=\"fixed\"", f"failure.fixed_time_s={t}"]
+            if back:
+                sets.append("transition.phase=\"back\"")
             if w20 is not None:
                 sets.append(f"transition.turbulence_wind_at_20ft_m_s={w20}")
             args = [exe, "run", path, "--samples", str(samples), "--no-write", "--json"]
@@ -72,7 +82,7 @@ def main(argv):
                               for m in j["failure_modes"]) or "none"
             out = {o["name"]: o for o in j["outputs"]}
             def stat(name):
-                o = out[name]
+                o = out["landing_" + name if back else name]
                 return f"{o['mean']:.1f}" if samples == 1 else f"{o['mean']:.1f} (max {o['max']:.1f})"
             rows.append(f"| {rotor} | {phase} ({t:g} s) | {case['continued']} / {case['landed']} / "
                         f"{case['lost']} | {modes} | {stat('max_bank_deg')} | {stat('max_pitch_deg')} | "

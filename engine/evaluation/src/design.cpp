@@ -164,15 +164,7 @@ TransitionParams transition_params(const ModelParams& p, uint64_t turbulence_see
   t.hover_hold_s = f.hover_hold_s;
   t.cruise_hold_s = f.cruise_hold_s;
   t.phase = f.phase;
-  t.landing.back_duration_s = f.back_duration_s;
-  t.landing.cruise_hold_s = f.back_cruise_hold_s;
-  t.landing.descent_rate_m_s = f.descent_rate_m_s;
-  t.landing.final_descent_rate_m_s = f.final_descent_rate_m_s;
-  t.landing.final_altitude_m = f.final_altitude_m;
-  t.landing.max_touchdown_sink_rate_m_s = f.max_touchdown_sink_rate_m_s;
-  t.landing.max_touchdown_ground_speed_m_s = f.max_touchdown_ground_speed_m_s;
-  t.landing.max_time_to_hover_s = f.max_time_to_hover_s;
-  t.landing.landing_max_time_s = f.landing_max_time_s;
+  t.landing = f.landing;
   validate(t);
   validate(t.landing);
   return t;

@@ -10,6 +10,7 @@
 #include "h2vtol/models/back_transition.hpp"
 #include "h2vtol/models/constants.hpp"
 #include "h2vtol/models/error.hpp"
+#include "h2vtol/models/failure_flight.hpp"
 #include "h2vtol/models/mission.hpp"
 #include "h2vtol/models/storage.hpp"
 #include "h2vtol/models/units.hpp"
@@ -156,23 +157,21 @@ SampleResult fly_transition(const ModelParams& p, const NominalDesign& design, u
     tp = transition_params(built, seed);
     const AircraftDynamicsParams model = flight_model(built, mass);
     if (failure) {
+      // The failure drawn over the flown phases, the flight with it and its outcome
+      // (models/failure_flight.hpp: landed needs a flown landing with the rotor out).
       const FailureStudyParams& fp = p.flight.failure;
-      const FlightPhases phases{tp.hover_hold_s, tp.duration_s, tp.cruise_hold_s};
+      const FlightPhases phases = flight_phases(tp);
       validate(fp, phases);
       tp.failure = draw_motor_failure(fp, phases, failure->uniforms);
-    }
-    flight = simulate_transition_flight(model, tp);
-    if (failure) {
-      // The outcome (motor_failure.hpp): landed needs a hover trim with the failed rotor out.
-      const TransitionResult& t = flight.forward;
-      const FailureStudyParams& fp = p.flight.failure;
-      const bool trim = hover_trim_with_rotor_out(model, mass, t.failed_rotor);
-      const FailureOutcome outcome = failure_outcome(
-          t, trim, {fp.recovery_bank_deg * kDegToRad, fp.recovery_pitch_deg * kDegToRad});
-      failure->outputs[0] = t.failed_rotor;
-      failure->outputs[1] = t.failure_time_s;
-      failure->outputs[2] = static_cast<double>(static_cast<int>(t.failure_phase));
-      failure->outputs[3] = static_cast<double>(static_cast<int>(outcome));
+      const FailureFlight ff = simulate_failure_flight(
+          model, tp, {fp.recovery_bank_deg * kDegToRad, fp.recovery_pitch_deg * kDegToRad});
+      flight = ff.flight;
+      failure->outputs[0] = ff.failed_rotor;
+      failure->outputs[1] = ff.failure_time_s;
+      failure->outputs[2] = static_cast<double>(static_cast<int>(ff.failure_phase));
+      failure->outputs[3] = static_cast<double>(static_cast<int>(ff.outcome));
+    } else {
+      flight = simulate_transition_flight(model, tp);
     }
   } catch (const InputError&) {
     // Sampled values each within their field's range can still break a relation between fields

@@ -20,7 +20,7 @@ void TransitionHistory::record(const TransitionSample& s) {
 
 void write_transition_history(const std::string& path, const FlightDesign& d,
                               const TransitionResult& r, const TransitionHistory& h,
-                              const TransitionFlight* flight) {
+                              const TransitionFlight* flight, const FailureFlight* failure) {
   H5FileWriter f(path);  // FILE.partial, renamed by commit(), removed on an error
   f.attr("/", "format", std::string(kTransitionHistoryFormat));
   f.attr("/", "format_version", std::string(kTransitionHistoryFormatVersion));
@@ -34,7 +34,24 @@ void write_transition_history(const std::string& path, const FlightDesign& d,
   f.attr("/", "max_pitch_rad", r.max_pitch_rad);
   f.attr("/", "saturation_time_s", r.saturation_time_s);
   f.attr("/", "success", r.success() ? 1.0 : 0.0);
-  if (flight != nullptr) {  // the back-transition and landing (results/README.md)
+  if (failure != nullptr) {  // simulate --fail-rotor (results/README.md)
+    f.attr("/", "failure_rotor", static_cast<double>(d.transition.failure.rotor));
+    f.attr("/", "failure_happened", failure->failed_rotor != 0 ? 1.0 : 0.0);
+    f.attr("/", "failure_time_s", failure->failure_time_s);
+    f.attr("/", "failure_phase", std::string(failure_phase_name(failure->failure_phase)));
+    f.attr("/", "failure_hover_trim", failure->hover_trim ? 1.0 : 0.0);
+    f.attr("/", "failure_outcome", std::string(failure_outcome_name(failure->outcome)));
+    f.attr("/", "emergency_landing", failure->emergency_flown ? 1.0 : 0.0);
+    if (failure->emergency_flown) {
+      const BackTransitionResult& e = failure->emergency;
+      f.attr("/", "emergency_start_s", flight->forward.simulated_s);
+      f.attr("/", "emergency_failures", static_cast<double>(e.failures));
+      f.attr("/", "emergency_touchdown_time_s", e.touchdown_time_s);
+      f.attr("/", "emergency_touchdown_sink_rate_m_s", e.touchdown_sink_rate_m_s);
+      f.attr("/", "emergency_touchdown_ground_speed_m_s", e.touchdown_ground_speed_m_s);
+    }
+  }
+  if (flight != nullptr && flight->phase != TransitionPhase::forward) {  // the back-transition and landing (results/README.md)
     const BackTransitionResult& b = flight->back;
     f.attr("/", "phase", std::string(flight->phase == TransitionPhase::back ? "back" : "both"));
     f.attr("/", "flight_success", flight->success() ? 1.0 : 0.0);

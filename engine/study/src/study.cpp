@@ -915,8 +915,7 @@ struct Loader {
       if (model_kind(s.run) == StudyKind::transition) {
         validate_six_dof_rotor_count(s.aircraft.rotor.count);
         // [failure] (issue 16, models/motor_failure.hpp): its fields and the phase's time.
-        validate(s.flight.failure,
-                 FlightPhases{s.flight.hover_hold_s, s.flight.duration_s, s.flight.cruise_hold_s});
+        validate(s.flight.failure, failure_phases(s.flight));
         for (const SampledField& sf : s.sampled) {
           if (sf.path != "rotor.count") continue;
           for (const double v : sf.distribution.values) {
@@ -1203,6 +1202,11 @@ std::string study_to_toml(const Study& study) {
   }
   out += optimize_spec_toml(study.optimize);
   return out;
+}
+
+FlightPhases failure_phases(const FlightStudyParams& f) {
+  return flight_phases(f.phase, f.hover_hold_s, f.duration_s, f.cruise_hold_s, f.hold_s, f.altitude_m,
+                       f.landing);
 }
 
 }  // namespace h2vtol

@@ -35,11 +35,17 @@ inline constexpr double kDefaultMaxTouchdownGroundSpeed_m_s = 1.5;
 //   (beyond the seed: our choice, from those two figures);
 inline constexpr double kDefaultMaxTimeToHover_s = 20.0;
 // - the back-transition takes the forward one's duration (transition.duration_s) when
-//   back_duration_s is 0.
+//   back_duration_s is 0;
+// - with a failed motor the controller knows of, the final descent keeps descent_rate_m_s
+//   (motor_out_final_descent_rate_m_s 0): slowing the descent needs thrust above the hover's,
+//   and a motor-out hover trim may have none (the seed's aircraft without a wing rotor hovers
+//   with rotor 1 at its limit: slowing to 0.5 m/s at 6 m saturates it, the allocator gives up
+//   yaw and the aircraft spins in; at a steady 1 m/s it lands). Our choice, beyond the seed.
 
 struct LandingParams {
   double back_duration_s = 0.0;  // t_trans of the reversed eq. (39); 0: TransitionParams::duration_s
-  double cruise_hold_s = 2.0;    // "both": cruise held this long between the two transitions
+  double cruise_hold_s = 2.0;    // cruise held this long before the back-transition (back: from the
+                                 // cruise trim; both: after the forward hold)
   double descent_rate_m_s = kDefaultDescentRate_m_s;
   double final_descent_rate_m_s = kDefaultFinalDescentRate_m_s;
   double final_altitude_m = kDefaultFinalAltitude_m;
@@ -47,6 +53,7 @@ struct LandingParams {
   double max_touchdown_ground_speed_m_s = kDefaultMaxTouchdownGroundSpeed_m_s;
   double max_time_to_hover_s = kDefaultMaxTimeToHover_s;
   double landing_max_time_s = 120.0;  // the back-transition and landing simulated at most this long
+  double motor_out_final_descent_rate_m_s = 0.0;  // a known failed motor: below final_altitude_m; 0: descent_rate_m_s
 };
 
 inline constexpr FieldRange kBackDurationRange_s{0.0, false, 120.0, false};  // 0: duration_s
@@ -57,5 +64,6 @@ inline constexpr FieldRange kMaxTouchdownSinkRateRange_m_s{0.0, true, 20.0, fals
 inline constexpr FieldRange kMaxTouchdownGroundSpeedRange_m_s{0.0, true, 50.0, false};
 inline constexpr FieldRange kMaxTimeToHoverRange_s{0.0, true, 600.0, false};
 inline constexpr FieldRange kLandingMaxTimeRange_s{0.0, true, 3600.0, false};
+inline constexpr FieldRange kMotorOutFinalDescentRateRange_m_s{0.0, false, 10.0, false};  // 0: descent_rate
 
 }  // namespace h2vtol

@@ -7,12 +7,21 @@
 // tilt and the surfaces. Until then the controller allocates as if the rotor worked (its
 // command is asked for and not delivered).
 //
+// A failure may happen in any flown phase: the hover hold, the tilt, cruise (the holds after
+// cruise is reached and before the back-transition), the back-transition, and the landing (the
+// hover after the tilt is back and the descent); failure_flight.hpp flies it.
+//
 // Outcome of a flight (failure_outcome):
-// - continued: it met every consequence criterion of the transition (transition_criteria.hpp);
-// - landed: it did not, but it stayed controllable (not diverged, no ground contact, max |phi|
-//   and max |theta| within the recovery envelope) and a hover trim with the failed rotor's
-//   bound 0 exists (trim_hover: the allocator's feasibility), so the aircraft can set down.
-//   The landing itself is not simulated: a hover trim is a necessary condition, not a proof;
+// - continued: it met every consequence criterion of its phase (transition_criteria.hpp: the
+//   forward transition's, and the back-transition's and touchdown's where flown);
+// - landed: it did not, but a hover trim with the failed rotor's bound 0 exists (trim_hover:
+//   the allocator's feasibility), the forward flight (where flown) stayed controllable (not
+//   diverged, no ground contact, max |phi| and max |theta| within the recovery envelope), and
+//   the landing that was flown with the rotor out set the aircraft down safely
+//   (landed_safely: touchdown after the descent, sink rate and ground speed at contact within
+//   their limits, not diverged, attitude within the recovery envelope). The landing flown: the
+//   back flight of phase back or both; for phase forward, an emergency landing from where the
+//   forward flight ended (failure_flight.hpp);
 // - lost: otherwise.
 // The recovery envelope's defaults are the upset thresholds of the Airplane Upset Recovery
 // Training Aid (FAA/industry, rev. 2, 2008): bank beyond 45 deg or pitch beyond 25 deg nose up
@@ -29,7 +38,8 @@ struct TransitionResult;
 
 // When a failure's time counts from: the start of the flight, or the moment cruise is reached
 // (TransitionParams::cruise_hold_s: the flight goes on in cruise that long).
-enum class FailureReference { flight_start, cruise_reached };
+// back_start: from the start of the back flight (its cruise hold; back_transition.hpp).
+enum class FailureReference { flight_start, cruise_reached, back_start };
 
 struct MotorFailure {
   int rotor = 0;         // 0: none; 1-5 (the seed's numbering, section 2.3)
@@ -43,8 +53,9 @@ inline constexpr FieldRange kFailureDetectionDelayRange_s{0.0, false, 10.0, fals
 void validate(const MotorFailure& failure);
 
 // Integer codes (HDF5 /outputs/failure_phase, failure_outcome; results/README.md).
-enum class FailurePhase : int { none = 0, hover = 1, transition = 2, cruise = 3 };
-inline constexpr int kFailurePhaseCount = 4;
+// back_transition: the tilt coming back; landing: the hover after it and the descent.
+enum class FailurePhase : int { none = 0, hover = 1, transition = 2, cruise = 3, back_transition = 4, landing = 5 };
+inline constexpr int kFailurePhaseCount = 6;
 enum class FailureOutcome : int { continued = 0, landed = 1, lost = 2 };
 inline constexpr int kFailureOutcomeCount = 3;
 const char* failure_phase_name(FailurePhase phase);
@@ -63,14 +74,14 @@ struct RecoveryEnvelope {
 // `trimmed`.
 bool hover_trim_with_rotor_out(const AircraftDynamicsParams& aircraft, double mass_kg, int rotor);
 
-// The outcome of a flight (the header's definition).
-FailureOutcome failure_outcome(const TransitionResult& result, bool hover_trim_exists,
-                               const RecoveryEnvelope& envelope);
+// The forward flight stayed controllable: not diverged, no ground contact, max |phi| and
+// max |theta| within the envelope.
+bool controllable(const TransitionResult& forward, const RecoveryEnvelope& envelope);
 
 // The study's failure model (section [failure]): which motor, and when.
 enum class FailureModel { none, rate, probability };
 enum class FailureRotorChoice { any, rotor1, rotor2, rotor3, rotor4, rotor5 };
-enum class FailurePhaseChoice { hover, transition, cruise, any };
+enum class FailurePhaseChoice { hover, transition, cruise, back_transition, landing, any };
 enum class FailureTiming { uniform, fixed };
 // Default rate: assumed, 1e-4 per motor flight hour (the order of magnitude quoted for small
 // brushless motors with their ESCs; no source in the seed). Most samples then fail nothing.
@@ -90,24 +101,32 @@ struct FailureStudyParams {
   double recovery_pitch_deg = kDefaultRecoveryPitch_deg;
 };
 
-// The exposed time of each phase: hover (the hover hold before the tilt), transition (the tilt,
-// duration_s), cruise (the cruise hold after cruise is reached). The time between the tilt's end
-// and cruise reached is not exposed (a failure there is not drawn).
+// The exposed time of each phase, in the order flown: hover (the hover hold before the tilt),
+// transition (the tilt, duration_s), cruise (the cruise hold after cruise is reached), back
+// cruise (the cruise hold before the back-transition), back-transition (its tilt, t_b), landing
+// (the nominal hover and descent: hold_s + (h_0 - h_f) / v_d + h_f / v_f, landing.hpp). A phase
+// not flown has 0 (forward: no back phases; back: no forward phases). The time between the
+// tilt's end and cruise reached, and a landing longer than the nominal, are not exposed (a
+// failure there is not drawn). Phase choice cruise covers both cruise holds.
 struct FlightPhases {
-  double hover_s;
-  double transition_s;
-  double cruise_s;
+  double hover_s = 0.0;
+  double transition_s = 0.0;
+  double cruise_s = 0.0;
+  double back_cruise_s = 0.0;
+  double back_transition_s = 0.0;
+  double landing_s = 0.0;
 };
 
 // Throws InputError naming the field: the chosen phase must have time (failure.phase = "hover"
-// needs transition.hover_hold_s > 0, "cruise" cruise_hold_s > 0), a fixed time within it.
+// needs transition.hover_hold_s > 0, "cruise" a cruise hold, "back_transition" and "landing" a
+// back flight), a fixed time within it.
 void validate(const FailureStudyParams& params, const FlightPhases& phases);
 
 // The failure of one flight from three uniforms on [0, 1) (u[0]: whether / when, u[1]: which
 // motor, u[2]: when within the phase):
 // - rate: the first failure of the n motors at risk (n = 5 for any, else 1) is exponential with
 //   rate n lambda: T = -ln(1 - u[0]) 3600 / (n lambda); it happens when T is within the exposed
-//   time (hover, transition, cruise in that order); the motor is 1 + floor(5 u[1]) for any;
+//   time (the phases in the order flown); the motor is 1 + floor(5 u[1]) for any;
 // - probability: it happens when u[0] < probability, at u[2] x the phase's time (or
 //   fixed_time_s) after the phase's start; phase any: over the three phases' exposed time.
 // None: rotor 0.

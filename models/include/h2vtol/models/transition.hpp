@@ -208,6 +208,9 @@ struct TransitionResult {
   int failed_rotor = 0;
   double failure_time_s = 0.0;
   FailurePhase failure_phase = FailurePhase::none;
+  bool reached_cruise = false;  // the cruise condition held for hold_s (in time or not)
+  double final_tilt_rad = 0.0;  // the scheduled common tilt of rotors 1-3 at the last step
+  double final_tilt_thrust_N = 0.0;  // the controller's last min T cos(delta) of rotors 2-3
 };
 
 // One row of a recorded time history (every `record_every` steps, and the first and last).

@@ -2,7 +2,7 @@
 // The motor-failure Monte Carlo's summary (issue 16 item 4): a transition study with
 // failure.model other than "none" stores per sample failed_rotor, failure_time_s,
 // failure_phase and failure_outcome (models/motor_failure.hpp codes), and counts its flown
-// samples per cell (failed rotor 0-5, failure phase 0-3, outcome 0-2): cell
+// samples per cell (failed rotor 0-5, failure phase 0-5, outcome 0-2): cell
 // (rotor * kFailurePhaseCount + phase) * kFailureOutcomeCount + outcome. A failure case is
 // (rotor, phase); rotor 0 / phase none: the samples where no motor failed.
 #include <cstdint>

@@ -7,6 +7,7 @@
 
 #include "h2vtol/engine/evaluation/design.hpp"
 #include "h2vtol/models/back_transition.hpp"
+#include "h2vtol/models/failure_flight.hpp"
 #include "h2vtol/models/transition.hpp"
 
 namespace h2vtol {
@@ -25,9 +26,12 @@ struct TransitionHistory : TransitionObserver {
 
 // Writes the history to `path` through "<path>.partial", renamed only when complete.
 // With `flight` (transition.phase "back" or "both"), the root attributes phase and landing_*
-// as well; the history then runs through the whole flight.
+// as well; the history then runs through the whole flight. With `failure` (simulate
+// --fail-rotor) the root attributes failure_* and, when an emergency landing was flown (its
+// history follows the flight's), emergency_*.
 void write_transition_history(const std::string& path, const FlightDesign& design,
                               const TransitionResult& result, const TransitionHistory& history,
-                              const TransitionFlight* flight = nullptr);
+                              const TransitionFlight* flight = nullptr,
+                              const FailureFlight* failure = nullptr);
 
 }  // namespace h2vtol

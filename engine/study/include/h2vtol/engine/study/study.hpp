@@ -10,6 +10,7 @@
 
 #include "h2vtol/models/aircraft.hpp"
 #include "h2vtol/models/aircraft_dynamics.hpp"
+#include "h2vtol/models/failure_flight.hpp"
 #include "h2vtol/models/analysis.hpp"
 #include "h2vtol/models/atmosphere.hpp"
 #include "h2vtol/models/mission.hpp"
@@ -172,17 +173,11 @@ struct FlightStudyParams {
   FailureStudyParams failure{};
   // The back-transition and landing (issue 16 item 3, models/landing.hpp: defaults, sources).
   TransitionPhase phase = TransitionPhase::forward;
-  double back_duration_s = LandingParams{}.back_duration_s;
-  double back_cruise_hold_s = LandingParams{}.cruise_hold_s;
-  double descent_rate_m_s = kDefaultDescentRate_m_s;
-  double final_descent_rate_m_s = kDefaultFinalDescentRate_m_s;
-  double final_altitude_m = kDefaultFinalAltitude_m;
-  double max_touchdown_sink_rate_m_s = kDefaultMaxTouchdownSinkRate_m_s;
-  double max_touchdown_ground_speed_m_s = kDefaultMaxTouchdownGroundSpeed_m_s;
-  double max_time_to_hover_s = kDefaultMaxTimeToHover_s;
-  double landing_max_time_s = LandingParams{}.landing_max_time_s;
+  LandingParams landing{};  // every transition.* field of landing.hpp
   TransitionModel transition_model = TransitionModel::hover_power;
 };
+// The exposed time of each phase the flight flies (models/failure_flight.hpp: flight_phases).
+FlightPhases failure_phases(const FlightStudyParams& flight);
 
 // [published]: a published figure of the aircraft that `h2vtol analyze` predicts (studies/aircraft).
 enum class PublishedQuantity {
