@@ -220,6 +220,7 @@ std::function<void(const ModelParams&)> model_check(std::string_view path) {
       "transition.final_descent_rate_m_s", "transition.final_altitude_m",
       "transition.max_touchdown_sink_rate_m_s", "transition.max_touchdown_ground_speed_m_s",
       "transition.max_time_to_hover_s", "transition.landing_max_time_s",
+      "transition.motor_out_final_descent_rate_m_s",
       "transition.duration_s", "transition.max_tilt_deg", "transition.step_s",
       "transition.control_rate_Hz", "transition.max_time_s", "transition.altitude_m",
       "transition.speed_tolerance", "transition.hold_s", "transition.max_altitude_loss_m",
