@@ -20,7 +20,9 @@ import tempfile
 import h5py
 import numpy as np
 
-TIME_LIMIT_S = 60
+# A command longer than this is a hang. 60 s; the sanitizer jobs (.ci/sanitizers) give more:
+# under ASan a 600 s hover hold takes 28 s alone and took over 60 s beside the other tests.
+TIME_LIMIT_S = float(os.environ.get("H2VTOL_SWEEP_TIME_LIMIT_S", "60"))
 ALLOWED_EXITS = {0, 2, 3, 4}
 
 
