@@ -5,6 +5,10 @@ project(h2vtol VERSION 0.1.0 LANGUAGES C CXX)
 option(H2VTOL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(H2VTOL_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(H2VTOL_FUZZ "Build the libFuzzer target tests/fuzz (clang)" OFF)
+# `mpirun -np R h2vtol run STUDY.toml` (engine/mpi; Debian: libopenmpi-dev openmpi-bin). OFF:
+# no MPI anywhere. ON: the h2vtol tool links MPI and calls it only when an MPI launcher started
+# it; started any other way it behaves as the OFF build.
+option(H2VTOL_MPI "Build the h2vtol tool with MPI (runs spread over ranks)" OFF)
 # -Werror in CI, where the toolchain is pinned (GCC 12); the clang fuzz build turns it off.
 if(DEFINED ENV{CI})
   set(H2VTOL_WERROR_DEFAULT ON)
@@ -61,6 +65,9 @@ else()
 endif()
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+if(H2VTOL_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
 # Warnings on, warning-free build (-Werror: H2VTOL_WERROR, on in CI).
 add_library(h2vtol_warnings INTERFACE)

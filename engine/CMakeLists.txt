@@ -36,7 +36,7 @@ h2vtol_engine_layer(evaluation evaluation/src/criteria.cpp evaluation/src/design
 target_link_libraries(h2vtol_evaluation PUBLIC h2vtol::study)
 set_source_files_properties(evaluation/src/reliability_batch.cpp evaluation/src/design_space_batch.cpp PROPERTIES COMPILE_OPTIONS "${H2VTOL_BATCH_FLAGS}")
 
-h2vtol_engine_layer(exec exec/src/sample_loop.cpp exec/src/run.cpp exec/src/optimize.cpp
+h2vtol_engine_layer(exec exec/src/sample_loop.cpp exec/src/distribution.cpp exec/src/run.cpp exec/src/optimize.cpp
                     exec/src/sensitivity_run.cpp exec/src/rare_event_run.cpp exec/src/progress.cpp
                     exec/src/eval_points.cpp)
 target_link_libraries(h2vtol_exec PUBLIC h2vtol::evaluation PRIVATE ${H2VTOL_NLOPT})
@@ -65,5 +65,14 @@ add_executable(h2vtol cli/main.cpp cli/cli_common.cpp cli/optimize_command.cpp c
                cli/rare_event_command.cpp cli/eval_command.cpp cli/merge_command.cpp cli/export_command.cpp
                cli/report_command.cpp)
 target_link_libraries(h2vtol PRIVATE h2vtol::engine CLI11::CLI11 h2vtol_warnings)
+
+# The MPI layer (H2VTOL_MPI): the ranks' side of a run, for the h2vtol tool only (the installed
+# libraries stay MPI-free).
+if(H2VTOL_MPI)
+  h2vtol_engine_layer(mpi mpi/src/session.cpp)
+  target_link_libraries(h2vtol_mpi PUBLIC h2vtol::exec MPI::MPI_CXX)
+  target_link_libraries(h2vtol PRIVATE h2vtol_mpi)
+  target_compile_definitions(h2vtol PRIVATE H2VTOL_WITH_MPI=1)
+endif()
 
 add_subdirectory(python)

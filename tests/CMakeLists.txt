@@ -37,7 +37,7 @@ h2vtol_test_suite(models test_atmosphere_rotor test_wing_fuel_cell test_mission_
                   test_motor_failure
                   test_back_transition)
 h2vtol_test_suite(engine test_study test_defaults test_audit test_statistics test_distributions test_inverse_cdf
-                  test_run test_reliability_batch test_design_space_batch test_sampler test_counter_rng test_flight test_optimize
+                  test_run test_distribution test_reliability_batch test_design_space_batch test_sampler test_counter_rng test_flight test_optimize
                   test_criteria test_readme_numbers test_sensitivity test_rare_event test_sensitivity_run
                   test_rare_event_run test_progress test_svg_plot test_hover_split)
 h2vtol_test_suite(cli test_cli test_cli_flight test_cli_optimize test_cli_faults test_cli_analyze
@@ -209,6 +209,18 @@ foreach(case reliability sobol design_space nested transition no_inputs refusals
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/shards_merge.py $<TARGET_FILE:h2vtol>
             ${CMAKE_CURRENT_BINARY_DIR}/shards_merge_${case} ${case})
 endforeach()
+
+# --- MPI (engine/mpi, issue 17: a build with H2VTOL_MPI) ----------------------------------
+# mpirun -np 2 and -np 3 over loopback give the one-process file; a killed or stopped rank ends
+# the job in bounded time with a resumable file. Tests named mpi_*.
+if(H2VTOL_MPI)
+  foreach(case reliability design_space transition nested adaptive killed stopped refusals)
+    add_test(NAME mpi_${case}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_runs.py $<TARGET_FILE:h2vtol>
+              ${CMAKE_CURRENT_BINARY_DIR}/mpi_${case} ${case})
+    set_tests_properties(mpi_${case} PROPERTIES TIMEOUT 600)
+  endforeach()
+endif()
 
 # --- Python module (engine/python, issue 15 item 4) ---------------------------------------
 # Debian's interpreter the module was built for (Python3_EXECUTABLE, /usr/bin/python3), the

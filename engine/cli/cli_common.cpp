@@ -28,6 +28,8 @@ constexpr std::array kExitCodes{
                      "I/O error; nothing was renamed onto the target)"},
     ExitCodeDoc{"7", "optimize: the out-of-sample check missed the p_success target (3 takes "
                      "precedence)"},
+    ExitCodeDoc{"8", "run under mpirun: a rank sent nothing for --mpi-timeout s, or failed; "
+                     "FILE.partial is resumable with h2vtol run --resume FILE (at any rank count)"},
     ExitCodeDoc{"130 / 143", "run: stopped by SIGINT / SIGTERM; FILE.partial is resumable with "
                              "h2vtol run --resume FILE"},
 };

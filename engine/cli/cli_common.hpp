@@ -19,6 +19,7 @@ inline constexpr int kExitCheckFailed = 4;
 inline constexpr int kExitExpectFailed = 5;
 inline constexpr int kExitOutput = 6;
 inline constexpr int kExitCheckMissed = 7;
+inline constexpr int kExitRankLost = 8;
 inline constexpr int kExitSigint = 130;
 inline constexpr int kExitSigterm = 143;
 

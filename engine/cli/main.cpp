@@ -38,6 +38,10 @@
 #include "h2vtol/engine/study/fields.hpp"
 #include "h2vtol/engine/study/study.hpp"
 #include "h2vtol/models/error.hpp"
+#ifdef H2VTOL_WITH_MPI
+#include "h2vtol/engine/mpi/session.hpp"
+#endif
+#include "h2vtol/engine/exec/distribution.hpp"
 #include "analyze_run_command.hpp"
 #include "eval_command.hpp"
 #include "export_command.hpp"
@@ -56,6 +60,38 @@ using h2vtol::cli::kExitInput;
 using h2vtol::cli::kExitInternal;
 using h2vtol::cli::kExitNotConverged;
 using h2vtol::cli::kExitOutput;
+using h2vtol::cli::kExitRankLost;
+
+#ifdef H2VTOL_WITH_MPI
+// The MPI ranks (engine/mpi) when a launcher started this process; inactive otherwise.
+h2vtol::mpi::Session* g_mpi = nullptr;
+#endif
+
+// A Monte Carlo run's blocks spread over the MPI ranks (rank 0 sends them the job): the
+// distribution for RunOptions, or null (one process).
+h2vtol::BlockDistribution* distribute(const h2vtol::Study& study, const h2vtol::RunOptions& options) {
+#ifdef H2VTOL_WITH_MPI
+  if (g_mpi) return g_mpi->send_job(study, options);
+#else
+  (void)study;
+  (void)options;
+#endif
+  return nullptr;
+}
+
+// A run that is not spread over the ranks: rank 0 runs it alone (the others end now).
+void run_on_rank_0_alone(const h2vtol::Study& study) {
+#ifdef H2VTOL_WITH_MPI
+  if (g_mpi && g_mpi->active()) {
+    std::cerr << "warning: " << study.source_path << ": a " << h2vtol::study_kind_name(study.run.kind)
+              << " study (estimator " << h2vtol::estimator_name(study.run.estimator)
+              << ") is not spread over MPI ranks: rank 0 runs it alone\n";
+    g_mpi->send_no_job();
+  }
+#else
+  (void)study;
+#endif
+}
 
 std::vector<h2vtol::Override> overrides_of(const std::vector<std::string>& sets) {
   std::vector<h2vtol::Override> overrides;
@@ -240,6 +276,7 @@ int run_resume(const RunFlags& flags) {
   std::fprintf(stderr, "h2vtol run: resuming %s at sample %llu of %llu\n", out_path.c_str(),
                static_cast<unsigned long long>(p.first_row + p.completed_rows),
                static_cast<unsigned long long>(p.samples));
+  options.distribution = distribute(study, options);
   const h2vtol::RunResult result = h2vtol::run_study(study, options, file.get());
   return finish_run(h2vtol::partial_path(out_path), study, options, result, out_path, flags.json);
 }
@@ -272,9 +309,11 @@ int run_run(const std::string& path, const std::vector<std::string>& sets, const
     h2vtol::cli::parse_sample_range(flags.range, study, options);
   }
   if (study.run.kind == h2vtol::StudyKind::sensitivity) {
+    run_on_rank_0_alone(study);
     return run_sensitivity_study(study, options, flags);
   }
   if (study.run.estimator != h2vtol::Estimator::monte_carlo) {
+    run_on_rank_0_alone(study);
     return h2vtol::cli::run_rare_event_command(
         path, study, options, {flags.out, flags.force, flags.no_write, flags.json, flags.mc_only});
   }
@@ -288,6 +327,7 @@ int run_run(const std::string& path, const std::vector<std::string>& sets, const
   h2vtol::StoredRows rows;
   rows.outputs = flags.outputs;
   rows.failures_only = flags.failures_only;
+  options.distribution = distribute(study, options);
   const h2vtol::RunResult result =
       h2vtol::run_study_to_file(study, options, out_path, layout, rows, flags.checkpoint_s);
   return finish_run(path, study, options, result, out_path, flags.json);
@@ -296,6 +336,12 @@ int run_run(const std::string& path, const std::vector<std::string>& sets, const
 int finish_run(const std::string& path, const h2vtol::Study& study,
                const h2vtol::RunOptions& options, const h2vtol::RunResult& result,
                const std::string& out_path, bool json) {
+  // A rank lost or in error (MPI): what was consumed is kept, resumable at any rank count.
+  if (options.distribution && !options.distribution->failure().empty()) {
+    std::fprintf(stderr, "error: %s\n", options.distribution->failure().c_str());
+    report_interrupted(result, out_path);
+    return kExitRankLost;
+  }
   if (result.interrupted) return report_interrupted(result, out_path);
   // --json: stdout holds the one JSON object; every other line goes to stderr.
   std::ostream& lines = json ? std::cerr : std::cout;
@@ -311,10 +357,14 @@ int finish_run(const std::string& path, const h2vtol::Study& study,
   if (!out_path.empty()) lines << "wrote " << out_path << "\n";
   if (options.progress == h2vtol::ProgressStyle::none) {
     const uint64_t evaluated = result.end_row - result.resumed_from;
-    std::fprintf(stderr, "h2vtol run: %llu samples in %.2f s (%.3g samples/s, %d threads)\n",
+    std::fprintf(stderr, "h2vtol run: %llu samples in %.2f s (%.3g samples/s, ",
                  static_cast<unsigned long long>(evaluated), result.seconds,
-                 result.seconds > 0 ? static_cast<double>(evaluated) / result.seconds : 0.0,
-                 result.threads);
+                 result.seconds > 0 ? static_cast<double>(evaluated) / result.seconds : 0.0);
+    if (result.processes > 1) {
+      std::fprintf(stderr, "%d MPI ranks x %d threads)\n", result.processes, result.threads);
+    } else {
+      std::fprintf(stderr, "%d threads)\n", result.threads);
+    }
   }
   std::string message;
   if (result.shard()) return 0;  // [expect] is of the whole run: checked by h2vtol merge
@@ -568,7 +618,7 @@ int run_audit(bool json) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int cli_main(int argc, char** argv) {
   CLI::App app{"h2vtol: sizing and mission engine for hydrogen fuel cell VTOL UAVs", "h2vtol"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(H2VTOL_VERSION));
@@ -642,6 +692,13 @@ int main(int argc, char** argv) {
   run_outputs->excludes(run_no_write);
   run_failures_only->excludes(run_no_write);
   run->get_option("--resume")->excludes(run_range, run_outputs, run_failures_only);
+#ifdef H2VTOL_WITH_MPI
+  double mpi_timeout_s = h2vtol::mpi::kDefaultTimeout_s;
+  run->add_option("--mpi-timeout", mpi_timeout_s,
+                  "under mpirun: seconds without a word from a rank before the run is given up "
+                  "(exit 8, FILE.partial resumable; default 60)")
+      ->check(CLI::Range(0.5, 86400.0));
+#endif
   run->add_flag("--json", run_flags.json,
                 "print the summary as one JSON object on stdout (other lines go to stderr); layouts in results/README.md");
 
@@ -728,8 +785,15 @@ int main(int argc, char** argv) {
   CLI::App* audit = app.add_subcommand("audit", "recompute the seed's section 13 numbers");
   audit->add_flag("--json", json, "print JSON rows");
 
+#ifdef H2VTOL_WITH_MPI
+  // The ranks other than 0 print nothing: rank 0 speaks for the job.
+  const bool mpi_worker = g_mpi && g_mpi->worker();
+#else
+  const bool mpi_worker = false;
+#endif
   // Bare `h2vtol`: the help (commands, exit codes), exit 0.
   if (argc == 1) {
+    if (mpi_worker) return 0;
     std::cout << app.help();
     return 0;
   }
@@ -742,6 +806,7 @@ int main(int argc, char** argv) {
       known = known || s->get_name() == argv[1];
     }
     if (!known) {
+      if (mpi_worker) return kExitInput;
       std::cerr << "error: unknown command '" << argv[1] << "' (commands: " << names
                 << "; h2vtol --help)\n";
       return kExitInput;
@@ -750,10 +815,16 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (mpi_worker) return e.get_exit_code() == 0 ? 0 : kExitInput;
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitInput;
   }
 
+#ifdef H2VTOL_WITH_MPI
+  if (g_mpi) g_mpi->set_timeout(mpi_timeout_s);
+  // A worker rank computes the blocks of rank 0's run; any other command is rank 0's alone.
+  if (mpi_worker) return *run ? g_mpi->serve(run_flags.threads) : 0;
+#endif
   try {
     if (*size) return run_size(study_path, sets, json, as_built_out, size_force);
     if (*analyze) return run_analyze(study_path, sets, json);
@@ -798,4 +869,15 @@ int main(int argc, char** argv) {
     return kExitInternal;
   }
   return kExitInternal;
+}
+
+int main(int argc, char** argv) {
+#ifdef H2VTOL_WITH_MPI
+  // MPI_Init only when a launcher started this process (engine/mpi/session.hpp).
+  h2vtol::mpi::Session mpi(&argc, &argv);
+  g_mpi = &mpi;
+  return mpi.end(cli_main(argc, argv));
+#else
+  return cli_main(argc, argv);
+#endif
 }

@@ -12,6 +12,10 @@
 
 namespace h2vtol {
 
+double back_duration_s(const LandingParams& landing, double duration_s) {
+  return landing.back_duration_s > 0.0 ? landing.back_duration_s : duration_s;
+}
+
 void validate(const LandingParams& p) {
   using detail::require_range;
   require_range("transition.back_duration_s", p.back_duration_s, kBackDurationRange_s);
@@ -44,9 +48,6 @@ State12 cruise_trim_state(const AircraftDynamicsParams& p, const TransitionParam
 
 namespace {
 
-double back_duration(const TransitionParams& tp) {
-  return tp.landing.back_duration_s > 0.0 ? tp.landing.back_duration_s : tp.duration_s;
-}
 
 // The time s in [0, t_b] of the forward schedule at which phi_max - phi_39(s) = tilt: where the
 // reversed schedule is entered (0 at full tilt, t_b at 0; bisection on the monotone schedule).
@@ -113,13 +114,14 @@ BackTransitionResult simulate_back_transition(const AircraftDynamicsParams& p,
   validate(tp);
   const LandingParams& lp = tp.landing;
   validate(lp);
+  detail::require_range("failure.rotor", start.failed_rotor, 0.0, false, kRotorCount, false);
   BackTransitionResult res;
   const double m = p.body.mass_kg;
   const double dt = tp.step_s;
   const double h0 = tp.altitude_m;
   const double t0 = start.t0_s;
   const double t_c = start.cruise_hold_s;
-  const double t_b = back_duration(tp);
+  const double t_b = back_duration_s(tp.landing, tp.duration_s);
   // The reversed schedule entered at s_0 (0 from full tilt): the tilt is back at t_c + t_b - s_0.
   const double s_0 = schedule_entry_s(tp, t_b, start.tilt_rad);
   const double t_back = t_c + t_b - s_0;
@@ -283,6 +285,7 @@ TransitionFlight simulate_transition_flight(const AircraftDynamicsParams& p, con
                                             TransitionObserver* observer, int record_every) {
   TransitionFlight out;
   out.phase = tp.phase;
+  out.back_flown = tp.phase != TransitionPhase::forward;  // both: unless cleared below
   if (tp.phase != TransitionPhase::back) {
     out.forward = simulate_transition(p, tp, observer, record_every);
     out.failures |= out.forward.failures;
@@ -294,6 +297,7 @@ TransitionFlight simulate_transition_flight(const AircraftDynamicsParams& p, con
     // On from the forward flight's last state (cruise reached and held for hold_s, or where it
     // gave up), unless it diverged or met the ground: then no back-transition is flown.
     if (out.forward.failures & kTransitionDiverged || out.forward.hit_ground) {
+      out.back_flown = false;
       out.back.time_to_hover_s = tp.landing.landing_max_time_s;
       out.back.touchdown_time_s = tp.landing.landing_max_time_s;
       return out;

@@ -16,7 +16,7 @@ FlightPhases flight_phases(TransitionPhase phase, double hover_hold_s, double du
   if (phase != TransitionPhase::forward) {
     const double h_f = std::min(altitude_m, lp.final_altitude_m);
     ph.back_cruise_s = lp.cruise_hold_s;
-    ph.back_transition_s = lp.back_duration_s > 0.0 ? lp.back_duration_s : duration_s;
+    ph.back_transition_s = back_duration_s(lp, duration_s);
     ph.landing_s = hold_s + (altitude_m - h_f) / lp.descent_rate_m_s + h_f / lp.final_descent_rate_m_s;
   }
   return ph;
@@ -69,8 +69,8 @@ FailureFlight simulate_failure_flight(const AircraftDynamicsParams& p, const Tra
       out.emergency_flown = true;
       landing = &out.emergency;
     }
-  } else if (f.phase == TransitionPhase::back || !(f.forward.failures & kTransitionDiverged || f.forward.hit_ground)) {
-    landing = &f.back;  // flown (both: unless the forward flight diverged or met the ground)
+  } else if (f.back_flown) {
+    landing = &f.back;
   }
   out.outcome = failure_outcome(f, landing, out.hover_trim, env);
   return out;

@@ -2,6 +2,7 @@
 // folder, special files; each leaves the target as it was and says why.
 #include <gtest/gtest.h>
 #include <sys/mount.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -57,6 +58,29 @@ TEST(CliFaults, AStaleLockIsTakenOver) {
   EXPECT_TRUE(std::filesystem::is_regular_file(out));
   EXPECT_FALSE(std::filesystem::exists(out + ".lock"));
   EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliFaults, AZombiesLockIsTakenOver) {
+  // A run killed while its parent does not reap it (mpirun tearing a job down, a container whose
+  // first process reaps nothing) is a zombie: kill(pid, 0) still succeeds, but it writes nothing.
+  const std::string dir = fresh_dir("zombie");
+  const std::string out = dir + "/r.h5";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) _exit(0);
+  // Not reaped until the end of the test: a zombie once it has exited.
+  for (int i = 0; i < 200; ++i) {
+    std::string stat = read_all("/proc/" + std::to_string(child) + "/stat");
+    if (stat.find(") Z ") != std::string::npos) break;
+    usleep(10000);
+  }
+  std::ofstream(out + ".lock") << child << "\n";
+  const CliRun r = run_cli("run " + kBaseline + " --samples 2000 --out " + out);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::is_regular_file(out));
+  EXPECT_FALSE(std::filesystem::exists(out + ".lock"));
+  waitpid(child, nullptr, 0);
   std::filesystem::remove_all(dir);
 }
 

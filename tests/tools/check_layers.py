@@ -3,7 +3,7 @@
 points down (or within its own layer), and no two files include each other through a cycle.
 
 Layers, bottom to top (engine/CMakeLists.txt has one target per folder):
-  numerics < models < uq < study < evaluation < exec < io < report < cli, python (the module)
+  numerics < models < uq < study < evaluation < exec < io < report < mpi < cli, python (the module)
 A file in layer L may include "h2vtol/<layer M>/..." only for M <= L; models/ may include
 numerics/ and models/ only. Also checks that engine/evaluation (the per-sample kernels, criteria and
 analyses) includes no io or report header, and prints every violation.
@@ -14,7 +14,7 @@ import os
 import re
 import sys
 
-ORDER = ["numerics", "models", "uq", "study", "evaluation", "exec", "io", "report", "cli", "python"]
+ORDER = ["numerics", "models", "uq", "study", "evaluation", "exec", "io", "report", "mpi", "cli", "python"]
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"', re.M)
 
 

@@ -8,7 +8,10 @@
 #include <limits>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
+#include "h2vtol/engine/exec/distribution.hpp"
 #include "h2vtol/engine/exec/sample_loop.hpp"
 #include "h2vtol/models/error.hpp"
 
@@ -152,14 +155,58 @@ void reduce_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block&
   }
 }
 
-// The kernel over the block's rows into the columns, then the block's statistics.
-void compute_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block& b) {
+// The kernel over the block's rows into the columns.
+void evaluate_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block& b) {
   const int d = static_cast<int>(kernel.input_fields().size());
   const int k_out = static_cast<int>(kernel.outputs().size());
   b.reset(n, d, k_out);
   kernel.evaluate_block(first, n, b.inputs.data(), b.outputs.data(), n, b.status.data(),
                         b.failures.data());
+}
+
+// The kernel over the block's rows into the columns, then the block's statistics.
+void compute_block(const SampleKernel& kernel, uint64_t first, uint64_t n, Block& b) {
+  evaluate_block(kernel, first, n, b);
   reduce_block(kernel, first, n, b);
+}
+
+// A block's columns as bytes (another process computed it: engine/exec/distribution.hpp):
+// inputs, outputs (doubles), status, failures, in that order; the statistics are reduced from
+// them where they are consumed, as for rows read back from a file.
+size_t packed_size(uint64_t n, int n_in, int n_out) {
+  return static_cast<size_t>(n) * (static_cast<size_t>(n_in + n_out) * sizeof(double) +
+                                   sizeof(uint8_t) + sizeof(uint32_t));
+}
+
+void pack_columns(const Block& b, uint64_t n, int n_in, int n_out, std::vector<unsigned char>* bytes) {
+  bytes->resize(packed_size(n, n_in, n_out));
+  unsigned char* p = bytes->data();
+  auto put = [&](const void* src, size_t size) {
+    if (size) std::memcpy(p, src, size);
+    p += size;
+  };
+  put(b.inputs.data(), static_cast<size_t>(n_in) * n * sizeof(double));
+  put(b.outputs.data(), static_cast<size_t>(n_out) * n * sizeof(double));
+  put(b.status.data(), n * sizeof(uint8_t));
+  put(b.failures.data(), n * sizeof(uint32_t));
+}
+
+void unpack_columns(const unsigned char* data, size_t size, uint64_t n, int n_in, int n_out, Block& b) {
+  if (size != packed_size(n, n_in, n_out)) {
+    throw std::runtime_error("a block of " + std::to_string(n) + " rows came as " +
+                             std::to_string(size) + " bytes, not " +
+                             std::to_string(packed_size(n, n_in, n_out)));
+  }
+  b.reset(n, n_in, n_out);
+  const unsigned char* p = data;
+  auto get = [&](void* dst, size_t bytes) {
+    if (bytes) std::memcpy(dst, p, bytes);
+    p += bytes;
+  };
+  get(b.inputs.data(), static_cast<size_t>(n_in) * n * sizeof(double));
+  get(b.outputs.data(), static_cast<size_t>(n_out) * n * sizeof(double));
+  get(b.status.data(), n * sizeof(uint8_t));
+  get(b.failures.data(), n * sizeof(uint32_t));
 }
 
 // Whether the stored row `index` (read into `stored`, one row) is what the kernel evaluates now,
@@ -424,6 +471,22 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
 
   const SampleLoop loop(options.threads);
   result.threads = loop.threads();
+  BlockDistribution* const dist =
+      options.distribution && options.distribution->processes() > 1 ? options.distribution : nullptr;
+  result.processes = dist ? dist->processes() : 1;
+  // Several processes: blocks travel as their columns (evaluated here, reduced where consumed).
+  std::vector<Block> blocks(static_cast<size_t>(loop.slots()) + (dist ? 1 : 0));
+  const auto evaluate = [&](int slot, uint64_t first, uint64_t n) {
+    evaluate_block(*kernel, first, n, blocks[static_cast<size_t>(slot)]);
+  };
+  const PackBlock pack = [&](int slot, uint64_t, uint64_t n, std::vector<unsigned char>* bytes) {
+    pack_columns(blocks[static_cast<size_t>(slot)], n, n_in, n_out, bytes);
+  };
+  if (dist && !dist->coordinator()) {
+    result.worker = true;
+    dist->serve(loop, evaluate, pack);
+    return result;
+  }
   const uint64_t stored = sink ? sink->begin(study, layout, result) : range_first;
 
   auto merge = [&](const Block& b) {
@@ -514,8 +577,7 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
   }
   result.resumed_from = begin;
 
-  // One block per slot of the loop, reused: memory does not grow with N.
-  std::vector<Block> blocks(static_cast<size_t>(loop.slots()));
+  // One block per slot of the loop (`blocks`, above), reused: memory does not grow with N.
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -525,24 +587,35 @@ RunResult run_study(const Study& study, const RunOptions& options, RunSink* sink
   if (begin == range_end) {
     result.completed = range_end;  // every row re-reduced (h2vtol merge)
   } else if (!result.stop_met) {
-    result.completed = loop.run(
-        range_end, block_end,
-        [&](int slot, uint64_t first, uint64_t n) {
-          compute_block(*kernel, first, n, blocks[static_cast<size_t>(slot)]);
-        },
-        [&](int slot, uint64_t first, uint64_t n) {
-          if (result.stop_met) return;  // in flight past the adaptive stop: not part of the run
-          const Block& b = blocks[static_cast<size_t>(slot)];
-          if (sink) {
-            sink->block(first, n, b.inputs.data(), b.outputs.data(), b.status.data(),
-                        b.failures.data());
-          }
-          merge(b);
-          done += n;
-          after_block(first + n);
-          if (options.progress != ProgressStyle::none) progress.update(done - begin, elapsed());
-        },
-        begin, options.stop, &halt);
+    const SampleLoop::BlockFunction consume = [&](int slot, uint64_t first, uint64_t n) {
+      if (result.stop_met) return;  // in flight past the adaptive stop: not part of the run
+      const Block& b = blocks[static_cast<size_t>(slot)];
+      if (sink) {
+        sink->block(first, n, b.inputs.data(), b.outputs.data(), b.status.data(),
+                    b.failures.data());
+      }
+      merge(b);
+      done += n;
+      after_block(first + n);
+      if (options.progress != ProgressStyle::none) progress.update(done - begin, elapsed());
+    };
+    if (dist) {
+      result.completed = dist->coordinate(
+          loop, range_end, block_end, evaluate, pack,
+          [&](int slot, uint64_t first, uint64_t n, const unsigned char* data, size_t size) {
+            Block& b = blocks[static_cast<size_t>(slot)];
+            unpack_columns(data, size, n, n_in, n_out, b);
+            reduce_block(*kernel, first, n, b);
+          },
+          consume, begin, options.stop, &halt);
+    } else {
+      result.completed = loop.run(
+          range_end, block_end,
+          [&](int slot, uint64_t first, uint64_t n) {
+            compute_block(*kernel, first, n, blocks[static_cast<size_t>(slot)]);
+          },
+          consume, begin, options.stop, &halt);
+    }
   }
   if (result.stop_met) {
     result.completed = stop_at;

@@ -41,6 +41,30 @@ uint64_t SampleLoop::run(uint64_t samples, uint64_t block, const BlockFunction& 
 uint64_t SampleLoop::run(uint64_t samples, const BlockEnd& block_end, const BlockFunction& compute,
                          const BlockFunction& consume, uint64_t begin,
                          const std::atomic<bool>* stop, const std::atomic<bool>* halt) const {
+  uint64_t next = begin;
+  uint64_t consumed = begin;
+  run(
+      [&](uint64_t* first, uint64_t* n) {
+        if (next >= samples || (stop && stop->load(std::memory_order_relaxed)) ||
+            (halt && halt->load(std::memory_order_relaxed))) {
+          return false;
+        }
+        const uint64_t end = std::clamp(block_end(next), next + 1, samples);
+        *first = next;
+        *n = end - next;
+        next = end;
+        return true;
+      },
+      compute,
+      [&](int slot, uint64_t first, uint64_t n) {
+        consume(slot, first, n);
+        consumed = first + n;
+      });
+  return consumed;
+}
+
+void SampleLoop::run(const NextBlock& next_block, const BlockFunction& compute,
+                     const BlockFunction& consume) const {
   struct Token {
     int slot;
     uint64_t first;
@@ -51,8 +75,6 @@ uint64_t SampleLoop::run(uint64_t samples, const BlockEnd& block_end, const Bloc
   tbb::concurrent_queue<int> free_slots;
   for (int s = 0; s < tokens; ++s) free_slots.push(s);
   std::vector<Token> storage(static_cast<size_t>(tokens));
-  uint64_t next = begin;
-  uint64_t consumed = begin;
   tsan::release();
   arena_->arena.execute([&] {
     tbb::parallel_pipeline(
@@ -61,8 +83,8 @@ uint64_t SampleLoop::run(uint64_t samples, const BlockEnd& block_end, const Bloc
             tbb::filter_mode::serial_in_order,
             [&](tbb::flow_control& fc) -> Token* {
               tsan::acquire();
-              if (next >= samples || (stop && stop->load(std::memory_order_relaxed)) ||
-                  (halt && halt->load(std::memory_order_relaxed))) {
+              uint64_t first = 0, n = 0;
+              if (!next_block(&first, &n)) {
                 fc.stop();
                 tsan::release();
                 return nullptr;
@@ -72,9 +94,7 @@ uint64_t SampleLoop::run(uint64_t samples, const BlockEnd& block_end, const Bloc
               while (!free_slots.try_pop(slot)) {
               }
               Token* t = &storage[static_cast<size_t>(slot)];
-              const uint64_t end = std::clamp(block_end(next), next + 1, samples);
-              *t = {slot, next, end - next};
-              next += t->n;
+              *t = {slot, first, n};
               tsan::release();
               return t;
             }) &
@@ -88,13 +108,11 @@ uint64_t SampleLoop::run(uint64_t samples, const BlockEnd& block_end, const Bloc
             tbb::make_filter<Token*, void>(tbb::filter_mode::serial_in_order, [&](Token* t) {
               tsan::acquire();
               consume(t->slot, t->first, t->n);
-              consumed = t->first + t->n;
               tsan::release();
               free_slots.push(t->slot);
             }));
   });
   tsan::acquire();
-  return consumed;
 }
 
 }  // namespace h2vtol

@@ -213,6 +213,20 @@ void write_text_folder(const std::string& dir_in, const std::vector<std::pair<st
   sync_path(folder_of(dir), O_RDONLY | O_DIRECTORY);  // the rename itself; best effort
 }
 
+// Whether process `pid` runs: it exists (kill 0; EPERM: another user's) and is not a zombie
+// (killed, its parent not yet reaping it: under mpirun, or in a container whose first process
+// reaps nothing, a killed run stays a zombie and its lock would never be taken over).
+namespace {
+bool process_alive(pid_t pid) {
+  if (!(::kill(pid, 0) == 0 || errno == EPERM)) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return true;  // no /proc: alive as far as kill says
+  const size_t paren = line.rfind(')');       // "pid (comm) S ...": comm may hold spaces
+  return paren == std::string::npos || paren + 2 >= line.size() || line[paren + 2] != 'Z';
+}
+}  // namespace
+
 OutputLock::OutputLock(std::string path) : lock_path_(std::move(path) + ".lock") {
   for (int attempt = 0; attempt < 2; ++attempt) {
     errno = 0;
@@ -231,8 +245,7 @@ OutputLock::OutputLock(std::string path) : lock_path_(std::move(path) + ".lock")
     // Held: by a live run, or left by one that was killed.
     long holder = 0;
     std::ifstream(lock_path_) >> holder;
-    if (holder > 0 && holder <= INT_MAX &&
-        (::kill(static_cast<pid_t>(holder), 0) == 0 || errno == EPERM)) {
+    if (holder > 0 && holder <= INT_MAX && process_alive(static_cast<pid_t>(holder))) {
       const std::string target = lock_path_.substr(0, lock_path_.size() - 5);
       throw InputError("another run (pid " + std::to_string(holder) + ") is writing " + target +
                        "; wait for it, or remove " + lock_path_ + " if no such run exists");

@@ -41,10 +41,12 @@ std::string failure_cases_text(const RunResult& r) {
 std::string run_summary_text(const Study& study, const RunResult& r) {
   std::string out;
   char buf[512];
-  std::snprintf(buf, sizeof buf, "h2vtol run: %s (%s, %s, seed %llu): %llu %s in %.2f s on %d thread%s (%.3g per s)\n",
+  // Several MPI ranks (engine/mpi): "2 MPI ranks x 1 thread".
+  const std::string ranks = r.processes > 1 ? std::to_string(r.processes) + " MPI ranks x " : "";
+  std::snprintf(buf, sizeof buf, "h2vtol run: %s (%s, %s, seed %llu): %llu %s in %.2f s on %s%d thread%s (%.3g per s)\n",
                 study.name.c_str(), study_kind_name(r.kind), sampler_kind_name(study.run.sampler),
                 static_cast<unsigned long long>(r.seed), static_cast<unsigned long long>(r.samples),
-                r.kind == StudyKind::nested ? "designs" : "samples", r.seconds, r.threads,
+                r.kind == StudyKind::nested ? "designs" : "samples", r.seconds, ranks.c_str(), r.threads,
                 r.threads == 1 ? "" : "s",
                 r.seconds > 0 ? static_cast<double>(r.samples - r.resumed_from) / r.seconds : 0.0);
   out += buf;
@@ -179,7 +181,7 @@ std::string run_summary_json(const Study& study, const RunResult& r, const std::
   j.field("sampler", sampler_kind_name(study.run.sampler)).field("seed", r.seed);
   j.field("samples", r.samples).field("completed", r.completed).field("max_samples", r.max_samples);
   j.field("unit", r.kind == StudyKind::nested ? "designs" : "samples");
-  j.field("threads", r.threads).field("seconds", r.seconds);
+  j.field("threads", r.threads).field("processes", r.processes).field("seconds", r.seconds);
   j.field("samples_per_second",
           r.seconds > 0 ? static_cast<double>(r.samples - r.resumed_from) / r.seconds : 0.0);
   j.field("resumed_from", r.resumed_from);

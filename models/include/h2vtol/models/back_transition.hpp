@@ -117,6 +117,9 @@ struct TransitionFlight {
   TransitionPhase phase = TransitionPhase::forward;
   TransitionResult forward;      // when phase != back
   BackTransitionResult back;     // when phase != forward
+  // Whether `back` was flown: phase back, or both unless the forward flight diverged or met the
+  // ground (then no back-transition is flown).
+  bool back_flown = false;
   std::uint32_t failures = 0;
   bool success() const { return failures == 0; }
 };

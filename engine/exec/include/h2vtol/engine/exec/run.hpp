@@ -16,6 +16,8 @@
 
 namespace h2vtol {
 
+class BlockDistribution;  // engine/exec/distribution.hpp
+
 struct RunOptions {
   uint64_t samples = 0;       // 0: study.samples
   bool has_seed = false;      // override study.seed
@@ -30,6 +32,10 @@ struct RunOptions {
   // Set (from a signal handler: SIGINT, SIGTERM) to stop the run: no block is started any more,
   // those in flight are finished and the sink is suspended (RunSink::suspend) instead of finished.
   const std::atomic<bool>* stop = nullptr;
+  // Several processes (engine/mpi under mpirun): the coordinator's run_study hands the blocks
+  // out and does everything else as one process would; a worker's only computes the blocks it
+  // is given (its RunResult has `worker` set and nothing else). Null or 1 process: this one.
+  BlockDistribution* distribution = nullptr;
 };
 
 struct OutputStatistics {
@@ -61,7 +67,9 @@ struct RunResult {
   StudyKind kind = StudyKind::reliability;
   uint64_t samples = 0;
   uint64_t seed = 0;
-  int threads = 1;
+  int threads = 1;      // per process
+  int processes = 1;    // RunOptions::distribution's
+  bool worker = false;  // a worker process's run_study: it holds no statistics
   uint64_t successes = 0;   // status == success (nested: pooled inner flights)
   uint64_t trials = 0;      // samples (nested: inner flights flown in all)
   Interval wilson{0, 1};           // pooled binomial intervals (iid flights)

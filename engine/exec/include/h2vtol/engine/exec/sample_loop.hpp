@@ -42,6 +42,12 @@ class SampleLoop {
                const BlockFunction& consume, uint64_t begin, const std::atomic<bool>* stop,
                const std::atomic<bool>* halt) const;
 
+  // The same with the blocks given one by one by `next(&first, &n)` (false: no more), in any
+  // order of `first`; consume() sees them in the order given. Called on one thread at a time;
+  // it must not wait for a consume (engine/exec/distribution.hpp's worker feeds it this way).
+  using NextBlock = std::function<bool(uint64_t* first, uint64_t* n)>;
+  void run(const NextBlock& next, const BlockFunction& compute, const BlockFunction& consume) const;
+
   // Runs `f` inside this loop's arena (its thread count), e.g. a parallel pre-draw.
   void execute(const std::function<void()>& f) const;
 
