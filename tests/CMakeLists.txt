@@ -220,6 +220,8 @@ if(H2VTOL_MPI)
               ${CMAKE_CURRENT_BINARY_DIR}/mpi_${case} ${case})
     set_tests_properties(mpi_${case} PROPERTIES TIMEOUT 600)
   endforeach()
+  # The fault cases kill and stop ranks: one at a time, each only its own job's (by process tree).
+  set_tests_properties(mpi_killed mpi_stopped PROPERTIES RESOURCE_LOCK mpi_faults)
 endif()
 
 # --- Python module (engine/python, issue 15 item 4) ---------------------------------------

@@ -82,8 +82,17 @@ def run_case(study, samples, extra):
     return ref
 
 
-def rank_pids(rank):
-    """The pids of the h2vtol processes that mpirun started as `rank`."""
+def parent_of(pid):
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return int(f.read().rsplit(")", 1)[1].split()[1])
+    except (OSError, ValueError, IndexError):
+        return 0
+
+
+def rank_pids(rank, launcher):
+    """The pids of the h2vtol processes that the mpirun `launcher` (a pid) started as `rank`:
+    its descendants only (another job may be running beside this one)."""
     pids = []
     for d in os.listdir("/proc"):
         if not d.isdigit():
@@ -95,10 +104,24 @@ def rank_pids(rank):
                 env = f.read().split(b"\0")
         except OSError:
             continue
-        if cmd and os.path.basename(cmd[0].decode(errors="replace")) == "h2vtol" and \
-                f"OMPI_COMM_WORLD_RANK={rank}".encode() in env:
+        if not (cmd and os.path.basename(cmd[0].decode(errors="replace")) == "h2vtol" and
+                f"OMPI_COMM_WORLD_RANK={rank}".encode() in env):
+            continue
+        p, hops = int(d), 0
+        while p > 1 and p != launcher and hops < 8:
+            p, hops = parent_of(p), hops + 1
+        if p == launcher:
             pids.append(int(d))
     return pids
+
+
+def running(pid):
+    """Whether pid runs (a zombie does not)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except (OSError, IndexError):
+        return False
 
 
 def fault_case(sig, extra, expect_code, words):
@@ -117,7 +140,7 @@ def fault_case(sig, extra, expect_code, words):
     deadline = time.time() + 120
     while time.time() < deadline and progress_of(out + ".partial") < 8 and proc.poll() is None:
         time.sleep(0.2)
-    pids = rank_pids(1)
+    pids = rank_pids(1, proc.pid)
     check(len(pids) == 1 and proc.poll() is None, f"rank 1 found mid-run (pids {pids})")
     t0 = time.time()
     for p in pids:
@@ -146,9 +169,16 @@ def fault_case(sig, extra, expect_code, words):
     check(os.path.exists(out + ".partial") and not os.path.exists(out), "FILE.partial kept, FILE not written")
     done = progress_of(out + ".partial")
     check(done >= 8, f"the rows done before the fault are kept ({done})")
-    # mpirun may return before its ranks are reaped: the lock is free once rank 0 is gone.
+    # mpirun may return before rank 0 has ended: its lock is free once it has.
     deadline = time.time() + 30
-    while rank_pids(0) and time.time() < deadline:
+    while os.path.exists(out + ".lock") and time.time() < deadline:
+        try:
+            with open(out + ".lock") as f:
+                holder = int(f.read().split()[0])
+        except (OSError, ValueError, IndexError):
+            break
+        if not running(holder):
+            break
         time.sleep(0.2)
     # Resumed at another rank count: the uninterrupted file.
     r = h2vtol(["run", "--resume", out, "--threads", "1"], 2)
