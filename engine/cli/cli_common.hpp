@@ -9,6 +9,8 @@
 #include <span>
 #include <string>
 
+#include "h2vtol/engine/exec/distribution.hpp"
+
 namespace h2vtol::cli {
 
 inline constexpr int kExitSuccess = 0;
@@ -19,7 +21,7 @@ inline constexpr int kExitCheckFailed = 4;
 inline constexpr int kExitExpectFailed = 5;
 inline constexpr int kExitOutput = 6;
 inline constexpr int kExitCheckMissed = 7;
-inline constexpr int kExitRankLost = 8;
+inline constexpr int kExitRankLost = kRankLostExitCode;  // engine/exec/distribution.hpp
 inline constexpr int kExitSigint = 130;
 inline constexpr int kExitSigterm = 143;
 

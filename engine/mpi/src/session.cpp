@@ -13,7 +13,6 @@
 #include <stdexcept>
 #include <vector>
 
-#include "h2vtol/models/error.hpp"
 
 namespace h2vtol::mpi {
 namespace {
@@ -104,6 +103,15 @@ std::string seconds_text(double s) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", s);
   return buf;
+}
+
+// A worker that has heard nothing from rank 0 within the timeout ends the whole job.
+[[noreturn]] void abort_rank_0_silent(int rank, double timeout_s) {
+  std::fprintf(stderr, "h2vtol run (rank %d): nothing from rank 0 for %s s (run --mpi-timeout): "
+               "ending the job\n", rank, seconds_text(timeout_s).c_str());
+  std::fflush(stderr);
+  MPI_Abort(MPI_COMM_WORLD, kRankLostExitCode);
+  std::abort();  // MPI_Abort does not return
 }
 
 }  // namespace
@@ -363,12 +371,7 @@ void Distribution::serve(const SampleLoop& loop, const SampleLoop::BlockFunction
       send(0, kBye, {});
       return;
     }
-    if (seconds_since(heard) > timeout_s_) {
-      std::fprintf(stderr, "h2vtol run (rank %d): nothing from rank 0 for %s s (run --mpi-timeout): "
-                   "ending the job\n", rank_, seconds_text(timeout_s_).c_str());
-      std::fflush(stderr);
-      MPI_Abort(MPI_COMM_WORLD, 8);
-    }
+    if (seconds_since(heard) > timeout_s_) abort_rank_0_silent(rank_, timeout_s_);
     if (progress) {
       backoff.reset();
     } else {
@@ -478,12 +481,7 @@ int Session::serve(int threads) {
       if (tag == kJob) break;
       continue;
     }
-    if (seconds_since(heard) > timeout_s_.load()) {
-      std::fprintf(stderr, "h2vtol run (rank %d): nothing from rank 0 for %s s (run --mpi-timeout): "
-                   "ending the job\n", rank_, seconds_text(timeout_s_.load()).c_str());
-      std::fflush(stderr);
-      MPI_Abort(MPI_COMM_WORLD, 8);
-    }
+    if (seconds_since(heard) > timeout_s_.load()) abort_rank_0_silent(rank_, timeout_s_.load());
     backoff.wait();
   }
   if (msg.empty() || msg[0] == 0) return 0;  // rank 0 runs this command alone

@@ -22,6 +22,10 @@
 
 namespace h2vtol {
 
+// The exit code of a run given up because a process was lost or failed (h2vtol's exit 8,
+// cli_common.hpp; also MPI_Abort's, so that mpirun returns it).
+inline constexpr int kRankLostExitCode = 8;
+
 // A block's columns as bytes: pack(slot, first, n, &bytes) from the slot compute() filled;
 // unpack(slot, first, n, data, size) into a slot, ready for consume().
 using PackBlock = std::function<void(int slot, uint64_t first, uint64_t n, std::vector<unsigned char>* bytes)>;
