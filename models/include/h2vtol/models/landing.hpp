@@ -56,7 +56,8 @@ struct LandingParams {
   double motor_out_final_descent_rate_m_s = 0.0;  // a known failed motor: below final_altitude_m; 0: descent_rate_m_s
 };
 
-// The back-transition's duration: back_duration_s, or the forward one's (duration_s) when 0.
+// The back-transition's duration, t_trans of the reversed eq. (39): back_duration_s, or the
+// forward one's (duration_s) when 0.
 double back_duration_s(const LandingParams& landing, double duration_s);
 
 inline constexpr FieldRange kBackDurationRange_s{0.0, false, 120.0, false};  // 0: duration_s
